@@ -1,0 +1,14 @@
+# The commands live in a library so that tests can call RunMain in-process.
+add_library(depvrApp STATIC
+  depvrCLI.cxx
+  depvrScene.cxx
+  depvrRenderCommand.cxx
+  depvrPhantomCommand.cxx
+  depvrInfoCommand.cxx
+  )
+target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(depvrApp PUBLIC depvrRendering depvrFusion depvrIO depvrPhantom
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(depvr depvrMain.cxx)
+target_link_libraries(depvr PRIVATE depvrApp)

@@ -1,0 +1,158 @@
+#include "depvrCLI.h"
+
+#include "depvrCommands.h"
+#include "depvrError.h"
+#include "itkMacro.h"
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <sstream>
+#include <unistd.h>
+
+namespace depvr
+{
+namespace
+{
+const char * kUsage = R"(depvr - dependent rendering of two registered volumes
+
+usage: depvr <command> [options]
+
+commands:
+  render    render a reference and a dependent volume into a fused picture
+  phantom   write a built-in test pair (phantom pots: the thesis' pots)
+  info      print a volume's geometry and value range as JSON
+
+'depvr <command> --help' lists the options of a command with their defaults.
+)";
+
+std::string
+FirstLine(std::string s)
+{
+  const auto nl = s.find('\n');
+  if (nl != std::string::npos)
+  {
+    s = s.substr(0, nl);
+  }
+  return s;
+}
+
+int
+Fail(int status, const std::string & message)
+{
+  std::cerr << "depvr: error: " << FirstLine(message) << std::endl;
+  return status;
+}
+} // namespace
+
+bool
+ParseArguments(CLI::App & app, const std::vector<std::string> & args)
+{
+  std::vector<std::string> reversed(args.rbegin(), args.rend());
+  try
+  {
+    app.parse(reversed);
+  }
+  catch (const CLI::CallForHelp &)
+  {
+    std::cout << app.help();
+    return false;
+  }
+  return true;
+}
+
+std::vector<double>
+ParseNumberList(const std::string & text, std::size_t count, const std::string & option)
+{
+  std::vector<double> values;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ','))
+  {
+    std::size_t used = 0;
+    double v = 0.0;
+    try
+    {
+      v = std::stod(item, &used);
+    }
+    catch (const std::exception &)
+    {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(v))
+    {
+      throw UserError(option, "'" + text + "' is not a list of " + std::to_string(count) + " numbers");
+    }
+    values.push_back(v);
+  }
+  if (values.size() != count || (!text.empty() && text.back() == ','))
+  {
+    throw UserError(option, "'" + text + "' is not a list of " + std::to_string(count) + " numbers");
+  }
+  return values;
+}
+
+bool
+ProgressWanted(bool forced)
+{
+  return forced || ::isatty(STDERR_FILENO);
+}
+
+int
+RunMain(const std::vector<std::string> & args)
+{
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help")
+  {
+    std::cout << kUsage;
+    return args.empty() ? kExitUsage : kExitSuccess;
+  }
+  if (args[0] == "--version")
+  {
+    std::cout << "depvr 0.1.0" << std::endl;
+    return kExitSuccess;
+  }
+  const std::string command = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  try
+  {
+    if (command == "render")
+    {
+      return RunRender(rest);
+    }
+    if (command == "phantom")
+    {
+      return RunPhantom(rest);
+    }
+    if (command == "info")
+    {
+      return RunInfo(rest);
+    }
+    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom or info (see depvr --help)");
+  }
+  catch (const CLI::CallForHelp &)
+  {
+    return kExitSuccess; // the command printed its help
+  }
+  catch (const CLI::ParseError & e)
+  {
+    return Fail(kExitUsage, std::string(e.get_name() == "RequiredError" ? "missing option" : "options") + ": " +
+                              e.what());
+  }
+  catch (const UserError & e)
+  {
+    return Fail(kExitUsage, e.what());
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    return Fail(kExitInternalError, std::string("internal: ") + e.GetDescription());
+  }
+  catch (const std::bad_alloc &)
+  {
+    return Fail(kExitInternalError, "internal: out of memory");
+  }
+  catch (const std::exception & e)
+  {
+    return Fail(kExitInternalError, std::string("internal: ") + e.what());
+  }
+}
+
+} // namespace depvr

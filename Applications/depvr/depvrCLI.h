@@ -1,0 +1,26 @@
+#ifndef depvrCLI_h
+#define depvrCLI_h
+
+#include "CLI/CLI.hpp"
+#include <array>
+#include <string>
+#include <vector>
+
+namespace depvr
+{
+/** CLI11 parse of an argument vector given in natural order. Returns false when --help was
+ * asked for (the help is then printed on stdout). */
+bool
+ParseArguments(CLI::App & app, const std::vector<std::string> & args);
+
+/** "a,b,c" -> numbers, with the option named in errors. */
+std::vector<double>
+ParseNumberList(const std::string & text, std::size_t count, const std::string & option);
+
+/** True when progress should be printed: stderr is a terminal, or forced. */
+bool
+ProgressWanted(bool forced);
+
+} // namespace depvr
+
+#endif

@@ -1,0 +1,71 @@
+#include "depvrCLI.h"
+#include "depvrCommands.h"
+#include "depvrVolumeIO.h"
+#include "depvrVolumeStatistics.h"
+#include "nlohmann/json.hpp"
+#include <cmath>
+#include <iostream>
+
+namespace depvr
+{
+namespace
+{
+/** Letters of the directions the index axes point to (nibabel's convention: "RAS" for a
+ * NIfTI in standard orientation; ITK's identity direction is "LPS"). */
+std::string
+OrientationCode(const std::vector<std::vector<double>> & rows)
+{
+  std::string code;
+  for (unsigned int axis = 0; axis < 3; ++axis)
+  {
+    unsigned int best = 0;
+    for (unsigned int r = 1; r < 3; ++r)
+    {
+      if (std::abs(rows[r][axis]) > std::abs(rows[best][axis]))
+      {
+        best = r;
+      }
+    }
+    const bool positive = rows[best][axis] > 0.0;
+    const char * letters[3][2] = { { "R", "L" }, { "A", "P" }, { "I", "S" } };
+    code += letters[best][positive ? 1 : 0];
+  }
+  return code;
+}
+} // namespace
+
+int
+RunInfo(const std::vector<std::string> & args)
+{
+  std::string path;
+  CLI::App app("Print a volume's geometry and value range as JSON on stdout.", "depvr info");
+  app.add_option("file", path, "volume (NIfTI, NRRD, MetaImage)")->required();
+  if (!ParseArguments(app, args))
+  {
+    return kExitSuccess;
+  }
+  const VolumeHeader h = ReadVolumeHeader(path);
+  const VolumeType::Pointer image = ReadVolume(path);
+  double lo, hi;
+  FiniteRange(image, lo, hi);
+  nlohmann::json j;
+  j["file"] = path;
+  j["dimensions"] = h.Dimensions;
+  j["size"] = h.Size;
+  j["spacing"] = h.Spacing;
+  j["origin"] = h.Origin;
+  j["direction"] = h.Direction;
+  j["pixel_type"] = h.PixelType;
+  j["components"] = h.Components;
+  j["frames"] = h.Dimensions == 4 ? h.Size[3] : 1;
+  if (h.Dimensions >= 3)
+  {
+    j["orientation"] = OrientationCode(h.Direction);
+  }
+  j["value_range"] = { std::isnan(lo) ? nlohmann::json(nullptr) : nlohmann::json(lo),
+                       std::isnan(hi) ? nlohmann::json(nullptr) : nlohmann::json(hi) };
+  std::cout << j.dump(2) << std::endl;
+  return kExitSuccess;
+}
+
+} // namespace depvr

@@ -1,0 +1,774 @@
+#include "depvrCLI.h"
+#include "depvrCommands.h"
+#include "depvrDependentRenderingImageFilter.h"
+#include "depvrHSVFusionImageFilter.h"
+#include "depvrMaterialTransferFunction.h"
+#include "depvrPictures.h"
+#include "depvrPiecewiseLinearTransferFunction.h"
+#include "depvrScene.h"
+#include "depvrSigmoidTransferFunction.h"
+#include "depvrVolumeIO.h"
+#include "depvrVolumeStatistics.h"
+#include "depvrWeightedFusionImageFilter.h"
+#include "itkCommand.h"
+#include "itkMultiThreaderBase.h"
+#include "nlohmann/json.hpp"
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <limits.h>
+#include <sstream>
+#include <stdlib.h>
+#include <thread>
+
+namespace depvr
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+using Json = nlohmann::json;
+
+double
+Since(Clock::time_point t)
+{
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+/** Defaults derived from the data (documented in --help): percentiles of non-zero voxels. */
+constexpr double kRefOpacityLowPercentile = 10.0;
+constexpr double kRefOpacityHighPercentile = 50.0;
+constexpr double kRefOpacityDefault = 0.6; // per mm at and above the high percentile
+constexpr double kDepSigmoidOffsetPercentile = 75.0;
+constexpr double kDepSigmoidMaxDefault = 0.3; // per mm
+constexpr double kColorLowPercentile = 1.0;
+constexpr double kColorHighPercentile = 99.0;
+
+const char * kDefaultsHelp = R"(
+Default transfer functions, from percentiles P of the volume's finite non-zero voxels:
+  reference opacity  P10:0, P50:0.6 per mm          reference colour  P1:0.3 grey -> P99:white
+  dependent opacity  sigmoid, offset P75, slope 4/(P95-P50), maximum 0.3 per mm
+  dependent colour   P1:black -> P99:white (the grey level that HSV fusion turns into hue)
+Opacity is per mm of ray path (DESIGN.md); v in the volume's own units.
+)";
+
+struct RenderOptions
+{
+  std::string Reference, Dependent, Output, Transform;
+  std::string Mode = "fused", Fusion = "hsv", View = "anterior", Size = "512x512", Shading = "on";
+  std::string Weights = "0.5,0.5", Background = "0,0,0", DepthLimit = "single-pass";
+  double Saturation = 1.0, Azimuth = 0.0, Elevation = 0.0, Zoom = 1.0;
+  double Step = DependentRenderingImageFilter::kStepDefaultMm;
+  double Threshold = DependentRenderingImageFilter::kTerminationOpacityDefault;
+  double Ambient = 0.2, Diffuse = 0.7, Specular = 0.3, Exponent = 20.0;
+  std::string RefOpacity, RefColor, RefMaterials, DepOpacity, DepColor, DepSigmoid;
+  double DepSigmoidMax = kDepSigmoidMaxDefault;
+  std::string OutReference, OutDependent, OutDepth, OutTermination, Scene;
+  unsigned int Threads = 0;
+  bool Progress = false;
+};
+
+std::string
+Describe(const PiecewiseLinearTransferFunction & f, bool opacity)
+{
+  std::ostringstream s;
+  s << std::setprecision(6);
+  if (opacity)
+  {
+    for (std::size_t i = 0; i < f.GetOpacityPoints().size(); ++i)
+    {
+      const auto & p = f.GetOpacityPoints()[i];
+      s << (i ? "," : "") << p.Value << ':' << p.Opacity;
+    }
+  }
+  else
+  {
+    for (std::size_t i = 0; i < f.GetColorPoints().size(); ++i)
+    {
+      const auto & p = f.GetColorPoints()[i];
+      s << (i ? "," : "") << p.Value << ':' << p.Color[0] << ':' << p.Color[1] << ':' << p.Color[2];
+    }
+  }
+  return s.str();
+}
+
+std::vector<PiecewiseLinearTransferFunction::OpacityPoint>
+OpacityOption(const std::string & text, const char * option)
+{
+  try
+  {
+    return ParseOpacityPoints(text);
+  }
+  catch (const std::invalid_argument & e)
+  {
+    throw UserError(option, e.what());
+  }
+}
+
+std::vector<PiecewiseLinearTransferFunction::ColorPoint>
+ColorOption(const std::string & text, const char * option)
+{
+  try
+  {
+    return ParseColorPoints(text);
+  }
+  catch (const std::invalid_argument & e)
+  {
+    throw UserError(option, e.what());
+  }
+}
+
+std::vector<PiecewiseLinearTransferFunction::ColorPoint>
+GreyRamp(double low, double high, double lowGrey)
+{
+  if (!(high > low))
+  {
+    high = low + 1.0;
+  }
+  return { { low, { { lowGrey, lowGrey, lowGrey } } }, { high, { { 1.0, 1.0, 1.0 } } } };
+}
+
+/** "c:w:a:r:g:b,..." materials (centre, width, opacity per mm, diffuse colour). */
+MaterialTransferFunction::Pointer
+MaterialsOption(const std::string & text, const PhongParameters & phong)
+{
+  auto f = MaterialTransferFunction::New();
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ','))
+  {
+    std::vector<double> v;
+    std::stringstream fields(item);
+    std::string field;
+    while (std::getline(fields, field, ':'))
+    {
+      char * end = nullptr;
+      const double x = std::strtod(field.c_str(), &end);
+      if (field.empty() || *end != '\0' || !std::isfinite(x))
+      {
+        throw UserError("--ref-materials", "'" + item + "' is not of the form c:w:a:r:g:b");
+      }
+      v.push_back(x);
+    }
+    if (v.size() != 6)
+    {
+      throw UserError("--ref-materials", "'" + item + "' is not of the form c:w:a:r:g:b");
+    }
+    MaterialTransferFunction::Material m;
+    m.Center = v[0];
+    m.Width = v[1];
+    m.Opacity = v[2];
+    for (int k = 0; k < 3; ++k)
+    {
+      m.Ambient[k] = phong.Ambient * v[3 + k];
+      m.Diffuse[k] = phong.Diffuse * v[3 + k];
+      m.Specular[k] = phong.Specular;
+    }
+    m.SpecularExponent = phong.Exponent;
+    try
+    {
+      f->AddMaterial(m);
+    }
+    catch (const itk::ExceptionObject &)
+    {
+      throw UserError("--ref-materials", "'" + item + "': width must be > 0, opacity and colour in [0,1]");
+    }
+  }
+  if (f->GetMaterials().empty())
+  {
+    throw UserError("--ref-materials", "no material given");
+  }
+  return f;
+}
+
+itk::Size<2>
+ParseSize(const std::string & text)
+{
+  std::string t = text;
+  for (char & c : t)
+  {
+    if (c == 'x' || c == 'X')
+    {
+      c = ',';
+    }
+  }
+  std::vector<double> v;
+  try
+  {
+    v = ParseNumberList(t, 2, "--size");
+  }
+  catch (const UserError &)
+  {
+    throw UserError("--size", "'" + text + "' is not of the form WxH");
+  }
+  for (double x : v)
+  {
+    if (!(x >= 1.0) || x > 16384.0 || std::floor(x) != x)
+    {
+      throw UserError("--size", "'" + text + "': width and height must be whole numbers from 1 to 16384");
+    }
+  }
+  itk::Size<2> s;
+  s[0] = static_cast<itk::SizeValueType>(v[0]);
+  s[1] = static_cast<itk::SizeValueType>(v[1]);
+  return s;
+}
+
+std::string
+RealPath(const std::string & path)
+{
+  char buffer[PATH_MAX];
+  if (::realpath(path.c_str(), buffer))
+  {
+    return buffer;
+  }
+  return path;
+}
+
+Json
+GeometryJson(const VolumeType * image, const std::string & path)
+{
+  Json j;
+  j["path"] = path;
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  j["size"] = { size[0], size[1], size[2] };
+  j["spacing"] = { image->GetSpacing()[0], image->GetSpacing()[1], image->GetSpacing()[2] };
+  j["origin"] = { image->GetOrigin()[0], image->GetOrigin()[1], image->GetOrigin()[2] };
+  Json d = Json::array();
+  for (int r = 0; r < 3; ++r)
+  {
+    d.push_back({ image->GetDirection()(r, 0), image->GetDirection()(r, 1), image->GetDirection()(r, 2) });
+  }
+  j["direction"] = d;
+  return j;
+}
+
+std::string
+SidecarPath(const std::string & picture)
+{
+  const auto slash = picture.find_last_of('/');
+  const auto dot = picture.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+  {
+    return picture + ".json";
+  }
+  return picture.substr(0, dot) + ".json";
+}
+
+/** Prints "rendering NN%" on stderr as the filter reports progress. */
+class ProgressPrinter : public itk::Command
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(ProgressPrinter);
+  using Self = ProgressPrinter;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  void
+  Execute(itk::Object * caller, const itk::EventObject & event) override
+  {
+    Execute(static_cast<const itk::Object *>(caller), event);
+  }
+  void
+  Execute(const itk::Object * caller, const itk::EventObject & event) override
+  {
+    const auto * process = dynamic_cast<const itk::ProcessObject *>(caller);
+    if (!process)
+    {
+      return;
+    }
+    const int percent = static_cast<int>(100.0f * process->GetProgress());
+    if (itk::EndEvent().CheckEvent(&event))
+    {
+      std::cerr << "\rrendering 100%" << std::endl;
+      return;
+    }
+    if (percent != m_Last)
+    {
+      m_Last = percent;
+      std::cerr << "\rrendering " << percent << "%" << std::flush;
+    }
+  }
+
+protected:
+  ProgressPrinter() = default;
+
+private:
+  int m_Last{ -1 };
+};
+} // namespace
+
+int
+RunRender(const std::vector<std::string> & args)
+{
+  RenderOptions o;
+  CLI::App app("Render a reference and a dependent volume (dependent rendering, DESIGN.md).", "depvr render");
+  app.footer(kDefaultsHelp);
+  app.add_option("--reference,-r", o.Reference, "reference volume (NIfTI, NRRD, MetaImage)")->required();
+  app.add_option("--dependent,-d", o.Dependent, "dependent volume (needed except in --mode reference)");
+  app.add_option("--output,-o", o.Output, "picture to write (.png; a .json sidecar goes beside it)")->required();
+  app.add_option("--mode", o.Mode, "fused | reference | dependent | independent")->capture_default_str();
+  app.add_option("--fusion", o.Fusion, "hsv | weighted (fused mode)")->capture_default_str();
+  app.add_option("--saturation", o.Saturation, "HSV saturation where the dependent is defined, [0,1]")
+    ->capture_default_str();
+  app.add_option("--weights", o.Weights, "WR,WD: weights of the reference and dependent pictures (weighted fusion)")
+    ->capture_default_str();
+  app.add_option("--view", o.View, "right | left | anterior | posterior | superior | inferior")->capture_default_str();
+  app.add_option("--azimuth", o.Azimuth, "degrees about the superior axis, after the view")->capture_default_str();
+  app.add_option("--elevation", o.Elevation, "degrees about the screen's horizontal axis, after the azimuth")
+    ->capture_default_str();
+  app.add_option("--zoom", o.Zoom, "magnification of the fitted frame (> 0)")->capture_default_str();
+  app.add_option("--size", o.Size, "picture size WxH in pixels")->capture_default_str();
+  app.add_option("--step", o.Step, "sample distance along rays, mm (> 0)")->capture_default_str();
+  app.add_option("--threshold", o.Threshold, "accumulated opacity at which a reference ray is opaque, (0,1]")
+    ->capture_default_str();
+  app.add_option("--shading", o.Shading, "on | off: Phong shading of the reference")->capture_default_str();
+  app.add_option("--ambient", o.Ambient, "Phong ambient coefficient")->capture_default_str();
+  app.add_option("--diffuse", o.Diffuse, "Phong diffuse coefficient")->capture_default_str();
+  app.add_option("--specular", o.Specular, "Phong specular coefficient")->capture_default_str();
+  app.add_option("--exponent", o.Exponent, "Phong specular exponent")->capture_default_str();
+  app.add_option("--background", o.Background, "R,G,B in [0,1], behind both pictures")->capture_default_str();
+  app.add_option("--threads", o.Threads, "worker threads (0: all cores)")->capture_default_str();
+  app.add_option("--ref-opacity", o.RefOpacity, "reference opacity per mm, \"v:a,...\" (default: see below)");
+  app.add_option("--ref-color", o.RefColor, "reference colour, \"v:r:g:b,...\" (default: see below)");
+  app.add_option("--ref-materials", o.RefMaterials,
+                 "reference material weight maps \"c:w:a:r:g:b,...\" (thesis 5.1.1.2), instead of --ref-opacity");
+  app.add_option("--dep-opacity", o.DepOpacity, "dependent opacity per mm, \"v:a,...\" (instead of the sigmoid)");
+  app.add_option("--dep-color", o.DepColor, "dependent colour, \"v:r:g:b,...\" (default: see below)");
+  app.add_option("--dep-sigmoid", o.DepSigmoid, "OFFSET,SLOPE of the dependent sigmoid opacity (thesis 5.2.3)");
+  app.add_option("--dep-sigmoid-max", o.DepSigmoidMax, "maximum opacity per mm of the dependent sigmoid")
+    ->capture_default_str();
+  app.add_option("--transform", o.Transform, "ITK transform file: reference point -> dependent point");
+  app.add_option("--output-reference", o.OutReference, "reference intermediate image (.png, or RGBA .nrrd/.mha)");
+  app.add_option("--output-dependent", o.OutDependent, "dependent intermediate image (.png, or RGBA .nrrd/.mha)");
+  app.add_option("--output-depth", o.OutDepth, "termination depth map, mm, NaN where none (.nrrd, .mha, .nii.gz)");
+  app.add_option("--output-termination", o.OutTermination,
+                 "termination points, 3 floats LPS mm, NaN where none (.nrrd, .mha, .nii.gz)");
+  app.add_option("--depth-limit", o.DepthLimit, "single-pass | two-pass (identical pictures)")->capture_default_str();
+  app.add_option("--scene", o.Scene, "JSON file of option names and values; the command line overrides it");
+  app.add_flag("--progress", o.Progress, "report progress on stderr even when it is not a terminal");
+
+  if (!ParseArguments(app, ExpandScene(app, args)))
+  {
+    return kExitSuccess;
+  }
+  const auto startAll = Clock::now();
+
+  // Every option is checked before any file is read or written.
+  DependentRenderingEnums::Mode mode;
+  DependentRenderingEnums::DepthLimit depthLimit;
+  CameraEnums::View view;
+  try
+  {
+    mode = ModeFromString(o.Mode);
+  }
+  catch (const std::invalid_argument & e)
+  {
+    throw UserError("--mode", e.what());
+  }
+  try
+  {
+    depthLimit = DepthLimitFromString(o.DepthLimit);
+  }
+  catch (const std::invalid_argument & e)
+  {
+    throw UserError("--depth-limit", e.what());
+  }
+  try
+  {
+    view = ViewFromString(o.View);
+  }
+  catch (const std::invalid_argument & e)
+  {
+    throw UserError("--view", e.what());
+  }
+  if (o.Fusion != "hsv" && o.Fusion != "weighted")
+  {
+    throw UserError("--fusion", "unknown fusion '" + o.Fusion + "' (expected hsv or weighted)");
+  }
+  if (o.Shading != "on" && o.Shading != "off")
+  {
+    throw UserError("--shading", "'" + o.Shading + "' (expected on or off)");
+  }
+  if (!(o.Step > 0.0) || !std::isfinite(o.Step))
+  {
+    throw UserError("--step", "must be a positive number of mm");
+  }
+  if (!(o.Threshold > 0.0 && o.Threshold <= 1.0))
+  {
+    throw UserError("--threshold", "must be in (0, 1]");
+  }
+  if (!(o.Saturation >= 0.0 && o.Saturation <= 1.0))
+  {
+    throw UserError("--saturation", "must be in [0, 1]");
+  }
+  if (!(o.Zoom > 0.0) || !std::isfinite(o.Zoom))
+  {
+    throw UserError("--zoom", "must be a positive number");
+  }
+  if (!std::isfinite(o.Azimuth) || !std::isfinite(o.Elevation))
+  {
+    throw UserError("--azimuth/--elevation", "must be finite numbers of degrees");
+  }
+  if (!(o.DepSigmoidMax >= 0.0 && o.DepSigmoidMax <= 1.0))
+  {
+    throw UserError("--dep-sigmoid-max", "must be in [0, 1]");
+  }
+  for (double x : { o.Ambient, o.Diffuse, o.Specular })
+  {
+    if (!(x >= 0.0) || !std::isfinite(x))
+    {
+      throw UserError("--ambient/--diffuse/--specular", "must be non-negative numbers");
+    }
+  }
+  if (!(o.Exponent >= 0.0) || !std::isfinite(o.Exponent))
+  {
+    throw UserError("--exponent", "must be a non-negative number");
+  }
+  const itk::Size<2> size = ParseSize(o.Size);
+  const std::vector<double> weights = ParseNumberList(o.Weights, 2, "--weights");
+  if (weights[0] < 0.0 || weights[1] < 0.0)
+  {
+    throw UserError("--weights", "weights must be non-negative");
+  }
+  const std::vector<double> background = ParseNumberList(o.Background, 3, "--background");
+  for (double b : background)
+  {
+    if (b < 0.0 || b > 1.0)
+    {
+      throw UserError("--background", "components must be in [0, 1]");
+    }
+  }
+  const std::array<double, 3> bg{ { background[0], background[1], background[2] } };
+  if (!o.RefMaterials.empty() && !o.RefOpacity.empty())
+  {
+    throw UserError("--ref-materials", "cannot be combined with --ref-opacity");
+  }
+  if (!o.DepOpacity.empty() && !o.DepSigmoid.empty())
+  {
+    throw UserError("--dep-opacity", "cannot be combined with --dep-sigmoid");
+  }
+  std::vector<double> sigmoid;
+  if (!o.DepSigmoid.empty())
+  {
+    sigmoid = ParseNumberList(o.DepSigmoid, 2, "--dep-sigmoid");
+  }
+  const bool needDependent = mode != DependentRenderingEnums::Mode::Reference;
+  if (needDependent && o.Dependent.empty())
+  {
+    throw UserError("--dependent", "mode " + o.Mode + " needs a dependent volume");
+  }
+  PhongParameters phong;
+  phong.Ambient = o.Ambient;
+  phong.Diffuse = o.Diffuse;
+  phong.Specular = o.Specular;
+  phong.Exponent = o.Exponent;
+  // Parse transfer-function texts now, so their errors come before the inputs are read.
+  std::vector<PiecewiseLinearTransferFunction::OpacityPoint> refOpacity, depOpacity;
+  std::vector<PiecewiseLinearTransferFunction::ColorPoint> refColor, depColor;
+  if (!o.RefOpacity.empty())
+    refOpacity = OpacityOption(o.RefOpacity, "--ref-opacity");
+  if (!o.RefColor.empty())
+    refColor = ColorOption(o.RefColor, "--ref-color");
+  if (!o.DepOpacity.empty())
+    depOpacity = OpacityOption(o.DepOpacity, "--dep-opacity");
+  if (!o.DepColor.empty())
+    depColor = ColorOption(o.DepColor, "--dep-color");
+  MaterialTransferFunction::Pointer materials;
+  if (!o.RefMaterials.empty())
+    materials = MaterialsOption(o.RefMaterials, phong);
+
+  CheckOutputPath(o.Output, "--output", true, false);
+  std::vector<std::pair<std::string, std::string>> outputs{ { "--output", o.Output } };
+  if (!o.OutReference.empty())
+  {
+    CheckOutputPath(o.OutReference, "--output-reference", true, true);
+    outputs.emplace_back("--output-reference", o.OutReference);
+  }
+  if (!o.OutDependent.empty())
+  {
+    CheckOutputPath(o.OutDependent, "--output-dependent", true, true);
+    outputs.emplace_back("--output-dependent", o.OutDependent);
+  }
+  if (!o.OutDepth.empty())
+  {
+    CheckOutputPath(o.OutDepth, "--output-depth", false, true);
+    outputs.emplace_back("--output-depth", o.OutDepth);
+  }
+  if (!o.OutTermination.empty())
+  {
+    CheckOutputPath(o.OutTermination, "--output-termination", false, true);
+    outputs.emplace_back("--output-termination", o.OutTermination);
+  }
+  {
+    std::vector<std::string> inputs{ RealPath(o.Reference) };
+    if (!o.Dependent.empty())
+      inputs.push_back(RealPath(o.Dependent));
+    if (!o.Transform.empty())
+      inputs.push_back(RealPath(o.Transform));
+    if (!o.Scene.empty())
+      inputs.push_back(RealPath(o.Scene));
+    std::vector<std::string> seen;
+    for (const auto & out : outputs)
+    {
+      std::vector<std::string> files{ RealPath(out.second) };
+      if (IsPicturePath(out.second))
+        files.push_back(RealPath(SidecarPath(out.second)));
+      for (const std::string & f : files)
+      {
+        for (const std::string & in : inputs)
+        {
+          if (f == in)
+            throw UserError(out.first, "'" + out.second + "' would overwrite an input");
+        }
+        for (const std::string & s : seen)
+        {
+          if (f == s)
+            throw UserError(out.first, "'" + out.second + "' is written twice (its picture or sidecar)");
+        }
+        seen.push_back(f);
+      }
+    }
+  }
+
+  const unsigned int threads = o.Threads > 0 ? o.Threads : std::max(1u, std::thread::hardware_concurrency());
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
+
+  const auto startRead = Clock::now();
+  VolumeType::Pointer reference = ReadVolume(o.Reference);
+  VolumeType::Pointer dependent;
+  if (!o.Dependent.empty())
+  {
+    dependent = ReadVolume(o.Dependent);
+  }
+  AffineTransformType::ConstPointer transform;
+  if (!o.Transform.empty())
+  {
+    transform = ReadAffineTransform(o.Transform);
+  }
+  const double readMs = Since(startRead);
+
+  // Transfer functions: the user's, or defaults from the data.
+  TransferFunction::Pointer refFunction;
+  Json tfJson;
+  {
+    const auto p = NonZeroPercentiles(reference, { kColorLowPercentile, kRefOpacityLowPercentile,
+                                                   kRefOpacityHighPercentile, kColorHighPercentile });
+    if (materials)
+    {
+      refFunction = materials;
+      tfJson["reference_materials"] = o.RefMaterials;
+    }
+    else
+    {
+      auto f = PiecewiseLinearTransferFunction::New();
+      if (refOpacity.empty())
+      {
+        const double lo = p[1];
+        const double hi = p[2] > p[1] ? p[2] : p[1] + 1e-6 * std::max(1.0, std::abs(p[1]));
+        refOpacity = { { lo, 0.0 }, { hi, kRefOpacityDefault } };
+      }
+      f->SetOpacityPoints(refOpacity);
+      f->SetColorPoints(refColor.empty() ? GreyRamp(p[0], p[3], 0.3) : refColor);
+      refFunction = f;
+      tfJson["reference_opacity"] = Describe(*f, true);
+      tfJson["reference_color"] = Describe(*f, false);
+    }
+  }
+  TransferFunction::Pointer depFunction;
+  if (dependent)
+  {
+    const auto p = NonZeroPercentiles(dependent, { kColorLowPercentile, 50.0, kDepSigmoidOffsetPercentile, 95.0,
+                                                   kColorHighPercentile });
+    const auto colors = depColor.empty() ? GreyRamp(p[0], p[4], 0.0) : depColor;
+    if (!depOpacity.empty())
+    {
+      auto f = PiecewiseLinearTransferFunction::New();
+      f->SetOpacityPoints(depOpacity);
+      f->SetColorPoints(colors);
+      depFunction = f;
+      tfJson["dependent_opacity"] = Describe(*f, true);
+    }
+    else
+    {
+      auto f = SigmoidTransferFunction::New();
+      double offset = p[2], slope = 0.0;
+      if (!sigmoid.empty())
+      {
+        offset = sigmoid[0];
+        slope = sigmoid[1];
+      }
+      else
+      {
+        const double spread = p[3] - p[1];
+        slope = spread > 0.0 ? 4.0 / spread : 1.0;
+      }
+      f->SetOffset(offset);
+      f->SetSlope(slope);
+      f->SetMaximumOpacity(o.DepSigmoidMax);
+      f->SetColorPoints(colors);
+      depFunction = f;
+      tfJson["dependent_sigmoid"] = { { "offset", offset }, { "slope", slope }, { "maximum", o.DepSigmoidMax } };
+    }
+    auto c = PiecewiseLinearTransferFunction::New();
+    c->SetColorPoints(colors);
+    tfJson["dependent_color"] = Describe(*c, false);
+  }
+
+  auto camera = Camera::New();
+  camera->SetView(view);
+  camera->SetAzimuth(o.Azimuth);
+  camera->SetElevation(o.Elevation);
+  camera->SetZoom(o.Zoom);
+
+  auto renderer = DependentRenderingImageFilter::New();
+  renderer->SetReferenceImage(reference);
+  if (dependent && needDependent)
+  {
+    renderer->SetDependentImage(dependent);
+  }
+  renderer->SetTransform(transform);
+  renderer->SetCamera(camera);
+  renderer->SetReferenceTransferFunction(refFunction);
+  renderer->SetDependentTransferFunction(depFunction);
+  renderer->SetSize(size);
+  renderer->SetStep(o.Step);
+  renderer->SetThreshold(o.Threshold);
+  renderer->SetShading(o.Shading == "on");
+  renderer->SetPhong(phong);
+  renderer->SetMode(mode);
+  renderer->SetDepthLimit(depthLimit);
+  renderer->SetReferenceColorRequired(!o.OutReference.empty());
+  // More work units than threads balance rays of unequal length.
+  renderer->SetNumberOfWorkUnits(std::min<unsigned int>(threads * 16, static_cast<unsigned int>(size[1])));
+  if (ProgressWanted(o.Progress))
+  {
+    auto printer = ProgressPrinter::New();
+    renderer->AddObserver(itk::ProgressEvent(), printer);
+    renderer->AddObserver(itk::EndEvent(), printer);
+  }
+  const auto startRender = Clock::now();
+  renderer->Update();
+  const double renderMs = Since(startRender);
+
+  const auto startFusion = Clock::now();
+  RGBImageType::Pointer picture;
+  if (mode == DependentRenderingEnums::Mode::Fused)
+  {
+    if (o.Fusion == "hsv")
+    {
+      auto fusion = HSVFusionImageFilter::New();
+      fusion->SetReferenceImage(renderer->GetReferenceOutput());
+      fusion->SetDependentImage(renderer->GetDependentOutput());
+      fusion->SetSaturation(o.Saturation);
+      fusion->SetBackground(bg);
+      fusion->Update();
+      picture = fusion->GetOutput();
+    }
+    else
+    {
+      auto fusion = WeightedFusionImageFilter::New();
+      fusion->SetReferenceImage(renderer->GetReferenceOutput());
+      fusion->SetDependentImage(renderer->GetDependentOutput());
+      fusion->SetReferenceWeight(weights[0]);
+      fusion->SetDependentWeight(weights[1]);
+      fusion->SetBackground(bg);
+      fusion->Update();
+      picture = fusion->GetOutput();
+    }
+  }
+  else if (mode == DependentRenderingEnums::Mode::Reference)
+  {
+    picture = CompositeOverBackground(renderer->GetReferenceOutput(), bg);
+  }
+  else
+  {
+    picture = CompositeOverBackground(renderer->GetDependentOutput(), bg);
+  }
+  const double fusionMs = Since(startFusion);
+
+  // The sidecar: everything needed to reproduce and interpret the picture.
+  const CameraFrame & frame = renderer->GetCameraFrame();
+  Json sidecar;
+  sidecar["depvr_version"] = "0.1.0";
+  sidecar["command"] = "render";
+  sidecar["inputs"]["reference"] = GeometryJson(reference, o.Reference);
+  if (dependent)
+    sidecar["inputs"]["dependent"] = GeometryJson(dependent, o.Dependent);
+  sidecar["inputs"]["transform"] = o.Transform.empty() ? Json(nullptr) : Json(o.Transform);
+  sidecar["inputs"]["scene"] = o.Scene.empty() ? Json(nullptr) : Json(o.Scene);
+  Json & p = sidecar["parameters"];
+  p["mode"] = o.Mode;
+  p["fusion"] = o.Fusion;
+  p["saturation"] = o.Saturation;
+  p["weights"] = weights;
+  p["size"] = { size[0], size[1] };
+  p["step_mm"] = o.Step;
+  p["threshold"] = o.Threshold;
+  p["shading"] = o.Shading;
+  p["phong"] = { { "ambient", o.Ambient }, { "diffuse", o.Diffuse }, { "specular", o.Specular },
+                 { "exponent", o.Exponent } };
+  p["background"] = background;
+  p["threads"] = threads;
+  p["depth_limit"] = o.DepthLimit;
+  p["transfer_functions"] = tfJson;
+  Json & cam = sidecar["camera"];
+  cam["projection"] = "orthographic";
+  cam["view"] = o.View;
+  cam["azimuth_deg"] = o.Azimuth;
+  cam["elevation_deg"] = o.Elevation;
+  cam["zoom"] = o.Zoom;
+  cam["direction"] = frame.Direction;
+  cam["up"] = frame.Up;
+  cam["right"] = frame.Right;
+  cam["center_lps_mm"] = frame.Center;
+  cam["pixel_spacing_mm"] = frame.PixelSpacing;
+  sidecar["samples"] = { { "reference", renderer->GetReferenceSampleCount() },
+                         { "dependent", renderer->GetDependentSampleCount() } };
+
+  AtomicOutputs files;
+  const auto startWrite = Clock::now();
+  auto writeIntermediate = [&](RGBAImageType * image, const std::string & path) {
+    if (IsPicturePath(path))
+    {
+      files.Write(ToPicture(CompositeOverBackground(image, bg)), path);
+    }
+    else
+    {
+      files.Write(image, path);
+    }
+  };
+  files.Write(ToPicture(picture), o.Output);
+  if (!o.OutReference.empty())
+    writeIntermediate(renderer->GetReferenceOutput(), o.OutReference);
+  if (!o.OutDependent.empty())
+    writeIntermediate(renderer->GetDependentOutput(), o.OutDependent);
+  if (!o.OutDepth.empty())
+    files.Write(renderer->GetTerminationDepthOutput(), o.OutDepth);
+  if (!o.OutTermination.empty())
+    files.Write(renderer->GetTerminationPointOutput(), o.OutTermination);
+  const double writeMs = Since(startWrite);
+  sidecar["timings_ms"] = { { "read", readMs },
+                            { "precompute", renderer->GetPrecomputeMilliseconds() },
+                            { "render", renderMs },
+                            { "fusion", fusionMs },
+                            { "write", writeMs },
+                            { "total", Since(startAll) } };
+  Json outputsJson;
+  for (const auto & out : outputs)
+    outputsJson[out.first.substr(2)] = out.second;
+  sidecar["outputs"] = outputsJson;
+  for (const auto & out : outputs)
+  {
+    if (IsPicturePath(out.second))
+    {
+      Json s = sidecar;
+      s["picture"] = out.second;
+      s["picture_kind"] = out.first == "--output" ? o.Mode : out.first.substr(9);
+      files.WriteText(s.dump(2) + "\n", SidecarPath(out.second));
+    }
+  }
+  files.Commit();
+  return kExitSuccess;
+}
+
+} // namespace depvr

@@ -1,0 +1,151 @@
+#include "depvrScene.h"
+
+#include "depvrError.h"
+#include "nlohmann/json.hpp"
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <sys/stat.h>
+
+namespace depvr
+{
+namespace
+{
+std::string
+OptionName(const std::string & arg)
+{
+  if (arg.rfind("--", 0) != 0)
+  {
+    return {};
+  }
+  const auto eq = arg.find('=');
+  return arg.substr(2, eq == std::string::npos ? std::string::npos : eq - 2);
+}
+
+std::string
+ScalarText(const nlohmann::json & v, const std::string & key)
+{
+  if (v.is_string())
+  {
+    return v.get<std::string>();
+  }
+  if (v.is_number_integer())
+  {
+    return std::to_string(v.get<long long>());
+  }
+  if (v.is_number())
+  {
+    std::ostringstream s;
+    s.precision(17);
+    s << v.get<double>();
+    return s.str();
+  }
+  if (v.is_boolean())
+  {
+    return v.get<bool>() ? "on" : "off";
+  }
+  throw UserError("--scene", "key '" + key + "' has a value that is not a string, number or boolean");
+}
+} // namespace
+
+std::vector<std::string>
+ExpandScene(const CLI::App & app, const std::vector<std::string> & args)
+{
+  std::string scenePath;
+  std::set<std::string> given;
+  for (std::size_t i = 0; i < args.size(); ++i)
+  {
+    const std::string name = OptionName(args[i]);
+    if (name.empty())
+    {
+      continue;
+    }
+    given.insert(name);
+    if (name == "scene")
+    {
+      const auto eq = args[i].find('=');
+      if (eq != std::string::npos)
+      {
+        scenePath = args[i].substr(eq + 1);
+      }
+      else if (i + 1 < args.size())
+      {
+        scenePath = args[i + 1];
+      }
+    }
+  }
+  if (scenePath.empty())
+  {
+    return args;
+  }
+  struct stat st;
+  if (::stat(scenePath.c_str(), &st) != 0 || S_ISDIR(st.st_mode))
+  {
+    throw UserError("--scene", "'" + scenePath + "' is not a readable file");
+  }
+  std::ifstream in(scenePath);
+  if (!in)
+  {
+    throw UserError("--scene", "'" + scenePath + "' cannot be opened");
+  }
+  nlohmann::json scene;
+  try
+  {
+    scene = nlohmann::json::parse(in);
+  }
+  catch (const nlohmann::json::exception & e)
+  {
+    std::string why = e.what();
+    const auto colon = why.find("] ");
+    throw UserError(scenePath, "malformed JSON (" + (colon == std::string::npos ? why : why.substr(colon + 2)) + ")");
+  }
+  if (!scene.is_object())
+  {
+    throw UserError(scenePath, "a scene must be a JSON object of option names");
+  }
+  std::vector<std::string> expanded;
+  for (const auto & item : scene.items())
+  {
+    const std::string & key = item.key();
+    const CLI::Option * option = app.get_option_no_throw("--" + key);
+    if (!option || key == "scene" || key == "help")
+    {
+      throw UserError(scenePath, "unknown option '" + key + "'");
+    }
+    if (given.count(key))
+    {
+      continue; // the command line overrides the scene
+    }
+    const nlohmann::json & v = item.value();
+    if (option->get_type_size() == 0)
+    {
+      if (!v.is_boolean())
+      {
+        throw UserError(scenePath, "option '" + key + "' is a flag: use true or false");
+      }
+      if (v.get<bool>())
+      {
+        expanded.push_back("--" + key);
+      }
+      continue;
+    }
+    std::string text;
+    if (v.is_array())
+    {
+      for (std::size_t i = 0; i < v.size(); ++i)
+      {
+        text += (i ? "," : "") + ScalarText(v[i], key);
+      }
+    }
+    else
+    {
+      text = ScalarText(v, key);
+    }
+    expanded.push_back("--" + key);
+    expanded.push_back(text);
+  }
+  expanded.insert(expanded.end(), args.begin(), args.end());
+  return expanded;
+}
+
+} // namespace depvr

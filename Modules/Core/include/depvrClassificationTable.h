@@ -1,0 +1,160 @@
+#ifndef depvrClassificationTable_h
+#define depvrClassificationTable_h
+
+#include "depvrTransferFunction.h"
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace depvr
+{
+/** \class ClassificationTable
+ * \brief A transfer function sampled once per render on a uniform grid of values, for the
+ * renderer's inner loop (no virtual call, no allocation per sample).
+ *
+ * Each entry holds the opacity per mm, the opacity of one step of the current length
+ * (alpha_d = 1 - (1 - alpha)^d, DESIGN.md 2), the unshaded colour and the Phong colours.
+ * Lookups interpolate linearly between entries and clamp outside the range; a NaN value
+ * reads the first entry. Immutable after Build, so threads share it.
+ *
+ * \sa TransferFunction, DependentRenderingImageFilter
+ */
+class ClassificationTable
+{
+public:
+  static constexpr unsigned int kDefaultEntries = 4096;
+
+  struct Entry
+  {
+    float AlphaStep;
+    float AlphaPerMm;
+    float Color[3];
+    float Ambient[3];
+    float Diffuse[3];
+    float Specular[3];
+    float Exponent;
+    float Padding;
+  };
+
+  void
+  Build(const TransferFunction & function, const PhongParameters & phong, double stepMm,
+        unsigned int entries = kDefaultEntries)
+  {
+    function.GetValueRange(m_Lower, m_Upper);
+    if (!(m_Upper > m_Lower))
+    {
+      m_Upper = m_Lower + 1.0;
+    }
+    entries = std::max(entries, 2u);
+    m_Entries.resize(entries);
+    m_Alpha.resize(entries);
+    m_Scale = (entries - 1) / (m_Upper - m_Lower);
+    m_Last = static_cast<float>(entries - 1);
+    m_AnyOpaque = false;
+    for (unsigned int i = 0; i < entries; ++i)
+    {
+      const double v = m_Lower + (m_Upper - m_Lower) * i / (entries - 1);
+      const Classification c = function.Evaluate(v, phong);
+      Entry & e = m_Entries[i];
+      const double a = std::clamp(c.Opacity, 0.0, 1.0);
+      e.AlphaPerMm = static_cast<float>(a);
+      e.AlphaStep = static_cast<float>(CorrectOpacity(a, stepMm));
+      for (int k = 0; k < 3; ++k)
+      {
+        e.Color[k] = static_cast<float>(c.Color[k]);
+        e.Ambient[k] = static_cast<float>(c.Ambient[k]);
+        e.Diffuse[k] = static_cast<float>(c.Diffuse[k]);
+        e.Specular[k] = static_cast<float>(c.Specular[k]);
+      }
+      e.Exponent = static_cast<float>(c.Exponent);
+      e.Padding = 0.0f;
+      m_Alpha[i] = e.AlphaStep;
+      m_AnyOpaque = m_AnyOpaque || a > 0.0;
+    }
+  }
+
+  /** alpha_d = 1 - (1 - alpha)^d for opacity alpha per mm and a path of d mm. */
+  static double
+  CorrectOpacity(double alphaPerMm, double lengthMm)
+  {
+    if (alphaPerMm >= 1.0)
+    {
+      return lengthMm > 0.0 ? 1.0 : 0.0;
+    }
+    // expm1/log1p keep precision for the small opacities of thin steps.
+    return -std::expm1(lengthMm * std::log1p(-alphaPerMm));
+  }
+
+  /** Continuous table position of a value; NaN maps to 0 (the comparisons fail). */
+  float
+  Position(float value) const
+  {
+    float p = static_cast<float>((value - m_Lower) * m_Scale);
+    p = p > 0.0f ? p : 0.0f;
+    p = p < m_Last ? p : m_Last;
+    return p;
+  }
+
+  /** Interpolated step opacity at a table position. */
+  float
+  AlphaStepAt(float position, unsigned int & index, float & fraction) const
+  {
+    unsigned int i = static_cast<unsigned int>(position);
+    if (i > m_Alpha.size() - 2)
+    {
+      i = static_cast<unsigned int>(m_Alpha.size() - 2);
+    }
+    const float f = position - static_cast<float>(i);
+    index = i;
+    fraction = f;
+    return m_Alpha[i] + f * (m_Alpha[i + 1] - m_Alpha[i]);
+  }
+
+  /** Interpolated entry (all fields) at index + fraction. */
+  void
+  EntryAt(unsigned int index, float fraction, Entry & out) const
+  {
+    const float * a = reinterpret_cast<const float *>(&m_Entries[index]);
+    const float * b = reinterpret_cast<const float *>(&m_Entries[index + 1]);
+    float * o = reinterpret_cast<float *>(&out);
+    for (unsigned int k = 0; k < sizeof(Entry) / sizeof(float); ++k)
+    {
+      o[k] = a[k] + fraction * (b[k] - a[k]);
+    }
+  }
+
+  double
+  GetLower() const
+  {
+    return m_Lower;
+  }
+  double
+  GetUpper() const
+  {
+    return m_Upper;
+  }
+  /** False when the function is transparent everywhere: the renderer then skips the volume. */
+  bool
+  IsAnywhereOpaque() const
+  {
+    return m_AnyOpaque;
+  }
+  std::size_t
+  GetNumberOfEntries() const
+  {
+    return m_Entries.size();
+  }
+
+private:
+  std::vector<Entry> m_Entries;
+  std::vector<float> m_Alpha;
+  double m_Lower{ 0.0 };
+  double m_Upper{ 1.0 };
+  double m_Scale{ 1.0 };
+  float m_Last{ 1.0f };
+  bool m_AnyOpaque{ false };
+};
+
+} // namespace depvr
+
+#endif

@@ -1,0 +1,89 @@
+#ifndef depvrPiecewiseLinearTransferFunction_h
+#define depvrPiecewiseLinearTransferFunction_h
+
+#include "depvrTransferFunction.h"
+#include <string>
+#include <vector>
+
+namespace depvr
+{
+/** \class PiecewiseLinearTransferFunction
+ * \brief Opacity per mm and colour, each linear between control points (v:a and v:r:g:b).
+ *
+ * Constant beyond the first and last control point. With no opacity points the opacity is 0;
+ * with no colour points the colour is white. Ambient and diffuse colours are the colour scaled
+ * by the Phong coefficients; the specular colour is white scaled by the specular coefficient.
+ *
+ * \sa TransferFunction, ParseOpacityPoints, ParseColorPoints
+ */
+class PiecewiseLinearTransferFunction : public TransferFunction
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(PiecewiseLinearTransferFunction);
+  using Self = PiecewiseLinearTransferFunction;
+  using Superclass = TransferFunction;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(PiecewiseLinearTransferFunction, TransferFunction);
+
+  struct OpacityPoint
+  {
+    double Value;
+    double Opacity;
+  };
+  struct ColorPoint
+  {
+    double Value;
+    std::array<double, 3> Color;
+  };
+
+  /** Points are sorted by value; throws itk::ExceptionObject on opacity outside [0,1],
+   * colour outside [0,1] or non-finite numbers. */
+  void
+  SetOpacityPoints(std::vector<OpacityPoint> points);
+  void
+  SetColorPoints(std::vector<ColorPoint> points);
+  const std::vector<OpacityPoint> &
+  GetOpacityPoints() const
+  {
+    return m_OpacityPoints;
+  }
+  const std::vector<ColorPoint> &
+  GetColorPoints() const
+  {
+    return m_ColorPoints;
+  }
+
+  double
+  EvaluateOpacity(double value) const;
+  std::array<double, 3>
+  EvaluateColor(double value) const;
+
+  Classification
+  Evaluate(double value, const PhongParameters & phong) const override;
+  void
+  GetValueRange(double & lower, double & upper) const override;
+
+protected:
+  PiecewiseLinearTransferFunction() = default;
+  ~PiecewiseLinearTransferFunction() override = default;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+private:
+  std::vector<OpacityPoint> m_OpacityPoints;
+  std::vector<ColorPoint> m_ColorPoints;
+};
+
+/** Parses "v:a,v:a,..." (the --ref-opacity syntax). Throws std::invalid_argument with a
+ * message naming the offending item. */
+std::vector<PiecewiseLinearTransferFunction::OpacityPoint>
+ParseOpacityPoints(const std::string & text);
+/** Parses "v:r:g:b,..." (the --ref-color syntax). */
+std::vector<PiecewiseLinearTransferFunction::ColorPoint>
+ParseColorPoints(const std::string & text);
+
+} // namespace depvr
+
+#endif

@@ -1,0 +1,64 @@
+#ifndef depvrSigmoidTransferFunction_h
+#define depvrSigmoidTransferFunction_h
+
+#include "depvrPiecewiseLinearTransferFunction.h"
+
+namespace depvr
+{
+/** \class SigmoidTransferFunction
+ * \brief The thesis' S-shaped dependent opacity (section 5.2.3):
+ * f(x) = amax * (1 + tanh(slope * (x - offset))) / 2, opacity per mm; colour linear between
+ * control points (grey ramp by default, see SetColorPoints).
+ *
+ * Few samples of high dependent value are opaque, the large low-valued regions nearly
+ * transparent, so cold regions do not occlude hot ones.
+ *
+ * \sa TransferFunction, PiecewiseLinearTransferFunction
+ */
+class SigmoidTransferFunction : public TransferFunction
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(SigmoidTransferFunction);
+  using Self = SigmoidTransferFunction;
+  using Superclass = TransferFunction;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(SigmoidTransferFunction, TransferFunction);
+
+  /** Opacity per mm reached far above the offset, in [0,1]. */
+  itkSetClampMacro(MaximumOpacity, double, 0.0, 1.0);
+  itkGetConstMacro(MaximumOpacity, double);
+  /** Steepness, per value unit; negative slopes make low values opaque. */
+  itkSetMacro(Slope, double);
+  itkGetConstMacro(Slope, double);
+  /** Value at which the opacity is half the maximum. */
+  itkSetMacro(Offset, double);
+  itkGetConstMacro(Offset, double);
+
+  void
+  SetColorPoints(std::vector<PiecewiseLinearTransferFunction::ColorPoint> points);
+
+  double
+  EvaluateOpacity(double value) const;
+  Classification
+  Evaluate(double value, const PhongParameters & phong) const override;
+  void
+  GetValueRange(double & lower, double & upper) const override;
+
+protected:
+  SigmoidTransferFunction();
+  ~SigmoidTransferFunction() override = default;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+private:
+  double m_MaximumOpacity{ 1.0 };
+  double m_Slope{ 1.0 };
+  double m_Offset{ 0.0 };
+  PiecewiseLinearTransferFunction::Pointer m_Color;
+};
+
+} // namespace depvr
+
+#endif

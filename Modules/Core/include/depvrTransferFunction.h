@@ -1,0 +1,65 @@
+#ifndef depvrTransferFunction_h
+#define depvrTransferFunction_h
+
+#include "itkObject.h"
+#include "itkObjectFactory.h"
+#include <array>
+
+namespace depvr
+{
+/** Phong coefficients used where a transfer function does not carry its own (DESIGN.md 2). */
+struct PhongParameters
+{
+  double Ambient = 0.2;
+  double Diffuse = 0.7;
+  double Specular = 0.3;
+  double Exponent = 20.0;
+};
+
+/** What a transfer function assigns to one value: opacity per mm of ray path, the unshaded
+ * colour, and the Phong terms (colours not premultiplied by opacity). */
+struct Classification
+{
+  double Opacity = 0.0; // per mm, in [0,1]
+  std::array<double, 3> Color{ { 0, 0, 0 } };
+  std::array<double, 3> Ambient{ { 0, 0, 0 } };
+  std::array<double, 3> Diffuse{ { 0, 0, 0 } };
+  std::array<double, 3> Specular{ { 0, 0, 0 } };
+  double Exponent = 1.0;
+};
+
+/** \class TransferFunction
+ * \brief Maps a voxel value (in the volume's own units) to opacity per mm and colours.
+ *
+ * The renderer never calls Evaluate per sample: it builds a ClassificationTable once per
+ * render over GetValueRange() and interpolates in it. Values outside the range take the value
+ * at the nearest end.
+ *
+ * \sa ClassificationTable, PiecewiseLinearTransferFunction, SigmoidTransferFunction,
+ * MaterialTransferFunction
+ */
+class TransferFunction : public itk::Object
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(TransferFunction);
+  using Self = TransferFunction;
+  using Superclass = itk::Object;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+  itkTypeMacro(TransferFunction, itk::Object);
+
+  virtual Classification
+  Evaluate(double value, const PhongParameters & phong) const = 0;
+
+  /** The interval outside which the function is constant. */
+  virtual void
+  GetValueRange(double & lower, double & upper) const = 0;
+
+protected:
+  TransferFunction() = default;
+  ~TransferFunction() override = default;
+};
+
+} // namespace depvr
+
+#endif

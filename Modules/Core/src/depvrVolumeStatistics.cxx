@@ -1,0 +1,74 @@
+#include "depvrVolumeStatistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace depvr
+{
+void
+FiniteRange(const VolumeType * image, double & minimum, double & maximum)
+{
+  const float * d = image->GetBufferPointer();
+  const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
+  float lo = std::numeric_limits<float>::infinity();
+  float hi = -lo;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    if (std::isfinite(d[i]))
+    {
+      lo = std::min(lo, d[i]);
+      hi = std::max(hi, d[i]);
+    }
+  }
+  if (lo > hi)
+  {
+    minimum = maximum = std::numeric_limits<double>::quiet_NaN();
+    return;
+  }
+  minimum = lo;
+  maximum = hi;
+}
+
+std::vector<double>
+NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q)
+{
+  const float * d = image->GetBufferPointer();
+  const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
+  const std::size_t stride = std::max<std::size_t>(1, n >> 20);
+  std::vector<float> values;
+  std::vector<float> all;
+  for (std::size_t i = 0; i < n; i += stride)
+  {
+    if (std::isfinite(d[i]))
+    {
+      all.push_back(d[i]);
+      if (d[i] != 0.0f)
+      {
+        values.push_back(d[i]);
+      }
+    }
+  }
+  if (values.empty())
+  {
+    values.swap(all);
+  }
+  std::vector<double> out;
+  if (values.empty())
+  {
+    out.assign(q.size(), 0.0);
+    return out;
+  }
+  std::sort(values.begin(), values.end());
+  for (double p : q)
+  {
+    const double position = std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(values.size() - 1);
+    const std::size_t i = static_cast<std::size_t>(position);
+    const std::size_t j = std::min(i + 1, values.size() - 1);
+    const double f = position - static_cast<double>(i);
+    out.push_back(values[i] + f * (values[j] - values[i]));
+  }
+  return out;
+}
+
+} // namespace depvr

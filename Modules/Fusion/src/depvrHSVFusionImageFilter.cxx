@@ -1,0 +1,113 @@
+#include "depvrHSVFusionImageFilter.h"
+
+#include "itkImageRegionConstIterator.h"
+#include "itkImageRegionIterator.h"
+#include <algorithm>
+#include <cmath>
+
+namespace depvr
+{
+namespace
+{
+double
+Clamp01(double x)
+{
+  return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x);
+}
+} // namespace
+
+std::array<double, 3>
+HSVToRGB(double hue, double s, double v)
+{
+  double h = std::fmod(hue, 360.0);
+  if (h < 0.0)
+  {
+    h += 360.0;
+  }
+  const double c = v * s;
+  const double hp = h / 60.0;
+  const double x = c * (1.0 - std::abs(std::fmod(hp, 2.0) - 1.0));
+  double r = 0, g = 0, b = 0;
+  switch (static_cast<int>(hp) % 6)
+  {
+    case 0:
+      r = c, g = x;
+      break;
+    case 1:
+      r = x, g = c;
+      break;
+    case 2:
+      g = c, b = x;
+      break;
+    case 3:
+      g = x, b = c;
+      break;
+    case 4:
+      r = x, b = c;
+      break;
+    default:
+      r = c, b = x;
+      break;
+  }
+  const double m = v - c;
+  return { { r + m, g + m, b + m } };
+}
+
+std::array<double, 3>
+HSVFusionColor(double value, double dependentGrey, bool dependentDefined, double saturation)
+{
+  const double v = std::isnan(value) ? 0.0 : Clamp01(value);
+  const double g = std::isnan(dependentGrey) ? 0.0 : Clamp01(dependentGrey);
+  const double s = dependentDefined ? Clamp01(saturation) : 0.0;
+  return HSVToRGB(240.0 * (1.0 - g), s, v);
+}
+
+HSVFusionImageFilter::HSVFusionImageFilter()
+{
+  this->SetNumberOfRequiredInputs(2);
+  this->DynamicMultiThreadingOn();
+}
+
+void
+HSVFusionImageFilter::SetReferenceImage(const RGBAImageType * image)
+{
+  this->SetNthInput(0, const_cast<RGBAImageType *>(image));
+}
+
+void
+HSVFusionImageFilter::SetDependentImage(const RGBAImageType * image)
+{
+  this->SetNthInput(1, const_cast<RGBAImageType *>(image));
+}
+
+void
+HSVFusionImageFilter::DynamicThreadedGenerateData(const OutputImageRegionType & region)
+{
+  itk::ImageRegionConstIterator<RGBAImageType> ref(this->GetInput(0), region);
+  itk::ImageRegionConstIterator<RGBAImageType> dep(this->GetInput(1), region);
+  itk::ImageRegionIterator<RGBImageType> out(this->GetOutput(), region);
+  for (; !out.IsAtEnd(); ++ref, ++dep, ++out)
+  {
+    const auto & r = ref.Get();
+    const auto & d = dep.Get();
+    const double transmit = 1.0 - r[3];
+    const double value = Luminance(r[0] + transmit * m_Background[0], r[1] + transmit * m_Background[1],
+                                   r[2] + transmit * m_Background[2]);
+    const double grey = Luminance(d[0], d[1], d[2]);
+    const auto rgb = HSVFusionColor(value, grey, d[3] > 0.0f, m_Saturation);
+    RGBImageType::PixelType p;
+    p[0] = static_cast<float>(rgb[0]);
+    p[1] = static_cast<float>(rgb[1]);
+    p[2] = static_cast<float>(rgb[2]);
+    out.Set(p);
+  }
+}
+
+void
+HSVFusionImageFilter::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "Saturation: " << m_Saturation << '\n';
+}
+
+} // namespace depvr

@@ -1,0 +1,97 @@
+#ifndef depvrVolumeIO_h
+#define depvrVolumeIO_h
+
+#include "depvrError.h"
+#include "depvrImageTypes.h"
+#include "itkMatrixOffsetTransformBase.h"
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace depvr
+{
+/** Default ceiling on the voxels of one volume read as float: refuses, before allocating,
+ * files that would not fit next to the renderer's working set on a 24 GiB machine. */
+constexpr uint64_t kDefaultMemoryLimitBytes = uint64_t{ 8 } << 30;
+
+/** What a file's header says, without reading the voxels. */
+struct VolumeHeader
+{
+  std::string Path;
+  std::string PixelType;     // component type on disk, e.g. "int16"
+  unsigned int Components{ 1 };
+  unsigned int Dimensions{ 3 };
+  std::vector<uint64_t> Size; // all dimensions of the file
+  std::vector<double> Spacing;
+  std::vector<double> Origin;
+  std::vector<std::vector<double>> Direction; // rows
+};
+
+/** Reads and checks the header: a readable file of a known format, 2 to 4 dimensions, positive
+ * finite spacing, non-singular direction. Throws UserError("<path>", why). */
+VolumeHeader
+ReadVolumeHeader(const std::string & path);
+
+/** Reads a 3D volume as float (frame 0 of a 4D file), with the header checks, refusing files
+ * above memoryLimitBytes before allocation. Throws UserError. */
+VolumeType::Pointer
+ReadVolume(const std::string & path, uint64_t memoryLimitBytes = kDefaultMemoryLimitBytes);
+
+using AffineTransformType = itk::MatrixOffsetTransformBase<double, 3, 3>;
+/** Reads an ITK transform file holding one linear transform (rigid, similarity or affine;
+ * reference point -> dependent point). Throws UserError. */
+AffineTransformType::ConstPointer
+ReadAffineTransform(const std::string & path);
+
+/** Checks that a file can be created at path with a supported extension, before any work is
+ * done. kind is "picture" (.png) or "map" (.nrrd, .mha, .nii, .nii.gz). Throws UserError. */
+void
+CheckOutputPath(const std::string & path, const std::string & option, bool allowPicture, bool allowMap);
+
+/** True when path ends (case-insensitively) with one of the map extensions. */
+bool
+IsMapPath(const std::string & path);
+bool
+IsPicturePath(const std::string & path);
+
+/** Writes images to temporary names beside their destinations and renames them all only when
+ * every write succeeded, so a failure leaves no output behind (DESIGN.md 3). */
+class AtomicOutputs
+{
+public:
+  AtomicOutputs() = default;
+  AtomicOutputs(const AtomicOutputs &) = delete;
+  AtomicOutputs &
+  operator=(const AtomicOutputs &) = delete;
+  ~AtomicOutputs(); // removes temporaries not committed
+
+  void
+  Write(const PictureType * image, const std::string & path);
+  void
+  Write(const RGBAImageType * image, const std::string & path);
+  void
+  Write(const FloatImageType * image, const std::string & path);
+  void
+  Write(const PointImageType * image, const std::string & path);
+  void
+  Write(const VolumeType * image, const std::string & path);
+  void
+  WriteText(const std::string & text, const std::string & path);
+
+  /** Renames every temporary to its destination. */
+  void
+  Commit();
+
+private:
+  std::string
+  Reserve(const std::string & path);
+  template <typename TImage>
+  void
+  WriteImage(const TImage * image, const std::string & path);
+
+  std::vector<std::pair<std::string, std::string>> m_Pending; // temporary, destination
+};
+
+} // namespace depvr
+
+#endif

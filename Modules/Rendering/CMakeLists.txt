@@ -1,0 +1,3 @@
+add_library(depvrRendering STATIC src/depvrDependentRenderingImageFilter.cxx)
+target_include_directories(depvrRendering PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(depvrRendering PUBLIC depvrCore)

@@ -1,0 +1,241 @@
+#ifndef depvrDependentRenderingImageFilter_h
+#define depvrDependentRenderingImageFilter_h
+
+#include "depvrCamera.h"
+#include "depvrClassificationTable.h"
+#include "depvrImageTypes.h"
+#include "depvrTransferFunction.h"
+#include "itkImageToImageFilter.h"
+#include "itkMatrixOffsetTransformBase.h"
+#include <atomic>
+#include <vector>
+
+namespace depvr
+{
+class DependentRenderingEnums
+{
+public:
+  /** DESIGN.md 2: which intermediate images are made, and whether the depth limit applies. */
+  enum class Mode : uint8_t
+  {
+    Fused,      // reference image and depth-limited dependent image
+    Reference,  // reference image only
+    Dependent,  // depth-limited dependent image (thesis fig. 5.3c)
+    Independent // dependent image without the depth limit (fig. 5.3a)
+  };
+  /** How the depth limit is computed; both give bit-identical pictures. */
+  enum class DepthLimit : uint8_t
+  {
+    SinglePass, // both volumes on one traversal (thesis 5.1.1.2)
+    TwoPass     // reference pass writes the termination map, dependent pass reads it (4.3, 5.1.2)
+  };
+};
+std::ostream &
+operator<<(std::ostream & os, DependentRenderingEnums::Mode mode);
+std::ostream &
+operator<<(std::ostream & os, DependentRenderingEnums::DepthLimit limit);
+std::string
+ToString(DependentRenderingEnums::Mode mode);
+std::string
+ToString(DependentRenderingEnums::DepthLimit limit);
+/** Throws std::invalid_argument for unknown names. */
+DependentRenderingEnums::Mode
+ModeFromString(const std::string & name);
+DependentRenderingEnums::DepthLimit
+DepthLimitFromString(const std::string & name);
+
+/** \class DependentRenderingImageFilter
+ * \brief Dependent volume rendering (thesis chapter 4): ray casts the reference volume, records
+ * where each ray becomes opaque, and composites the dependent volume only in front of that wall.
+ *
+ * Inputs: the reference volume (required) and the dependent volume (required except in
+ * Reference mode), each on its own grid; an optional rigid or affine transform maps reference
+ * (world) points to dependent points. Both are sampled at the same world positions
+ * t_k = t_0 + k * Step along each orthographic ray, t_0 being where the ray enters the
+ * reference domain (the box of its first and last voxel centres); samples end where the ray
+ * leaves that domain.
+ *
+ * Sampling is trilinear; opacities are per mm and corrected for the path a sample stands
+ * for: Step inside the domain, Step/2 plus the remainder at the domain's faces, so a slab's
+ * optical depth does not depend on the step. Compositing is front-to-back "over" with
+ * opacity-weighted colours. The reference is Phong-shaded with the light at the camera on the
+ * normalised negative gradient (central differences, world mm); the dependent is not shaded.
+ * The reference ray terminates at the first sample with accumulated opacity >= Threshold; the
+ * dependent ray composites the samples before it, and stops on its own when its opacity reaches
+ * Threshold.
+ *
+ * Outputs (all Size[0] x Size[1], row 0 at the top):
+ *  0 reference image, premultiplied linear RGBA;
+ *  1 dependent image, premultiplied linear RGBA;
+ *  2 termination depth in mm from the entry into the reference domain (NaN where none);
+ *  3 termination point, LPS mm (NaN where none).
+ *
+ * NaN voxels classify as the transfer function's lowest value (empty for the usual functions).
+ * The filter is a pure function of its inputs and parameters; results do not depend on the
+ * number of threads.
+ *
+ * \sa Camera, ClassificationTable, HSVFusionImageFilter, WeightedFusionImageFilter
+ */
+class DependentRenderingImageFilter : public itk::ImageToImageFilter<VolumeType, RGBAImageType>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(DependentRenderingImageFilter);
+  using Self = DependentRenderingImageFilter;
+  using Superclass = itk::ImageToImageFilter<VolumeType, RGBAImageType>;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(DependentRenderingImageFilter, itk::ImageToImageFilter);
+
+  using TransformType = itk::MatrixOffsetTransformBase<double, 3, 3>;
+  using SizeType = itk::Size<2>;
+  using ModeEnum = DependentRenderingEnums::Mode;
+  using DepthLimitEnum = DependentRenderingEnums::DepthLimit;
+
+  static constexpr double kTerminationOpacityDefault = 0.97;
+  static constexpr double kStepDefaultMm = 0.5;
+
+  void
+  SetReferenceImage(const VolumeType * image);
+  const VolumeType *
+  GetReferenceImage() const;
+  void
+  SetDependentImage(const VolumeType * image);
+  const VolumeType *
+  GetDependentImage() const;
+
+  /** Reference point -> dependent point; nullptr (default) is the identity. */
+  void
+  SetTransform(const TransformType * transform);
+  itkGetConstObjectMacro(Transform, TransformType);
+
+  itkSetObjectMacro(Camera, Camera);
+  itkGetModifiableObjectMacro(Camera, Camera);
+  itkSetObjectMacro(ReferenceTransferFunction, TransferFunction);
+  itkGetModifiableObjectMacro(ReferenceTransferFunction, TransferFunction);
+  itkSetObjectMacro(DependentTransferFunction, TransferFunction);
+  itkGetModifiableObjectMacro(DependentTransferFunction, TransferFunction);
+
+  /** Picture size in pixels (default 512 x 512). */
+  itkSetMacro(Size, SizeType);
+  itkGetConstMacro(Size, SizeType);
+  /** Distance between samples along a ray, mm (> 0). */
+  itkSetMacro(Step, double);
+  itkGetConstMacro(Step, double);
+  /** Accumulated opacity at which a ray is opaque, in (0, 1]. */
+  itkSetMacro(Threshold, double);
+  itkGetConstMacro(Threshold, double);
+  itkSetMacro(Shading, bool);
+  itkGetConstMacro(Shading, bool);
+  itkBooleanMacro(Shading);
+  void
+  SetPhong(const PhongParameters & phong);
+  const PhongParameters &
+  GetPhong() const
+  {
+    return m_Phong;
+  }
+  itkSetEnumMacro(Mode, ModeEnum);
+  itkGetConstMacro(Mode, ModeEnum);
+  itkSetEnumMacro(DepthLimit, DepthLimitEnum);
+  itkGetConstMacro(DepthLimit, DepthLimitEnum);
+  /** In Dependent and Independent modes the reference colour is not needed for the picture;
+   * turn this on to have output 0 filled all the same. */
+  itkSetMacro(ReferenceColorRequired, bool);
+  itkGetConstMacro(ReferenceColorRequired, bool);
+  itkBooleanMacro(ReferenceColorRequired);
+
+  RGBAImageType *
+  GetReferenceOutput();
+  RGBAImageType *
+  GetDependentOutput();
+  FloatImageType *
+  GetTerminationDepthOutput();
+  PointImageType *
+  GetTerminationPointOutput();
+
+  /** The frame of the last update (valid after UpdateOutputInformation). */
+  const CameraFrame &
+  GetCameraFrame() const
+  {
+    return m_Frame;
+  }
+  /** Samples taken in the last update, per volume: the work measure of benchmarks. */
+  uint64_t
+  GetReferenceSampleCount() const
+  {
+    return m_ReferenceSamples.load();
+  }
+  uint64_t
+  GetDependentSampleCount() const
+  {
+    return m_DependentSamples.load();
+  }
+  /** Milliseconds of the last update spent in precomputation (gradients, tables). */
+  itkGetConstMacro(PrecomputeMilliseconds, double);
+
+  /** The world points whose projection frames the picture: the reference domain's corners. */
+  static std::vector<Vector3d>
+  DomainCorners(const VolumeType * image);
+
+  itk::ModifiedTimeType
+  GetMTime() const override;
+
+protected:
+  DependentRenderingImageFilter();
+  ~DependentRenderingImageFilter() override = default;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+  using DataObjectPointerArraySizeType = itk::ProcessObject::DataObjectPointerArraySizeType;
+  using Superclass::MakeOutput;
+  itk::DataObject::Pointer
+  MakeOutput(DataObjectPointerArraySizeType idx) override;
+
+  /** The inputs live on their own grids: no check that they occupy the same space. */
+  void
+  VerifyInputInformation() ITKv5_CONST override
+  {}
+  void
+  VerifyPreconditions() ITKv5_CONST override;
+  void
+  GenerateOutputInformation() override;
+  void
+  GenerateInputRequestedRegion() override;
+  void
+  EnlargeOutputRequestedRegion(itk::DataObject * output) override;
+  void
+  GenerateData() override;
+
+private:
+  void
+  UpdateGradientCache(const VolumeType * reference);
+
+  TransformType::ConstPointer m_Transform;
+  Camera::Pointer m_Camera;
+  TransferFunction::Pointer m_ReferenceTransferFunction;
+  TransferFunction::Pointer m_DependentTransferFunction;
+  SizeType m_Size;
+  double m_Step{ kStepDefaultMm };
+  double m_Threshold{ kTerminationOpacityDefault };
+  bool m_Shading{ true };
+  PhongParameters m_Phong;
+  ModeEnum m_Mode{ ModeEnum::Fused };
+  DepthLimitEnum m_DepthLimit{ DepthLimitEnum::SinglePass };
+  bool m_ReferenceColorRequired{ false };
+
+  CameraFrame m_Frame;
+  std::atomic<uint64_t> m_ReferenceSamples{ 0 };
+  std::atomic<uint64_t> m_DependentSamples{ 0 };
+  double m_PrecomputeMilliseconds{ 0.0 };
+
+  // Gradients of the reference (world mm, 3 floats per voxel), kept across updates while the
+  // reference is unchanged: a turntable computes them once.
+  std::vector<float> m_Gradient;
+  const VolumeType * m_GradientSource{ nullptr };
+  itk::ModifiedTimeType m_GradientTime{ 0 };
+};
+
+} // namespace depvr
+
+#endif

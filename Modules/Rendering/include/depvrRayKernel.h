@@ -1,0 +1,219 @@
+#ifndef depvrRayKernel_h
+#define depvrRayKernel_h
+
+#include "depvrClassificationTable.h"
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace depvr
+{
+namespace detail
+{
+/** A volume as the inner loop sees it: raw voxels, strides, and the world -> continuous index
+ * map idx = M * p + O. No virtual calls, no allocation. */
+struct VolumeView
+{
+  const float * Data{ nullptr };
+  const float * Gradient{ nullptr }; // 3 floats per voxel (world units), or nullptr
+  long Size[3]{ 0, 0, 0 };
+  long Stride[3]{ 0, 0, 0 };
+  double M[3][3]{ { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  double O[3]{ 0, 0, 0 };
+};
+
+/** The 8-voxel cell around a continuous index, clamped so the domain's faces are sampled. */
+struct Cell
+{
+  long Base;
+  long D[3]; // offsets to the next voxel per axis (0 on axes of one voxel)
+  float F[3];
+};
+
+/** Index-space tolerance for rays that lie on a face of the domain. */
+constexpr double kFaceTolerance = 1e-9;
+
+inline void
+LocateCell(const VolumeView & v, const double idx[3], Cell & c)
+{
+  long base = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const long n = v.Size[a];
+    const long hi = n > 1 ? n - 2 : 0;
+    double x = idx[a];
+    long i = static_cast<long>(x); // x >= -tolerance, so truncation is floor or 0
+    i = i < 0 ? 0 : (i > hi ? hi : i);
+    double f = x - static_cast<double>(i);
+    f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
+    c.F[a] = n > 1 ? static_cast<float>(f) : 0.0f;
+    c.D[a] = n > 1 ? v.Stride[a] : 0;
+    base += i * v.Stride[a];
+  }
+  c.Base = base;
+}
+
+inline float
+Trilinear(const float * d, const Cell & c, int components = 1, int component = 0)
+{
+  const long b = c.Base * components + component;
+  const long dx = c.D[0] * components, dy = c.D[1] * components, dz = c.D[2] * components;
+  const float fx = c.F[0], fy = c.F[1], fz = c.F[2];
+  const float c00 = d[b] + fx * (d[b + dx] - d[b]);
+  const float c10 = d[b + dy] + fx * (d[b + dy + dx] - d[b + dy]);
+  const float c01 = d[b + dz] + fx * (d[b + dz + dx] - d[b + dz]);
+  const float c11 = d[b + dz + dy] + fx * (d[b + dz + dy + dx] - d[b + dz + dy]);
+  const float c0 = c00 + fy * (c10 - c00);
+  const float c1 = c01 + fy * (c11 - c01);
+  return c0 + fz * (c1 - c0);
+}
+
+/** The ray p(t) = P + t * D in a volume's index space: idx(t) = A + t * B. */
+struct IndexRay
+{
+  double A[3];
+  double B[3];
+};
+
+inline IndexRay
+ToIndexRay(const VolumeView & v, const double p[3], const double dir[3])
+{
+  IndexRay r;
+  for (int i = 0; i < 3; ++i)
+  {
+    r.A[i] = v.O[i] + v.M[i][0] * p[0] + v.M[i][1] * p[1] + v.M[i][2] * p[2];
+    r.B[i] = v.M[i][0] * dir[0] + v.M[i][1] * dir[1] + v.M[i][2] * dir[2];
+  }
+  return r;
+}
+
+/** Parameter interval [t0, t1] where the ray is inside the box of voxel centres. */
+inline bool
+ClipToDomain(const VolumeView & v, const IndexRay & r, double & t0, double & t1)
+{
+  t0 = -HUGE_VAL;
+  t1 = HUGE_VAL;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double hi = static_cast<double>(v.Size[a] - 1);
+    if (std::abs(r.B[a]) < 1e-300)
+    {
+      if (r.A[a] < -kFaceTolerance || r.A[a] > hi + kFaceTolerance)
+      {
+        return false;
+      }
+      continue;
+    }
+    double ta = (-kFaceTolerance - r.A[a]) / r.B[a];
+    double tb = (hi + kFaceTolerance - r.A[a]) / r.B[a];
+    if (ta > tb)
+    {
+      std::swap(ta, tb);
+    }
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t0 <= t1;
+}
+
+/** The samples k = 0..Last of one ray at t_k = T0 + k * Step, and the path length each one
+ * stands for: Step inside, half a step plus the remainder at the domain's ends. */
+struct SampleRange
+{
+  double T0;
+  double Step;
+  long Last;           // index of the last sample
+  double FirstWeight;  // path (mm) of sample 0
+  double LastWeight;   // path (mm) of sample Last (when Last > 0)
+
+  double
+  Weight(long k) const
+  {
+    return k == 0 ? FirstWeight : (k == Last ? LastWeight : Step);
+  }
+};
+
+inline SampleRange
+MakeSampleRange(double t0, double t1, double step)
+{
+  SampleRange s;
+  s.T0 = t0;
+  s.Step = step;
+  const double length = std::max(0.0, t1 - t0);
+  s.Last = static_cast<long>(std::floor(length / step + 1e-9));
+  if (s.Last == 0)
+  {
+    s.FirstWeight = length;
+    s.LastWeight = length;
+  }
+  else
+  {
+    const double remainder = std::max(0.0, length - static_cast<double>(s.Last) * step);
+    s.FirstWeight = 0.5 * step;
+    s.LastWeight = 0.5 * step + remainder;
+  }
+  return s;
+}
+
+/** Front-to-back "over" accumulation of premultiplied colour. */
+struct Accumulator
+{
+  float R{ 0 }, G{ 0 }, B{ 0 }, A{ 0 };
+
+  void
+  Add(float alpha, float r, float g, float b)
+  {
+    const float w = (1.0f - A) * alpha;
+    R += w * r;
+    G += w * g;
+    B += w * b;
+    A += w;
+  }
+};
+
+/** Opacity of a sample: the table's step opacity inside, the exact correction at the ends. */
+inline float
+SampleAlpha(const ClassificationTable & table, float value, bool interior, double weight, unsigned int & index,
+            float & fraction)
+{
+  const float position = table.Position(value);
+  const float alphaStep = table.AlphaStepAt(position, index, fraction);
+  if (interior)
+  {
+    return alphaStep;
+  }
+  ClassificationTable::Entry e;
+  table.EntryAt(index, fraction, e);
+  return static_cast<float>(ClassificationTable::CorrectOpacity(e.AlphaPerMm, weight));
+}
+
+/** Phong with the light and the eye at the camera (direction of view `dir`). */
+inline void
+ShadeSample(const ClassificationTable::Entry & e, const float g[3], const float dir[3], float rgb[3])
+{
+  const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+  if (!(len2 > 1e-20f))
+  {
+    // No gradient, no normal: ambient plus the unlit diffuse colour, no highlight.
+    for (int k = 0; k < 3; ++k)
+    {
+      rgb[k] = std::min(1.0f, e.Ambient[k] + e.Diffuse[k]);
+    }
+    return;
+  }
+  // Normal n = -g / |g|; light vector l = -dir: n . l = g . dir / |g|.
+  const float ndotl = (g[0] * dir[0] + g[1] * dir[1] + g[2] * dir[2]) / std::sqrt(len2);
+  const float diffuse = ndotl > 0.0f ? ndotl : 0.0f;
+  // The half vector equals l when light and eye coincide.
+  const float specular = diffuse > 0.0f ? std::pow(diffuse, e.Exponent) : 0.0f;
+  for (int k = 0; k < 3; ++k)
+  {
+    const float c = e.Ambient[k] + e.Diffuse[k] * diffuse + e.Specular[k] * specular;
+    rgb[k] = c < 1.0f ? c : 1.0f;
+  }
+}
+
+} // namespace detail
+} // namespace depvr
+
+#endif

@@ -1,0 +1,786 @@
+#include "depvrDependentRenderingImageFilter.h"
+
+#include "depvrRayKernel.h"
+#include "itkMultiThreaderBase.h"
+#include <chrono>
+#include <limits>
+#include <ostream>
+#include <stdexcept>
+
+namespace depvr
+{
+namespace
+{
+using namespace detail;
+
+struct RenderContext
+{
+  VolumeView Reference;
+  VolumeView Dependent;
+  const ClassificationTable * ReferenceTable{ nullptr };
+  const ClassificationTable * DependentTable{ nullptr };
+  CameraFrame Frame;
+  double Direction[3]{ 0, 0, 1 };
+  float DirectionF[3]{ 0, 0, 1 };
+  double Step{ 0.5 };
+  float Threshold{ 0.97f };
+  bool HasDependent{ false };
+};
+
+/** One pixel's ray in both volumes. */
+struct PixelRay
+{
+  double Origin[3];
+  IndexRay Reference;
+  IndexRay Dependent;
+  SampleRange Samples;
+  long DependentFirst{ 0 }; // samples of the dependent domain: [DependentFirst, DependentLast]
+  long DependentLast{ -1 };
+  bool Hit{ false };
+};
+
+inline PixelRay
+SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
+{
+  PixelRay r;
+  const Vector3d o = c.Frame.RayOrigin(column, row);
+  r.Origin[0] = o[0];
+  r.Origin[1] = o[1];
+  r.Origin[2] = o[2];
+  r.Reference = ToIndexRay(c.Reference, r.Origin, c.Direction);
+  double t0, t1;
+  if (!ClipToDomain(c.Reference, r.Reference, t0, t1))
+  {
+    return r;
+  }
+  r.Hit = true;
+  r.Samples = MakeSampleRange(t0, t1, c.Step);
+  if (c.HasDependent)
+  {
+    r.Dependent = ToIndexRay(c.Dependent, r.Origin, c.Direction);
+    double d0, d1;
+    if (ClipToDomain(c.Dependent, r.Dependent, d0, d1))
+    {
+      const double first = std::ceil((d0 - t0) / c.Step - 1e-9);
+      const double last = std::floor((d1 - t0) / c.Step + 1e-9);
+      r.DependentFirst = static_cast<long>(std::max(0.0, first));
+      r.DependentLast = static_cast<long>(std::min(static_cast<double>(r.Samples.Last), last));
+    }
+  }
+  return r;
+}
+
+inline void
+SamplePosition(const IndexRay & ray, double t, double idx[3])
+{
+  idx[0] = ray.A[0] + t * ray.B[0];
+  idx[1] = ray.A[1] + t * ray.B[1];
+  idx[2] = ray.A[2] + t * ray.B[2];
+}
+
+/** Composites reference sample k; returns true when the ray has become opaque. */
+template <bool Color, bool Shade>
+inline bool
+ReferenceSample(const RenderContext & c, const PixelRay & r, long k, Accumulator & acc)
+{
+  const SampleRange & s = r.Samples;
+  double idx[3];
+  SamplePosition(r.Reference, s.T0 + static_cast<double>(k) * s.Step, idx);
+  Cell cell;
+  LocateCell(c.Reference, idx, cell);
+  const float value = Trilinear(c.Reference.Data, cell);
+  unsigned int ti;
+  float tf;
+  const bool interior = k != 0 && k != s.Last;
+  const float alpha = SampleAlpha(*c.ReferenceTable, value, interior, s.Weight(k), ti, tf);
+  if (!(alpha > 0.0f))
+  {
+    return false;
+  }
+  if (!Color)
+  {
+    acc.Add(alpha, 0.0f, 0.0f, 0.0f);
+  }
+  else
+  {
+    ClassificationTable::Entry e;
+    c.ReferenceTable->EntryAt(ti, tf, e);
+    float rgb[3] = { e.Color[0], e.Color[1], e.Color[2] };
+    if (Shade)
+    {
+      const float g[3] = { Trilinear(c.Reference.Gradient, cell, 3, 0), Trilinear(c.Reference.Gradient, cell, 3, 1),
+                           Trilinear(c.Reference.Gradient, cell, 3, 2) };
+      ShadeSample(e, g, c.DirectionF, rgb);
+    }
+    acc.Add(alpha, rgb[0], rgb[1], rgb[2]);
+  }
+  return acc.A >= c.Threshold;
+}
+
+/** Composites dependent sample k; returns true when the dependent ray has become opaque. */
+inline bool
+DependentSample(const RenderContext & c, const PixelRay & r, long k, Accumulator & acc)
+{
+  const SampleRange & s = r.Samples;
+  double idx[3];
+  SamplePosition(r.Dependent, s.T0 + static_cast<double>(k) * s.Step, idx);
+  Cell cell;
+  LocateCell(c.Dependent, idx, cell);
+  const float value = Trilinear(c.Dependent.Data, cell);
+  unsigned int ti;
+  float tf;
+  const bool interior = k != 0 && k != s.Last;
+  const float alpha = SampleAlpha(*c.DependentTable, value, interior, s.Weight(k), ti, tf);
+  if (alpha > 0.0f)
+  {
+    ClassificationTable::Entry e;
+    c.DependentTable->EntryAt(ti, tf, e);
+    acc.Add(alpha, e.Color[0], e.Color[1], e.Color[2]);
+  }
+  return acc.A >= c.Threshold;
+}
+
+/** Reference ray: returns the termination sample, or -1. */
+template <bool Color, bool Shade>
+inline long
+TraceReference(const RenderContext & c, const PixelRay & r, Accumulator & acc, uint64_t & samples)
+{
+  for (long k = 0; k <= r.Samples.Last; ++k)
+  {
+    ++samples;
+    if (ReferenceSample<Color, Shade>(c, r, k, acc))
+    {
+      return k;
+    }
+  }
+  return -1;
+}
+
+/** Dependent ray over samples [first, last]. */
+inline void
+TraceDependent(const RenderContext & c, const PixelRay & r, long first, long last, Accumulator & acc,
+               uint64_t & samples)
+{
+  for (long k = first; k <= last; ++k)
+  {
+    ++samples;
+    if (DependentSample(c, r, k, acc))
+    {
+      return;
+    }
+  }
+}
+
+/** Both volumes on one traversal (thesis 5.1.1.2): returns the termination sample, or -1. */
+template <bool Color, bool Shade>
+inline long
+TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumulator & dep, uint64_t & refSamples,
+          uint64_t & depSamples)
+{
+  bool dependentDone = false;
+  for (long k = 0; k <= r.Samples.Last; ++k)
+  {
+    ++refSamples;
+    if (ReferenceSample<Color, Shade>(c, r, k, ref))
+    {
+      return k;
+    }
+    if (!dependentDone && k >= r.DependentFirst && k <= r.DependentLast)
+    {
+      ++depSamples;
+      dependentDone = DependentSample(c, r, k, dep);
+    }
+  }
+  return -1;
+}
+
+void
+FillMatrix(VolumeView & view, const VolumeType * image, const itk::Matrix<double, 3, 3> & linear,
+           const itk::Vector<double, 3> & offset)
+{
+  // idx = S^-1 D^-1 (linear * p + offset - origin)
+  const auto & direction = image->GetDirection();
+  const auto inverse = direction.GetInverse();
+  const auto spacing = image->GetSpacing();
+  const auto origin = image->GetOrigin();
+  double sd[3][3];
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      sd[i][j] = inverse(i, j) / spacing[i];
+    }
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      double m = 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        m += sd[i][k] * linear(k, j);
+      }
+      view.M[i][j] = m;
+    }
+    double o = 0.0;
+    for (int k = 0; k < 3; ++k)
+    {
+      o += sd[i][k] * (offset[k] - origin[k]);
+    }
+    view.O[i] = o;
+  }
+}
+
+VolumeView
+MakeView(const VolumeType * image)
+{
+  VolumeView view;
+  const auto size = image->GetBufferedRegion().GetSize();
+  view.Data = image->GetBufferPointer();
+  for (int a = 0; a < 3; ++a)
+  {
+    view.Size[a] = static_cast<long>(size[a]);
+  }
+  view.Stride[0] = 1;
+  view.Stride[1] = view.Size[0];
+  view.Stride[2] = view.Size[0] * view.Size[1];
+  itk::Matrix<double, 3, 3> identity;
+  identity.SetIdentity();
+  FillMatrix(view, image, identity, itk::Vector<double, 3>(0.0));
+  return view;
+}
+
+double
+Milliseconds(std::chrono::steady_clock::time_point since)
+{
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+} // namespace
+
+std::string
+ToString(DependentRenderingEnums::Mode mode)
+{
+  switch (mode)
+  {
+    case DependentRenderingEnums::Mode::Fused:
+      return "fused";
+    case DependentRenderingEnums::Mode::Reference:
+      return "reference";
+    case DependentRenderingEnums::Mode::Dependent:
+      return "dependent";
+    case DependentRenderingEnums::Mode::Independent:
+      return "independent";
+  }
+  return "unknown";
+}
+
+std::string
+ToString(DependentRenderingEnums::DepthLimit limit)
+{
+  return limit == DependentRenderingEnums::DepthLimit::SinglePass ? "single-pass" : "two-pass";
+}
+
+std::ostream &
+operator<<(std::ostream & os, DependentRenderingEnums::Mode mode)
+{
+  return os << ToString(mode);
+}
+
+std::ostream &
+operator<<(std::ostream & os, DependentRenderingEnums::DepthLimit limit)
+{
+  return os << ToString(limit);
+}
+
+DependentRenderingEnums::Mode
+ModeFromString(const std::string & name)
+{
+  for (auto m : { DependentRenderingEnums::Mode::Fused, DependentRenderingEnums::Mode::Reference,
+                  DependentRenderingEnums::Mode::Dependent, DependentRenderingEnums::Mode::Independent })
+  {
+    if (ToString(m) == name)
+    {
+      return m;
+    }
+  }
+  throw std::invalid_argument("unknown mode '" + name + "' (expected fused, reference, dependent or independent)");
+}
+
+DependentRenderingEnums::DepthLimit
+DepthLimitFromString(const std::string & name)
+{
+  if (name == "single-pass")
+  {
+    return DependentRenderingEnums::DepthLimit::SinglePass;
+  }
+  if (name == "two-pass")
+  {
+    return DependentRenderingEnums::DepthLimit::TwoPass;
+  }
+  throw std::invalid_argument("unknown depth-limit implementation '" + name + "' (expected single-pass or two-pass)");
+}
+
+DependentRenderingImageFilter::DependentRenderingImageFilter()
+{
+  m_Size.Fill(512);
+  this->SetPrimaryInputName("ReferenceImage");
+  this->AddOptionalInputName("DependentImage", 1);
+  this->SetNumberOfRequiredOutputs(4);
+  for (unsigned int i = 0; i < 4; ++i)
+  {
+    this->SetNthOutput(i, this->MakeOutput(i));
+  }
+}
+
+void
+DependentRenderingImageFilter::SetReferenceImage(const VolumeType * image)
+{
+  this->SetInput(image);
+}
+
+const VolumeType *
+DependentRenderingImageFilter::GetReferenceImage() const
+{
+  return this->GetInput();
+}
+
+void
+DependentRenderingImageFilter::SetDependentImage(const VolumeType * image)
+{
+  this->SetInput("DependentImage", const_cast<VolumeType *>(image));
+}
+
+const VolumeType *
+DependentRenderingImageFilter::GetDependentImage() const
+{
+  return static_cast<const VolumeType *>(this->ProcessObject::GetInput("DependentImage"));
+}
+
+void
+DependentRenderingImageFilter::SetTransform(const TransformType * transform)
+{
+  if (m_Transform != transform)
+  {
+    m_Transform = transform;
+    this->Modified();
+  }
+}
+
+void
+DependentRenderingImageFilter::SetPhong(const PhongParameters & phong)
+{
+  m_Phong = phong;
+  this->Modified();
+}
+
+RGBAImageType *
+DependentRenderingImageFilter::GetReferenceOutput()
+{
+  return dynamic_cast<RGBAImageType *>(this->ProcessObject::GetOutput(0));
+}
+
+RGBAImageType *
+DependentRenderingImageFilter::GetDependentOutput()
+{
+  return dynamic_cast<RGBAImageType *>(this->ProcessObject::GetOutput(1));
+}
+
+FloatImageType *
+DependentRenderingImageFilter::GetTerminationDepthOutput()
+{
+  return dynamic_cast<FloatImageType *>(this->ProcessObject::GetOutput(2));
+}
+
+PointImageType *
+DependentRenderingImageFilter::GetTerminationPointOutput()
+{
+  return dynamic_cast<PointImageType *>(this->ProcessObject::GetOutput(3));
+}
+
+itk::DataObject::Pointer
+DependentRenderingImageFilter::MakeOutput(DataObjectPointerArraySizeType idx)
+{
+  switch (idx)
+  {
+    case 2:
+      return FloatImageType::New().GetPointer();
+    case 3:
+      return PointImageType::New().GetPointer();
+    default:
+      return RGBAImageType::New().GetPointer();
+  }
+}
+
+itk::ModifiedTimeType
+DependentRenderingImageFilter::GetMTime() const
+{
+  itk::ModifiedTimeType t = Superclass::GetMTime();
+  auto consider = [&t](const itk::Object * o) {
+    if (o)
+    {
+      t = std::max(t, o->GetMTime());
+    }
+  };
+  consider(m_Camera);
+  consider(m_ReferenceTransferFunction);
+  consider(m_DependentTransferFunction);
+  consider(m_Transform);
+  return t;
+}
+
+std::vector<Vector3d>
+DependentRenderingImageFilter::DomainCorners(const VolumeType * image)
+{
+  const auto region = image->GetLargestPossibleRegion();
+  std::vector<Vector3d> corners;
+  for (unsigned int c = 0; c < 8; ++c)
+  {
+    itk::ContinuousIndex<double, 3> index;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      const double first = static_cast<double>(region.GetIndex(a));
+      index[a] = (c >> a) & 1u ? first + static_cast<double>(region.GetSize(a)) - 1.0 : first;
+    }
+    VolumeType::PointType p;
+    image->TransformContinuousIndexToPhysicalPoint(index, p);
+    corners.push_back({ { p[0], p[1], p[2] } });
+  }
+  return corners;
+}
+
+void
+DependentRenderingImageFilter::VerifyPreconditions() ITKv5_CONST
+{
+  Superclass::VerifyPreconditions();
+  if (!m_Camera)
+  {
+    itkExceptionMacro("no camera set");
+  }
+  if (!m_ReferenceTransferFunction)
+  {
+    itkExceptionMacro("no reference transfer function set");
+  }
+  if (!(m_Step > 0.0) || !std::isfinite(m_Step))
+  {
+    itkExceptionMacro("step must be a positive number of mm, got " << m_Step);
+  }
+  if (!(m_Threshold > 0.0 && m_Threshold <= 1.0))
+  {
+    itkExceptionMacro("threshold must be in (0, 1], got " << m_Threshold);
+  }
+  if (m_Size[0] == 0 || m_Size[1] == 0)
+  {
+    itkExceptionMacro("picture size must be at least 1x1");
+  }
+  if (m_Mode != ModeEnum::Reference)
+  {
+    if (!this->GetDependentImage())
+    {
+      itkExceptionMacro("mode " << m_Mode << " needs a dependent image");
+    }
+    if (!m_DependentTransferFunction)
+    {
+      itkExceptionMacro("mode " << m_Mode << " needs a dependent transfer function");
+    }
+  }
+}
+
+void
+DependentRenderingImageFilter::GenerateOutputInformation()
+{
+  const VolumeType * reference = this->GetReferenceImage();
+  if (!reference)
+  {
+    itkExceptionMacro("no reference image set");
+  }
+  if (m_Camera.IsNull())
+  {
+    itkExceptionMacro("no camera set");
+  }
+  try
+  {
+    m_Frame = m_Camera->ComputeFrame(DomainCorners(reference), static_cast<unsigned int>(m_Size[0]),
+                                     static_cast<unsigned int>(m_Size[1]));
+  }
+  catch (const std::invalid_argument & e)
+  {
+    itkExceptionMacro(<< e.what());
+  }
+  itk::ImageRegion<2> region;
+  region.SetSize(m_Size);
+  const double spacing[2] = { m_Frame.PixelSpacing, m_Frame.PixelSpacing };
+  for (unsigned int i = 0; i < 4; ++i)
+  {
+    auto * out = dynamic_cast<itk::ImageBase<2> *>(this->ProcessObject::GetOutput(i));
+    out->SetLargestPossibleRegion(region);
+    out->SetSpacing(spacing);
+    itk::ImageBase<2>::PointType origin;
+    origin.Fill(0.0);
+    out->SetOrigin(origin);
+    itk::ImageBase<2>::DirectionType direction;
+    direction.SetIdentity();
+    out->SetDirection(direction);
+  }
+}
+
+void
+DependentRenderingImageFilter::GenerateInputRequestedRegion()
+{
+  for (const auto & name : this->GetInputNames())
+  {
+    auto * input = dynamic_cast<VolumeType *>(this->ProcessObject::GetInput(name));
+    if (input)
+    {
+      input->SetRequestedRegionToLargestPossibleRegion();
+    }
+  }
+}
+
+void
+DependentRenderingImageFilter::EnlargeOutputRequestedRegion(itk::DataObject *)
+{
+  for (unsigned int i = 0; i < 4; ++i)
+  {
+    this->ProcessObject::GetOutput(i)->SetRequestedRegionToLargestPossibleRegion();
+  }
+}
+
+void
+DependentRenderingImageFilter::UpdateGradientCache(const VolumeType * reference)
+{
+  if (m_GradientSource == reference && m_GradientTime == reference->GetMTime() && !m_Gradient.empty())
+  {
+    return;
+  }
+  const VolumeView view = MakeView(reference);
+  const long nx = view.Size[0], ny = view.Size[1], nz = view.Size[2];
+  m_Gradient.assign(static_cast<std::size_t>(3 * nx * ny * nz), 0.0f);
+  float * g = m_Gradient.data();
+  const float * d = view.Data;
+  // d/dp f(idx(p)) = M^T grad_idx f, M being the world -> index map.
+  double mt[3][3];
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      mt[i][j] = view.M[j][i];
+    }
+  }
+  const long n[3] = { nx, ny, nz };
+  const long stride[3] = { 1, nx, nx * ny };
+  auto slice = [&](itk::SizeValueType z) {
+    for (long y = 0; y < ny; ++y)
+    {
+      for (long x = 0; x < nx; ++x)
+      {
+        const long p[3] = { x, y, static_cast<long>(z) };
+        const long at = x + y * nx + static_cast<long>(z) * nx * ny;
+        double gi[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          if (n[a] < 2)
+          {
+            gi[a] = 0.0;
+            continue;
+          }
+          // Central differences inside, one-sided on the faces.
+          const long lo = p[a] > 0 ? at - stride[a] : at;
+          const long hi = p[a] < n[a] - 1 ? at + stride[a] : at;
+          const double span = (p[a] > 0 ? 1.0 : 0.0) + (p[a] < n[a] - 1 ? 1.0 : 0.0);
+          gi[a] = (static_cast<double>(d[hi]) - static_cast<double>(d[lo])) / span;
+        }
+        for (int i = 0; i < 3; ++i)
+        {
+          g[3 * at + i] = static_cast<float>(mt[i][0] * gi[0] + mt[i][1] * gi[1] + mt[i][2] * gi[2]);
+        }
+      }
+    }
+  };
+  this->GetMultiThreader()->ParallelizeArray(0, static_cast<itk::SizeValueType>(nz), slice, nullptr);
+  m_GradientSource = reference;
+  m_GradientTime = reference->GetMTime();
+}
+
+void
+DependentRenderingImageFilter::GenerateData()
+{
+  const auto start = std::chrono::steady_clock::now();
+  const VolumeType * reference = this->GetReferenceImage();
+  const VolumeType * dependent = m_Mode == ModeEnum::Reference ? nullptr : this->GetDependentImage();
+
+  RGBAImageType * refOut = this->GetReferenceOutput();
+  RGBAImageType * depOut = this->GetDependentOutput();
+  FloatImageType * depthOut = this->GetTerminationDepthOutput();
+  PointImageType * pointOut = this->GetTerminationPointOutput();
+  for (auto * out : { static_cast<itk::ImageBase<2> *>(refOut), static_cast<itk::ImageBase<2> *>(depOut),
+                      static_cast<itk::ImageBase<2> *>(depthOut), static_cast<itk::ImageBase<2> *>(pointOut) })
+  {
+    out->SetBufferedRegion(out->GetRequestedRegion());
+  }
+  refOut->Allocate();
+  depOut->Allocate();
+  depthOut->Allocate();
+  pointOut->Allocate();
+
+  const bool color = m_Mode == ModeEnum::Fused || m_Mode == ModeEnum::Reference || m_ReferenceColorRequired;
+  const bool shade = color && m_Shading;
+
+  ClassificationTable referenceTable;
+  ClassificationTable dependentTable;
+  referenceTable.Build(*m_ReferenceTransferFunction, m_Phong, m_Step);
+  RenderContext c;
+  c.Frame = m_Frame;
+  for (int i = 0; i < 3; ++i)
+  {
+    c.Direction[i] = m_Frame.Direction[i];
+    c.DirectionF[i] = static_cast<float>(m_Frame.Direction[i]);
+  }
+  c.Step = m_Step;
+  c.Threshold = static_cast<float>(m_Threshold);
+  c.Reference = MakeView(reference);
+  c.ReferenceTable = &referenceTable;
+  if (shade)
+  {
+    this->UpdateGradientCache(reference);
+    c.Reference.Gradient = m_Gradient.data();
+  }
+  if (dependent)
+  {
+    dependentTable.Build(*m_DependentTransferFunction, m_Phong, m_Step);
+    c.Dependent = MakeView(dependent);
+    if (m_Transform)
+    {
+      FillMatrix(c.Dependent, dependent, m_Transform->GetMatrix(), m_Transform->GetOffset());
+    }
+    c.DependentTable = &dependentTable;
+    c.HasDependent = dependentTable.IsAnywhereOpaque();
+  }
+  m_PrecomputeMilliseconds = Milliseconds(start);
+  m_ReferenceSamples = 0;
+  m_DependentSamples = 0;
+
+  const bool limited = m_Mode == ModeEnum::Fused || m_Mode == ModeEnum::Dependent;
+  const bool singlePass = limited && c.HasDependent && m_DepthLimit == DepthLimitEnum::SinglePass;
+  const long width = static_cast<long>(m_Size[0]);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  itk::RGBAPixel<float> * refBuffer = refOut->GetBufferPointer();
+  itk::RGBAPixel<float> * depBuffer = depOut->GetBufferPointer();
+  float * depthBuffer = depthOut->GetBufferPointer();
+  itk::Vector<float, 3> * pointBuffer = pointOut->GetBufferPointer();
+  // The termination sample per pixel, handed from the reference pass to the dependent pass.
+  std::vector<long> termination(static_cast<std::size_t>(m_Size[0] * m_Size[1]), -1);
+
+  auto store = [&](long at, const PixelRay & r, long term, const Accumulator & ref) {
+    itk::RGBAPixel<float> & p = refBuffer[at];
+    p[0] = ref.R;
+    p[1] = ref.G;
+    p[2] = ref.B;
+    p[3] = ref.A;
+    termination[at] = term;
+    if (term >= 0)
+    {
+      const double t = r.Samples.T0 + static_cast<double>(term) * r.Samples.Step;
+      depthBuffer[at] = static_cast<float>(static_cast<double>(term) * r.Samples.Step);
+      for (int i = 0; i < 3; ++i)
+      {
+        pointBuffer[at][i] = static_cast<float>(r.Origin[i] + t * c.Direction[i]);
+      }
+    }
+    else
+    {
+      depthBuffer[at] = nan;
+      pointBuffer[at].Fill(nan);
+    }
+  };
+  auto storeDependent = [&](long at, const Accumulator & dep) {
+    itk::RGBAPixel<float> & p = depBuffer[at];
+    p[0] = dep.R;
+    p[1] = dep.G;
+    p[2] = dep.B;
+    p[3] = dep.A;
+  };
+
+  auto referencePass = [&](const itk::ImageRegion<2> & region) {
+    uint64_t samples = 0;
+    uint64_t depSamples = 0;
+    const long i0 = region.GetIndex(0), j0 = region.GetIndex(1);
+    const long i1 = i0 + static_cast<long>(region.GetSize(0)), j1 = j0 + static_cast<long>(region.GetSize(1));
+    for (long j = j0; j < j1; ++j)
+    {
+      for (long i = i0; i < i1; ++i)
+      {
+        const long at = j * width + i;
+        const PixelRay r = SetUpRay(c, static_cast<unsigned int>(i), static_cast<unsigned int>(j));
+        Accumulator ref;
+        Accumulator dep;
+        long term = -1;
+        if (r.Hit)
+        {
+          if (singlePass)
+          {
+            term = shade ? TraceBoth<true, true>(c, r, ref, dep, samples, depSamples)
+                         : (color ? TraceBoth<true, false>(c, r, ref, dep, samples, depSamples)
+                                  : TraceBoth<false, false>(c, r, ref, dep, samples, depSamples));
+          }
+          else
+          {
+            term = shade ? TraceReference<true, true>(c, r, ref, samples)
+                         : (color ? TraceReference<true, false>(c, r, ref, samples)
+                                  : TraceReference<false, false>(c, r, ref, samples));
+          }
+        }
+        store(at, r, term, ref);
+        storeDependent(at, dep);
+      }
+    }
+    m_ReferenceSamples += samples;
+    m_DependentSamples += depSamples;
+  };
+
+  auto dependentPass = [&](const itk::ImageRegion<2> & region) {
+    uint64_t samples = 0;
+    const long i0 = region.GetIndex(0), j0 = region.GetIndex(1);
+    const long i1 = i0 + static_cast<long>(region.GetSize(0)), j1 = j0 + static_cast<long>(region.GetSize(1));
+    for (long j = j0; j < j1; ++j)
+    {
+      for (long i = i0; i < i1; ++i)
+      {
+        const long at = j * width + i;
+        const PixelRay r = SetUpRay(c, static_cast<unsigned int>(i), static_cast<unsigned int>(j));
+        Accumulator dep;
+        if (r.Hit)
+        {
+          long last = r.DependentLast;
+          if (limited && termination[at] >= 0)
+          {
+            last = std::min(last, termination[at] - 1);
+          }
+          TraceDependent(c, r, r.DependentFirst, last, dep, samples);
+        }
+        storeDependent(at, dep);
+      }
+    }
+    m_DependentSamples += samples;
+  };
+
+  const itk::ImageRegion<2> region = refOut->GetRequestedRegion();
+  this->GetMultiThreader()->ParallelizeImageRegion<2>(region, referencePass, this);
+  if (c.HasDependent && !singlePass)
+  {
+    this->GetMultiThreader()->ParallelizeImageRegion<2>(region, dependentPass, this);
+  }
+}
+
+void
+DependentRenderingImageFilter::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "Size: " << m_Size << '\n'
+     << indent << "Step: " << m_Step << " mm\n"
+     << indent << "Threshold: " << m_Threshold << '\n'
+     << indent << "Shading: " << (m_Shading ? "on" : "off") << '\n'
+     << indent << "Mode: " << m_Mode << '\n'
+     << indent << "DepthLimit: " << m_DepthLimit << '\n';
+}
+
+} // namespace depvr
