@@ -1,1 +1,40 @@
+# GoogleTest suites: one executable per module (ITK-heavy translation units are expensive to
+# compile, so tests of one module share one binary), registered case by case.
+function(depvr_add_gtest name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBRARIES} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/Testing)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
 
+depvr_add_gtest(depvrCoreGTest
+  SOURCES
+    ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrTransferFunctionGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrCameraGTest.cxx
+  LIBRARIES depvrCore)
+
+depvr_add_gtest(depvrRenderingGTest
+  SOURCES
+    ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrDependentRenderingImageFilterGTest.cxx
+  LIBRARIES depvrRendering depvrPhantom)
+
+depvr_add_gtest(depvrFusionGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Modules/Fusion/test/depvrFusionGTest.cxx
+  LIBRARIES depvrFusion)
+
+depvr_add_gtest(depvrPhantomGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Modules/Phantom/test/depvrPotsPhantomGTest.cxx
+  LIBRARIES depvrPhantom)
+
+depvr_add_gtest(depvrIOGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrVolumeIOGTest.cxx
+  LIBRARIES depvrIO)
+
+depvr_add_gtest(depvrCommandLineGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Testing/depvrCommandLineGTest.cxx
+  LIBRARIES depvrApp)
+
+# The executable itself, as a user runs it: exit statuses and the error line.
+add_test(NAME depvr.cli.NoArgumentsIsUsageError
+  COMMAND ${CMAKE_COMMAND} -DDEPVR=$<TARGET_FILE:depvr> -P ${PROJECT_SOURCE_DIR}/Testing/depvrExitStatus.cmake)

@@ -1,0 +1,182 @@
+#include "depvrClassificationTable.h"
+#include "depvrMaterialTransferFunction.h"
+#include "depvrPiecewiseLinearTransferFunction.h"
+#include "depvrSigmoidTransferFunction.h"
+#include "gtest/gtest.h"
+#include <cmath>
+
+using namespace depvr;
+
+TEST(PiecewiseLinearTransferFunction, InterpolatesBetweenPointsAndClampsOutside)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { 10.0, 0.0 }, { 20.0, 0.5 }, { 30.0, 0.1 } });
+  EXPECT_DOUBLE_EQ(f->EvaluateOpacity(15.0), 0.25);
+  EXPECT_DOUBLE_EQ(f->EvaluateOpacity(25.0), 0.3);
+  EXPECT_DOUBLE_EQ(f->EvaluateOpacity(-100.0), 0.0);
+  EXPECT_DOUBLE_EQ(f->EvaluateOpacity(1000.0), 0.1);
+  double lo, hi;
+  f->GetValueRange(lo, hi);
+  EXPECT_EQ(lo, 10.0);
+  EXPECT_EQ(hi, 30.0);
+}
+
+TEST(PiecewiseLinearTransferFunction, SortsPointsGivenOutOfOrder)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { 1.0, 1.0 }, { 0.0, 0.0 } });
+  EXPECT_DOUBLE_EQ(f->EvaluateOpacity(0.25), 0.25);
+}
+
+TEST(PiecewiseLinearTransferFunction, PhongColoursScaleTheColour)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetColorPoints({ { 0.0, { { 1.0, 0.5, 0.0 } } } });
+  PhongParameters phong;
+  phong.Ambient = 0.1;
+  phong.Diffuse = 0.6;
+  phong.Specular = 0.4;
+  phong.Exponent = 7.0;
+  const Classification c = f->Evaluate(3.0, phong);
+  EXPECT_DOUBLE_EQ(c.Ambient[1], 0.05);
+  EXPECT_DOUBLE_EQ(c.Diffuse[0], 0.6);
+  EXPECT_DOUBLE_EQ(c.Specular[2], 0.4);
+  EXPECT_DOUBLE_EQ(c.Exponent, 7.0);
+}
+
+TEST(ParseOpacityPoints, ReadsValueOpacityPairs)
+{
+  const auto p = ParseOpacityPoints("0:0,100.5:0.25,1e3:1");
+  ASSERT_EQ(p.size(), 3u);
+  EXPECT_DOUBLE_EQ(p[1].Value, 100.5);
+  EXPECT_DOUBLE_EQ(p[1].Opacity, 0.25);
+  EXPECT_DOUBLE_EQ(p[2].Value, 1000.0);
+}
+
+TEST(ParseOpacityPoints, RefusesMalformedItems)
+{
+  for (const char * bad : { "", "1", "1:2:3", "a:0.5", "0:1.5", "0:-0.1", "0:nan", "0:0,", "0:0.5x" })
+  {
+    EXPECT_THROW(ParseOpacityPoints(bad), std::invalid_argument) << bad;
+  }
+}
+
+TEST(ParseColorPoints, ReadsFourFieldsAndRefusesOutOfRange)
+{
+  const auto p = ParseColorPoints("0:0:0.5:1,10:1:1:1");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_DOUBLE_EQ(p[0].Color[1], 0.5);
+  EXPECT_THROW(ParseColorPoints("0:0:0:2"), std::invalid_argument);
+  EXPECT_THROW(ParseColorPoints("0:0:0"), std::invalid_argument);
+}
+
+TEST(SigmoidTransferFunction, MatchesTheThesisFormula)
+{
+  auto f = SigmoidTransferFunction::New();
+  f->SetMaximumOpacity(0.8);
+  f->SetSlope(3.0);
+  f->SetOffset(2.0);
+  for (double x : { -1.0, 1.5, 2.0, 2.3, 5.0 })
+  {
+    EXPECT_NEAR(f->EvaluateOpacity(x), 0.8 * (1.0 + std::tanh(3.0 * (x - 2.0))) / 2.0, 1e-15);
+  }
+  EXPECT_DOUBLE_EQ(f->EvaluateOpacity(2.0), 0.4);
+}
+
+TEST(SigmoidTransferFunction, TableCoversTheTransition)
+{
+  auto f = SigmoidTransferFunction::New();
+  f->SetSlope(0.5);
+  f->SetOffset(100.0);
+  double lo, hi;
+  f->GetValueRange(lo, hi);
+  EXPECT_LE(f->EvaluateOpacity(lo), 1e-6);
+  EXPECT_GE(f->EvaluateOpacity(hi), 1.0 - 1e-6);
+}
+
+TEST(MaterialTransferFunction, WeightIsTheThesisTriangle)
+{
+  auto f = MaterialTransferFunction::New();
+  MaterialTransferFunction::Material m;
+  m.Center = 100.0;
+  m.Width = 50.0;
+  m.Opacity = 0.5;
+  f->AddMaterial(m);
+  EXPECT_DOUBLE_EQ(f->EvaluateWeights(100.0)[0], 1.0);
+  EXPECT_DOUBLE_EQ(f->EvaluateWeights(125.0)[0], 0.5);
+  EXPECT_DOUBLE_EQ(f->EvaluateWeights(75.0)[0], 0.5);
+  EXPECT_DOUBLE_EQ(f->EvaluateWeights(151.0)[0], 0.0);
+  EXPECT_DOUBLE_EQ(f->Evaluate(125.0, PhongParameters()).Opacity, 0.25);
+}
+
+TEST(MaterialTransferFunction, OverlappingWeightsAreNormalisedToOne)
+{
+  auto f = MaterialTransferFunction::New();
+  MaterialTransferFunction::Material a, b;
+  a.Center = 0.0;
+  a.Width = 100.0;
+  a.Opacity = 1.0;
+  a.Diffuse = { { 1.0, 0.0, 0.0 } };
+  b.Center = 20.0;
+  b.Width = 100.0;
+  b.Opacity = 1.0;
+  b.Diffuse = { { 0.0, 0.0, 1.0 } };
+  f->AddMaterial(a);
+  f->AddMaterial(b);
+  // At 10: raw weights 0.9 and 0.9 sum to 1.8 -> 0.5 each.
+  const auto w = f->EvaluateWeights(10.0);
+  EXPECT_DOUBLE_EQ(w[0], 0.5);
+  EXPECT_DOUBLE_EQ(w[1], 0.5);
+  const Classification c = f->Evaluate(10.0, PhongParameters());
+  EXPECT_DOUBLE_EQ(c.Opacity, 1.0);
+  EXPECT_DOUBLE_EQ(c.Diffuse[0], 0.5);
+  EXPECT_DOUBLE_EQ(c.Diffuse[2], 0.5);
+  // Where they sum below one nothing is scaled: at 95, 0.05 + 0.25.
+  const auto v = f->EvaluateWeights(95.0);
+  EXPECT_NEAR(v[0], 0.05, 1e-12);
+  EXPECT_NEAR(v[1], 0.25, 1e-12);
+}
+
+TEST(MaterialTransferFunction, RefusesNonPositiveWidth)
+{
+  auto f = MaterialTransferFunction::New();
+  MaterialTransferFunction::Material m;
+  m.Width = 0.0;
+  EXPECT_THROW(f->AddMaterial(m), itk::ExceptionObject);
+}
+
+TEST(ClassificationTable, StepOpacityIsCorrectedForTheStepLength)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { 0.0, 0.3 }, { 1.0, 0.3 } });
+  ClassificationTable t;
+  t.Build(*f, PhongParameters(), 0.25);
+  unsigned int i;
+  float fr;
+  EXPECT_NEAR(t.AlphaStepAt(t.Position(0.5f), i, fr), 1.0 - std::pow(0.7, 0.25), 1e-7);
+  EXPECT_NEAR(ClassificationTable::CorrectOpacity(0.3, 2.0), 1.0 - 0.49, 1e-15);
+  EXPECT_EQ(ClassificationTable::CorrectOpacity(1.0, 0.1), 1.0);
+  EXPECT_EQ(ClassificationTable::CorrectOpacity(1.0, 0.0), 0.0);
+}
+
+TEST(ClassificationTable, NaNAndInfinitiesReadTheEnds)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { 0.0, 0.0 }, { 1.0, 1.0 } });
+  ClassificationTable t;
+  t.Build(*f, PhongParameters(), 1.0);
+  unsigned int i;
+  float fr;
+  EXPECT_EQ(t.AlphaStepAt(t.Position(std::nanf("")), i, fr), 0.0f);
+  EXPECT_EQ(t.AlphaStepAt(t.Position(-INFINITY), i, fr), 0.0f);
+  EXPECT_EQ(t.AlphaStepAt(t.Position(INFINITY), i, fr), 1.0f);
+}
+
+TEST(ClassificationTable, TransparentFunctionIsReportedAsSuch)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { 0.0, 0.0 }, { 1.0, 0.0 } });
+  ClassificationTable t;
+  t.Build(*f, PhongParameters(), 1.0);
+  EXPECT_FALSE(t.IsAnywhereOpaque());
+}

@@ -1,0 +1,109 @@
+#include "depvrHSVFusionImageFilter.h"
+#include "depvrPictures.h"
+#include "depvrWeightedFusionImageFilter.h"
+#include "gtest/gtest.h"
+
+using namespace depvr;
+
+namespace
+{
+RGBAImageType::Pointer
+Constant(float r, float g, float b, float a)
+{
+  auto image = RGBAImageType::New();
+  RGBAImageType::RegionType region;
+  RGBAImageType::SizeType size{ { 3, 2 } };
+  region.SetSize(size);
+  image->SetRegions(region);
+  image->Allocate();
+  itk::RGBAPixel<float> p;
+  p[0] = r, p[1] = g, p[2] = b, p[3] = a;
+  image->FillBuffer(p);
+  return image;
+}
+
+void
+ExpectColor(const std::array<double, 3> & c, double r, double g, double b)
+{
+  EXPECT_NEAR(c[0], r, 1e-12);
+  EXPECT_NEAR(c[1], g, 1e-12);
+  EXPECT_NEAR(c[2], b, 1e-12);
+}
+} // namespace
+
+// The 2D fusion colour table of thesis 5.2.3: hue 240 (blue) for dependent 0, 120 (green) for
+// 0.5, 0 (red) for 1; value from the reference; saturation 0 where the dependent is undefined.
+TEST(HSVFusionColor, DependentGreyLevelRunsFromBlueThroughGreenToRed)
+{
+  ExpectColor(HSVFusionColor(1.0, 0.0, true, 1.0), 0, 0, 1);
+  ExpectColor(HSVFusionColor(1.0, 0.5, true, 1.0), 0, 1, 0);
+  ExpectColor(HSVFusionColor(1.0, 1.0, true, 1.0), 1, 0, 0);
+  ExpectColor(HSVFusionColor(1.0, 0.25, true, 1.0), 0, 1, 1); // hue 180: cyan
+  ExpectColor(HSVFusionColor(1.0, 0.75, true, 1.0), 1, 1, 0); // hue 60: yellow
+}
+
+TEST(HSVFusionColor, ValueIsTheReferenceGreyAndSaturationIsTheUsers)
+{
+  ExpectColor(HSVFusionColor(0.4, 1.0, true, 1.0), 0.4, 0, 0);
+  // S = 0.5, V = 0.8, hue 0: (V, V(1-S), V(1-S)).
+  ExpectColor(HSVFusionColor(0.8, 1.0, true, 0.5), 0.8, 0.4, 0.4);
+}
+
+TEST(HSVFusionColor, UndefinedDependentLeavesTheReferenceGrey)
+{
+  ExpectColor(HSVFusionColor(0.6, 0.9, false, 1.0), 0.6, 0.6, 0.6);
+}
+
+TEST(HSVFusionImageFilter, UsesReferenceLuminanceOverBackgroundAndDependentOpacity)
+{
+  auto fusion = HSVFusionImageFilter::New();
+  // Reference: premultiplied grey 0.3 with alpha 0.5 over a background of 0.4: V = 0.3 + 0.2.
+  fusion->SetReferenceImage(Constant(0.3f, 0.3f, 0.3f, 0.5f));
+  // Dependent: premultiplied white at alpha 0.5: grey level 0.5 -> green.
+  fusion->SetDependentImage(Constant(0.5f, 0.5f, 0.5f, 0.5f));
+  fusion->SetBackground({ { 0.4, 0.4, 0.4 } });
+  fusion->Update();
+  RGBImageType::IndexType idx{ { 1, 1 } };
+  const auto p = fusion->GetOutput()->GetPixel(idx);
+  EXPECT_NEAR(p[0], 0.0, 1e-6);
+  EXPECT_NEAR(p[1], 0.5, 1e-6);
+  EXPECT_NEAR(p[2], 0.0, 1e-6);
+  // No dependent: grey.
+  fusion->SetDependentImage(Constant(0, 0, 0, 0));
+  fusion->Update();
+  const auto q = fusion->GetOutput()->GetPixel(idx);
+  EXPECT_NEAR(q[0], 0.5, 1e-6);
+  EXPECT_NEAR(q[2], 0.5, 1e-6);
+}
+
+TEST(WeightedFusionImageFilter, BlendsBothPicturesOverTheBackground)
+{
+  auto fusion = WeightedFusionImageFilter::New();
+  fusion->SetReferenceImage(Constant(0.2f, 0.4f, 0.0f, 1.0f));
+  fusion->SetDependentImage(Constant(0.5f, 0.0f, 0.0f, 0.5f));
+  fusion->SetBackground({ { 0.0, 0.0, 0.2 } });
+  fusion->SetReferenceWeight(0.25);
+  fusion->SetDependentWeight(1.0);
+  fusion->Update();
+  RGBImageType::IndexType idx{ { 0, 0 } };
+  const auto p = fusion->GetOutput()->GetPixel(idx);
+  EXPECT_NEAR(p[0], 0.25 * 0.2 + 0.5, 1e-6);
+  EXPECT_NEAR(p[1], 0.25 * 0.4, 1e-6);
+  EXPECT_NEAR(p[2], 1.0 * (0.5 * 0.2), 1e-6);
+}
+
+TEST(Pictures, MapLinearToBytesByRoundingWithoutGamma)
+{
+  EXPECT_EQ(ToByte(0.0), 0);
+  EXPECT_EQ(ToByte(1.0), 255);
+  EXPECT_EQ(ToByte(0.5), 128); // 127.5 rounds up
+  EXPECT_EQ(ToByte(0.2), 51);
+  EXPECT_EQ(ToByte(-3.0), 0);
+  EXPECT_EQ(ToByte(7.0), 255);
+  auto rgb = CompositeOverBackground(Constant(0.1f, 0.2f, 0.3f, 0.5f), { { 1.0, 0.0, 0.5 } });
+  RGBImageType::IndexType idx{ { 2, 1 } };
+  const auto p = rgb->GetPixel(idx);
+  EXPECT_NEAR(p[0], 0.6, 1e-6);
+  EXPECT_NEAR(p[1], 0.2, 1e-6);
+  EXPECT_NEAR(p[2], 0.55, 1e-6);
+}

@@ -1,0 +1,150 @@
+#include "depvrVolumeIO.h"
+#include "gtest/gtest.h"
+#include <cstdio>
+#include <dirent.h>
+#include <fstream>
+#include <string>
+#include <sys/stat.h>
+#include <unistd.h>
+
+using namespace depvr;
+
+namespace
+{
+std::string
+TempDir()
+{
+  char pattern[] = "/tmp/depvrIOXXXXXX";
+  return ::mkdtemp(pattern);
+}
+
+int
+CountFiles(const std::string & dir)
+{
+  int n = 0;
+  DIR * d = ::opendir(dir.c_str());
+  while (dirent * e = ::readdir(d))
+  {
+    if (std::string(e->d_name) != "." && std::string(e->d_name) != "..")
+      ++n;
+  }
+  ::closedir(d);
+  return n;
+}
+
+VolumeType::Pointer
+Oblique()
+{
+  auto v = VolumeType::New();
+  VolumeType::RegionType region;
+  VolumeType::SizeType size{ { 5, 6, 7 } };
+  region.SetSize(size);
+  v->SetRegions(region);
+  const double spacing[3] = { 0.8, 1.5, 2.5 };
+  v->SetSpacing(spacing);
+  VolumeType::PointType origin;
+  origin[0] = -10, origin[1] = 4, origin[2] = 33;
+  v->SetOrigin(origin);
+  VolumeType::DirectionType d;
+  const double c = std::cos(0.4), s = std::sin(0.4);
+  d(0, 0) = c, d(0, 1) = 0, d(0, 2) = s;
+  d(1, 0) = 0, d(1, 1) = 1, d(1, 2) = 0;
+  d(2, 0) = -s, d(2, 1) = 0, d(2, 2) = c;
+  v->SetDirection(d);
+  v->Allocate();
+  for (std::size_t i = 0; i < region.GetNumberOfPixels(); ++i)
+    v->GetBufferPointer()[i] = static_cast<float>(i) * 0.5f - 3.0f;
+  return v;
+}
+} // namespace
+
+TEST(VolumeIO, NiftiRoundTripKeepsGeometryAndValues)
+{
+  const std::string dir = TempDir();
+  const auto v = Oblique();
+  {
+    AtomicOutputs out;
+    out.Write(v.GetPointer(), dir + "/v.nii.gz");
+    out.Commit();
+  }
+  const auto w = ReadVolume(dir + "/v.nii.gz");
+  EXPECT_EQ(w->GetLargestPossibleRegion().GetSize(), v->GetLargestPossibleRegion().GetSize());
+  for (int a = 0; a < 3; ++a)
+  {
+    EXPECT_NEAR(w->GetSpacing()[a], v->GetSpacing()[a], 1e-5);
+    EXPECT_NEAR(w->GetOrigin()[a], v->GetOrigin()[a], 1e-4);
+    for (int b = 0; b < 3; ++b)
+      EXPECT_NEAR(w->GetDirection()(a, b), v->GetDirection()(a, b), 1e-5);
+  }
+  EXPECT_EQ(w->GetBufferPointer()[17], v->GetBufferPointer()[17]);
+  const VolumeHeader h = ReadVolumeHeader(dir + "/v.nii.gz");
+  EXPECT_EQ(h.PixelType, "float");
+  EXPECT_NEAR(h.Direction[0][2], std::sin(0.4), 1e-5); // rows, as the matrix is written
+}
+
+TEST(VolumeIO, RefusesMissingEmptyGarbageAndDirectories)
+{
+  const std::string dir = TempDir();
+  EXPECT_THROW(ReadVolume(dir + "/missing.nii"), UserError);
+  EXPECT_THROW(ReadVolume(dir), UserError);
+  std::ofstream(dir + "/empty.nii").close();
+  EXPECT_THROW(ReadVolume(dir + "/empty.nii"), UserError);
+  std::ofstream(dir + "/garbage.nii") << "this is not an image at all, just some text padding padding padding";
+  EXPECT_THROW(ReadVolume(dir + "/garbage.nii"), UserError);
+  std::ofstream(dir + "/garbage.nrrd") << "NRRD0004\ntype: float\ndimension: 3\nsizes: 10 10 10\n";
+  EXPECT_THROW(ReadVolume(dir + "/garbage.nrrd"), UserError);
+}
+
+TEST(VolumeIO, RefusesVolumesAboveTheMemoryLimitBeforeReading)
+{
+  const std::string dir = TempDir();
+  AtomicOutputs out;
+  out.Write(Oblique().GetPointer(), dir + "/v.nrrd");
+  out.Commit();
+  try
+  {
+    ReadVolume(dir + "/v.nrrd", 100);
+    FAIL() << "expected a UserError";
+  }
+  catch (const UserError & e)
+  {
+    EXPECT_NE(std::string(e.what()).find("memory limit"), std::string::npos);
+  }
+}
+
+TEST(VolumeIO, UncommittedOutputsLeaveNoFile)
+{
+  const std::string dir = TempDir();
+  {
+    AtomicOutputs out;
+    out.Write(Oblique().GetPointer(), dir + "/a.nrrd");
+    out.WriteText("{}", dir + "/a.json");
+    EXPECT_EQ(CountFiles(dir), 2); // temporaries
+  }
+  EXPECT_EQ(CountFiles(dir), 0);
+}
+
+TEST(VolumeIO, OutputPathChecksExtensionDirectoryAndWritability)
+{
+  const std::string dir = TempDir();
+  EXPECT_NO_THROW(CheckOutputPath(dir + "/x.png", "-o", true, false));
+  EXPECT_THROW(CheckOutputPath(dir + "/x.jpg", "-o", true, false), UserError);
+  EXPECT_THROW(CheckOutputPath(dir + "/x.png", "--output-depth", false, true), UserError);
+  EXPECT_NO_THROW(CheckOutputPath(dir + "/x.nii.gz", "--output-depth", false, true));
+  EXPECT_THROW(CheckOutputPath(dir + "/no/such/x.png", "-o", true, false), UserError);
+  ::mkdir((dir + "/d.png").c_str(), 0755);
+  EXPECT_THROW(CheckOutputPath(dir + "/d.png", "-o", true, false), UserError);
+}
+
+TEST(VolumeIO, TransformFilesMustHoldOneLinearTransform)
+{
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/t.tfm") << "#Insight Transform File V1.0\n#Transform 0\n"
+                                   "Transform: Euler3DTransform_double_3_3\n"
+                                   "Parameters: 0 0 0 1 2 3\nFixedParameters: 0 0 0 0\n";
+  const auto t = ReadAffineTransform(dir + "/t.tfm");
+  EXPECT_DOUBLE_EQ(t->GetOffset()[1], 2.0);
+  std::ofstream(dir + "/bad.tfm") << "not a transform";
+  EXPECT_THROW(ReadAffineTransform(dir + "/bad.tfm"), UserError);
+  EXPECT_THROW(ReadAffineTransform(dir + "/missing.tfm"), UserError);
+}

@@ -1,0 +1,233 @@
+// The command-line contract of DESIGN.md 3, exercised in-process through RunMain.
+#include "depvrCommands.h"
+#include "depvrVolumeIO.h"
+#include "nlohmann/json.hpp"
+#include "gtest/gtest.h"
+#include <dirent.h>
+#include <fstream>
+#include <sys/stat.h>
+#include <unistd.h>
+
+using namespace depvr;
+
+namespace
+{
+std::string
+TempDir()
+{
+  char pattern[] = "/tmp/depvrCLIXXXXXX";
+  return ::mkdtemp(pattern);
+}
+
+bool
+Exists(const std::string & path)
+{
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+int
+CountFiles(const std::string & dir)
+{
+  int n = 0;
+  DIR * d = ::opendir(dir.c_str());
+  while (dirent * e = ::readdir(d))
+    n += std::string(e->d_name) != "." && std::string(e->d_name) != "..";
+  ::closedir(d);
+  return n;
+}
+
+struct Result
+{
+  int Status;
+  std::string Err;
+};
+
+Result
+RunCommand(const std::vector<std::string> & args)
+{
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  const int status = RunMain(args);
+  ::testing::internal::GetCapturedStdout();
+  return { status, ::testing::internal::GetCapturedStderr() };
+}
+
+class CommandLine : public ::testing::Test
+{
+protected:
+  static void
+  SetUpTestSuite()
+  {
+    s_Data = TempDir();
+    const Result r = RunCommand({ "phantom", "pots", "--output-dir", s_Data, "--size", "16", "--tolerance", "1e-3" });
+    ASSERT_EQ(r.Status, 0) << r.Err;
+  }
+  void
+  SetUp() override
+  {
+    m_Out = TempDir();
+  }
+  std::vector<std::string>
+  Render(std::initializer_list<std::string> extra) const
+  {
+    std::vector<std::string> a{ "render", "--reference", s_Data + "/reference.nii.gz", "--dependent",
+                                s_Data + "/dependent.nii.gz", "--size", "24x20" };
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+  static std::string s_Data;
+  std::string m_Out;
+};
+std::string CommandLine::s_Data;
+} // namespace
+
+TEST_F(CommandLine, PhantomWritesBothVolumesWithHeaders)
+{
+  EXPECT_TRUE(Exists(s_Data + "/reference.nii.gz"));
+  EXPECT_TRUE(Exists(s_Data + "/dependent.nii.gz"));
+  const auto v = ReadVolume(s_Data + "/dependent.nii.gz");
+  EXPECT_EQ(v->GetLargestPossibleRegion().GetSize()[2], 16u);
+  EXPECT_NEAR(v->GetSpacing()[0], 8.0, 1e-6);
+  EXPECT_NEAR(v->GetOrigin()[0], -60.0, 1e-4);
+}
+
+TEST_F(CommandLine, RenderWritesThePictureAndASidecarWithTheEffectiveParameters)
+{
+  const Result r = RunCommand(Render({ "-o", m_Out + "/p.png", "--view", "left", "--step", "1" }));
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  ASSERT_TRUE(Exists(m_Out + "/p.png"));
+  std::ifstream in(m_Out + "/p.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["parameters"]["size"][0], 24);
+  EXPECT_EQ(j["parameters"]["step_mm"], 1.0);
+  EXPECT_EQ(j["camera"]["view"], "left");
+  EXPECT_EQ(j["camera"]["direction"][0], -1.0);
+  EXPECT_TRUE(j["timings_ms"].contains("render"));
+  EXPECT_TRUE(j["inputs"]["reference"].contains("spacing"));
+  EXPECT_EQ(CountFiles(m_Out), 2); // no temporaries left
+}
+
+TEST_F(CommandLine, EveryModeFusionAndOutputWorks)
+{
+  for (const std::string mode : { "fused", "reference", "dependent", "independent" })
+  {
+    for (const std::string fusion : { "hsv", "weighted" })
+    {
+      const std::string stem = m_Out + "/" + mode + "_" + fusion;
+      const Result r = RunCommand(Render({ "-o", stem + ".png", "--mode", mode, "--fusion", fusion, "--output-depth",
+                                    stem + "_depth.nrrd", "--output-termination", stem + "_term.mha",
+                                    "--output-reference", stem + "_ref.png", "--output-dependent",
+                                    stem + "_dep.nrrd", "--threads", "1" }));
+      ASSERT_EQ(r.Status, 0) << mode << " " << r.Err;
+      for (const std::string suffix : { ".png", ".json", "_depth.nrrd", "_term.mha", "_ref.png", "_ref.json",
+                                        "_dep.nrrd" })
+        EXPECT_TRUE(Exists(stem + suffix)) << stem + suffix;
+    }
+  }
+  const VolumeHeader h = ReadVolumeHeader(m_Out + "/fused_hsv_term.mha");
+  EXPECT_EQ(h.Components, 3u);
+  EXPECT_EQ(h.Size[0], 24u);
+  EXPECT_EQ(h.Size[1], 20u);
+}
+
+TEST_F(CommandLine, SceneFileSetsOptionsAndTheCommandLineOverridesIt)
+{
+  std::ofstream(m_Out + "/scene.json") << R"({"size": "30x10", "mode": "reference", "step": 2,
+      "ref-opacity": "0:0,1:0.5", "azimuth": 15})";
+  const Result r = RunCommand({ "render", "--reference", s_Data + "/reference.nii.gz", "--scene", m_Out + "/scene.json",
+                         "--size", "12x8", "-o", m_Out + "/s.png" });
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  std::ifstream in(m_Out + "/s.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["parameters"]["size"][0], 12);
+  EXPECT_EQ(j["parameters"]["mode"], "reference");
+  EXPECT_EQ(j["parameters"]["step_mm"], 2.0);
+  EXPECT_EQ(j["camera"]["azimuth_deg"], 15.0);
+  EXPECT_EQ(j["parameters"]["transfer_functions"]["reference_opacity"], "0:0,1:0.5");
+}
+
+TEST_F(CommandLine, HelpListsOptionsAndExitsZero)
+{
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(RunMain({ "render", "--help" }), 0);
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(out.find("--dep-sigmoid"), std::string::npos);
+  EXPECT_NE(out.find("P75"), std::string::npos); // the data-derived defaults are documented
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(RunMain({ "--help" }), 0);
+  EXPECT_NE(::testing::internal::GetCapturedStdout().find("render"), std::string::npos);
+}
+
+// Each user error: exit 2, one line starting "depvr: error:", and no file left behind.
+TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
+{
+  const std::string o = m_Out + "/never.png";
+  std::ofstream(m_Out + "/garbage.nii.gz") << "garbage, not gzip";
+  std::ofstream(m_Out + "/bad.json") << "{ \"size\": ";
+  std::ofstream(m_Out + "/unknown.json") << R"({"colour-scheme": "x"})";
+  std::ofstream(m_Out + "/bad.tfm") << "#Insight Transform File V1.0\nnonsense\n";
+  const std::vector<std::vector<std::string>> cases = {
+    { "render", "-o", o },
+    Render({ "-o", o, "--mode", "sideways" }),
+    Render({ "-o", o, "--fusion", "average" }),
+    Render({ "-o", o, "--step", "0" }),
+    Render({ "-o", o, "--step", "-1" }),
+    Render({ "-o", o, "--step", "abc" }),
+    Render({ "-o", o, "--threshold", "0" }),
+    Render({ "-o", o, "--threshold", "1.5" }),
+    Render({ "-o", o, "--size", "0x10" }),
+    Render({ "-o", o, "--size", "big" }),
+    Render({ "-o", o, "--view", "front" }),
+    Render({ "-o", o, "--background", "1,2" }),
+    Render({ "-o", o, "--weights", "1,-1" }),
+    Render({ "-o", o, "--saturation", "2" }),
+    Render({ "-o", o, "--zoom", "0" }),
+    Render({ "-o", o, "--shading", "maybe" }),
+    Render({ "-o", o, "--ref-opacity", "0:0,1" }),
+    Render({ "-o", o, "--dep-color", "0:0:0:7" }),
+    Render({ "-o", o, "--dep-sigmoid", "1" }),
+    Render({ "-o", m_Out + "/never.jpg" }),
+    Render({ "-o", m_Out + "/no/such/dir/x.png" }),
+    Render({ "-o", o, "--output-depth", m_Out + "/depth.png" }),
+    Render({ "-o", o, "--scene", m_Out + "/bad.json" }),
+    Render({ "-o", o, "--scene", m_Out + "/unknown.json" }),
+    Render({ "-o", o, "--transform", m_Out + "/bad.tfm" }),
+    Render({ "-o", o, "--transform", m_Out + "/missing.tfm" }),
+    Render({ "-o", o, "--unknown-option", "3" }),
+    Render({ "-o", s_Data + "/reference.nii.gz" }),
+    { "render", "--reference", m_Out + "/garbage.nii.gz", "--mode", "reference", "-o", o },
+    { "render", "--reference", m_Out, "--mode", "reference", "-o", o },
+    { "render", "--reference", s_Data + "/reference.nii.gz", "-o", o }, // fused needs a dependent
+    { "info", m_Out + "/missing.nii" },
+    { "info" },
+    { "phantom", "teapot", "--output-dir", m_Out + "/t" },
+    { "phantom", "pots", "--output-dir", m_Out + "/p", "--size", "2" },
+    { "frobnicate" },
+  };
+  for (const auto & args : cases)
+  {
+    std::string joined;
+    for (const auto & a : args)
+      joined += a + " ";
+    const int before = CountFiles(m_Out);
+    const Result r = RunCommand(args);
+    EXPECT_EQ(r.Status, 2) << joined << "\n" << r.Err;
+    EXPECT_EQ(r.Err.rfind("depvr: error: ", 0), 0u) << joined << "\n" << r.Err;
+    EXPECT_EQ(std::count(r.Err.begin(), r.Err.end(), '\n'), 1) << joined << "\n" << r.Err;
+    EXPECT_EQ(CountFiles(m_Out), before) << joined;
+    EXPECT_FALSE(Exists(o));
+  }
+}
+
+TEST_F(CommandLine, InfoPrintsGeometryAndValueRange)
+{
+  ::testing::internal::CaptureStdout();
+  ASSERT_EQ(RunMain({ "info", s_Data + "/dependent.nii.gz" }), 0);
+  const auto j = nlohmann::json::parse(::testing::internal::GetCapturedStdout());
+  EXPECT_EQ(j["size"][0], 16);
+  EXPECT_EQ(j["frames"], 1);
+  EXPECT_EQ(j["orientation"], "LPS");
+  EXPECT_EQ(j["pixel_type"], "float");
+  EXPECT_EQ(j["value_range"][1], 1.0);
+}

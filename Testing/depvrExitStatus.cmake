@@ -1,0 +1,17 @@
+# Runs the depvr executable with bad usage and checks exit status 2 and the error line.
+execute_process(COMMAND ${DEPVR} render --reference /nonexistent.nii.gz -o /tmp/never.png --mode reference
+  RESULT_VARIABLE status ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT status EQUAL 2)
+  message(FATAL_ERROR "expected exit status 2, got ${status}")
+endif()
+if(NOT err MATCHES "^depvr: error: /nonexistent.nii.gz: ")
+  message(FATAL_ERROR "unexpected stderr: ${err}")
+endif()
+execute_process(COMMAND ${DEPVR} RESULT_VARIABLE status OUTPUT_QUIET ERROR_QUIET)
+if(NOT status EQUAL 2)
+  message(FATAL_ERROR "no arguments: expected exit status 2, got ${status}")
+endif()
+execute_process(COMMAND ${DEPVR} render --help RESULT_VARIABLE status OUTPUT_VARIABLE out)
+if(NOT status EQUAL 0 OR NOT out MATCHES "--dep-sigmoid")
+  message(FATAL_ERROR "render --help: status ${status}")
+endif()
