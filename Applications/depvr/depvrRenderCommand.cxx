@@ -56,7 +56,7 @@ struct RenderOptions
 {
   std::string Reference, Dependent, Output, Transform;
   std::string Mode = "fused", Fusion = "hsv", View = "anterior", Size = "512x512", Shading = "on";
-  std::string Weights = "0.5,0.5", Background = "0,0,0", DepthLimit = "single-pass";
+  std::string Weights = "0.5,0.5", Background = "0,0,0", DepthLimit = "single-pass", Skipping = "on";
   double Saturation = 1.0, Azimuth = 0.0, Elevation = 0.0, Zoom = 1.0;
   double Step = DependentRenderingImageFilter::kStepDefaultMm;
   double Threshold = DependentRenderingImageFilter::kTerminationOpacityDefault;
@@ -344,6 +344,8 @@ RunRender(const std::vector<std::string> & args)
   app.add_option("--output-termination", o.OutTermination,
                  "termination points, 3 floats LPS mm, NaN where none (.nrrd, .mha, .nii.gz)");
   app.add_option("--depth-limit", o.DepthLimit, "single-pass | two-pass (identical pictures)")->capture_default_str();
+  app.add_option("--skipping", o.Skipping, "on | off: leap over transparent blocks (identical pictures)")
+    ->capture_default_str();
   app.add_option("--scene", o.Scene, "JSON file of option names and values; the command line overrides it");
   app.add_flag("--progress", o.Progress, "report progress on stderr even when it is not a terminal");
 
@@ -388,6 +390,10 @@ RunRender(const std::vector<std::string> & args)
   if (o.Shading != "on" && o.Shading != "off")
   {
     throw UserError("--shading", "'" + o.Shading + "' (expected on or off)");
+  }
+  if (o.Skipping != "on" && o.Skipping != "off")
+  {
+    throw UserError("--skipping", "'" + o.Skipping + "' (expected on or off)");
   }
   if (!(o.Step > 0.0) || !std::isfinite(o.Step))
   {
@@ -637,6 +643,7 @@ RunRender(const std::vector<std::string> & args)
   renderer->SetPhong(phong);
   renderer->SetMode(mode);
   renderer->SetDepthLimit(depthLimit);
+  renderer->SetEmptySpaceSkipping(o.Skipping == "on");
   renderer->SetReferenceColorRequired(!o.OutReference.empty());
   // More work units than threads balance rays of unequal length.
   renderer->SetNumberOfWorkUnits(std::min<unsigned int>(threads * 16, static_cast<unsigned int>(size[1])));
@@ -710,6 +717,7 @@ RunRender(const std::vector<std::string> & args)
   p["background"] = background;
   p["threads"] = threads;
   p["depth_limit"] = o.DepthLimit;
+  p["skipping"] = o.Skipping;
   p["transfer_functions"] = tfJson;
   Json & cam = sidecar["camera"];
   cam["projection"] = "orthographic";
@@ -750,6 +758,8 @@ RunRender(const std::vector<std::string> & args)
   sidecar["timings_ms"] = { { "read", readMs },
                             { "precompute", renderer->GetPrecomputeMilliseconds() },
                             { "render", renderMs },
+                            { "reference_pass", renderer->GetReferencePassMilliseconds() },
+                            { "dependent_pass", renderer->GetDependentPassMilliseconds() },
                             { "fusion", fusionMs },
                             { "write", writeMs },
                             { "total", Since(startAll) } };

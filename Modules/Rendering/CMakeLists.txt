@@ -1,3 +1,6 @@
-add_library(depvrRendering STATIC src/depvrDependentRenderingImageFilter.cxx)
+add_library(depvrRendering STATIC
+  src/depvrDependentRenderingImageFilter.cxx
+  src/depvrEmptySpaceGrid.cxx
+  )
 target_include_directories(depvrRendering PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrRendering PUBLIC depvrCore)

@@ -96,6 +96,27 @@ public:
   itkSetMacro(Zoom, double);
   itkGetConstMacro(Zoom, double);
 
+  /** Fixes the frame's centre (LPS mm) and pixel spacing (mm, before zoom) instead of fitting
+   * them to the points: a turntable keeps the framing of its first view. */
+  void
+  SetFixedFraming(const Vector3d & center, double pixelSpacing)
+  {
+    m_FixedCenter = center;
+    m_FixedPixelSpacing = pixelSpacing;
+    this->Modified();
+  }
+  void
+  ClearFixedFraming()
+  {
+    m_FixedPixelSpacing = 0.0;
+    this->Modified();
+  }
+  bool
+  HasFixedFraming() const
+  {
+    return m_FixedPixelSpacing > 0.0;
+  }
+
   /** View direction, screen up and screen right after view, azimuth and elevation. */
   void
   GetAxes(Vector3d & direction, Vector3d & up, Vector3d & right) const;
@@ -115,6 +136,8 @@ private:
   double m_Azimuth{ 0.0 };
   double m_Elevation{ 0.0 };
   double m_Zoom{ 1.0 };
+  Vector3d m_FixedCenter{ { 0, 0, 0 } };
+  double m_FixedPixelSpacing{ 0.0 };
 };
 
 } // namespace depvr

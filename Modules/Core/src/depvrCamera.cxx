@@ -149,6 +149,12 @@ Camera::ComputeFrame(const std::vector<Vector3d> & points, unsigned int width, u
   frame.Width = width;
   frame.Height = height;
   this->GetAxes(frame.Direction, frame.Up, frame.Right);
+  if (this->HasFixedFraming())
+  {
+    frame.Center = m_FixedCenter;
+    frame.PixelSpacing = m_FixedPixelSpacing / m_Zoom;
+    return frame;
+  }
 
   Vector3d centroid{ { 0, 0, 0 } };
   for (const Vector3d & p : points)

@@ -3,6 +3,7 @@
 
 #include "depvrCamera.h"
 #include "depvrClassificationTable.h"
+#include "depvrEmptySpaceGrid.h"
 #include "depvrImageTypes.h"
 #include "depvrTransferFunction.h"
 #include "itkImageToImageFilter.h"
@@ -171,8 +172,21 @@ public:
   {
     return m_DependentSamples.load();
   }
-  /** Milliseconds of the last update spent in precomputation (gradients, tables). */
+  /** Milliseconds of the last update spent in precomputation (tables, block grids). */
   itkGetConstMacro(PrecomputeMilliseconds, double);
+  /** Milliseconds of the last update's reference pass (both volumes in single-pass mode) and
+   * dependent pass (0 in single-pass mode). */
+  itkGetConstMacro(ReferencePassMilliseconds, double);
+  itkGetConstMacro(DependentPassMilliseconds, double);
+  /** Fractions of blocks found empty by the last update (0 without skipping). */
+  itkGetConstMacro(ReferenceEmptyFraction, double);
+  itkGetConstMacro(DependentEmptyFraction, double);
+
+  /** Leap over blocks of 8^3 cells that the transfer functions make transparent (default on);
+   * pictures are bit-identical either way. */
+  itkSetMacro(EmptySpaceSkipping, bool);
+  itkGetConstMacro(EmptySpaceSkipping, bool);
+  itkBooleanMacro(EmptySpaceSkipping);
 
   /** The world points whose projection frames the picture: the reference domain's corners. */
   static std::vector<Vector3d>
@@ -208,8 +222,16 @@ protected:
   GenerateData() override;
 
 private:
-  void
-  UpdateGradientCache(const VolumeType * reference);
+  /** A volume's min/max block grid, kept across updates while the volume is unchanged: a
+   * turntable or a transfer-function edit reuses it. */
+  struct GridCache
+  {
+    detail::EmptySpaceGrid Grid;
+    const VolumeType * Source{ nullptr };
+    itk::ModifiedTimeType Time{ 0 };
+  };
+  static detail::EmptySpaceGrid &
+  UpdateGrid(GridCache & cache, const VolumeType * image);
 
   TransformType::ConstPointer m_Transform;
   Camera::Pointer m_Camera;
@@ -229,11 +251,13 @@ private:
   std::atomic<uint64_t> m_DependentSamples{ 0 };
   double m_PrecomputeMilliseconds{ 0.0 };
 
-  // Gradients of the reference (world mm, 3 floats per voxel), kept across updates while the
-  // reference is unchanged: a turntable computes them once.
-  std::vector<float> m_Gradient;
-  const VolumeType * m_GradientSource{ nullptr };
-  itk::ModifiedTimeType m_GradientTime{ 0 };
+  bool m_EmptySpaceSkipping{ true };
+  double m_ReferencePassMilliseconds{ 0.0 };
+  double m_DependentPassMilliseconds{ 0.0 };
+  double m_ReferenceEmptyFraction{ 0.0 };
+  double m_DependentEmptyFraction{ 0.0 };
+  GridCache m_ReferenceGrid;
+  GridCache m_DependentGrid;
 };
 
 } // namespace depvr

@@ -15,7 +15,6 @@ namespace detail
 struct VolumeView
 {
   const float * Data{ nullptr };
-  const float * Gradient{ nullptr }; // 3 floats per voxel (world units), or nullptr
   long Size[3]{ 0, 0, 0 };
   long Stride[3]{ 0, 0, 0 };
   double M[3][3]{ { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
@@ -26,6 +25,7 @@ struct VolumeView
 struct Cell
 {
   long Base;
+  long I[3]; // index of the cell's first voxel per axis
   long D[3]; // offsets to the next voxel per axis (0 on axes of one voxel)
   float F[3];
 };
@@ -48,6 +48,7 @@ LocateCell(const VolumeView & v, const double idx[3], Cell & c)
     f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
     c.F[a] = n > 1 ? static_cast<float>(f) : 0.0f;
     c.D[a] = n > 1 ? v.Stride[a] : 0;
+    c.I[a] = i;
     base += i * v.Stride[a];
   }
   c.Base = base;
@@ -185,6 +186,56 @@ SampleAlpha(const ClassificationTable & table, float value, bool interior, doubl
   ClassificationTable::Entry e;
   table.EntryAt(index, fraction, e);
   return static_cast<float>(ClassificationTable::CorrectOpacity(e.AlphaPerMm, weight));
+}
+
+/** Gradient (world units) of the volume at a sample: central differences at the cell's eight
+ * voxels (one-sided on the domain's faces, 0 along axes of one voxel), interpolated trilinearly,
+ * then mapped from index to world by the transpose of the world -> index matrix. Computed only
+ * for the shaded samples that are not transparent (a few per ray with early termination), so
+ * no gradient volume is kept in memory. */
+inline void
+GradientAt(const VolumeView & v, const Cell & c, float g[3])
+{
+  const float * d = v.Data;
+  float gi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const long n = v.Size[a];
+    if (n < 2)
+    {
+      gi[a] = 0.0f;
+      continue;
+    }
+    const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
+    const long i0 = c.I[a];
+    const long i1 = i0 + 1;
+    const long im = i0 > 0 ? i0 - 1 : i0;
+    const long i2 = i1 < n - 1 ? i1 + 1 : i1;
+    const float inv0 = 1.0f / static_cast<float>(i1 - im);
+    const float inv1 = 1.0f / static_cast<float>(i2 - i0);
+    const long s = v.Stride[a];
+    const long base = c.Base - i0 * s; // the row's voxel at index 0 along axis a
+    // Derivative along a at the cell's two voxels, for each of the four rows across b1, b2.
+    float row[2][2];
+    for (int q1 = 0; q1 < 2; ++q1)
+    {
+      for (int q2 = 0; q2 < 2; ++q2)
+      {
+        const long at = base + (q1 ? c.D[b1] : 0) + (q2 ? c.D[b2] : 0);
+        const float dm = d[at + im * s], d0 = d[at + i0 * s], d1 = d[at + i1 * s], d2 = d[at + i2 * s];
+        const float g0 = (d1 - dm) * inv0;
+        const float g1 = (d2 - d0) * inv1;
+        row[q1][q2] = g0 + c.F[a] * (g1 - g0);
+      }
+    }
+    const float r0 = row[0][0] + c.F[b1] * (row[1][0] - row[0][0]);
+    const float r1 = row[0][1] + c.F[b1] * (row[1][1] - row[0][1]);
+    gi[a] = r0 + c.F[b2] * (r1 - r0);
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    g[i] = static_cast<float>(v.M[0][i] * gi[0] + v.M[1][i] * gi[1] + v.M[2][i] * gi[2]);
+  }
 }
 
 /** Phong with the light and the eye at the camera (direction of view `dir`). */

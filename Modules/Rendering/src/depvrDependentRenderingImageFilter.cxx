@@ -1,5 +1,6 @@
 #include "depvrDependentRenderingImageFilter.h"
 
+#include "depvrEmptySpaceGrid.h"
 #include "depvrRayKernel.h"
 #include "itkMultiThreaderBase.h"
 #include <chrono>
@@ -19,6 +20,8 @@ struct RenderContext
   VolumeView Dependent;
   const ClassificationTable * ReferenceTable{ nullptr };
   const ClassificationTable * DependentTable{ nullptr };
+  const EmptySpaceGrid * ReferenceGrid{ nullptr }; // nullptr: no skipping
+  const EmptySpaceGrid * DependentGrid{ nullptr };
   CameraFrame Frame;
   double Direction[3]{ 0, 0, 1 };
   float DirectionF[3]{ 0, 0, 1 };
@@ -78,16 +81,20 @@ SamplePosition(const IndexRay & ray, double t, double idx[3])
   idx[2] = ray.A[2] + t * ray.B[2];
 }
 
-/** Composites reference sample k; returns true when the ray has become opaque. */
+inline void
+LocateSample(const VolumeView & v, const IndexRay & ray, const SampleRange & s, long k, Cell & cell)
+{
+  double idx[3];
+  SamplePosition(ray, s.T0 + static_cast<double>(k) * s.Step, idx);
+  LocateCell(v, idx, cell);
+}
+
+/** Composites reference sample k (in cell); returns true when the ray has become opaque. */
 template <bool Color, bool Shade>
 inline bool
-ReferenceSample(const RenderContext & c, const PixelRay & r, long k, Accumulator & acc)
+ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, Accumulator & acc)
 {
   const SampleRange & s = r.Samples;
-  double idx[3];
-  SamplePosition(r.Reference, s.T0 + static_cast<double>(k) * s.Step, idx);
-  Cell cell;
-  LocateCell(c.Reference, idx, cell);
   const float value = Trilinear(c.Reference.Data, cell);
   unsigned int ti;
   float tf;
@@ -108,8 +115,8 @@ ReferenceSample(const RenderContext & c, const PixelRay & r, long k, Accumulator
     float rgb[3] = { e.Color[0], e.Color[1], e.Color[2] };
     if (Shade)
     {
-      const float g[3] = { Trilinear(c.Reference.Gradient, cell, 3, 0), Trilinear(c.Reference.Gradient, cell, 3, 1),
-                           Trilinear(c.Reference.Gradient, cell, 3, 2) };
+      float g[3];
+      GradientAt(c.Reference, cell, g);
       ShadeSample(e, g, c.DirectionF, rgb);
     }
     acc.Add(alpha, rgb[0], rgb[1], rgb[2]);
@@ -117,15 +124,11 @@ ReferenceSample(const RenderContext & c, const PixelRay & r, long k, Accumulator
   return acc.A >= c.Threshold;
 }
 
-/** Composites dependent sample k; returns true when the dependent ray has become opaque. */
+/** Composites dependent sample k (in cell); returns true when the dependent ray is opaque. */
 inline bool
-DependentSample(const RenderContext & c, const PixelRay & r, long k, Accumulator & acc)
+DependentSample(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, Accumulator & acc)
 {
   const SampleRange & s = r.Samples;
-  double idx[3];
-  SamplePosition(r.Dependent, s.T0 + static_cast<double>(k) * s.Step, idx);
-  Cell cell;
-  LocateCell(c.Dependent, idx, cell);
   const float value = Trilinear(c.Dependent.Data, cell);
   unsigned int ti;
   float tf;
@@ -140,18 +143,29 @@ DependentSample(const RenderContext & c, const PixelRay & r, long k, Accumulator
   return acc.A >= c.Threshold;
 }
 
-/** Reference ray: returns the termination sample, or -1. */
+/** Reference ray: returns the termination sample, or -1. Leaps over empty blocks when the
+ * context has a grid: skipped samples have opacity 0, so the result is the same bit for bit. */
 template <bool Color, bool Shade>
 inline long
 TraceReference(const RenderContext & c, const PixelRay & r, Accumulator & acc, uint64_t & samples)
 {
-  for (long k = 0; k <= r.Samples.Last; ++k)
+  const SampleRange & s = r.Samples;
+  const EmptySpaceGrid * grid = c.ReferenceGrid;
+  Cell cell;
+  for (long k = 0; k <= s.Last;)
   {
+    LocateSample(c.Reference, r.Reference, s, k, cell);
+    if (grid && grid->IsEmpty(cell))
+    {
+      k = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.Step, k);
+      continue;
+    }
     ++samples;
-    if (ReferenceSample<Color, Shade>(c, r, k, acc))
+    if (ReferenceSample<Color, Shade>(c, r, k, cell, acc))
     {
       return k;
     }
+    ++k;
   }
   return -1;
 }
@@ -161,35 +175,76 @@ inline void
 TraceDependent(const RenderContext & c, const PixelRay & r, long first, long last, Accumulator & acc,
                uint64_t & samples)
 {
-  for (long k = first; k <= last; ++k)
+  const SampleRange & s = r.Samples;
+  const EmptySpaceGrid * grid = c.DependentGrid;
+  Cell cell;
+  for (long k = first; k <= last;)
   {
+    LocateSample(c.Dependent, r.Dependent, s, k, cell);
+    if (grid && grid->IsEmpty(cell))
+    {
+      k = NextSampleAfterBlock(*grid, r.Dependent, cell, s.T0, s.Step, k);
+      continue;
+    }
     ++samples;
-    if (DependentSample(c, r, k, acc))
+    if (DependentSample(c, r, k, cell, acc))
     {
       return;
     }
+    ++k;
   }
 }
 
-/** Both volumes on one traversal (thesis 5.1.1.2): returns the termination sample, or -1. */
+/** Both volumes on one traversal (thesis 5.1.1.2): returns the termination sample, or -1.
+ * Leaps only where both volumes are empty (or the dependent is outside its domain or done). */
 template <bool Color, bool Shade>
 inline long
 TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumulator & dep, uint64_t & refSamples,
           uint64_t & depSamples)
 {
+  const SampleRange & s = r.Samples;
+  const EmptySpaceGrid * refGrid = c.ReferenceGrid;
+  const EmptySpaceGrid * depGrid = c.DependentGrid;
   bool dependentDone = false;
-  for (long k = 0; k <= r.Samples.Last; ++k)
+  Cell refCell{}, depCell{};
+  for (long k = 0; k <= s.Last;)
   {
-    ++refSamples;
-    if (ReferenceSample<Color, Shade>(c, r, k, ref))
+    LocateSample(c.Reference, r.Reference, s, k, refCell);
+    const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
+    if (dependentActive)
     {
-      return k;
+      LocateSample(c.Dependent, r.Dependent, s, k, depCell);
     }
-    if (!dependentDone && k >= r.DependentFirst && k <= r.DependentLast)
+    const bool refEmpty = refGrid && refGrid->IsEmpty(refCell);
+    const bool depEmpty = !dependentActive || (depGrid && depGrid->IsEmpty(depCell));
+    if (refEmpty && depEmpty && refGrid && (depGrid || !dependentActive))
+    {
+      long next = NextSampleAfterBlock(*refGrid, r.Reference, refCell, s.T0, s.Step, k);
+      if (dependentActive)
+      {
+        next = std::min(next, NextSampleAfterBlock(*depGrid, r.Dependent, depCell, s.T0, s.Step, k));
+      }
+      else if (!dependentDone && k < r.DependentFirst)
+      {
+        next = std::min(next, r.DependentFirst); // the dependent starts there
+      }
+      k = next;
+      continue;
+    }
+    if (!refEmpty)
+    {
+      ++refSamples;
+      if (ReferenceSample<Color, Shade>(c, r, k, refCell, ref))
+      {
+        return k;
+      }
+    }
+    if (dependentActive && !depEmpty)
     {
       ++depSamples;
-      dependentDone = DependentSample(c, r, k, dep);
+      dependentDone = DependentSample(c, r, k, depCell, dep);
     }
+    ++k;
   }
   return -1;
 }
@@ -545,60 +600,16 @@ DependentRenderingImageFilter::EnlargeOutputRequestedRegion(itk::DataObject *)
   }
 }
 
-void
-DependentRenderingImageFilter::UpdateGradientCache(const VolumeType * reference)
+detail::EmptySpaceGrid &
+DependentRenderingImageFilter::UpdateGrid(GridCache & cache, const VolumeType * image)
 {
-  if (m_GradientSource == reference && m_GradientTime == reference->GetMTime() && !m_Gradient.empty())
+  if (cache.Source != image || cache.Time != image->GetMTime() || !cache.Grid.IsBuilt())
   {
-    return;
+    cache.Grid.Build(MakeView(image));
+    cache.Source = image;
+    cache.Time = image->GetMTime();
   }
-  const VolumeView view = MakeView(reference);
-  const long nx = view.Size[0], ny = view.Size[1], nz = view.Size[2];
-  m_Gradient.assign(static_cast<std::size_t>(3 * nx * ny * nz), 0.0f);
-  float * g = m_Gradient.data();
-  const float * d = view.Data;
-  // d/dp f(idx(p)) = M^T grad_idx f, M being the world -> index map.
-  double mt[3][3];
-  for (int i = 0; i < 3; ++i)
-  {
-    for (int j = 0; j < 3; ++j)
-    {
-      mt[i][j] = view.M[j][i];
-    }
-  }
-  const long n[3] = { nx, ny, nz };
-  const long stride[3] = { 1, nx, nx * ny };
-  auto slice = [&](itk::SizeValueType z) {
-    for (long y = 0; y < ny; ++y)
-    {
-      for (long x = 0; x < nx; ++x)
-      {
-        const long p[3] = { x, y, static_cast<long>(z) };
-        const long at = x + y * nx + static_cast<long>(z) * nx * ny;
-        double gi[3];
-        for (int a = 0; a < 3; ++a)
-        {
-          if (n[a] < 2)
-          {
-            gi[a] = 0.0;
-            continue;
-          }
-          // Central differences inside, one-sided on the faces.
-          const long lo = p[a] > 0 ? at - stride[a] : at;
-          const long hi = p[a] < n[a] - 1 ? at + stride[a] : at;
-          const double span = (p[a] > 0 ? 1.0 : 0.0) + (p[a] < n[a] - 1 ? 1.0 : 0.0);
-          gi[a] = (static_cast<double>(d[hi]) - static_cast<double>(d[lo])) / span;
-        }
-        for (int i = 0; i < 3; ++i)
-        {
-          g[3 * at + i] = static_cast<float>(mt[i][0] * gi[0] + mt[i][1] * gi[1] + mt[i][2] * gi[2]);
-        }
-      }
-    }
-  };
-  this->GetMultiThreader()->ParallelizeArray(0, static_cast<itk::SizeValueType>(nz), slice, nullptr);
-  m_GradientSource = reference;
-  m_GradientTime = reference->GetMTime();
+  return cache.Grid;
 }
 
 void
@@ -639,10 +650,14 @@ DependentRenderingImageFilter::GenerateData()
   c.Threshold = static_cast<float>(m_Threshold);
   c.Reference = MakeView(reference);
   c.ReferenceTable = &referenceTable;
-  if (shade)
+  m_ReferenceEmptyFraction = 0.0;
+  m_DependentEmptyFraction = 0.0;
+  if (m_EmptySpaceSkipping)
   {
-    this->UpdateGradientCache(reference);
-    c.Reference.Gradient = m_Gradient.data();
+    detail::EmptySpaceGrid & grid = UpdateGrid(m_ReferenceGrid, reference);
+    grid.Classify(referenceTable);
+    c.ReferenceGrid = &grid;
+    m_ReferenceEmptyFraction = grid.EmptyFraction();
   }
   if (dependent)
   {
@@ -654,6 +669,13 @@ DependentRenderingImageFilter::GenerateData()
     }
     c.DependentTable = &dependentTable;
     c.HasDependent = dependentTable.IsAnywhereOpaque();
+    if (m_EmptySpaceSkipping && c.HasDependent)
+    {
+      detail::EmptySpaceGrid & grid = UpdateGrid(m_DependentGrid, dependent);
+      grid.Classify(dependentTable);
+      c.DependentGrid = &grid;
+      m_DependentEmptyFraction = grid.EmptyFraction();
+    }
   }
   m_PrecomputeMilliseconds = Milliseconds(start);
   m_ReferenceSamples = 0;
@@ -764,10 +786,15 @@ DependentRenderingImageFilter::GenerateData()
   };
 
   const itk::ImageRegion<2> region = refOut->GetRequestedRegion();
+  const auto startReference = std::chrono::steady_clock::now();
   this->GetMultiThreader()->ParallelizeImageRegion<2>(region, referencePass, this);
+  m_ReferencePassMilliseconds = Milliseconds(startReference);
+  m_DependentPassMilliseconds = 0.0;
   if (c.HasDependent && !singlePass)
   {
+    const auto startDependent = std::chrono::steady_clock::now();
     this->GetMultiThreader()->ParallelizeImageRegion<2>(region, dependentPass, this);
+    m_DependentPassMilliseconds = Milliseconds(startDependent);
   }
 }
 
@@ -780,7 +807,8 @@ DependentRenderingImageFilter::PrintSelf(std::ostream & os, itk::Indent indent) 
      << indent << "Threshold: " << m_Threshold << '\n'
      << indent << "Shading: " << (m_Shading ? "on" : "off") << '\n'
      << indent << "Mode: " << m_Mode << '\n'
-     << indent << "DepthLimit: " << m_DepthLimit << '\n';
+     << indent << "DepthLimit: " << m_DepthLimit << '\n'
+     << indent << "EmptySpaceSkipping: " << (m_EmptySpaceSkipping ? "on" : "off") << '\n';
 }
 
 } // namespace depvr

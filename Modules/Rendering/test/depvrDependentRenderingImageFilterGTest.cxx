@@ -550,3 +550,43 @@ TEST(DependentRenderingImageFilter, ModesNeedWhatTheyUse)
   f->SetThreshold(1.5);
   EXPECT_THROW(f->Update(), itk::ExceptionObject);
 }
+
+// Empty-space skipping leaps only over samples of opacity exactly 0: same bits, fewer samples.
+TEST(DependentRenderingImageFilter, EmptySpaceSkippingChangesNoBitAndTakesFewerSamples)
+{
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  // Sparse volumes: random values in a few boxes, zero elsewhere.
+  auto sparse = [&](double cx, double cy, double cz) {
+    return [&, cx, cy, cz](const VolumeType::PointType & p) {
+      const bool in = std::abs(p[0] - cx) < 6 && std::abs(p[1] - cy) < 5 && std::abs(p[2] - cz) < 7;
+      return in ? u(rng) : 0.0f;
+    };
+  };
+  auto ref = MakeVolume({ 40, 37, 35 }, { 1.0, 1.1, 0.9 }, sparse(-5, 3, 2));
+  auto dep = MakeVolume({ 30, 28, 33 }, { 1.3, 1.4, 1.0 }, sparse(6, -4, -3));
+  auto rtf = Ramp(0.3, 0.0, 1.0, 0.6);
+  auto dtf = Ramp(0.1, 0.0, 1.0, 0.3);
+  for (DepthLimit limit : { DepthLimit::SinglePass, DepthLimit::TwoPass })
+    for (Mode mode : { Mode::Fused, Mode::Dependent, Mode::Independent })
+    {
+      Filter::Pointer out[2];
+      for (int i = 0; i < 2; ++i)
+      {
+        out[i] = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 45, 41, 0.37);
+        out[i]->GetCamera()->SetAzimuth(31);
+        out[i]->GetCamera()->SetElevation(-12);
+        out[i]->SetShading(true);
+        out[i]->SetMode(mode);
+        out[i]->SetDepthLimit(limit);
+        out[i]->SetEmptySpaceSkipping(i == 1);
+        out[i]->Update();
+      }
+      EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << mode << limit;
+      EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << mode << limit;
+      EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+      EXPECT_LT(out[1]->GetReferenceSampleCount(), out[0]->GetReferenceSampleCount() / 2);
+      EXPECT_LT(out[1]->GetDependentSampleCount(), out[0]->GetDependentSampleCount());
+      EXPECT_GT(out[1]->GetReferenceEmptyFraction(), 0.5);
+    }
+}
