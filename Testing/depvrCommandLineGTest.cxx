@@ -231,3 +231,42 @@ TEST_F(CommandLine, InfoPrintsGeometryAndValueRange)
   EXPECT_EQ(j["pixel_type"], "float");
   EXPECT_EQ(j["value_range"][1], 1.0);
 }
+
+TEST_F(CommandLine, BenchReportsTheTurntableAsJson)
+{
+  const Result r = RunCommand({ "bench", "--reference", s_Data + "/reference.nii.gz", "--dependent",
+                                  s_Data + "/dependent.nii.gz", "--size", "16x12", "--frames", "5", "--json",
+                                  m_Out + "/bench.json", "--step", "2" });
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  std::ifstream in(m_Out + "/bench.json");
+  const auto j = nlohmann::json::parse(in);
+  for (const char * key : { "median_ms", "min_ms", "max_ms", "frames", "threads", "samples", "peak_rss_mb" })
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["frames"], 5);
+  EXPECT_LE(j["min_ms"].get<double>(), j["median_ms"].get<double>());
+  EXPECT_LE(j["median_ms"].get<double>(), j["max_ms"].get<double>());
+  EXPECT_GT(j["samples"].get<double>(), 0.0);
+}
+
+// The accuracy table: every configuration against the ground truth; skipping on and off give
+// the same pictures, hence the same errors; errors shrink with the step.
+TEST_F(CommandLine, BenchAccuracyTableRowsAgreeWithAndWithoutSkipping)
+{
+  const Result r = RunCommand({ "bench", "--reference", s_Data + "/reference.nii.gz", "--dependent",
+                                  s_Data + "/dependent.nii.gz", "--size", "16x16", "--frames", "1", "--accuracy",
+                                  "--accuracy-size", "10x10", "--accuracy-repeats", "1", "--truth-min-step", "0.06",
+                                  "--json", m_Out + "/acc.json", "--accuracy-csv", m_Out + "/acc.csv" });
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  std::ifstream in(m_Out + "/acc.json");
+  const auto rows = nlohmann::json::parse(in)["accuracy"]["rows"];
+  ASSERT_EQ(rows.size(), 30u); // 5 steps x 3 thresholds x skipping on/off
+  for (std::size_t i = 0; i + 1 < rows.size(); i += 2)
+  {
+    EXPECT_EQ(rows[i]["skipping"], true);
+    EXPECT_EQ(rows[i + 1]["skipping"], false);
+    EXPECT_EQ(rows[i]["fused_rmse"], rows[i + 1]["fused_rmse"]);
+  }
+  // Step 2 mm (rows 0..5) against 0.125 mm (rows 24..29), same threshold.
+  EXPECT_GT(rows[0]["reference_rmse"].get<double>(), rows[24]["reference_rmse"].get<double>());
+  EXPECT_TRUE(Exists(m_Out + "/acc.csv"));
+}

@@ -5,6 +5,7 @@ add_library(depvrApp STATIC
   depvrRenderCommand.cxx
   depvrPhantomCommand.cxx
   depvrInfoCommand.cxx
+  depvrBench.cxx
   )
 target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(depvrApp PUBLIC depvrRendering depvrFusion depvrIO depvrPhantom
@@ -12,3 +13,6 @@ target_link_libraries(depvrApp PUBLIC depvrRendering depvrFusion depvrIO depvrPh
 
 add_executable(depvr depvrMain.cxx)
 target_link_libraries(depvr PRIVATE depvrApp)
+if(TARGET depvrVTKComparison)
+  target_link_libraries(depvrApp PUBLIC depvrVTKComparison)
+endif()

@@ -21,6 +21,7 @@ commands:
   render    render a reference and a dependent volume into a fused picture
   phantom   write a built-in test pair (phantom pots: the thesis' pots)
   info      print a volume's geometry and value range as JSON
+  bench     time a turntable of renders; --accuracy: time against error
 
 'depvr <command> --help' lists the options of a command with their defaults.
 )";
@@ -125,6 +126,10 @@ RunMain(const std::vector<std::string> & args)
     if (command == "info")
     {
       return RunInfo(rest);
+    }
+    if (command == "bench")
+    {
+      return RunBench(rest);
     }
     return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom or info (see depvr --help)");
   }

@@ -24,6 +24,8 @@ int
 RunPhantom(const std::vector<std::string> & args);
 int
 RunInfo(const std::vector<std::string> & args);
+int
+RunBench(const std::vector<std::string> & args);
 
 } // namespace depvr
 

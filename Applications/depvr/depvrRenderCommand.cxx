@@ -1,4 +1,5 @@
 #include "depvrCLI.h"
+#include "depvrBench.h"
 #include "depvrCommands.h"
 #include "depvrDependentRenderingImageFilter.h"
 #include "depvrHSVFusionImageFilter.h"
@@ -300,12 +301,27 @@ private:
 int
 RunRender(const std::vector<std::string> & args)
 {
+  return RunRenderOrBench(args, nullptr);
+}
+
+int
+RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
+{
   RenderOptions o;
-  CLI::App app("Render a reference and a dependent volume (dependent rendering, DESIGN.md).", "depvr render");
+  CLI::App app(bench ? "Benchmark rendering: a turntable of frames, optionally the time-vs-error table."
+                     : "Render a reference and a dependent volume (dependent rendering, DESIGN.md).",
+               bench ? "depvr bench" : "depvr render");
   app.footer(kDefaultsHelp);
   app.add_option("--reference,-r", o.Reference, "reference volume (NIfTI, NRRD, MetaImage)")->required();
   app.add_option("--dependent,-d", o.Dependent, "dependent volume (needed except in --mode reference)");
-  app.add_option("--output,-o", o.Output, "picture to write (.png; a .json sidecar goes beside it)")->required();
+  if (!bench)
+  {
+    app.add_option("--output,-o", o.Output, "picture to write (.png; a .json sidecar goes beside it)")->required();
+  }
+  else
+  {
+    AddBenchOptions(app, *bench);
+  }
   app.add_option("--mode", o.Mode, "fused | reference | dependent | independent")->capture_default_str();
   app.add_option("--fusion", o.Fusion, "hsv | weighted (fused mode)")->capture_default_str();
   app.add_option("--saturation", o.Saturation, "HSV saturation where the dependent is defined, [0,1]")
@@ -338,11 +354,14 @@ RunRender(const std::vector<std::string> & args)
   app.add_option("--dep-sigmoid-max", o.DepSigmoidMax, "maximum opacity per mm of the dependent sigmoid")
     ->capture_default_str();
   app.add_option("--transform", o.Transform, "ITK transform file: reference point -> dependent point");
-  app.add_option("--output-reference", o.OutReference, "reference intermediate image (.png, or RGBA .nrrd/.mha)");
-  app.add_option("--output-dependent", o.OutDependent, "dependent intermediate image (.png, or RGBA .nrrd/.mha)");
-  app.add_option("--output-depth", o.OutDepth, "termination depth map, mm, NaN where none (.nrrd, .mha, .nii.gz)");
-  app.add_option("--output-termination", o.OutTermination,
-                 "termination points, 3 floats LPS mm, NaN where none (.nrrd, .mha, .nii.gz)");
+  if (!bench)
+  {
+    app.add_option("--output-reference", o.OutReference, "reference intermediate image (.png, or RGBA .nrrd/.mha)");
+    app.add_option("--output-dependent", o.OutDependent, "dependent intermediate image (.png, or RGBA .nrrd/.mha)");
+    app.add_option("--output-depth", o.OutDepth, "termination depth map, mm, NaN where none (.nrrd, .mha, .nii.gz)");
+    app.add_option("--output-termination", o.OutTermination,
+                   "termination points, 3 floats LPS mm, NaN where none (.nrrd, .mha, .nii.gz)");
+  }
   app.add_option("--depth-limit", o.DepthLimit, "single-pass | two-pass (identical pictures)")->capture_default_str();
   app.add_option("--skipping", o.Skipping, "on | off: leap over transparent blocks (identical pictures)")
     ->capture_default_str();
@@ -483,8 +502,16 @@ RunRender(const std::vector<std::string> & args)
   if (!o.RefMaterials.empty())
     materials = MaterialsOption(o.RefMaterials, phong);
 
-  CheckOutputPath(o.Output, "--output", true, false);
-  std::vector<std::pair<std::string, std::string>> outputs{ { "--output", o.Output } };
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (bench)
+  {
+    CheckBenchOptions(*bench);
+  }
+  else
+  {
+    CheckOutputPath(o.Output, "--output", true, false);
+    outputs.emplace_back("--output", o.Output);
+  }
   if (!o.OutReference.empty())
   {
     CheckOutputPath(o.OutReference, "--output-reference", true, true);
@@ -653,44 +680,54 @@ RunRender(const std::vector<std::string> & args)
     renderer->AddObserver(itk::ProgressEvent(), printer);
     renderer->AddObserver(itk::EndEvent(), printer);
   }
+  // The picture of the mode from the two intermediate images: also what the bench compares.
+  auto makePicture = [&](const RGBAImageType * referenceImage,
+                         const RGBAImageType * dependentImage) -> RGBImageType::Pointer {
+    if (mode == DependentRenderingEnums::Mode::Fused)
+    {
+      if (o.Fusion == "hsv")
+      {
+        auto fusion = HSVFusionImageFilter::New();
+        fusion->SetReferenceImage(referenceImage);
+        fusion->SetDependentImage(dependentImage);
+        fusion->SetSaturation(o.Saturation);
+        fusion->SetBackground(bg);
+        fusion->Update();
+        return fusion->GetOutput();
+      }
+      else
+      {
+        auto fusion = WeightedFusionImageFilter::New();
+        fusion->SetReferenceImage(referenceImage);
+        fusion->SetDependentImage(dependentImage);
+        fusion->SetReferenceWeight(weights[0]);
+        fusion->SetDependentWeight(weights[1]);
+        fusion->SetBackground(bg);
+        fusion->Update();
+        return fusion->GetOutput();
+      }
+    }
+    else if (mode == DependentRenderingEnums::Mode::Reference)
+    {
+      return CompositeOverBackground(referenceImage, bg);
+    }
+    else
+    {
+      return CompositeOverBackground(dependentImage, bg);
+    }
+  };
+  if (bench)
+  {
+    BenchContext context{ renderer, camera, reference, dependent, transform, refFunction, depFunction,
+                          makePicture, threads, Since(startRead) };
+    return RunBenchLoop(context, *bench);
+  }
   const auto startRender = Clock::now();
   renderer->Update();
   const double renderMs = Since(startRender);
 
   const auto startFusion = Clock::now();
-  RGBImageType::Pointer picture;
-  if (mode == DependentRenderingEnums::Mode::Fused)
-  {
-    if (o.Fusion == "hsv")
-    {
-      auto fusion = HSVFusionImageFilter::New();
-      fusion->SetReferenceImage(renderer->GetReferenceOutput());
-      fusion->SetDependentImage(renderer->GetDependentOutput());
-      fusion->SetSaturation(o.Saturation);
-      fusion->SetBackground(bg);
-      fusion->Update();
-      picture = fusion->GetOutput();
-    }
-    else
-    {
-      auto fusion = WeightedFusionImageFilter::New();
-      fusion->SetReferenceImage(renderer->GetReferenceOutput());
-      fusion->SetDependentImage(renderer->GetDependentOutput());
-      fusion->SetReferenceWeight(weights[0]);
-      fusion->SetDependentWeight(weights[1]);
-      fusion->SetBackground(bg);
-      fusion->Update();
-      picture = fusion->GetOutput();
-    }
-  }
-  else if (mode == DependentRenderingEnums::Mode::Reference)
-  {
-    picture = CompositeOverBackground(renderer->GetReferenceOutput(), bg);
-  }
-  else
-  {
-    picture = CompositeOverBackground(renderer->GetDependentOutput(), bg);
-  }
+  RGBImageType::Pointer picture = makePicture(renderer->GetReferenceOutput(), renderer->GetDependentOutput());
   const double fusionMs = Since(startFusion);
 
   // The sidecar: everything needed to reproduce and interpret the picture.

@@ -1,0 +1,556 @@
+#include "depvrBench.h"
+
+#include "depvrCommands.h"
+#include "depvrGroundTruthRenderer.h"
+#include "depvrPictures.h"
+#ifdef DEPVR_WITH_VTK
+#  include "depvrVTKReferenceRenderer.h"
+#endif
+#include "nlohmann/json.hpp"
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <sys/resource.h>
+
+namespace depvr
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+using Json = nlohmann::json;
+
+double
+Since(Clock::time_point t)
+{
+  return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+double
+Median(std::vector<double> v)
+{
+  if (v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double
+PeakRssMegabytes()
+{
+  struct rusage usage;
+  ::getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0; // kB on Linux
+}
+
+/** Root-mean-square and maximum of absolute differences. */
+struct Error
+{
+  double Rmse = 0.0;
+  double Max = 0.0;
+};
+
+struct ErrorAccumulator
+{
+  double Sum = 0.0;
+  double Max = 0.0;
+  std::size_t Count = 0;
+  void
+  Add(double a, double b)
+  {
+    const double d = std::abs(a - b);
+    Sum += d * d;
+    Max = std::max(Max, d);
+    ++Count;
+  }
+  Error
+  Result() const
+  {
+    return { Count ? std::sqrt(Sum / static_cast<double>(Count)) : 0.0, Max };
+  }
+};
+
+/** The ground truth's intermediate images as the renderer's image types, for the fusion. */
+void
+ToImages(const std::vector<GroundTruthRenderer::Pixel> & pixels, const RGBAImageType * like,
+         RGBAImageType::Pointer & reference, RGBAImageType::Pointer & dependent)
+{
+  reference = RGBAImageType::New();
+  dependent = RGBAImageType::New();
+  for (auto & image : { reference, dependent })
+  {
+    image->CopyInformation(like);
+    image->SetRegions(like->GetLargestPossibleRegion());
+    image->Allocate();
+  }
+  for (std::size_t i = 0; i < pixels.size(); ++i)
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      reference->GetBufferPointer()[i][k] = static_cast<float>(pixels[i].Reference[k]);
+      dependent->GetBufferPointer()[i][k] = static_cast<float>(pixels[i].Dependent[k]);
+    }
+  }
+}
+
+struct Truth
+{
+  double Step = 0.0;
+  double Change = 0.0; // fused-picture RMSE between this step and twice it
+  std::vector<GroundTruthRenderer::Pixel> Pixels;
+  RGBImageType::Pointer Picture;
+};
+
+struct Row
+{
+  std::string Renderer = "depvr";
+  double Step = 0.0;
+  double Threshold = 0.0;
+  bool Skipping = false;
+  double Milliseconds = 0.0;
+  uint64_t Samples = 0;
+  Error Fused, Reference, Dependent;
+  Error ReferencePicture; // RGB of the reference picture over black: comparable with VTK
+  double DepthError = 0.0; // mean |depth - truth| over pixels where both terminate, mm
+  std::size_t DepthMismatches = 0;
+};
+
+Error
+PictureError(const RGBImageType * a, const RGBImageType * b)
+{
+  ErrorAccumulator acc;
+  const std::size_t n = a->GetBufferedRegion().GetNumberOfPixels();
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+      acc.Add(a->GetBufferPointer()[i][k], b->GetBufferPointer()[i][k]);
+  return acc.Result();
+}
+
+void
+WriteCsv(const std::vector<Row> & rows, const Truth & truth, const std::string & path)
+{
+  std::ostringstream s;
+  s << "renderer,step_mm,threshold,skipping,ms_per_frame,samples,fused_rmse,fused_max,reference_rmse,reference_max,"
+       "dependent_rmse,dependent_max,depth_mean_abs_mm,depth_mismatches,reference_picture_rmse,truth_step_mm,"
+       "truth_change\n";
+  s << std::setprecision(6);
+  for (const Row & r : rows)
+  {
+    s << r.Renderer << ',' << r.Step << ',' << r.Threshold << ',' << (r.Skipping ? "on" : "off") << ','
+      << r.Milliseconds << ',' << r.Samples << ',' << r.Fused.Rmse << ',' << r.Fused.Max << ',' << r.Reference.Rmse
+      << ',' << r.Reference.Max << ',' << r.Dependent.Rmse << ',' << r.Dependent.Max << ',' << r.DepthError << ','
+      << r.DepthMismatches << ',' << r.ReferencePicture.Rmse << ',' << truth.Step << ',' << truth.Change << '\n';
+  }
+  AtomicOutputs files;
+  files.WriteText(s.str(), path);
+  files.Commit();
+}
+
+void WritePlot(const std::vector<Row> & rows, const std::string & path);
+
+/** The reference premultiplied RGB (the picture over black) of the renderer or the truth. */
+Error
+ReferencePictureError(const float * rgba, const std::vector<GroundTruthRenderer::Pixel> & truth)
+{
+  ErrorAccumulator acc;
+  for (std::size_t p = 0; p < truth.size(); ++p)
+    for (int k = 0; k < 3; ++k)
+      acc.Add(rgba[4 * p + k], truth[p].Reference[k]);
+  return acc.Result();
+}
+
+const PiecewiseLinearTransferFunction *
+AsPiecewise(const TransferFunction * f)
+{
+  return dynamic_cast<const PiecewiseLinearTransferFunction *>(f);
+}
+
+/** The time-vs-error table: steps x thresholds x skipping against a converged ground truth. */
+Json
+RunAccuracy(BenchContext & c, const BenchOptions & options)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  const auto originalSize = renderer->GetSize();
+  const double originalStep = renderer->GetStep();
+  const double originalThreshold = renderer->GetThreshold();
+  const bool originalSkipping = renderer->GetEmptySpaceSkipping();
+  std::string sizeText = options.AccuracySize;
+  std::replace(sizeText.begin(), sizeText.end(), 'x', ' ');
+  std::istringstream sizeStream(sizeText);
+  DependentRenderingImageFilter::SizeType size;
+  sizeStream >> size[0] >> size[1];
+  renderer->SetSize(size);
+  renderer->SetReferenceColorRequired(true);
+  renderer->UpdateOutputInformation();
+  const CameraFrame frame = renderer->GetCameraFrame();
+
+  const std::vector<double> steps{ 2.0, 1.0, 0.5, 0.25, 0.125 };
+  const std::vector<double> thresholds{ 0.97, 0.99, 0.999 };
+  std::vector<Row> rows;
+  std::vector<RGBImageType::Pointer> pictures;
+  std::vector<std::vector<float>> refs, deps, depths;
+  for (double step : steps)
+    for (double threshold : thresholds)
+      for (bool skipping : { true, false })
+      {
+        renderer->SetStep(step);
+        renderer->SetThreshold(threshold);
+        renderer->SetEmptySpaceSkipping(skipping);
+        std::vector<double> times;
+        for (unsigned int r = 0; r < std::max(1u, options.AccuracyRepeats); ++r)
+        {
+          renderer->Modified();
+          const auto t = Clock::now();
+          renderer->Update();
+          times.push_back(Since(t));
+        }
+        Row row;
+        row.Step = step;
+        row.Threshold = threshold;
+        row.Skipping = skipping;
+        row.Milliseconds = Median(times);
+        row.Samples = renderer->GetReferenceSampleCount() + renderer->GetDependentSampleCount();
+        rows.push_back(row);
+        pictures.push_back(c.Picture(renderer->GetReferenceOutput(), renderer->GetDependentOutput()));
+        const std::size_t n = renderer->GetReferenceOutput()->GetBufferedRegion().GetNumberOfPixels();
+        const float * rp = &renderer->GetReferenceOutput()->GetBufferPointer()[0][0];
+        const float * dp = &renderer->GetDependentOutput()->GetBufferPointer()[0][0];
+        refs.emplace_back(rp, rp + 4 * n);
+        deps.emplace_back(dp, dp + 4 * n);
+        const float * zp = renderer->GetTerminationDepthOutput()->GetBufferPointer();
+        depths.emplace_back(zp, zp + n);
+      }
+
+  // Ground truth at 1/16 mm, halved until halving changes the fused picture by less than a tenth
+  // of the smallest error in the table (or 1/256 mm is reached).
+  const bool limited = renderer->GetMode() == DependentRenderingEnums::Mode::Fused ||
+                       renderer->GetMode() == DependentRenderingEnums::Mode::Dependent;
+  auto computeTruth = [&](double step, double threshold) {
+    GroundTruthRenderer::Settings s;
+    s.Step = step;
+    s.Threshold = threshold;
+    s.Shading = renderer->GetShading();
+    s.DepthLimit = limited;
+    s.EarlyTermination = false;
+    s.Phong = renderer->GetPhong();
+    const bool withDependent = renderer->GetMode() != DependentRenderingEnums::Mode::Reference;
+    GroundTruthRenderer truth(c.Reference, withDependent ? c.Dependent.GetPointer() : nullptr, c.ReferenceFunction,
+                              withDependent ? c.DependentFunction.GetPointer() : nullptr, frame, s, c.Transform);
+    Truth t;
+    t.Step = step;
+    const auto start = Clock::now();
+    t.Pixels = truth.RenderAll();
+    RGBAImageType::Pointer ref, dep;
+    ToImages(t.Pixels, renderer->GetReferenceOutput(), ref, dep);
+    t.Picture = c.Picture(ref, dep);
+    std::cerr << "depvr bench: ground truth (threshold " << threshold << ") at step " << step << " mm in " << static_cast<int>(Since(start))
+              << " ms" << std::endl;
+    return t;
+  };
+  auto score = [&](const Truth & truth, const std::vector<std::size_t> & which) {
+    for (std::size_t i : which)
+    {
+      Row & row = rows[i];
+      row.Fused = PictureError(pictures[i], truth.Picture);
+      ErrorAccumulator r, d;
+      double depthSum = 0.0;
+      std::size_t depthCount = 0;
+      row.DepthMismatches = 0;
+      for (std::size_t p = 0; p < truth.Pixels.size(); ++p)
+      {
+        for (int k = 0; k < 4; ++k)
+        {
+          r.Add(refs[i][4 * p + k], truth.Pixels[p].Reference[k]);
+          d.Add(deps[i][4 * p + k], truth.Pixels[p].Dependent[k]);
+        }
+        const double z = depths[i][p], zt = truth.Pixels[p].Depth;
+        if (std::isnan(z) != std::isnan(zt))
+          ++row.DepthMismatches;
+        else if (!std::isnan(z))
+        {
+          depthSum += std::abs(z - zt);
+          ++depthCount;
+        }
+      }
+      row.Reference = r.Result();
+      row.Dependent = d.Result();
+      row.ReferencePicture = ReferencePictureError(refs[i].data(), truth.Pixels);
+      row.DepthError = depthCount ? depthSum / static_cast<double>(depthCount) : 0.0;
+    }
+  };
+  // One ground truth per threshold: the threshold places the wall, part of the model; what the
+  // truth omits is early termination (the reference ray runs to the end of the domain).
+  std::vector<Truth> truths;
+  for (double threshold : thresholds)
+  {
+    std::vector<std::size_t> mine;
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      if (rows[i].Threshold == threshold)
+        mine.push_back(i);
+    Truth previous = computeTruth(1.0 / 16.0, threshold);
+    Truth current = computeTruth(1.0 / 32.0, threshold);
+    for (;;)
+    {
+      current.Change = PictureError(previous.Picture, current.Picture).Rmse;
+      score(current, mine);
+      double smallest = HUGE_VAL;
+      for (std::size_t i : mine)
+        if (rows[i].Fused.Rmse > 0.0)
+          smallest = std::min(smallest, rows[i].Fused.Rmse);
+      if (current.Change < smallest / 10.0 || current.Step <= options.TruthMinimumStep + 1e-12)
+        break;
+      previous = std::move(current);
+      current = computeTruth(previous.Step / 2.0, threshold);
+    }
+    truths.push_back(std::move(current));
+  }
+#ifdef DEPVR_WITH_VTK
+  if (options.Vtk)
+  {
+    const auto * piecewise = AsPiecewise(c.ReferenceFunction);
+    if (!piecewise)
+      throw UserError("--vtk", "VTK's comparison needs a piecewise-linear reference transfer function");
+    for (double step : steps)
+    {
+      const VTKRenderResult v =
+        RenderReferenceWithVTK(c.Reference, *piecewise, frame, step, renderer->GetShading(), renderer->GetPhong(),
+                               c.Threads, std::max(1u, options.AccuracyRepeats));
+      Row row;
+      row.Renderer = "vtk";
+      row.Step = step;
+      row.Threshold = std::nan("");
+      row.Milliseconds = Median(v.Milliseconds);
+      ErrorAccumulator acc;
+      const Truth & truth = truths.front();
+      for (std::size_t p = 0; p < truth.Pixels.size(); ++p)
+        for (int k = 0; k < 3; ++k)
+          acc.Add(v.Picture->GetBufferPointer()[p][k], truth.Pixels[p].Reference[k]);
+      row.ReferencePicture = acc.Result();
+      row.Fused = row.Reference = row.Dependent = { std::nan(""), std::nan("") };
+      row.DepthError = std::nan("");
+      rows.push_back(row);
+    }
+  }
+#else
+  if (options.Vtk)
+    throw UserError("--vtk", "this depvr was built without VTK (install libvtk9-dev and rebuild)");
+#endif
+  Truth & current = truths.front();
+  double finestStep = HUGE_VAL, largestChange = 0.0;
+  for (const Truth & t : truths)
+  {
+    finestStep = std::min(finestStep, t.Step);
+    largestChange = std::max(largestChange, t.Change);
+  }
+  current.Step = finestStep;
+  current.Change = largestChange;
+
+  std::cout << std::defaultfloat << std::setprecision(6) << "\ntime vs error (" << size[0] << "x" << size[1]
+            << ", ground truth step <= " << current.Step << " mm, fused change on halving <= " << current.Change
+            << ")\n";
+  std::cout << "renderer  step  thresh  skip  ms/frame   samples   fused_rmse fused_max  ref_rmse   dep_rmse   "
+               "depth_mm  refpic_rmse\n";
+  for (const Row & r : rows)
+  {
+    std::cout << std::defaultfloat << std::setprecision(4) << std::left << std::setw(9) << r.Renderer << std::right
+              << std::setw(6) << r.Step << std::setw(7)
+              << r.Threshold << std::setw(6) << (r.Skipping ? "on" : "off") << std::setw(10) << std::fixed
+              << std::setprecision(2) << r.Milliseconds << std::setw(11) << r.Samples << std::scientific
+              << std::setprecision(3) << std::setw(11) << r.Fused.Rmse << std::setw(11) << r.Fused.Max
+              << std::setw(11) << r.Reference.Rmse << std::setw(11) << r.Dependent.Rmse << std::fixed
+              << std::setprecision(3) << std::setw(9) << r.DepthError << std::scientific << std::setw(12)
+              << r.ReferencePicture.Rmse << std::defaultfloat << std::setprecision(6) << '\n';
+  }
+  if (!options.AccuracyCsv.empty())
+    WriteCsv(rows, current, options.AccuracyCsv);
+  if (!options.AccuracyPlot.empty())
+    WritePlot(rows, options.AccuracyPlot);
+
+  Json j = Json::array();
+  for (const Row & r : rows)
+  {
+    j.push_back({ { "renderer", r.Renderer },       { "step_mm", r.Step },
+                  { "threshold", r.Threshold },     { "skipping", r.Skipping },
+                  { "ms_per_frame", r.Milliseconds }, { "samples", r.Samples },
+                  { "fused_rmse", r.Fused.Rmse },   { "fused_max", r.Fused.Max },
+                  { "reference_rmse", r.Reference.Rmse }, { "dependent_rmse", r.Dependent.Rmse },
+                  { "depth_mean_abs_mm", r.DepthError },  { "depth_mismatches", r.DepthMismatches },
+                  { "reference_picture_rmse", r.ReferencePicture.Rmse } });
+  }
+  renderer->SetSize(originalSize);
+  renderer->SetStep(originalStep);
+  renderer->SetThreshold(originalThreshold);
+  renderer->SetEmptySpaceSkipping(originalSkipping);
+  return { { "size", { size[0], size[1] } }, { "truth_step_mm", current.Step }, { "truth_change", current.Change },
+           { "rows", j } };
+}
+
+void
+WritePlot(const std::vector<Row> &, const std::string &)
+{
+  // Filled in by the plotting commit.
+}
+} // namespace
+
+void
+AddBenchOptions(CLI::App & app, BenchOptions & o)
+{
+  app.add_option("--frames", o.Frames, "turntable frames: frame k at azimuth + 360 k / N")->capture_default_str();
+  app.add_option("--json", o.Json, "write the results as JSON");
+  app.add_flag("--accuracy", o.Accuracy,
+               "also measure the time-vs-error table (steps 2..0.125 mm x thresholds x skipping) against a "
+               "double-precision ground truth");
+  app.add_option("--accuracy-size", o.AccuracySize, "picture size WxH of the accuracy table")->capture_default_str();
+  app.add_option("--accuracy-repeats", o.AccuracyRepeats, "timed renders per table row (median)")
+    ->capture_default_str();
+  app.add_option("--accuracy-csv", o.AccuracyCsv, "write the table as CSV");
+  app.add_option("--truth-min-step", o.TruthMinimumStep, "finest ground-truth step, mm (refinement stops there)")
+    ->capture_default_str();
+  app.add_flag("--vtk", o.Vtk,
+               "also time VTK's vtkFixedPointVolumeRayCastMapper on the reference alone, side by side (needs an X "
+               "display: xvfb-run)");
+  app.add_option("--accuracy-plot", o.AccuracyPlot, "write log time vs log RMSE as PNG, Pareto front marked");
+}
+
+void
+CheckBenchOptions(const BenchOptions & o)
+{
+  if (o.Frames < 1 || o.Frames > 100000)
+    throw UserError("--frames", "must be from 1 to 100000");
+  unsigned int w = 0, h = 0;
+  char x = 0;
+  std::istringstream s(o.AccuracySize);
+  if (!(s >> w >> x >> h) || (x != 'x' && x != 'X') || w < 1 || h < 1 || w > 4096 || h > 4096 || !s.eof())
+    throw UserError("--accuracy-size", "'" + o.AccuracySize + "' is not of the form WxH (1..4096)");
+  if (!o.Json.empty())
+    CheckOutputPath(o.Json + ".png", "--json", true, false); // the directory is what matters
+  if (!o.AccuracyCsv.empty())
+    CheckOutputPath(o.AccuracyCsv + ".png", "--accuracy-csv", true, false);
+  if (!o.AccuracyPlot.empty())
+    CheckOutputPath(o.AccuracyPlot, "--accuracy-plot", true, false);
+}
+
+int
+RunBench(const std::vector<std::string> & args)
+{
+  BenchOptions options;
+  return RunRenderOrBench(args, &options);
+}
+
+int
+RunBenchLoop(BenchContext & c, const BenchOptions & options)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  Camera * camera = c.RenderCamera;
+  const double baseAzimuth = camera->GetAzimuth();
+  camera->ClearFixedFraming();
+  renderer->UpdateOutputInformation();
+  const CameraFrame first = renderer->GetCameraFrame();
+  camera->SetFixedFraming(first.Center, first.PixelSpacing * camera->GetZoom());
+
+  // The first frame builds the block grids; it is reported apart from the turntable.
+  const auto startFirst = Clock::now();
+  renderer->Update();
+  const double firstMs = Since(startFirst);
+
+  std::vector<double> frameMs, refMs, depMs;
+  uint64_t refSamples = 0, depSamples = 0;
+  for (unsigned int k = 0; k < options.Frames; ++k)
+  {
+    camera->SetAzimuth(baseAzimuth + 360.0 * k / options.Frames);
+    renderer->Modified(); // every frame renders, also one whose camera did not move
+    const auto t = Clock::now();
+    renderer->Update();
+    c.Picture(renderer->GetReferenceOutput(), renderer->GetDependentOutput());
+    frameMs.push_back(Since(t));
+    refMs.push_back(renderer->GetReferencePassMilliseconds());
+    depMs.push_back(renderer->GetDependentPassMilliseconds());
+    refSamples += renderer->GetReferenceSampleCount();
+    depSamples += renderer->GetDependentSampleCount();
+  }
+  camera->SetAzimuth(baseAzimuth);
+  double totalMs = 0.0;
+  for (double ms : frameMs)
+    totalMs += ms;
+  const double samplesPerFrame = static_cast<double>(refSamples + depSamples) / options.Frames;
+  const double inputBytes =
+    4.0 * static_cast<double>(c.Reference->GetLargestPossibleRegion().GetNumberOfPixels() +
+                              (c.Dependent ? c.Dependent->GetLargestPossibleRegion().GetNumberOfPixels() : 0));
+  const auto size = renderer->GetSize();
+  Json j;
+  j["frames"] = options.Frames;
+  j["threads"] = c.Threads;
+  j["size"] = { size[0], size[1] };
+  j["step_mm"] = renderer->GetStep();
+  j["threshold"] = renderer->GetThreshold();
+  j["mode"] = ToString(renderer->GetMode());
+  j["depth_limit"] = ToString(renderer->GetDepthLimit());
+  j["skipping"] = renderer->GetEmptySpaceSkipping();
+  j["shading"] = renderer->GetShading();
+  j["median_ms"] = Median(frameMs);
+  j["min_ms"] = *std::min_element(frameMs.begin(), frameMs.end());
+  j["max_ms"] = *std::max_element(frameMs.begin(), frameMs.end());
+  j["reference_pass_median_ms"] = Median(refMs);
+  j["dependent_pass_median_ms"] = Median(depMs);
+  j["first_frame_ms"] = firstMs;
+  j["read_ms"] = c.ReadMilliseconds;
+  j["samples"] = samplesPerFrame;
+  j["reference_samples"] = static_cast<double>(refSamples) / options.Frames;
+  j["dependent_samples"] = static_cast<double>(depSamples) / options.Frames;
+  j["samples_per_second"] = totalMs > 0 ? samplesPerFrame * options.Frames / (totalMs / 1000.0) : 0.0;
+  j["reference_empty_fraction"] = renderer->GetReferenceEmptyFraction();
+  j["dependent_empty_fraction"] = renderer->GetDependentEmptyFraction();
+  j["input_float_mb"] = inputBytes / (1024.0 * 1024.0);
+
+  std::cout << "depvr bench: " << options.Frames << " frames " << size[0] << "x" << size[1] << ", step "
+            << renderer->GetStep() << " mm, " << c.Threads << " threads, " << ToString(renderer->GetMode()) << ", "
+            << ToString(renderer->GetDepthLimit()) << ", skipping " << (renderer->GetEmptySpaceSkipping() ? "on" : "off")
+            << "\n  frame ms: median " << std::fixed << std::setprecision(2) << Median(frameMs) << "  min "
+            << j["min_ms"].get<double>() << "  max " << j["max_ms"].get<double>() << "  (reference pass "
+            << Median(refMs) << ", dependent pass " << Median(depMs) << ")\n  first frame " << firstMs
+            << " ms; samples/frame " << std::setprecision(0) << samplesPerFrame << " (" << std::setprecision(1)
+            << j["samples_per_second"].get<double>() / 1e6 << " M/s)" << std::endl;
+#ifdef DEPVR_WITH_VTK
+  if (options.Vtk)
+  {
+    const auto * piecewise = AsPiecewise(c.ReferenceFunction);
+    if (!piecewise)
+      throw UserError("--vtk", "VTK's comparison needs a piecewise-linear reference transfer function");
+    const VTKRenderResult v = RenderReferenceWithVTK(c.Reference, *piecewise, first, renderer->GetStep(),
+                                                     renderer->GetShading(), renderer->GetPhong(), c.Threads,
+                                                     options.Frames);
+    const double vtkMedian = Median(v.Milliseconds);
+    j["vtk_reference_median_ms"] = vtkMedian;
+    j["vtk_first_ms"] = v.FirstMilliseconds;
+    j["pair_over_vtk"] = vtkMedian > 0 ? Median(frameMs) / vtkMedian : 0.0;
+    std::cout << "  VTK vtkFixedPointVolumeRayCastMapper, reference alone, same view/size/step: median " << std::fixed
+              << std::setprecision(2) << vtkMedian << " ms (first " << v.FirstMilliseconds
+              << " ms); depvr pair / VTK single = " << j["pair_over_vtk"].get<double>() << std::endl;
+  }
+#else
+  if (options.Vtk)
+    throw UserError("--vtk", "this depvr was built without VTK (install libvtk9-dev and rebuild)");
+#endif
+  if (options.Accuracy)
+  {
+    j["accuracy"] = RunAccuracy(c, options);
+  }
+  j["peak_rss_mb"] = PeakRssMegabytes();
+  j["peak_rss_over_inputs"] = j["peak_rss_mb"].get<double>() / std::max(1e-9, j["input_float_mb"].get<double>());
+  std::cout << "  peak RSS " << std::setprecision(1) << j["peak_rss_mb"].get<double>() << " MB ("
+            << std::setprecision(2) << j["peak_rss_over_inputs"].get<double>() << " x the float voxels of the inputs)"
+            << std::endl;
+  if (!options.Json.empty())
+  {
+    AtomicOutputs files;
+    files.WriteText(j.dump(2) + "\n", options.Json);
+    files.Commit();
+  }
+  return kExitSuccess;
+}
+
+} // namespace depvr
