@@ -6,6 +6,7 @@ add_library(depvrApp STATIC
   depvrPhantomCommand.cxx
   depvrInfoCommand.cxx
   depvrBench.cxx
+  depvrPlot.cxx
   )
 target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(depvrApp PUBLIC depvrRendering depvrFusion depvrIO depvrPhantom

@@ -3,6 +3,7 @@
 #include "depvrCommands.h"
 #include "depvrGroundTruthRenderer.h"
 #include "depvrPictures.h"
+#include "depvrPlot.h"
 #ifdef DEPVR_WITH_VTK
 #  include "depvrVTKReferenceRenderer.h"
 #endif
@@ -390,9 +391,34 @@ RunAccuracy(BenchContext & c, const BenchOptions & options)
 }
 
 void
-WritePlot(const std::vector<Row> &, const std::string &)
+WritePlot(const std::vector<Row> & rows, const std::string & path)
 {
-  // Filled in by the plotting commit.
+  PlotSeries on{ "depvr fused, skipping on", { { 30, 80, 200 } }, {}, false, false };
+  PlotSeries off{ "depvr fused, skipping off", { { 30, 80, 200 } }, {}, false, true };
+  PlotSeries refpic{ "depvr reference picture", { { 40, 160, 60 } }, {}, false, true };
+  PlotSeries vtk{ "vtk reference picture", { { 210, 40, 40 } }, {}, false, false };
+  std::vector<std::array<double, 2>> fused;
+  for (const Row & r : rows)
+  {
+    if (r.Renderer == "vtk")
+    {
+      vtk.Points.push_back({ { r.Milliseconds, r.ReferencePicture.Rmse } });
+      continue;
+    }
+    (r.Skipping ? on : off).Points.push_back({ { r.Milliseconds, r.Fused.Rmse } });
+    fused.push_back({ { r.Milliseconds, r.Fused.Rmse } });
+    if (r.Skipping && r.Threshold == rows.front().Threshold)
+      refpic.Points.push_back({ { r.Milliseconds, r.ReferencePicture.Rmse } });
+  }
+  PlotSeries front{ "pareto front (fused)", { { 240, 150, 0 } }, {}, true, false };
+  for (std::size_t i : ParetoFront(fused))
+    front.Points.push_back(fused[i]);
+  std::vector<PlotSeries> series{ front, on, off, refpic };
+  if (!vtk.Points.empty())
+    series.push_back(vtk);
+  AtomicOutputs files;
+  files.Write(LogLogPlot(series, "ms per frame", "rmse against ground truth"), path);
+  files.Commit();
 }
 } // namespace
 
@@ -410,6 +436,7 @@ AddBenchOptions(CLI::App & app, BenchOptions & o)
   app.add_option("--accuracy-csv", o.AccuracyCsv, "write the table as CSV");
   app.add_option("--truth-min-step", o.TruthMinimumStep, "finest ground-truth step, mm (refinement stops there)")
     ->capture_default_str();
+  app.add_option("--vtk-picture", o.VtkPicture, "write VTK's picture of the first view (.png)");
   app.add_flag("--vtk", o.Vtk,
                "also time VTK's vtkFixedPointVolumeRayCastMapper on the reference alone, side by side (needs an X "
                "display: xvfb-run)");
@@ -432,6 +459,8 @@ CheckBenchOptions(const BenchOptions & o)
     CheckOutputPath(o.AccuracyCsv + ".png", "--accuracy-csv", true, false);
   if (!o.AccuracyPlot.empty())
     CheckOutputPath(o.AccuracyPlot, "--accuracy-plot", true, false);
+  if (!o.VtkPicture.empty())
+    CheckOutputPath(o.VtkPicture, "--vtk-picture", true, false);
 }
 
 int
@@ -524,6 +553,12 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
                                                      renderer->GetShading(), renderer->GetPhong(), c.Threads,
                                                      options.Frames);
     const double vtkMedian = Median(v.Milliseconds);
+    if (!options.VtkPicture.empty())
+    {
+      AtomicOutputs files;
+      files.Write(ToPicture(v.Picture), options.VtkPicture);
+      files.Commit();
+    }
     j["vtk_reference_median_ms"] = vtkMedian;
     j["vtk_first_ms"] = v.FirstMilliseconds;
     j["pair_over_vtk"] = vtkMedian > 0 ? Median(frameMs) / vtkMedian : 0.0;

@@ -21,6 +21,7 @@ struct BenchOptions
   std::string AccuracySize = "128x128";
   unsigned int AccuracyRepeats = 3;
   bool Vtk = false;
+  std::string VtkPicture;
   double TruthMinimumStep = 1.0 / 128.0;
 };
 

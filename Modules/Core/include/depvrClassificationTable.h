@@ -48,6 +48,7 @@ public:
     entries = std::max(entries, 2u);
     m_Entries.resize(entries);
     m_Alpha.resize(entries);
+    m_Unshaded.resize(4 * entries);
     m_Scale = (entries - 1) / (m_Upper - m_Lower);
     m_Last = static_cast<float>(entries - 1);
     m_AnyOpaque = false;
@@ -69,6 +70,10 @@ public:
       e.Exponent = static_cast<float>(c.Exponent);
       e.Padding = 0.0f;
       m_Alpha[i] = e.AlphaStep;
+      m_Unshaded[4 * i + 0] = e.AlphaStep;
+      m_Unshaded[4 * i + 1] = e.Color[0];
+      m_Unshaded[4 * i + 2] = e.Color[1];
+      m_Unshaded[4 * i + 3] = e.Color[2];
       m_AnyOpaque = m_AnyOpaque || a > 0.0;
     }
   }
@@ -110,6 +115,22 @@ public:
     return m_Alpha[i] + f * (m_Alpha[i + 1] - m_Alpha[i]);
   }
 
+  /** Interpolated step opacity and unshaded colour in one lookup of 8 adjacent floats: the
+   * inner loop of unshaded volumes (the dependent) needs nothing else. */
+  void
+  UnshadedAt(float position, float out[4]) const
+  {
+    unsigned int i = static_cast<unsigned int>(position);
+    const unsigned int last = static_cast<unsigned int>(m_Alpha.size() - 2);
+    i = i > last ? last : i;
+    const float f = position - static_cast<float>(i);
+    const float * a = &m_Unshaded[4 * i];
+    for (int k = 0; k < 4; ++k)
+    {
+      out[k] = a[k] + f * (a[k + 4] - a[k]);
+    }
+  }
+
   /** Interpolated entry (all fields) at index + fraction. */
   void
   EntryAt(unsigned int index, float fraction, Entry & out) const
@@ -148,6 +169,7 @@ public:
 private:
   std::vector<Entry> m_Entries;
   std::vector<float> m_Alpha;
+  std::vector<float> m_Unshaded; // alpha step, r, g, b per entry
   double m_Lower{ 0.0 };
   double m_Upper{ 1.0 };
   double m_Scale{ 1.0 };

@@ -12,7 +12,7 @@ void
 FiniteRange(const VolumeType * image, double & minimum, double & maximum);
 
 /** Percentiles (q in [0,100]) of the finite non-zero voxels, from a deterministic subsample of
- * at most 2^20 voxels: the robust statistics behind the default transfer functions (zero is
+ * at most 2^18 voxels: the robust statistics behind the default transfer functions (zero is
  * the background of brain-extracted MRI, PET and the phantoms). Falls back to all finite voxels
  * when none is non-zero; returns zeros for a volume without finite voxels. */
 std::vector<double>

@@ -35,7 +35,7 @@ NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q)
 {
   const float * d = image->GetBufferPointer();
   const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
-  const std::size_t stride = std::max<std::size_t>(1, n >> 20);
+  const std::size_t stride = std::max<std::size_t>(1, n >> 18);
   std::vector<float> values;
   std::vector<float> all;
   for (std::size_t i = 0; i < n; i += stride)
@@ -59,14 +59,20 @@ NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q)
     out.assign(q.size(), 0.0);
     return out;
   }
-  std::sort(values.begin(), values.end());
+  // Selection instead of a full sort: each percentile needs two order statistics.
+  auto order = [&values](std::size_t i) {
+    std::nth_element(values.begin(), values.begin() + static_cast<long>(i), values.end());
+    return values[i];
+  };
   for (double p : q)
   {
     const double position = std::clamp(p, 0.0, 100.0) / 100.0 * static_cast<double>(values.size() - 1);
     const std::size_t i = static_cast<std::size_t>(position);
     const std::size_t j = std::min(i + 1, values.size() - 1);
     const double f = position - static_cast<double>(i);
-    out.push_back(values[i] + f * (values[j] - values[i]));
+    const double vi = order(i);
+    const double vj = j == i ? vi : order(j);
+    out.push_back(vi + f * (vj - vi));
   }
   return out;
 }

@@ -40,7 +40,11 @@ public:
   bool
   IsEmpty(const Cell & c) const
   {
-    return m_Empty[(c.I[0] / kBlock) + m_Blocks[0] * ((c.I[1] / kBlock) + m_Blocks[1] * (c.I[2] / kBlock))] != 0;
+    // Cell indices are never negative: shifts, not signed divisions.
+    const unsigned long bx = static_cast<unsigned long>(c.I[0]) / kBlock;
+    const unsigned long by = static_cast<unsigned long>(c.I[1]) / kBlock;
+    const unsigned long bz = static_cast<unsigned long>(c.I[2]) / kBlock;
+    return m_Empty[bx + m_BlocksU[0] * (by + m_BlocksU[1] * bz)] != 0;
   }
 
   /** Ray parameter where the ray r leaves the block containing cell c. */
@@ -70,6 +74,7 @@ public:
 
 private:
   long m_Blocks[3]{ 0, 0, 0 };
+  unsigned long m_BlocksU[3]{ 0, 0, 0 };
   std::vector<float> m_Min;
   std::vector<float> m_Max;
   std::vector<uint8_t> m_HasNaN;

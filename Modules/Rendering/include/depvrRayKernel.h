@@ -17,6 +17,19 @@ struct VolumeView
   const float * Data{ nullptr };
   long Size[3]{ 0, 0, 0 };
   long Stride[3]{ 0, 0, 0 };
+  long Hi[3]{ 0, 0, 0 };   // last cell index per axis: Size - 2, or 0 on axes of one voxel
+  long Next[3]{ 0, 0, 0 }; // offset to the next voxel per axis: Stride, or 0 on axes of one voxel
+
+  /** Fills Hi and Next from Size and Stride. */
+  void
+  Finish()
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      Hi[a] = Size[a] > 1 ? Size[a] - 2 : 0;
+      Next[a] = Size[a] > 1 ? Stride[a] : 0;
+    }
+  }
   double M[3][3]{ { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
   double O[3]{ 0, 0, 0 };
 };
@@ -33,21 +46,20 @@ struct Cell
 /** Index-space tolerance for rays that lie on a face of the domain. */
 constexpr double kFaceTolerance = 1e-9;
 
+/** The cell of a continuous index. Positions lie inside the domain up to kFaceTolerance, so
+ * the weight x - i stays in [0, 1] up to that tolerance and needs no clamp. */
 inline void
 LocateCell(const VolumeView & v, const double idx[3], Cell & c)
 {
   long base = 0;
   for (int a = 0; a < 3; ++a)
   {
-    const long n = v.Size[a];
-    const long hi = n > 1 ? n - 2 : 0;
-    double x = idx[a];
+    const double x = idx[a];
     long i = static_cast<long>(x); // x >= -tolerance, so truncation is floor or 0
-    i = i < 0 ? 0 : (i > hi ? hi : i);
-    double f = x - static_cast<double>(i);
-    f = f < 0.0 ? 0.0 : (f > 1.0 ? 1.0 : f);
-    c.F[a] = n > 1 ? static_cast<float>(f) : 0.0f;
-    c.D[a] = n > 1 ? v.Stride[a] : 0;
+    i = i < 0 ? 0 : i;
+    i = i > v.Hi[a] ? v.Hi[a] : i;
+    c.F[a] = static_cast<float>(x - static_cast<double>(i));
+    c.D[a] = v.Next[a];
     c.I[a] = i;
     base += i * v.Stride[a];
   }

@@ -10,6 +10,8 @@
 
 namespace depvr
 {
+#define DEPVR_INLINE inline __attribute__((always_inline))
+
 namespace
 {
 using namespace detail;
@@ -30,6 +32,26 @@ struct RenderContext
   bool HasDependent{ false };
 };
 
+/** Sample k of a ray at index position idx(t0 + k d) = (A + t0 B) + k (d B): still computed from
+ * k (DESIGN.md: never by repeated addition), with the per-ray terms folded. */
+struct SampleRay
+{
+  double Origin[3];
+  double Delta[3];
+};
+
+inline SampleRay
+MakeSampleRay(const IndexRay & r, const SampleRange & s)
+{
+  SampleRay q;
+  for (int a = 0; a < 3; ++a)
+  {
+    q.Origin[a] = r.A[a] + s.T0 * r.B[a];
+    q.Delta[a] = s.Step * r.B[a];
+  }
+  return q;
+}
+
 /** One pixel's ray in both volumes. */
 struct PixelRay
 {
@@ -37,6 +59,8 @@ struct PixelRay
   IndexRay Reference;
   IndexRay Dependent;
   SampleRange Samples;
+  SampleRay ReferenceSamples;
+  SampleRay DependentSamples;
   long DependentFirst{ 0 }; // samples of the dependent domain: [DependentFirst, DependentLast]
   long DependentLast{ -1 };
   bool Hit{ false };
@@ -58,9 +82,11 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
   }
   r.Hit = true;
   r.Samples = MakeSampleRange(t0, t1, c.Step);
+  r.ReferenceSamples = MakeSampleRay(r.Reference, r.Samples);
   if (c.HasDependent)
   {
     r.Dependent = ToIndexRay(c.Dependent, r.Origin, c.Direction);
+    r.DependentSamples = MakeSampleRay(r.Dependent, r.Samples);
     double d0, d1;
     if (ClipToDomain(c.Dependent, r.Dependent, d0, d1))
     {
@@ -73,25 +99,18 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
   return r;
 }
 
-inline void
-SamplePosition(const IndexRay & ray, double t, double idx[3])
+DEPVR_INLINE void
+LocateSample(const VolumeView & v, const SampleRay & ray, long k, Cell & cell)
 {
-  idx[0] = ray.A[0] + t * ray.B[0];
-  idx[1] = ray.A[1] + t * ray.B[1];
-  idx[2] = ray.A[2] + t * ray.B[2];
-}
-
-inline void
-LocateSample(const VolumeView & v, const IndexRay & ray, const SampleRange & s, long k, Cell & cell)
-{
-  double idx[3];
-  SamplePosition(ray, s.T0 + static_cast<double>(k) * s.Step, idx);
+  const double kd = static_cast<double>(k);
+  const double idx[3] = { ray.Origin[0] + kd * ray.Delta[0], ray.Origin[1] + kd * ray.Delta[1],
+                          ray.Origin[2] + kd * ray.Delta[2] };
   LocateCell(v, idx, cell);
 }
 
 /** Composites reference sample k (in cell); returns true when the ray has become opaque. */
 template <bool Color, bool Shade>
-inline bool
+DEPVR_INLINE bool
 ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, Accumulator & acc)
 {
   const SampleRange & s = r.Samples;
@@ -125,20 +144,25 @@ ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell 
 }
 
 /** Composites dependent sample k (in cell); returns true when the dependent ray is opaque. */
-inline bool
+DEPVR_INLINE bool
 DependentSample(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, Accumulator & acc)
 {
   const SampleRange & s = r.Samples;
   const float value = Trilinear(c.Dependent.Data, cell);
-  unsigned int ti;
-  float tf;
-  const bool interior = k != 0 && k != s.Last;
-  const float alpha = SampleAlpha(*c.DependentTable, value, interior, s.Weight(k), ti, tf);
+  const ClassificationTable & table = *c.DependentTable;
+  const float position = table.Position(value);
+  float e[4];
+  table.UnshadedAt(position, e);
+  float alpha = e[0];
+  if (k == 0 || k == s.Last)
+  {
+    unsigned int ti;
+    float tf;
+    alpha = SampleAlpha(table, value, false, s.Weight(k), ti, tf);
+  }
   if (alpha > 0.0f)
   {
-    ClassificationTable::Entry e;
-    c.DependentTable->EntryAt(ti, tf, e);
-    acc.Add(alpha, e.Color[0], e.Color[1], e.Color[2]);
+    acc.Add(alpha, e[1], e[2], e[3]);
   }
   return acc.A >= c.Threshold;
 }
@@ -154,7 +178,7 @@ TraceReference(const RenderContext & c, const PixelRay & r, Accumulator & acc, u
   Cell cell;
   for (long k = 0; k <= s.Last;)
   {
-    LocateSample(c.Reference, r.Reference, s, k, cell);
+    LocateSample(c.Reference, r.ReferenceSamples, k, cell);
     if (grid && grid->IsEmpty(cell))
     {
       k = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.Step, k);
@@ -180,7 +204,7 @@ TraceDependent(const RenderContext & c, const PixelRay & r, long first, long las
   Cell cell;
   for (long k = first; k <= last;)
   {
-    LocateSample(c.Dependent, r.Dependent, s, k, cell);
+    LocateSample(c.Dependent, r.DependentSamples, k, cell);
     if (grid && grid->IsEmpty(cell))
     {
       k = NextSampleAfterBlock(*grid, r.Dependent, cell, s.T0, s.Step, k);
@@ -196,7 +220,8 @@ TraceDependent(const RenderContext & c, const PixelRay & r, long first, long las
 }
 
 /** Both volumes on one traversal (thesis 5.1.1.2): returns the termination sample, or -1.
- * Leaps only where both volumes are empty (or the dependent is outside its domain or done). */
+ * Each volume remembers until which sample it stays in an empty block (the ray is straight and
+ * blocks are convex), so neither is located there again; the ray leaps where both are empty. */
 template <bool Color, bool Shade>
 inline long
 TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumulator & dep, uint64_t & refSamples,
@@ -206,29 +231,45 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
   const EmptySpaceGrid * refGrid = c.ReferenceGrid;
   const EmptySpaceGrid * depGrid = c.DependentGrid;
   bool dependentDone = false;
+  long refEmptyUntil = 0; // samples before this index are in an empty reference block
+  long depEmptyUntil = 0;
   Cell refCell{}, depCell{};
   for (long k = 0; k <= s.Last;)
   {
-    LocateSample(c.Reference, r.Reference, s, k, refCell);
     const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
-    if (dependentActive)
+    bool refEmpty = k < refEmptyUntil;
+    if (!refEmpty)
     {
-      LocateSample(c.Dependent, r.Dependent, s, k, depCell);
+      LocateSample(c.Reference, r.ReferenceSamples, k, refCell);
+      if (refGrid && refGrid->IsEmpty(refCell))
+      {
+        refEmpty = true;
+        refEmptyUntil = NextSampleAfterBlock(*refGrid, r.Reference, refCell, s.T0, s.Step, k);
+      }
     }
-    const bool refEmpty = refGrid && refGrid->IsEmpty(refCell);
-    const bool depEmpty = !dependentActive || (depGrid && depGrid->IsEmpty(depCell));
-    if (refEmpty && depEmpty && refGrid && (depGrid || !dependentActive))
+    bool depEmpty = !dependentActive || k < depEmptyUntil;
+    if (!depEmpty)
     {
-      long next = NextSampleAfterBlock(*refGrid, r.Reference, refCell, s.T0, s.Step, k);
+      LocateSample(c.Dependent, r.DependentSamples, k, depCell);
+      if (depGrid && depGrid->IsEmpty(depCell))
+      {
+        depEmpty = true;
+        depEmptyUntil = NextSampleAfterBlock(*depGrid, r.Dependent, depCell, s.T0, s.Step, k);
+      }
+    }
+    if (refEmpty && depEmpty)
+    {
+      // Leap to where either volume may have something again.
+      long next = refEmptyUntil;
       if (dependentActive)
       {
-        next = std::min(next, NextSampleAfterBlock(*depGrid, r.Dependent, depCell, s.T0, s.Step, k));
+        next = std::min(next, depEmptyUntil);
       }
       else if (!dependentDone && k < r.DependentFirst)
       {
-        next = std::min(next, r.DependentFirst); // the dependent starts there
+        next = std::min(next, r.DependentFirst);
       }
-      k = next;
+      k = std::max(next, k + 1);
       continue;
     }
     if (!refEmpty)
@@ -239,7 +280,7 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
         return k;
       }
     }
-    if (dependentActive && !depEmpty)
+    if (!depEmpty)
     {
       ++depSamples;
       dependentDone = DependentSample(c, r, k, depCell, dep);
@@ -299,6 +340,7 @@ MakeView(const VolumeType * image)
   view.Stride[0] = 1;
   view.Stride[1] = view.Size[0];
   view.Stride[2] = view.Size[0] * view.Size[1];
+  view.Finish();
   itk::Matrix<double, 3, 3> identity;
   identity.SetIdentity();
   FillMatrix(view, image, identity, itk::Vector<double, 3>(0.0));
@@ -656,8 +698,9 @@ DependentRenderingImageFilter::GenerateData()
   {
     detail::EmptySpaceGrid & grid = UpdateGrid(m_ReferenceGrid, reference);
     grid.Classify(referenceTable);
-    c.ReferenceGrid = &grid;
     m_ReferenceEmptyFraction = grid.EmptyFraction();
+    // A grid without an empty block only costs lookups.
+    c.ReferenceGrid = m_ReferenceEmptyFraction > 0.0 ? &grid : nullptr;
   }
   if (dependent)
   {
@@ -673,8 +716,8 @@ DependentRenderingImageFilter::GenerateData()
     {
       detail::EmptySpaceGrid & grid = UpdateGrid(m_DependentGrid, dependent);
       grid.Classify(dependentTable);
-      c.DependentGrid = &grid;
       m_DependentEmptyFraction = grid.EmptyFraction();
+      c.DependentGrid = m_DependentEmptyFraction > 0.0 ? &grid : nullptr;
     }
   }
   m_PrecomputeMilliseconds = Milliseconds(start);

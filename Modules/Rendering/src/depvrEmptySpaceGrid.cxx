@@ -15,46 +15,47 @@ EmptySpaceGrid::Build(const VolumeView & v)
   {
     const long cells = std::max<long>(1, v.Size[a] - 1);
     m_Blocks[a] = (cells + kBlock - 1) / kBlock;
+    m_BlocksU[a] = static_cast<unsigned long>(m_Blocks[a]);
   }
   const std::size_t count = static_cast<std::size_t>(m_Blocks[0] * m_Blocks[1] * m_Blocks[2]);
   m_Min.assign(count, std::numeric_limits<float>::infinity());
   m_Max.assign(count, -std::numeric_limits<float>::infinity());
   m_HasNaN.assign(count, 0);
   m_Empty.assign(count, 0);
-  // Each voxel belongs to the blocks of every cell it is a corner of: along an axis, voxel i is
-  // a corner of cells i - 1 and i, which may lie in two blocks.
-  for (long z = 0; z < v.Size[2]; ++z)
-  {
-    const long bz0 = std::min(std::max<long>(z - 1, 0) / kBlock, m_Blocks[2] - 1);
-    const long bz1 = std::min(z / kBlock, m_Blocks[2] - 1);
-    for (long y = 0; y < v.Size[1]; ++y)
-    {
-      const long by0 = std::min(std::max<long>(y - 1, 0) / kBlock, m_Blocks[1] - 1);
-      const long by1 = std::min(y / kBlock, m_Blocks[1] - 1);
-      const float * row = v.Data + y * v.Stride[1] + z * v.Stride[2];
-      for (long x = 0; x < v.Size[0]; ++x)
+  // A block of cells [b * kBlock, (b + 1) * kBlock) reads voxels b * kBlock .. (b + 1) * kBlock
+  // (the far corners of its last cells), clamped to the volume: blocks share their faces.
+  auto range = [&](int a, long b, long & lo, long & hi) {
+    lo = b * kBlock;
+    hi = std::min((b + 1) * kBlock, v.Size[a] - 1);
+  };
+  for (long bz = 0; bz < m_Blocks[2]; ++bz)
+    for (long by = 0; by < m_Blocks[1]; ++by)
+      for (long bx = 0; bx < m_Blocks[0]; ++bx)
       {
-        const long bx0 = std::min(std::max<long>(x - 1, 0) / kBlock, m_Blocks[0] - 1);
-        const long bx1 = std::min(x / kBlock, m_Blocks[0] - 1);
-        const float value = row[x];
-        for (long bz = bz0; bz <= bz1; ++bz)
-          for (long by = by0; by <= by1; ++by)
-            for (long bx = bx0; bx <= bx1; ++bx)
+        long x0, x1, y0, y1, z0, z1;
+        range(0, bx, x0, x1);
+        range(1, by, y0, y1);
+        range(2, bz, z0, z1);
+        float lo = std::numeric_limits<float>::infinity();
+        float hi = -lo;
+        bool nan = false;
+        for (long z = z0; z <= z1; ++z)
+          for (long y = y0; y <= y1; ++y)
+          {
+            const float * row = v.Data + y * v.Stride[1] + z * v.Stride[2];
+            for (long x = x0; x <= x1; ++x)
             {
-              const std::size_t b = static_cast<std::size_t>(bx + m_Blocks[0] * (by + m_Blocks[1] * bz));
-              if (std::isnan(value))
-              {
-                m_HasNaN[b] = 1;
-              }
-              else
-              {
-                m_Min[b] = std::min(m_Min[b], value);
-                m_Max[b] = std::max(m_Max[b], value);
-              }
+              const float value = row[x];
+              nan = nan || value != value;
+              lo = value < lo ? value : lo;
+              hi = value > hi ? value : hi;
             }
+          }
+        const std::size_t b = static_cast<std::size_t>(bx + m_Blocks[0] * (by + m_Blocks[1] * bz));
+        m_Min[b] = lo;
+        m_Max[b] = hi;
+        m_HasNaN[b] = nan ? 1 : 0;
       }
-    }
-  }
 }
 
 void
