@@ -38,3 +38,10 @@ depvr_add_gtest(depvrCommandLineGTest
 # The executable itself, as a user runs it: exit statuses and the error line.
 add_test(NAME depvr.cli.NoArgumentsIsUsageError
   COMMAND ${CMAKE_COMMAND} -DDEPVR=$<TARGET_FILE:depvr> -P ${PROJECT_SOURCE_DIR}/Testing/depvrExitStatus.cmake)
+
+# Micro-benchmarks (not tests): build/bin/depvrKernelBenchmark.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(depvrKernelBenchmark ${PROJECT_SOURCE_DIR}/Testing/benchmarks/depvrKernelBenchmark.cxx)
+  target_link_libraries(depvrKernelBenchmark PRIVATE depvrRendering benchmark::benchmark)
+endif()
