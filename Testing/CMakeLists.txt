@@ -45,3 +45,7 @@ if(benchmark_FOUND)
   add_executable(depvrKernelBenchmark ${PROJECT_SOURCE_DIR}/Testing/benchmarks/depvrKernelBenchmark.cxx)
   target_link_libraries(depvrKernelBenchmark PRIVATE depvrRendering benchmark::benchmark)
 endif()
+
+add_test(NAME depvr.bench.VTKRunsSideBySideUnderXvfb
+  COMMAND ${CMAKE_COMMAND} -DDEPVR=$<TARGET_FILE:depvr> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+          -P ${PROJECT_SOURCE_DIR}/Testing/depvrBenchVTK.cmake)
