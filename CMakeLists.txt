@@ -26,6 +26,18 @@ find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKIOTransformBase
   ITKIOTransformInsightLegacy
   ITKImageGrid
+  ITKIOGDCM
+  ITKGDCM
+  ITKRegistrationMethodsv4
+  ITKOptimizersv4
+  ITKMetricsv4
+  ITKSmoothing
+  ITKImageGradient
+  ITKImageIntensity
+  ITKImageFunction
+  ITKImageStatistics
+  ITKStatistics
+  ITKTransformFactory
   )
 include(${ITK_USE_FILE})
 find_package(CLI11 REQUIRED)

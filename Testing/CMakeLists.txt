@@ -29,6 +29,7 @@ depvr_add_gtest(depvrPhantomGTest
 
 depvr_add_gtest(depvrIOGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrVolumeIOGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrVolumeReaderGTest.cxx
   LIBRARIES depvrIO)
 
 depvr_add_gtest(depvrCommandLineGTest

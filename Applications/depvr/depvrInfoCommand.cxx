@@ -38,14 +38,20 @@ int
 RunInfo(const std::vector<std::string> & args)
 {
   std::string path;
+  ReadOptions read;
+  std::string memory = "8G";
   CLI::App app("Print a volume's geometry and value range as JSON on stdout.", "depvr info");
-  app.add_option("file", path, "volume (NIfTI, NRRD, MetaImage)")->required();
+  app.add_option("file", path, "volume (NIfTI, NRRD, MetaImage) or a directory holding a DICOM series")->required();
+  app.add_option("--frame", read.Frame, "frame of a 4D image whose value range is reported")->capture_default_str();
+  app.add_option("--series", read.Series, "DICOM series of a directory with several (the error lists them)");
+  app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();
   if (!ParseArguments(app, args))
   {
     return kExitSuccess;
   }
-  const VolumeHeader h = ReadVolumeHeader(path);
-  const VolumeType::Pointer image = ReadVolume(path);
+  read.MemoryLimitBytes = ParseMemorySize(memory, "--memory-limit");
+  const VolumeHeader h = ReadVolumeHeader(path, read);
+  const VolumeType::Pointer image = ReadVolume(path, read);
   double lo, hi;
   FiniteRange(image, lo, hi);
   nlohmann::json j;
@@ -57,7 +63,14 @@ RunInfo(const std::vector<std::string> & args)
   j["direction"] = h.Direction;
   j["pixel_type"] = h.PixelType;
   j["components"] = h.Components;
-  j["frames"] = h.Dimensions == 4 ? h.Size[3] : 1;
+  j["frames"] = h.Frames;
+  j["frame"] = read.Frame;
+  j["format"] = h.Format;
+  if (h.Format == "DICOM")
+  {
+    j["series_uid"] = h.SeriesUID;
+    j["dicom_files"] = h.DicomFiles;
+  }
   if (h.Dimensions >= 3)
   {
     j["orientation"] = OrientationCode(h.Direction);

@@ -25,17 +25,48 @@ struct VolumeHeader
   std::vector<double> Spacing;
   std::vector<double> Origin;
   std::vector<std::vector<double>> Direction; // rows
+  std::string Format;         // "NIfTI", "NRRD", "MetaImage", "DICOM", ... (the ImageIO used)
+  uint64_t Frames{ 1 };       // the 4th dimension's size (1 for 2D and 3D images)
+  std::string SeriesUID;      // DICOM: the series read
+  unsigned int DicomFiles{ 0 }; // DICOM: number of slice files of that series
 };
 
-/** Reads and checks the header: a readable file of a known format, 2 to 4 dimensions, positive
- * finite spacing, non-singular direction. Throws UserError("<path>", why). */
+/** How a volume is read: which frame of a 4D file, which DICOM series of a directory, and the
+ * memory ceiling checked before allocation. */
+struct ReadOptions
+{
+  uint64_t Frame{ 0 };
+  std::string Series; // empty: the directory must hold exactly one series
+  uint64_t MemoryLimitBytes{ kDefaultMemoryLimitBytes };
+};
+
+/** "8G", "512M", "100k" (powers of 1024) or a plain number of bytes; throws UserError(option). */
+uint64_t
+ParseMemorySize(const std::string & text, const std::string & option);
+
+/** The DICOM series found in a directory (GDCM series discovery), as identifiers that
+ * ReadOptions::Series accepts. */
+std::vector<std::string>
+ListDicomSeries(const std::string & directory);
+
+/** Reads and checks the header: a readable file of a known format (or a directory holding a
+ * DICOM series), 2 to 4 dimensions, no empty axis, positive finite spacing, finite origin, a
+ * non-singular orthonormal direction, and (uncompressed NIfTI) voxel data as long as the header
+ * claims. Throws UserError("<path>", why). */
 VolumeHeader
-ReadVolumeHeader(const std::string & path);
+ReadVolumeHeader(const std::string & path, const ReadOptions & options = ReadOptions());
 
 /** Reads a 3D volume as float (frame 0 of a 4D file), with the header checks, refusing files
  * above memoryLimitBytes before allocation. Throws UserError. */
 VolumeType::Pointer
 ReadVolume(const std::string & path, uint64_t memoryLimitBytes = kDefaultMemoryLimitBytes);
+
+/** The one reader of every subcommand: NIfTI-1/2 (.nii, .nii.gz, .hdr/.img), NRRD, MetaImage,
+ * or a DICOM series given as a directory; always float with the file's scaling applied
+ * (NIfTI scl_slope/scl_inter, DICOM rescale slope/intercept); options.Frame of a 4D file.
+ * Throws UserError for anything wrong with the input. */
+VolumeType::Pointer
+ReadVolume(const std::string & path, const ReadOptions & options);
 
 using AffineTransformType = itk::MatrixOffsetTransformBase<double, 3, 3>;
 /** Reads an ITK transform file holding one linear transform (rigid, similarity or affine;

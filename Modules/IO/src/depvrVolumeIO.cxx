@@ -1,6 +1,10 @@
 #include "depvrVolumeIO.h"
 
+#include "itkExtractImageFilter.h"
+#include "itkGDCMImageIO.h"
+#include "itkGDCMSeriesFileNames.h"
 #include "itkImageFileReader.h"
+#include "itkImageSeriesReader.h"
 #include "itkImageFileWriter.h"
 #include "itkImageIOFactory.h"
 #include "itkTransformFactoryBase.h"
@@ -11,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <sstream>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -94,43 +99,205 @@ BaseName(const std::string & path)
 }
 } // namespace
 
-VolumeHeader
-ReadVolumeHeader(const std::string & path)
+namespace
 {
-  CheckReadableFile(path);
-  itk::ImageIOBase::Pointer io =
-    itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
-  if (!io)
+bool
+IsDirectory(const std::string & path)
+{
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+/** DICOM series in a directory: identifiers and their files. */
+itk::GDCMSeriesFileNames::Pointer
+DiscoverSeries(const std::string & directory)
+{
+  if (::access(directory.c_str(), R_OK | X_OK) != 0)
   {
-    throw UserError(path, "not an image format depvr reads (NIfTI, NRRD, MetaImage)");
+    throw UserError(directory, std::strerror(errno));
   }
-  io->SetFileName(path);
+  auto names = itk::GDCMSeriesFileNames::New();
+  // Series details split one SeriesInstanceUID into groups of equal orientation and size, so
+  // that a series is always one regular volume.
+  names->SetUseSeriesDetails(true);
+  names->SetGlobalWarningDisplay(false);
   try
   {
-    io->ReadImageInformation();
+    names->SetDirectory(directory);
   }
   catch (const itk::ExceptionObject & e)
   {
-    throw UserError(path, Describe(e));
+    throw UserError(directory, Describe(e));
   }
-  VolumeHeader h;
-  h.Path = path;
-  h.Dimensions = io->GetNumberOfDimensions();
-  h.Components = io->GetNumberOfComponents();
-  h.PixelType = itk::ImageIOBase::GetComponentTypeAsString(io->GetComponentType());
-  if (h.Dimensions < 2 || h.Dimensions > 4)
+  return names;
+}
+
+std::string
+JoinList(const std::vector<std::string> & items)
+{
+  std::string all;
+  for (const auto & i : items)
   {
-    throw UserError(path, "has " + std::to_string(h.Dimensions) + " dimensions, expected 3 (or 2, or 4)");
+    all += (all.empty() ? "" : ", ") + i;
   }
+  return all;
+}
+
+/** The series of a directory that options.Series names (exactly, or as the SeriesInstanceUID
+ * before GDCM's detail suffix), or the only one. */
+std::string
+ChooseSeries(const std::string & directory, const itk::GDCMSeriesFileNames::Pointer & names,
+             const std::string & wanted)
+{
+  const std::vector<std::string> uids = names->GetSeriesUIDs();
+  if (uids.empty())
+  {
+    throw UserError(directory, "is a directory without a DICOM series (give a file, or a directory of DICOM slices)");
+  }
+  if (wanted.empty())
+  {
+    if (uids.size() > 1)
+    {
+      throw UserError(directory, "holds " + std::to_string(uids.size()) +
+                                   " DICOM series, choose one with --series (or --reference-series/"
+                                   "--dependent-series): " +
+                                   JoinList(uids));
+    }
+    return uids.front();
+  }
+  std::vector<std::string> matches;
+  for (const auto & u : uids)
+  {
+    if (u == wanted)
+    {
+      return u;
+    }
+    if (u.compare(0, wanted.size() + 1, wanted + ".") == 0)
+    {
+      matches.push_back(u);
+    }
+  }
+  if (matches.size() == 1)
+  {
+    return matches.front();
+  }
+  throw UserError(directory, "no single DICOM series '" + wanted + "' (series found: " + JoinList(uids) + ")");
+}
+
+/** Reads the NIfTI header fields needed to know how many bytes of voxels must follow. Returns
+ * false when the file is not an uncompressed single-file NIfTI we can check. */
+bool
+NiftiExpectedBytes(const std::string & path, uint64_t & expected, bool & pair)
+{
+  const std::string p = Lower(path);
+  pair = EndsWith(p, ".hdr");
+  if (!EndsWith(p, ".nii") && !pair)
+  {
+    return false;
+  }
+  std::ifstream f(path, std::ios::binary);
+  unsigned char h[544] = {};
+  f.read(reinterpret_cast<char *>(h), sizeof(h));
+  const auto got = static_cast<std::size_t>(f.gcount());
+  auto i32 = [&](std::size_t o, bool swap) {
+    uint32_t v;
+    std::memcpy(&v, h + o, 4);
+    return swap ? __builtin_bswap32(v) : v;
+  };
+  auto i16 = [&](std::size_t o, bool swap) {
+    uint16_t v;
+    std::memcpy(&v, h + o, 2);
+    return static_cast<int16_t>(swap ? __builtin_bswap16(v) : v);
+  };
+  auto i64 = [&](std::size_t o, bool swap) {
+    uint64_t v;
+    std::memcpy(&v, h + o, 8);
+    return static_cast<int64_t>(swap ? __builtin_bswap64(v) : v);
+  };
+  if (got < 348)
+  {
+    return false;
+  }
+  for (bool swap : { false, true })
+  {
+    const uint32_t sizeofHdr = i32(0, swap);
+    if (sizeofHdr == 348)
+    {
+      const int16_t ndim = i16(40, swap);
+      const int16_t bitpix = i16(72, swap);
+      if (ndim < 1 || ndim > 7 || bitpix <= 0)
+      {
+        return false;
+      }
+      uint64_t voxels = 1;
+      for (int d = 1; d <= ndim; ++d)
+      {
+        const int16_t n = i16(40 + 2 * d, swap);
+        voxels *= static_cast<uint64_t>(std::max<int16_t>(n, 1));
+      }
+      uint32_t offBits = i32(108, swap);
+      float offset;
+      std::memcpy(&offset, &offBits, 4);
+      expected = (pair ? 0 : static_cast<uint64_t>(std::max(0.0f, offset))) + voxels * (bitpix / 8);
+      return true;
+    }
+    if (sizeofHdr == 540 && got >= 540)
+    {
+      const int64_t ndim = i64(16, swap);
+      const int16_t bitpix = i16(14, swap);
+      if (ndim < 1 || ndim > 7 || bitpix <= 0)
+      {
+        return false;
+      }
+      uint64_t voxels = 1;
+      for (int d = 1; d <= ndim; ++d)
+      {
+        voxels *= static_cast<uint64_t>(std::max<int64_t>(i64(16 + 8 * d, swap), 1));
+      }
+      const int64_t offset = i64(168, swap);
+      expected = (pair ? 0 : static_cast<uint64_t>(std::max<int64_t>(0, offset))) + voxels * (bitpix / 8);
+      return true;
+    }
+  }
+  return false;
+}
+
+void
+CheckDataLength(const std::string & path)
+{
+  uint64_t expected = 0;
+  bool pair = false;
+  if (!NiftiExpectedBytes(path, expected, pair))
+  {
+    return; // compressed or other formats: the reader itself reports short data
+  }
+  std::string data = path;
+  if (pair)
+  {
+    data = path.substr(0, path.size() - 4) + (path.compare(path.size() - 4, 4, ".HDR") == 0 ? ".IMG" : ".img");
+  }
+  struct stat st;
+  if (::stat(data.c_str(), &st) != 0)
+  {
+    throw UserError(path, "its data file '" + data + "' is missing");
+  }
+  if (static_cast<uint64_t>(st.st_size) < expected)
+  {
+    std::ostringstream msg;
+    msg << "data is shorter than the header claims (" << st.st_size << " bytes, expected " << expected << ")";
+    throw UserError(path, msg.str());
+  }
+}
+
+void
+CheckGeometry(VolumeHeader & h)
+{
+  const std::string & path = h.Path;
   for (unsigned int d = 0; d < h.Dimensions; ++d)
   {
-    h.Size.push_back(io->GetDimensions(d));
-    h.Spacing.push_back(io->GetSpacing(d));
-    h.Origin.push_back(io->GetOrigin(d));
-    h.Direction.push_back(io->GetDirection(d)); // column d as stored by ITK
-    if (h.Size.back() == 0)
+    if (h.Size[d] == 0)
     {
-      throw UserError(path, "has an empty dimension (size 0 along axis " + std::to_string(d) + ")");
+      throw UserError(path, "is empty (size 0 along axis " + std::to_string(d) + ")");
     }
   }
   for (unsigned int d = 0; d < std::min(3u, h.Dimensions); ++d)
@@ -146,19 +313,19 @@ ReadVolumeHeader(const std::string & path)
       throw UserError(path, "origin is not finite");
     }
   }
-  // ITK's GetDirection(d) is column d; transpose into rows.
-  std::vector<std::vector<double>> rows(h.Dimensions, std::vector<double>(h.Dimensions, 0.0));
-  for (unsigned int c = 0; c < h.Dimensions; ++c)
-  {
-    for (unsigned int r = 0; r < h.Dimensions && r < h.Direction[c].size(); ++r)
-    {
-      rows[r][c] = h.Direction[c][r];
-    }
-  }
-  h.Direction = rows;
   if (h.Dimensions >= 3)
   {
     const auto & m = h.Direction;
+    for (unsigned int r = 0; r < 3; ++r)
+    {
+      for (unsigned int c = 0; c < 3; ++c)
+      {
+        if (!std::isfinite(m[r][c]))
+        {
+          throw UserError(path, "direction matrix is singular or not finite");
+        }
+      }
+    }
     const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
                        m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
                        m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
@@ -166,48 +333,331 @@ ReadVolumeHeader(const std::string & path)
     {
       throw UserError(path, "direction matrix is singular or not finite");
     }
+    // Direction cosines: columns of unit length, mutually orthogonal (a shear or a scale here
+    // would make "spacing" meaningless). The tolerance admits float-precision headers.
+    constexpr double kOrthonormalTolerance = 1e-3;
+    for (unsigned int a = 0; a < 3; ++a)
+    {
+      for (unsigned int b = a; b < 3; ++b)
+      {
+        double dot = 0.0;
+        for (unsigned int r = 0; r < 3; ++r)
+        {
+          dot += m[r][a] * m[r][b];
+        }
+        if (std::abs(dot - (a == b ? 1.0 : 0.0)) > kOrthonormalTolerance)
+        {
+          throw UserError(path, "direction matrix is not orthonormal (its columns must be perpendicular unit vectors)");
+        }
+      }
+    }
   }
+}
+
+/** Voxels of the 3D frame that will be read. */
+uint64_t
+FrameVoxels(const VolumeHeader & h)
+{
+  uint64_t voxels = 1;
+  for (unsigned int d = 0; d < std::min(3u, h.Dimensions); ++d)
+  {
+    if (h.Size[d] > (uint64_t{ 1 } << 40) / voxels)
+    {
+      throw UserError(h.Path, "dimensions are absurdly large");
+    }
+    voxels *= h.Size[d];
+  }
+  return voxels;
+}
+
+void
+CheckMemory(const VolumeHeader & h, uint64_t voxels, uint64_t limit)
+{
+  const uint64_t bytes = voxels * sizeof(float);
+  if (bytes > limit)
+  {
+    std::ostringstream msg;
+    msg << "needs " << (bytes >> 20) << " MiB as float, above the memory limit of " << (limit >> 20)
+        << " MiB (--memory-limit)";
+    throw UserError(h.Path, msg.str());
+  }
+}
+
+VolumeHeader
+ReadDicomHeader(const std::string & directory, const ReadOptions & options, std::vector<std::string> & files)
+{
+  auto names = DiscoverSeries(directory);
+  const std::string uid = ChooseSeries(directory, names, options.Series);
+  files = names->GetFileNames(uid);
+  if (files.empty())
+  {
+    throw UserError(directory, "DICOM series " + uid + " has no files");
+  }
+  auto io = itk::GDCMImageIO::New();
+  auto reader = itk::ImageSeriesReader<VolumeType>::New();
+  reader->SetImageIO(io);
+  reader->SetFileNames(files);
+  try
+  {
+    reader->UpdateOutputInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw UserError(directory, "DICOM series " + uid + ": " + Describe(e));
+  }
+  const VolumeType * out = reader->GetOutput();
+  VolumeHeader h;
+  h.Path = directory;
+  h.Format = "DICOM";
+  h.SeriesUID = uid;
+  h.DicomFiles = static_cast<unsigned int>(files.size());
+  h.Dimensions = 3;
+  h.Components = io->GetNumberOfComponents();
+  h.PixelType = itk::ImageIOBase::GetComponentTypeAsString(io->GetInternalComponentType());
+  const auto size = out->GetLargestPossibleRegion().GetSize();
+  for (unsigned int d = 0; d < 3; ++d)
+  {
+    h.Size.push_back(size[d]);
+    h.Spacing.push_back(out->GetSpacing()[d]);
+    h.Origin.push_back(out->GetOrigin()[d]);
+    std::vector<double> row;
+    for (unsigned int c = 0; c < 3; ++c)
+    {
+      row.push_back(out->GetDirection()(d, c));
+    }
+    h.Direction.push_back(row);
+  }
+  CheckGeometry(h);
+  return h;
+}
+
+std::string
+FormatName(const itk::ImageIOBase * io)
+{
+  std::string n = io->GetNameOfClass();
+  if (n.find("Nifti") != std::string::npos)
+    return "NIfTI";
+  if (n.find("NRRD") != std::string::npos || n.find("Nrrd") != std::string::npos)
+    return "NRRD";
+  if (n.find("Meta") != std::string::npos)
+    return "MetaImage";
+  if (n.find("GDCM") != std::string::npos)
+    return "DICOM";
+  const auto io_ = n.find("ImageIO");
+  return io_ == std::string::npos ? n : n.substr(0, io_);
+}
+
+itk::ImageIOBase::Pointer
+OpenFile(const std::string & path, VolumeHeader & h)
+{
+  CheckReadableFile(path);
+  itk::ImageIOBase::Pointer io =
+    itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  if (!io)
+  {
+    throw UserError(path, "not an image format depvr reads (NIfTI, NRRD, MetaImage, or a DICOM directory)");
+  }
+  io->SetFileName(path);
+  try
+  {
+    io->ReadImageInformation();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw UserError(path, Describe(e));
+  }
+  h.Path = path;
+  h.Format = FormatName(io);
+  h.Dimensions = io->GetNumberOfDimensions();
+  h.Components = io->GetNumberOfComponents();
+  h.PixelType = itk::ImageIOBase::GetComponentTypeAsString(io->GetComponentType());
+  if (h.Dimensions < 2 || h.Dimensions > 4)
+  {
+    throw UserError(path, "has " + std::to_string(h.Dimensions) + " dimensions, expected 3 (or 2, or 4)");
+  }
+  for (unsigned int d = 0; d < h.Dimensions; ++d)
+  {
+    h.Size.push_back(io->GetDimensions(d));
+    h.Spacing.push_back(io->GetSpacing(d));
+    h.Origin.push_back(io->GetOrigin(d));
+  }
+  // ITK's GetDirection(d) is column d; store rows.
+  h.Direction.assign(h.Dimensions, std::vector<double>(h.Dimensions, 0.0));
+  for (unsigned int c = 0; c < h.Dimensions; ++c)
+  {
+    const std::vector<double> column = io->GetDirection(c);
+    for (unsigned int r = 0; r < h.Dimensions && r < column.size(); ++r)
+    {
+      h.Direction[r][c] = column[r];
+    }
+  }
+  h.Frames = h.Dimensions == 4 ? h.Size[3] : 1;
+  CheckGeometry(h);
+  CheckDataLength(path);
+  return io;
+}
+
+void
+CheckFrame(const VolumeHeader & h, uint64_t frame)
+{
+  if (frame >= h.Frames)
+  {
+    throw UserError(h.Path, "frame " + std::to_string(frame) + " is out of range (the image has " +
+                              std::to_string(h.Frames) + (h.Frames == 1 ? " frame" : " frames, 0 to " +
+                                                                                     std::to_string(h.Frames - 1)) +
+                              ")");
+  }
+}
+
+VolumeType::Pointer
+ReadFrameOf4D(const std::string & path, uint64_t frame)
+{
+  using Volume4DType = itk::Image<float, 4>;
+  auto reader = itk::ImageFileReader<Volume4DType>::New();
+  reader->SetFileName(path);
+  reader->UpdateOutputInformation();
+  Volume4DType::RegionType region = reader->GetOutput()->GetLargestPossibleRegion();
+  region.SetIndex(3, region.GetIndex(3) + static_cast<itk::IndexValueType>(frame));
+  region.SetSize(3, 0); // ExtractImageFilter collapses an axis of size 0
+  auto extract = itk::ExtractImageFilter<Volume4DType, VolumeType>::New();
+  extract->SetInput(reader->GetOutput());
+  extract->SetExtractionRegion(region);
+  extract->SetDirectionCollapseToSubmatrix();
+  extract->Update();
+  VolumeType::Pointer image = extract->GetOutput();
+  image->DisconnectPipeline();
+  return image;
+}
+} // namespace
+
+uint64_t
+ParseMemorySize(const std::string & text, const std::string & option)
+{
+  std::size_t used = 0;
+  double value = 0.0;
+  try
+  {
+    value = std::stod(text, &used);
+  }
+  catch (const std::exception &)
+  {
+    used = 0;
+  }
+  std::string unit = Lower(text.substr(used));
+  if (!unit.empty() && unit.back() == 'b')
+  {
+    unit.pop_back();
+  }
+  if (!unit.empty() && unit.back() == 'i')
+  {
+    unit.pop_back();
+  }
+  double factor = 0.0;
+  if (unit.empty())
+    factor = 1.0;
+  else if (unit == "k")
+    factor = 1024.0;
+  else if (unit == "m")
+    factor = 1024.0 * 1024.0;
+  else if (unit == "g")
+    factor = 1024.0 * 1024.0 * 1024.0;
+  else if (unit == "t")
+    factor = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+  const double bytes = value * factor;
+  if (used == 0 || factor == 0.0 || !std::isfinite(bytes) || !(bytes >= 1.0) || bytes > 1.8e19)
+  {
+    throw UserError(option, "'" + text + "' is not a memory size (e.g. 8G, 512M or a number of bytes)");
+  }
+  return static_cast<uint64_t>(bytes);
+}
+
+std::vector<std::string>
+ListDicomSeries(const std::string & directory)
+{
+  return DiscoverSeries(directory)->GetSeriesUIDs();
+}
+
+VolumeHeader
+ReadVolumeHeader(const std::string & path, const ReadOptions & options)
+{
+  if (!path.empty() && IsDirectory(path))
+  {
+    std::vector<std::string> files;
+    return ReadDicomHeader(path, options, files);
+  }
+  VolumeHeader h;
+  OpenFile(path, h);
   return h;
 }
 
 VolumeType::Pointer
 ReadVolume(const std::string & path, uint64_t memoryLimitBytes)
 {
-  const VolumeHeader h = ReadVolumeHeader(path);
+  ReadOptions options;
+  options.MemoryLimitBytes = memoryLimitBytes;
+  return ReadVolume(path, options);
+}
+
+VolumeType::Pointer
+ReadVolume(const std::string & path, const ReadOptions & options)
+{
+  if (!path.empty() && IsDirectory(path))
+  {
+    std::vector<std::string> files;
+    const VolumeHeader h = ReadDicomHeader(path, options, files);
+    if (h.Components != 1)
+    {
+      throw UserError(path, "has " + std::to_string(h.Components) + " components per voxel, expected a scalar image");
+    }
+    CheckFrame(h, options.Frame);
+    CheckMemory(h, FrameVoxels(h), options.MemoryLimitBytes);
+    auto reader = itk::ImageSeriesReader<VolumeType>::New();
+    reader->SetImageIO(itk::GDCMImageIO::New()); // applies rescale slope and intercept
+    reader->SetFileNames(files);
+    try
+    {
+      reader->Update();
+    }
+    catch (const itk::ExceptionObject & e)
+    {
+      throw UserError(path, "DICOM series " + h.SeriesUID + ": " + Describe(e));
+    }
+    VolumeType::Pointer image = reader->GetOutput();
+    image->DisconnectPipeline();
+    return image;
+  }
+
+  VolumeHeader h;
+  itk::ImageIOBase::Pointer io = OpenFile(path, h);
   if (h.Components != 1)
   {
     throw UserError(path, "has " + std::to_string(h.Components) + " components per voxel, expected a scalar image");
   }
-  uint64_t voxels = 1;
-  for (unsigned int d = 0; d < std::min(3u, h.Dimensions); ++d)
+  CheckFrame(h, options.Frame);
+  uint64_t voxels = FrameVoxels(h);
+  if (h.Dimensions == 4 && !io->CanStreamRead())
   {
-    if (h.Size[d] > (uint64_t{ 1 } << 40) / voxels)
-    {
-      throw UserError(path, "dimensions are absurdly large");
-    }
-    voxels *= h.Size[d];
+    voxels *= h.Frames; // the whole file is read before the frame is extracted
   }
-  const uint64_t bytes = voxels * sizeof(float);
-  if (bytes > memoryLimitBytes)
-  {
-    std::ostringstream msg;
-    msg << "needs " << (bytes >> 20) << " MiB as float, above the memory limit of " << (memoryLimitBytes >> 20)
-        << " MiB";
-    throw UserError(path, msg.str());
-  }
-  auto reader = itk::ImageFileReader<VolumeType>::New();
-  reader->SetFileName(path);
+  CheckMemory(h, voxels, options.MemoryLimitBytes);
   try
   {
+    if (h.Dimensions == 4)
+    {
+      return ReadFrameOf4D(path, options.Frame);
+    }
+    // ITK's readers apply the file's scaling (NIfTI scl_slope/scl_inter) when the output is float.
+    auto reader = itk::ImageFileReader<VolumeType>::New();
+    reader->SetFileName(path);
     reader->Update();
+    VolumeType::Pointer image = reader->GetOutput();
+    image->DisconnectPipeline();
+    return image;
   }
   catch (const itk::ExceptionObject & e)
   {
-    throw UserError(path, Describe(e));
+    throw UserError(path, "voxel data cannot be read, the file may be truncated or corrupt (" + Describe(e) + ")");
   }
-  VolumeType::Pointer image = reader->GetOutput();
-  image->DisconnectPipeline();
-  return image;
 }
 
 AffineTransformType::ConstPointer
