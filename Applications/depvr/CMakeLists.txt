@@ -5,10 +5,14 @@ add_library(depvrApp STATIC
   depvrRenderCommand.cxx
   depvrPhantomCommand.cxx
   depvrInfoCommand.cxx
+  depvrRegisterCommand.cxx
+  depvrSimulatePETCommand.cxx
   )
 target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(depvrApp PUBLIC depvrRendering depvrFusion depvrIO depvrPhantom
   CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+target_link_libraries(depvrApp PUBLIC depvrRegistration depvrPreprocessing)
 
 add_executable(depvr depvrMain.cxx)
 target_link_libraries(depvr PRIVATE depvrApp)

@@ -21,6 +21,8 @@ commands:
   render    render a reference and a dependent volume into a fused picture
   phantom   write a built-in test pair (phantom pots: the thesis' pots)
   info      print a volume's geometry and value range as JSON
+  register  rigidly register a moving volume (PET) to a fixed one (MRI): an ITK transform file
+  simulate-pet  build a simulated FDG-PET from an MRI and the AAL atlas, misaligned by a known transform
 
 'depvr <command> --help' lists the options of a command with their defaults.
 )";
@@ -126,7 +128,15 @@ RunMain(const std::vector<std::string> & args)
     {
       return RunInfo(rest);
     }
-    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom or info (see depvr --help)");
+    if (command == "register")
+    {
+      return RunRegister(rest);
+    }
+    if (command == "simulate-pet")
+    {
+      return RunSimulatePET(rest);
+    }
+    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, register or simulate-pet (see depvr --help)");
   }
   catch (const CLI::CallForHelp &)
   {

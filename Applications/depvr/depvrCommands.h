@@ -24,6 +24,10 @@ int
 RunPhantom(const std::vector<std::string> & args);
 int
 RunInfo(const std::vector<std::string> & args);
+int
+RunRegister(const std::vector<std::string> & args);
+int
+RunSimulatePET(const std::vector<std::string> & args);
 
 } // namespace depvr
 

@@ -4,6 +4,7 @@
 #include "depvrError.h"
 #include "depvrImageTypes.h"
 #include "itkMatrixOffsetTransformBase.h"
+#include "itkTransformBase.h"
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -79,6 +80,12 @@ ReadAffineTransform(const std::string & path);
 void
 CheckOutputPath(const std::string & path, const std::string & option, bool allowPicture, bool allowMap);
 
+/** Like CheckOutputPath for an ITK transform file (.tfm or .txt) or a JSON file (.json). */
+void
+CheckTransformOutputPath(const std::string & path, const std::string & option);
+void
+CheckJsonOutputPath(const std::string & path, const std::string & option);
+
 /** True when path ends (case-insensitively) with one of the map extensions. */
 bool
 IsMapPath(const std::string & path);
@@ -108,6 +115,10 @@ public:
   Write(const VolumeType * image, const std::string & path);
   void
   WriteText(const std::string & text, const std::string & path);
+  /** An ITK transform file (fixed point -> moving point), readable by ReadAffineTransform, 3D
+   * Slicer and ANTs. */
+  void
+  WriteTransform(const itk::TransformBaseTemplate<double> * transform, const std::string & path);
 
   /** Renames every temporary to its destination. */
   void

@@ -9,6 +9,7 @@
 #include "itkImageIOFactory.h"
 #include "itkTransformFactoryBase.h"
 #include "itkTransformFileReader.h"
+#include "itkTransformFileWriter.h"
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
@@ -741,6 +742,66 @@ CheckOutputPath(const std::string & path, const std::string & option, bool allow
   if (::access(dir.c_str(), W_OK) != 0)
   {
     throw UserError(option, "directory '" + dir + "' is not writable");
+  }
+}
+
+namespace
+{
+void
+CheckWritable(const std::string & path, const std::string & option)
+{
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+  {
+    throw UserError(option, "'" + path + "' is a directory");
+  }
+  const std::string dir = DirectoryOf(path);
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+  {
+    throw UserError(option, "directory '" + dir + "' does not exist");
+  }
+  if (::access(dir.c_str(), W_OK) != 0)
+  {
+    throw UserError(option, "directory '" + dir + "' is not writable");
+  }
+}
+} // namespace
+
+void
+CheckTransformOutputPath(const std::string & path, const std::string & option)
+{
+  const std::string p = Lower(path);
+  if (path.empty() || !(EndsWith(p, ".tfm") || EndsWith(p, ".txt")))
+  {
+    throw UserError(option, "'" + path + "' has an unsupported extension, expected .tfm or .txt (ITK transform file)");
+  }
+  CheckWritable(path, option);
+}
+
+void
+CheckJsonOutputPath(const std::string & path, const std::string & option)
+{
+  if (path.empty() || !EndsWith(Lower(path), ".json"))
+  {
+    throw UserError(option, "'" + path + "' has an unsupported extension, expected .json");
+  }
+  CheckWritable(path, option);
+}
+
+void
+AtomicOutputs::WriteTransform(const itk::TransformBaseTemplate<double> * transform, const std::string & path)
+{
+  const std::string temporary = this->Reserve(path);
+  auto writer = itk::TransformFileWriterTemplate<double>::New();
+  writer->SetFileName(temporary);
+  writer->SetInput(transform);
+  try
+  {
+    writer->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw UserError(path, "cannot be written (" + Describe(e) + ")");
   }
 }
 

@@ -1,0 +1,222 @@
+// depvr register: rigid Mattes-MI registration of a moving volume (PET) to a fixed one (MRI).
+#include "depvrCLI.h"
+#include "depvrCommands.h"
+#include "depvrResampleVolume.h"
+#include "depvrRigidRegistration.h"
+#include "depvrTargetRegistrationError.h"
+#include "depvrVolumeIO.h"
+#include "itkAffineTransform.h"
+#include "itkMultiThreaderBase.h"
+#include "nlohmann/json.hpp"
+#include <chrono>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+namespace depvr
+{
+namespace
+{
+std::string
+SidecarOf(const std::string & path)
+{
+  const auto slash = path.find_last_of('/');
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+    return path + ".json";
+  return path.substr(0, dot) + ".json";
+}
+
+template <typename T>
+std::vector<T>
+ParseLevels(const std::string & text, const char * option)
+{
+  std::vector<T> out;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ','))
+  {
+    char * end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(v) || v < 0.0)
+      throw UserError(option, "'" + text + "' is not a comma-separated list of non-negative numbers");
+    if (std::is_integral<T>::value && (v < 1.0 || std::floor(v) != v || v > 64.0))
+      throw UserError(option, "'" + text + "': shrink factors are whole numbers from 1 to 64");
+    out.push_back(static_cast<T>(v));
+  }
+  if (out.empty() || text.back() == ',')
+    throw UserError(option, "'" + text + "' is not a comma-separated list of numbers");
+  return out;
+}
+
+nlohmann::json
+MatrixJson(const itk::Matrix<double, 3, 3> & m)
+{
+  nlohmann::json rows = nlohmann::json::array();
+  for (unsigned int r = 0; r < 3; ++r)
+    rows.push_back({ m(r, 0), m(r, 1), m(r, 2) });
+  return rows;
+}
+} // namespace
+
+int
+RunRegister(const std::vector<std::string> & args)
+{
+  std::string fixedPath, movingPath, output, resampled, interpolation = "linear", truePath, json;
+  std::string memory = "8G", shrinkText = "4,2,1", sigmaText = "2,1,0";
+  ReadOptions fixedRead, movingRead;
+  unsigned int bins = RigidRegistration::kHistogramBinsDefault;
+  unsigned int samples = RigidRegistration::kSamplesPerLevelDefault;
+  unsigned int iterations = RigidRegistration::kIterationsDefault;
+  unsigned int threads = 0;
+  int seed = RigidRegistration::kRandomSeedDefault;
+  double learningRate = RigidRegistration::kLearningRateDefault;
+
+  CLI::App app("Rigid registration of a moving volume (PET) to a fixed volume (MRI) by Mattes mutual information.\n"
+               "Writes the fixed point -> moving point transform, i.e. what 'depvr render --transform' reads with\n"
+               "the fixed volume as reference and the moving one as dependent.",
+               "depvr register");
+  app.add_option("--fixed,-f", fixedPath, "fixed volume (the reference, e.g. the MRI), file or DICOM directory")
+    ->required();
+  app.add_option("--moving,-m", movingPath, "moving volume (the dependent, e.g. the PET), file or DICOM directory")
+    ->required();
+  app.add_option("--output,-o", output, "ITK transform file to write (.tfm or .txt); a .json report goes beside it")
+    ->required();
+  app.add_option("--resampled", resampled, "also write the moving volume resampled on the fixed grid (.nii.gz, ...)");
+  app.add_option("--interpolation", interpolation, "linear | bspline | nearest, for --resampled")->capture_default_str();
+  app.add_option("--true-transform", truePath,
+                 "known fixed -> moving transform: report the target registration error over the fixed volume's "
+                 "non-zero voxels");
+  app.add_option("--fixed-frame", fixedRead.Frame, "frame of a 4D fixed image")->capture_default_str();
+  app.add_option("--moving-frame", movingRead.Frame, "frame of a 4D moving image")->capture_default_str();
+  app.add_option("--fixed-series", fixedRead.Series, "DICOM series of the fixed directory");
+  app.add_option("--moving-series", movingRead.Series, "DICOM series of the moving directory");
+  app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();
+  app.add_option("--bins", bins, "histogram bins of the mutual information")->capture_default_str();
+  app.add_option("--samples", samples, "fixed-image samples per level (random, fixed seed)")->capture_default_str();
+  app.add_option("--seed", seed, "seed of the metric's random sampling")->capture_default_str();
+  app.add_option("--iterations", iterations, "maximum optimiser iterations per level")->capture_default_str();
+  app.add_option("--shrink", shrinkText, "shrink factors per level, coarse to fine")->capture_default_str();
+  app.add_option("--sigmas", sigmaText, "Gaussian smoothing sigma per level, mm")->capture_default_str();
+  app.add_option("--learning-rate", learningRate, "initial step at the coarsest level (about mm), halved per level")
+    ->capture_default_str();
+  app.add_option("--threads", threads, "worker threads (0: all cores)")->capture_default_str();
+  if (!ParseArguments(app, args))
+  {
+    return kExitSuccess;
+  }
+  const auto start = std::chrono::steady_clock::now();
+
+  const uint64_t limit = ParseMemorySize(memory, "--memory-limit");
+  fixedRead.MemoryLimitBytes = movingRead.MemoryLimitBytes = limit;
+  InterpolationEnums::Interpolator interpolator;
+  try
+  {
+    interpolator = InterpolatorFromString(interpolation);
+  }
+  catch (const std::invalid_argument & e)
+  {
+    throw UserError("--interpolation", e.what());
+  }
+  const auto shrink = ParseLevels<unsigned int>(shrinkText, "--shrink");
+  const auto sigmas = ParseLevels<double>(sigmaText, "--sigmas");
+  if (shrink.size() != sigmas.size())
+    throw UserError("--sigmas", "needs one sigma per shrink factor (" + std::to_string(shrink.size()) + ")");
+  if (bins < 5 || bins > 512)
+    throw UserError("--bins", "must be from 5 to 512");
+  if (samples < 1000)
+    throw UserError("--samples", "must be at least 1000");
+  if (iterations < 1)
+    throw UserError("--iterations", "must be at least 1");
+  if (!(learningRate > 0.0) || !std::isfinite(learningRate))
+    throw UserError("--learning-rate", "must be a positive number");
+  CheckTransformOutputPath(output, "--output");
+  const std::string sidecar = SidecarOf(output);
+  if (!resampled.empty())
+    CheckOutputPath(resampled, "--resampled", false, true);
+
+  itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(
+    threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()));
+
+  const VolumeType::Pointer fixed = ReadVolume(fixedPath, fixedRead);
+  const VolumeType::Pointer moving = ReadVolume(movingPath, movingRead);
+  AffineTransformType::ConstPointer truth;
+  if (!truePath.empty())
+    truth = ReadAffineTransform(truePath);
+
+  auto registration = RigidRegistration::New();
+  registration->SetFixedImage(fixed);
+  registration->SetMovingImage(moving);
+  registration->SetNumberOfHistogramBins(bins);
+  registration->SetSamplesPerLevel(samples);
+  registration->SetRandomSeed(seed);
+  registration->SetNumberOfIterations(iterations);
+  registration->SetShrinkFactors(shrink);
+  registration->SetSmoothingSigmasMm(sigmas);
+  registration->SetLearningRate(learningRate);
+  registration->SetLogger([](const std::string & line) { std::cerr << line << std::endl; });
+  try
+  {
+    registration->Update();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    // The metric fails when the images do not overlap at all (no valid samples).
+    std::string d = e.GetDescription();
+    throw UserError("register", "registration failed, do the volumes overlap? (" + d.substr(0, d.find('\n')) + ")");
+  }
+  const auto * rigid = registration->GetTransform();
+  // Written as an affine transform (same matrix, centre and translation): the linear type that
+  // ITK, 3D Slicer, ANTs and ITK-SNAP all read.
+  auto affine = itk::AffineTransform<double, 3>::New();
+  affine->SetCenter(rigid->GetCenter());
+  affine->SetMatrix(rigid->GetMatrix());
+  affine->SetTranslation(rigid->GetTranslation());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  nlohmann::json j;
+  j["command"] = "register";
+  j["fixed"] = fixedPath;
+  j["moving"] = movingPath;
+  j["transform"] = output;
+  j["convention"] = "fixed (reference) point -> moving (dependent) point, LPS mm";
+  j["type"] = "rigid (VersorRigid3DTransform), written as AffineTransform_double_3_3";
+  j["center_mm"] = { rigid->GetCenter()[0], rigid->GetCenter()[1], rigid->GetCenter()[2] };
+  j["matrix"] = MatrixJson(rigid->GetMatrix());
+  j["translation_mm"] = { rigid->GetTranslation()[0], rigid->GetTranslation()[1], rigid->GetTranslation()[2] };
+  j["versor_parameters"] = std::vector<double>(rigid->GetParameters().begin(), rigid->GetParameters().end());
+  j["initialization"] = registration->GetInitialization();
+  j["metric"] = "Mattes mutual information (negated: lower is better)";
+  j["final_metric"] = registration->GetFinalMetricValue();
+  nlohmann::json levels = nlohmann::json::array();
+  for (const auto & l : registration->GetLevelReports())
+    levels.push_back({ { "shrink", l.ShrinkFactor }, { "sigma_mm", l.SmoothingSigmaMm }, { "iterations", l.Iterations },
+                       { "metric", l.Metric }, { "stop", l.StopCondition }, { "seconds", l.Seconds } });
+  j["levels"] = levels;
+  j["parameters"] = { { "bins", bins }, { "samples_per_level", samples }, { "seed", seed }, { "iterations", iterations },
+                      { "shrink", shrink }, { "sigmas_mm", sigmas }, { "learning_rate", learningRate } };
+  j["seconds"] = seconds;
+  std::ostringstream summary;
+  summary << std::setprecision(6) << "register: final metric " << registration->GetFinalMetricValue() << " in "
+          << std::fixed << std::setprecision(1) << seconds << " s";
+  if (truth)
+  {
+    const auto tre = ComputeTargetRegistrationError(rigid, truth, fixed, 2);
+    j["target_registration_error_mm"] = { { "mean", tre.Mean }, { "max", tre.Maximum }, { "points", tre.Points },
+                                          { "true_transform", truePath } };
+    summary << std::setprecision(3) << "; TRE over " << tre.Points << " fixed voxels: mean " << tre.Mean
+            << " mm, max " << tre.Maximum << " mm";
+  }
+  std::cerr << summary.str() << std::endl;
+
+  AtomicOutputs files;
+  files.WriteTransform(affine, output);
+  files.WriteText(j.dump(2) + "\n", sidecar);
+  if (!resampled.empty())
+    files.Write(ResampleVolume(moving, fixed, affine, interpolator), resampled);
+  files.Commit();
+  return kExitSuccess;
+}
+
+} // namespace depvr

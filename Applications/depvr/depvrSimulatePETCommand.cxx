@@ -1,0 +1,108 @@
+// depvr simulate-pet: a simulated FDG-PET from a T1 MRI and the AAL atlas (SimulatedPET).
+#include "depvrCLI.h"
+#include "depvrCommands.h"
+#include "depvrSimulatedPET.h"
+#include "depvrVolumeIO.h"
+#include "itkAffineTransform.h"
+#include "nlohmann/json.hpp"
+#include <iostream>
+
+namespace depvr
+{
+int
+RunSimulatePET(const std::vector<std::string> & args)
+{
+  std::string mriPath, atlasPath, output, truePath, side = "left", rotation = "3,-4,5", translation = "6,-5,4";
+  std::string memory = "8G";
+  double fwhm = 6.0, voxel = 2.0, noise = 0.08, factor = 0.55;
+  unsigned int seed = 1;
+  CLI::App app("Build a simulated FDG-PET from a brain-extracted T1 MRI and the AAL atlas on the same grid\n"
+               "(Debian's mricron-data: /usr/share/mricron/templates/ch2bet.nii.gz and aal.nii.gz): grey matter\n"
+               "high, white matter low, one temporal lobe hypometabolic, a deep and a superficial hot spot, blurred,\n"
+               "on a coarser grid, misaligned by a known rigid transform, with noise.",
+               "depvr simulate-pet");
+  app.add_option("--mri", mriPath, "brain-extracted T1 MRI (zero outside the brain)")->required();
+  app.add_option("--atlas", atlasPath, "AAL atlas on the MRI's grid (labels 1-116, aal.nii.txt numbering)")->required();
+  app.add_option("--output,-o", output, "PET volume to write (.nii.gz, .nii, .nrrd, .mha)")->required();
+  app.add_option("--true-transform", truePath,
+                 "ITK transform file of the misalignment, MRI point -> PET point (the convention of depvr register)")
+    ->required();
+  app.add_option("--seed", seed, "seed of the noise")->capture_default_str();
+  app.add_option("--fwhm", fwhm, "scanner resolution, FWHM in mm")->capture_default_str();
+  app.add_option("--voxel-size", voxel, "PET voxel size, mm")->capture_default_str();
+  app.add_option("--noise", noise, "relative noise at grey-matter uptake (0: none)")->capture_default_str();
+  app.add_option("--hypometabolism-side", side, "left | right: side of the temporal hypometabolism")
+    ->capture_default_str();
+  app.add_option("--hypometabolism-factor", factor, "grey-matter uptake factor of that temporal lobe, [0,1]")
+    ->capture_default_str();
+  app.add_option("--rotation", rotation, "misalignment RX,RY,RZ in degrees about the brain's centre")
+    ->capture_default_str();
+  app.add_option("--translation", translation, "misalignment TX,TY,TZ in mm (LPS)")->capture_default_str();
+  app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();
+  if (!ParseArguments(app, args))
+  {
+    return kExitSuccess;
+  }
+  if (side != "left" && side != "right")
+    throw UserError("--hypometabolism-side", "'" + side + "' (expected left or right)");
+  if (!(factor >= 0.0 && factor <= 1.0))
+    throw UserError("--hypometabolism-factor", "must be in [0, 1]");
+  if (!(fwhm >= 0.0) || !std::isfinite(fwhm) || fwhm > 50.0)
+    throw UserError("--fwhm", "must be from 0 to 50 mm");
+  if (!(voxel >= 0.25) || !std::isfinite(voxel) || voxel > 20.0)
+    throw UserError("--voxel-size", "must be from 0.25 to 20 mm");
+  if (!(noise >= 0.0) || !std::isfinite(noise) || noise > 1.0)
+    throw UserError("--noise", "must be in [0, 1]");
+  const auto r = ParseNumberList(rotation, 3, "--rotation");
+  const auto t = ParseNumberList(translation, 3, "--translation");
+  for (double x : r)
+    if (std::abs(x) > 45.0)
+      throw UserError("--rotation", "angles must be within +-45 degrees");
+  CheckOutputPath(output, "--output", false, true);
+  CheckTransformOutputPath(truePath, "--true-transform");
+
+  ReadOptions read;
+  read.MemoryLimitBytes = ParseMemorySize(memory, "--memory-limit");
+  const auto mri = ReadVolume(mriPath, read);
+  const auto atlas = ReadVolume(atlasPath, read);
+  auto simulation = SimulatedPET::New();
+  simulation->SetMRI(mri);
+  simulation->SetAtlas(atlas);
+  simulation->SetSeed(seed);
+  simulation->SetFWHMMm(fwhm);
+  simulation->SetVoxelSizeMm(voxel);
+  simulation->SetNoiseLevel(noise);
+  simulation->SetHypometabolismFactor(factor);
+  simulation->SetHypometabolismSide(side == "left" ? SimulatedPETEnums::Side::Left : SimulatedPETEnums::Side::Right);
+  simulation->SetRotationDegrees({ { r[0], r[1], r[2] } });
+  simulation->SetTranslationMm({ { t[0], t[1], t[2] } });
+  try
+  {
+    simulation->Generate();
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    std::string d = e.GetDescription();
+    throw UserError(atlasPath, d.substr(0, d.find('\n')));
+  }
+  const auto * truth = simulation->GetTrueTransform();
+  auto affine = itk::AffineTransform<double, 3>::New();
+  affine->SetCenter(truth->GetCenter());
+  affine->SetMatrix(truth->GetMatrix());
+  affine->SetTranslation(truth->GetTranslation());
+  const auto & pet = simulation->GetPET();
+  const auto size = pet->GetLargestPossibleRegion().GetSize();
+  std::cerr << "simulate-pet: " << size[0] << "x" << size[1] << "x" << size[2] << " voxels of " << voxel
+            << " mm; deep hot spot at (" << simulation->GetDeepHotSpot()[0] << ", "
+            << simulation->GetDeepHotSpot()[1] << ", " << simulation->GetDeepHotSpot()[2]
+            << ") mm, superficial at (" << simulation->GetSuperficialHotSpot()[0] << ", "
+            << simulation->GetSuperficialHotSpot()[1] << ", " << simulation->GetSuperficialHotSpot()[2]
+            << ") mm (MRI space, LPS)" << std::endl;
+  AtomicOutputs files;
+  files.Write(pet, output);
+  files.WriteTransform(affine, truePath);
+  files.Commit();
+  return kExitSuccess;
+}
+
+} // namespace depvr

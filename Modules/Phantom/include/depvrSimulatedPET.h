@@ -1,0 +1,209 @@
+#ifndef depvrSimulatedPET_h
+#define depvrSimulatedPET_h
+
+#include "depvrImageTypes.h"
+#include "itkEuler3DTransform.h"
+#include "itkObject.h"
+#include "itkObjectFactory.h"
+#include <array>
+#include <ostream>
+#include <vector>
+
+namespace depvr
+{
+/** \class SimulatedPETEnums
+ * \brief Hemisphere of the simulated hypometabolism. */
+class SimulatedPETEnums
+{
+public:
+  enum class Side
+  {
+    Left, // AAL labels with odd numbers (_L), +x in LPS
+    Right // even numbers (_R), -x
+  };
+};
+std::ostream &
+operator<<(std::ostream & os, SimulatedPETEnums::Side side);
+
+/** \class SimulatedPET
+ * \brief A simulated FDG-PET built from a brain-extracted T1 MRI and the AAL atlas in the same
+ * space (mricron-data's ch2bet.nii.gz and aal.nii.gz), misaligned by a known rigid transform.
+ *
+ * Uptake on the MRI grid (arbitrary units, grey matter 10): each brain voxel (MRI > 0) is a
+ * mixture of CSF, grey and white matter whose fractions follow the T1 intensity piecewise
+ * linearly between three anchors taken from percentiles of the non-zero T1 voxels (CSF P1, grey
+ * matter P35, white matter P90; T1 contrast: CSF dark, white matter bright). Grey-matter uptake
+ * comes from the AAL label: cortex kCortexUptake, deep grey nuclei (caudate, putamen, pallidum,
+ * thalamus, labels 71-78) kDeepGreyUptake, cerebellum and vermis (91-116) kCerebellumUptake,
+ * unlabelled brain kCortexUptake; white matter kWhiteMatterUptake, CSF kCSFUptake. The lateral
+ * temporal lobe of one side (AAL 81-90: superior, middle, inferior temporal gyri and poles) has
+ * its grey-matter uptake multiplied by HypometabolismFactor. Two spherical hot spots of radius
+ * kHotSpotRadiusMm with uptake kHotSpotUptake: a deep one at the centroid of the right putamen
+ * (AAL 74) and a superficial one kHotSpotDepthMm beneath the lateral surface of the right
+ * supramarginal gyrus (AAL 64). The uptake is blurred by a Gaussian of FWHMMm (scanner
+ * resolution), resampled on a grid of VoxelSizeMm voxels (identity direction) covering the moved
+ * MRI domain with uneven margins (a scanner's field of view is not centred on the head), through
+ * the misalignment T; Gaussian noise of standard deviation
+ * NoiseLevel * sqrt(v * kCortexUptake) (count statistics: relative noise falls as sqrt(v))
+ * is added and negative values clipped to 0, with a fixed seed.
+ *
+ * T (GetTrueTransform) is an Euler3DTransform about the brain's centre of mass mapping MRI points
+ * to PET points (reference point -> dependent point: the convention of `depvr register` and
+ * `depvr render --transform`): the PET value at PET point q is the blurred uptake at T^-1(q).
+ *
+ * \sa PotsPhantom, RigidRegistration
+ */
+class SimulatedPET : public itk::Object
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(SimulatedPET);
+  using Self = SimulatedPET;
+  using Superclass = itk::Object;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(SimulatedPET, itk::Object);
+
+  using TransformType = itk::Euler3DTransform<double>;
+  using SideEnum = SimulatedPETEnums::Side;
+
+  static constexpr double kCortexUptake = 10.0;
+  static constexpr double kDeepGreyUptake = 11.0;
+  static constexpr double kCerebellumUptake = 8.5;
+  static constexpr double kWhiteMatterUptake = 3.0;
+  static constexpr double kCSFUptake = 0.5;
+  static constexpr double kHotSpotUptake = 22.0;
+  static constexpr double kHotSpotRadiusMm = 7.0;
+  static constexpr double kHotSpotDepthMm = 8.0;
+  static constexpr int kDeepHotSpotLabel = 74;        // Putamen_R
+  static constexpr int kSuperficialHotSpotLabel = 64; // SupraMarginal_R
+
+  itkSetConstObjectMacro(MRI, VolumeType);
+  itkGetConstObjectMacro(MRI, VolumeType);
+  itkSetConstObjectMacro(Atlas, VolumeType);
+  itkGetConstObjectMacro(Atlas, VolumeType);
+
+  /** Point-spread function, full width at half maximum, mm (default 6). */
+  itkSetMacro(FWHMMm, double);
+  itkGetConstMacro(FWHMMm, double);
+  /** PET voxel size, mm (default 2). */
+  itkSetMacro(VoxelSizeMm, double);
+  itkGetConstMacro(VoxelSizeMm, double);
+  /** Relative noise at grey-matter uptake (default 0.08; 0 for none). */
+  itkSetMacro(NoiseLevel, double);
+  itkGetConstMacro(NoiseLevel, double);
+  itkSetMacro(Seed, unsigned int);
+  itkGetConstMacro(Seed, unsigned int);
+  /** Grey-matter uptake factor of the hypometabolic temporal lobe (default 0.55). */
+  itkSetMacro(HypometabolismFactor, double);
+  itkGetConstMacro(HypometabolismFactor, double);
+  itkSetEnumMacro(HypometabolismSide, SideEnum);
+  itkGetEnumMacro(HypometabolismSide, SideEnum);
+  /** Misalignment: rotations about x, y, z (degrees, applied z-y-x as Euler3DTransform does) and
+   * translation (mm), about the brain's centre of mass. Defaults (3, -4, 5) deg, (6, -5, 4) mm. */
+  void
+  SetRotationDegrees(const std::array<double, 3> & r)
+  {
+    m_RotationDegrees = r;
+    this->Modified();
+  }
+  const std::array<double, 3> &
+  GetRotationDegrees() const
+  {
+    return m_RotationDegrees;
+  }
+  void
+  SetTranslationMm(const std::array<double, 3> & t)
+  {
+    m_TranslationMm = t;
+    this->Modified();
+  }
+  const std::array<double, 3> &
+  GetTranslationMm() const
+  {
+    return m_TranslationMm;
+  }
+
+  /** Builds the PET; throws itk::ExceptionObject when the inputs do not share a grid or the MRI
+   * has no brain. */
+  void
+  Generate();
+
+  VolumeType *
+  GetPET() const
+  {
+    return m_PET;
+  }
+  /** The noise-free uptake on the MRI grid, before blurring (for tests and inspection). */
+  VolumeType *
+  GetUptake() const
+  {
+    return m_Uptake;
+  }
+  const TransformType *
+  GetTrueTransform() const
+  {
+    return m_TrueTransform;
+  }
+  /** Hot-spot centres, LPS mm in MRI space. */
+  const itk::Point<double, 3> &
+  GetDeepHotSpot() const
+  {
+    return m_DeepHotSpot;
+  }
+  const itk::Point<double, 3> &
+  GetSuperficialHotSpot() const
+  {
+    return m_SuperficialHotSpot;
+  }
+
+  /** AAL label groups of the model. */
+  static bool
+  IsLateralTemporal(int label)
+  {
+    return label >= 81 && label <= 90;
+  }
+  static bool
+  IsDeepGrey(int label)
+  {
+    return label >= 71 && label <= 78;
+  }
+  static bool
+  IsCerebellar(int label)
+  {
+    return label >= 91 && label <= 116;
+  }
+  static bool
+  IsOnSide(int label, SideEnum side)
+  {
+    return label > 0 && label <= 108 && ((label % 2 == 1) == (side == SideEnum::Left));
+  }
+
+protected:
+  SimulatedPET();
+  ~SimulatedPET() override = default;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+private:
+  VolumeType::ConstPointer m_MRI;
+  VolumeType::ConstPointer m_Atlas;
+  double m_FWHMMm{ 6.0 };
+  double m_VoxelSizeMm{ 2.0 };
+  double m_NoiseLevel{ 0.08 };
+  unsigned int m_Seed{ 1 };
+  double m_HypometabolismFactor{ 0.55 };
+  SideEnum m_HypometabolismSide{ SideEnum::Left };
+  std::array<double, 3> m_RotationDegrees{ { 3.0, -4.0, 5.0 } };
+  std::array<double, 3> m_TranslationMm{ { 6.0, -5.0, 4.0 } };
+
+  VolumeType::Pointer m_PET;
+  VolumeType::Pointer m_Uptake;
+  TransformType::Pointer m_TrueTransform;
+  itk::Point<double, 3> m_DeepHotSpot;
+  itk::Point<double, 3> m_SuperficialHotSpot;
+};
+
+} // namespace depvr
+
+#endif

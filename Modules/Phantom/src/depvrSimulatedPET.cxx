@@ -1,0 +1,259 @@
+#include "depvrSimulatedPET.h"
+
+#include "depvrVolumeStatistics.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include "itkResampleImageFilter.h"
+#include "itkSmoothingRecursiveGaussianImageFilter.h"
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace depvr
+{
+std::ostream &
+operator<<(std::ostream & os, SimulatedPETEnums::Side side)
+{
+  return os << (side == SimulatedPETEnums::Side::Left ? "left" : "right");
+}
+
+SimulatedPET::SimulatedPET() = default;
+
+namespace
+{
+/** Piecewise-linear tissue fractions (CSF, grey, white) of a T1 value between three anchors. */
+void
+TissueFractions(double t1, double csf, double grey, double white, double & fCSF, double & fGrey, double & fWhite)
+{
+  fCSF = fGrey = fWhite = 0.0;
+  if (t1 <= csf)
+    fCSF = 1.0;
+  else if (t1 < grey)
+  {
+    fGrey = (t1 - csf) / (grey - csf);
+    fCSF = 1.0 - fGrey;
+  }
+  else if (t1 < white)
+  {
+    fWhite = (t1 - grey) / (white - grey);
+    fGrey = 1.0 - fWhite;
+  }
+  else
+    fWhite = 1.0;
+}
+} // namespace
+
+void
+SimulatedPET::Generate()
+{
+  if (!m_MRI || !m_Atlas)
+  {
+    itkExceptionMacro("SimulatedPET needs an MRI and an atlas");
+  }
+  const auto region = m_MRI->GetLargestPossibleRegion();
+  if (m_Atlas->GetLargestPossibleRegion().GetSize() != region.GetSize() ||
+      m_Atlas->GetOrigin().EuclideanDistanceTo(m_MRI->GetOrigin()) > 1e-3 ||
+      (m_Atlas->GetSpacing() - m_MRI->GetSpacing()).GetNorm() > 1e-4)
+  {
+    itkExceptionMacro("the atlas must be on the MRI's grid (same size, spacing and origin)");
+  }
+  if (!(m_FWHMMm >= 0.0) || !(m_VoxelSizeMm > 0.0) || !(m_NoiseLevel >= 0.0))
+  {
+    itkExceptionMacro("FWHM, voxel size and noise level must be non-negative (voxel size positive)");
+  }
+
+  // Tissue anchors from the T1 histogram of the brain.
+  const auto p = NonZeroPercentiles(m_MRI, { 1.0, 35.0, 90.0 });
+  const double csf = p[0], grey = std::max(p[1], csf + 1e-6), white = std::max(p[2], grey + 1e-6);
+
+  // Brain centre of mass, label centroids, and the lateral-most voxel of the superficial label.
+  itk::Vector<double, 3> com, deep;
+  com.Fill(0.0);
+  deep.Fill(0.0);
+  std::size_t brainVoxels = 0, deepVoxels = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<VolumeType> it(m_MRI, region); !it.IsAtEnd(); ++it)
+  {
+    if (!(it.Get() > 0.0f))
+      continue;
+    VolumeType::PointType x;
+    m_MRI->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+    com += x.GetVectorFromOrigin();
+    ++brainVoxels;
+    if (static_cast<int>(std::lround(m_Atlas->GetPixel(it.GetIndex()))) == kDeepHotSpotLabel)
+    {
+      deep += x.GetVectorFromOrigin();
+      ++deepVoxels;
+    }
+  }
+  if (brainVoxels == 0 || deepVoxels == 0)
+  {
+    itkExceptionMacro("the MRI has no brain (no voxel > 0) or the atlas lacks AAL label " << kDeepHotSpotLabel);
+  }
+  com /= static_cast<double>(brainVoxels);
+  deep /= static_cast<double>(deepVoxels);
+  itk::Point<double, 3> centre;
+  centre.Fill(0.0);
+  centre += com;
+  m_DeepHotSpot.Fill(0.0);
+  m_DeepHotSpot += deep;
+  double lateral = std::numeric_limits<double>::infinity();
+  itk::Point<double, 3> surface = centre;
+  for (itk::ImageRegionConstIteratorWithIndex<VolumeType> it(m_Atlas, region); !it.IsAtEnd(); ++it)
+  {
+    if (static_cast<int>(std::lround(it.Get())) != kSuperficialHotSpotLabel || !(m_MRI->GetPixel(it.GetIndex()) > 0))
+      continue;
+    VolumeType::PointType x;
+    m_Atlas->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+    if (x[0] < lateral) // right is -x in LPS
+    {
+      lateral = x[0];
+      surface = x;
+    }
+  }
+  if (!std::isfinite(lateral))
+  {
+    itkExceptionMacro("the atlas lacks AAL label " << kSuperficialHotSpotLabel);
+  }
+  itk::Vector<double, 3> inward = centre - surface;
+  inward.Normalize();
+  m_SuperficialHotSpot = surface + inward * kHotSpotDepthMm;
+
+  // Uptake on the MRI grid.
+  m_Uptake = VolumeType::New();
+  m_Uptake->CopyInformation(m_MRI);
+  m_Uptake->SetRegions(region);
+  m_Uptake->Allocate();
+  for (itk::ImageRegionConstIteratorWithIndex<VolumeType> it(m_MRI, region); !it.IsAtEnd(); ++it)
+  {
+    const double t1 = it.Get();
+    double v = 0.0;
+    if (t1 > 0.0)
+    {
+      const int label = static_cast<int>(std::lround(m_Atlas->GetPixel(it.GetIndex())));
+      double greyUptake = kCortexUptake;
+      if (IsDeepGrey(label))
+        greyUptake = kDeepGreyUptake;
+      else if (IsCerebellar(label))
+        greyUptake = kCerebellumUptake;
+      if (IsLateralTemporal(label) && IsOnSide(label, m_HypometabolismSide))
+        greyUptake *= m_HypometabolismFactor;
+      double fCSF, fGrey, fWhite;
+      TissueFractions(t1, csf, grey, white, fCSF, fGrey, fWhite);
+      v = fCSF * kCSFUptake + fGrey * greyUptake + fWhite * kWhiteMatterUptake;
+      VolumeType::PointType x;
+      m_MRI->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+      for (const auto & spot : { m_DeepHotSpot, m_SuperficialHotSpot })
+      {
+        if (x.EuclideanDistanceTo(spot) <= kHotSpotRadiusMm)
+          v = std::max(v, kHotSpotUptake);
+      }
+    }
+    m_Uptake->SetPixel(it.GetIndex(), static_cast<float>(v));
+  }
+
+  // Scanner resolution.
+  VolumeType::Pointer blurred = m_Uptake;
+  if (m_FWHMMm > 0.0)
+  {
+    auto blur = itk::SmoothingRecursiveGaussianImageFilter<VolumeType, VolumeType>::New();
+    blur->SetInput(m_Uptake);
+    blur->SetSigma(m_FWHMMm / (2.0 * std::sqrt(2.0 * std::log(2.0)))); // physical units
+    blur->Update();
+    blurred = blur->GetOutput();
+    blurred->DisconnectPipeline();
+  }
+
+  // The misalignment and the PET grid around the moved MRI domain.
+  constexpr double kDegree = 3.14159265358979323846 / 180.0;
+  m_TrueTransform = TransformType::New();
+  m_TrueTransform->SetCenter(centre);
+  m_TrueTransform->SetRotation(m_RotationDegrees[0] * kDegree, m_RotationDegrees[1] * kDegree,
+                               m_RotationDegrees[2] * kDegree);
+  TransformType::OutputVectorType t;
+  for (int a = 0; a < 3; ++a)
+    t[a] = m_TranslationMm[a];
+  m_TrueTransform->SetTranslation(t);
+  auto inverse = TransformType::New();
+  m_TrueTransform->GetInverse(inverse);
+
+  itk::Point<double, 3> lo, hi;
+  lo.Fill(std::numeric_limits<double>::infinity());
+  hi.Fill(-std::numeric_limits<double>::infinity());
+  const auto size = region.GetSize();
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    VolumeType::IndexType index;
+    for (int a = 0; a < 3; ++a)
+      index[a] = region.GetIndex(a) + ((corner >> a) & 1 ? static_cast<long>(size[a]) - 1 : 0);
+    VolumeType::PointType x;
+    m_MRI->TransformIndexToPhysicalPoint(index, x);
+    const auto q = m_TrueTransform->TransformPoint(x);
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::min(lo[a], q[a]);
+      hi[a] = std::max(hi[a], q[a]);
+    }
+  }
+  // A field of view larger than the head and not centred on it (more below, towards the neck),
+  // so that neither the geometry nor the moments alone explain the misalignment.
+  const double marginLow[3] = { 10.0, 16.0, 30.0 }, marginHigh[3] = { 18.0, 8.0, 6.0 };
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] -= marginLow[a];
+    hi[a] += marginHigh[a];
+  }
+  VolumeType::SizeType petSize;
+  VolumeType::PointType petOrigin;
+  for (int a = 0; a < 3; ++a)
+  {
+    petSize[a] = static_cast<itk::SizeValueType>(std::ceil((hi[a] - lo[a]) / m_VoxelSizeMm)) + 1;
+    petOrigin[a] = lo[a];
+  }
+  VolumeType::SpacingType petSpacing;
+  petSpacing.Fill(m_VoxelSizeMm);
+  VolumeType::DirectionType identity;
+  identity.SetIdentity();
+
+  auto resample = itk::ResampleImageFilter<VolumeType, VolumeType, double>::New();
+  resample->SetInput(blurred);
+  resample->SetTransform(inverse); // PET point -> MRI point
+  resample->SetInterpolator(itk::LinearInterpolateImageFunction<VolumeType, double>::New());
+  resample->SetSize(petSize);
+  resample->SetOutputOrigin(petOrigin);
+  resample->SetOutputSpacing(petSpacing);
+  resample->SetOutputDirection(identity);
+  resample->SetDefaultPixelValue(0.0f);
+  resample->Update();
+  m_PET = resample->GetOutput();
+  m_PET->DisconnectPipeline();
+
+  if (m_NoiseLevel > 0.0)
+  {
+    std::mt19937 random(m_Seed);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    float * buffer = m_PET->GetBufferPointer();
+    const std::size_t n = m_PET->GetLargestPossibleRegion().GetNumberOfPixels();
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const double v = buffer[i];
+      const double z = normal(random); // drawn for every voxel: the noise field does not depend on v
+      if (v > 0.0)
+        buffer[i] = static_cast<float>(std::max(0.0, v + m_NoiseLevel * std::sqrt(v * kCortexUptake) * z));
+    }
+  }
+}
+
+void
+SimulatedPET::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "FWHMMm: " << m_FWHMMm << "\n";
+  os << indent << "VoxelSizeMm: " << m_VoxelSizeMm << "\n";
+  os << indent << "NoiseLevel: " << m_NoiseLevel << "\n";
+  os << indent << "Seed: " << m_Seed << "\n";
+  os << indent << "HypometabolismFactor: " << m_HypometabolismFactor << "\n";
+  os << indent << "HypometabolismSide: " << m_HypometabolismSide << "\n";
+}
+
+} // namespace depvr

@@ -1,0 +1,93 @@
+#ifndef depvrWindowLevelImageFilter_h
+#define depvrWindowLevelImageFilter_h
+
+#include "itkImageToImageFilter.h"
+#include <ostream>
+#include <string>
+
+namespace depvr
+{
+/** \class WindowLevelEnums
+ * \brief The two window/level functions of the thesis (section 5.2.4). */
+class WindowLevelEnums
+{
+public:
+  enum class Mode
+  {
+    /** Fig. 5.12: values below the window map to 0, above it to 1. */
+    Clamp,
+    /** Fig. 5.13: values outside the window map to 0 (e.g. white matter above a grey-matter window). */
+    ZeroOutside
+  };
+};
+std::ostream &
+operator<<(std::ostream & os, WindowLevelEnums::Mode mode);
+/** "clamp" or "zero"; throws std::invalid_argument. */
+WindowLevelEnums::Mode
+WindowLevelModeFromString(const std::string & name);
+
+/** \class WindowLevelImageFilter
+ * \brief Maps the window [Lower, Upper] of the input linearly onto [0, 1].
+ *
+ * Inside the window out = (v - Lower) / (Upper - Lower). Outside it, Clamp mode gives 0 below and 1
+ * above (thesis fig. 5.12); ZeroOutside mode gives 0 on both sides (fig. 5.13). The window is in
+ * the input's own units; Level = (Lower + Upper) / 2, Window = Upper - Lower (> 0). NaN stays NaN.
+ * One filter for the 3D reference and dependent volumes and the 2D slice views; instantiated for
+ * float images of 2 and 3 dimensions.
+ *
+ * \sa GradientWeightingImageFilter
+ */
+template <typename TImage>
+class WindowLevelImageFilter : public itk::ImageToImageFilter<TImage, TImage>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(WindowLevelImageFilter);
+  using Self = WindowLevelImageFilter;
+  using Superclass = itk::ImageToImageFilter<TImage, TImage>;
+  using Pointer = itk::SmartPointer<Self>;
+  using ConstPointer = itk::SmartPointer<const Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(WindowLevelImageFilter, itk::ImageToImageFilter);
+
+  using ImageType = TImage;
+  using RegionType = typename TImage::RegionType;
+  using ModeEnum = WindowLevelEnums::Mode;
+
+  itkSetMacro(Lower, double);
+  itkGetConstMacro(Lower, double);
+  itkSetMacro(Upper, double);
+  itkGetConstMacro(Upper, double);
+  itkSetEnumMacro(Mode, ModeEnum);
+  itkGetEnumMacro(Mode, ModeEnum);
+
+  /** Window (width) and level (centre), the radiologists' parametrisation. */
+  void
+  SetWindowLevel(double window, double level)
+  {
+    this->SetLower(level - 0.5 * window);
+    this->SetUpper(level + 0.5 * window);
+  }
+
+  /** The function itself, for one value. */
+  static double
+  Map(double v, double lower, double upper, ModeEnum mode);
+
+protected:
+  WindowLevelImageFilter();
+  ~WindowLevelImageFilter() override = default;
+  void
+  BeforeThreadedGenerateData() override;
+  void
+  DynamicThreadedGenerateData(const RegionType & region) override;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+
+private:
+  double m_Lower{ 0.0 };
+  double m_Upper{ 1.0 };
+  ModeEnum m_Mode{ ModeEnum::Clamp };
+};
+
+} // namespace depvr
+
+#endif

@@ -1,0 +1,7 @@
+add_library(depvrRegistration STATIC
+  src/depvrRigidRegistration.cxx
+  src/depvrResampleVolume.cxx
+  src/depvrTargetRegistrationError.cxx
+  )
+target_include_directories(depvrRegistration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(depvrRegistration PUBLIC depvrCore)

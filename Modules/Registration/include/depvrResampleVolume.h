@@ -1,0 +1,40 @@
+#ifndef depvrResampleVolume_h
+#define depvrResampleVolume_h
+
+#include "depvrImageTypes.h"
+#include "itkMatrixOffsetTransformBase.h"
+#include <ostream>
+#include <string>
+
+namespace depvr
+{
+/** \class InterpolationEnums
+ * \brief How a volume is sampled between voxel centres when it is resampled. */
+class InterpolationEnums
+{
+public:
+  enum class Interpolator
+  {
+    Linear,
+    BSpline, // cubic B-spline
+    Nearest
+  };
+};
+std::ostream &
+operator<<(std::ostream & os, InterpolationEnums::Interpolator interpolator);
+/** "linear", "bspline", "nearest"; throws std::invalid_argument. */
+InterpolationEnums::Interpolator
+InterpolatorFromString(const std::string & name);
+
+/** The moving volume sampled on the fixed volume's grid (size, spacing, origin, direction):
+ * out(x) = moving(T(x)) for each fixed voxel centre x, with T the fixed point -> moving point
+ * transform (identity when null); 0 outside the moving domain. Float 3D only.
+ * \sa RigidRegistration */
+VolumeType::Pointer
+ResampleVolume(const VolumeType * moving, const VolumeType * fixedGrid,
+               const itk::MatrixOffsetTransformBase<double, 3, 3> * fixedToMoving,
+               InterpolationEnums::Interpolator interpolator = InterpolationEnums::Interpolator::Linear);
+
+} // namespace depvr
+
+#endif

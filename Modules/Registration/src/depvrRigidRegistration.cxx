@@ -1,0 +1,231 @@
+#include "depvrRigidRegistration.h"
+
+#include "itkCenteredTransformInitializer.h"
+#include "itkCommand.h"
+#include "itkImageRegistrationMethodv4.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include "itkMattesMutualInformationImageToImageMetricv4.h"
+#include "itkRegistrationParameterScalesFromPhysicalShift.h"
+#include "itkRegularStepGradientDescentOptimizerv4.h"
+#include <algorithm>
+#include <chrono>
+#include <iomanip>
+#include <sstream>
+
+namespace depvr
+{
+namespace
+{
+using TransformType = RigidRegistration::TransformType;
+using MetricType = itk::MattesMutualInformationImageToImageMetricv4<VolumeType, VolumeType, VolumeType, double>;
+using OptimizerType = itk::RegularStepGradientDescentOptimizerv4<double>;
+using RegistrationType = itk::ImageRegistrationMethodv4<VolumeType, VolumeType, TransformType, VolumeType>;
+using Clock = std::chrono::steady_clock;
+
+std::string
+Vector3(const itk::Vector<double, 3> & v)
+{
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(2) << "(" << v[0] << ", " << v[1] << ", " << v[2] << ")";
+  return s.str();
+}
+
+/** At the start of each level: closes the previous level's report and sets this level's step. */
+class LevelObserver : public itk::Command
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(LevelObserver);
+  using Self = LevelObserver;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+
+  void
+  Execute(const itk::Object *, const itk::EventObject &) override
+  {}
+  void
+  Execute(itk::Object * caller, const itk::EventObject & event) override
+  {
+    if (!itk::MultiResolutionIterationEvent().CheckEvent(&event))
+      return;
+    auto * registration = static_cast<RegistrationType *>(caller);
+    this->CloseLevel();
+    const unsigned int level = registration->GetCurrentLevel();
+    Optimizer->SetLearningRate(LearningRate / static_cast<double>(1u << level));
+    RigidRegistration::LevelReport r;
+    r.ShrinkFactor = Shrink[level];
+    r.SmoothingSigmaMm = Sigmas[level];
+    Reports->push_back(r);
+    Start = Clock::now();
+    std::ostringstream s;
+    s << "register: level " << level + 1 << "/" << Shrink.size() << " (shrink " << Shrink[level] << ", sigma "
+      << Sigmas[level] << " mm, " << std::fixed << std::setprecision(1) << 100.0 * Percentages[level]
+      << "% of the fixed voxels sampled)";
+    Logger(s.str());
+  }
+
+  void
+  CloseLevel()
+  {
+    if (Reports->empty() || Reports->back().Iterations > 0 || Reports->back().Seconds > 0.0)
+      return;
+    auto & r = Reports->back();
+    r.Iterations = static_cast<unsigned int>(Optimizer->GetCurrentIteration());
+    r.Metric = Optimizer->GetValue();
+    r.StopCondition = Optimizer->GetStopConditionDescription();
+    r.Seconds = std::chrono::duration<double>(Clock::now() - Start).count();
+    std::ostringstream s;
+    s << "register:   " << r.Iterations << " iterations, metric " << std::setprecision(6) << r.Metric << ", "
+      << std::fixed << std::setprecision(1) << r.Seconds << " s";
+    Logger(s.str());
+  }
+
+  OptimizerType * Optimizer{ nullptr };
+  double LearningRate{ 1.0 };
+  std::vector<unsigned int> Shrink;
+  std::vector<double> Sigmas;
+  std::vector<double> Percentages;
+  std::vector<RigidRegistration::LevelReport> * Reports{ nullptr };
+  std::function<void(const std::string &)> Logger;
+  Clock::time_point Start;
+
+protected:
+  LevelObserver() = default;
+};
+} // namespace
+
+RigidRegistration::RigidRegistration() = default;
+
+void
+RigidRegistration::Update()
+{
+  if (!m_FixedImage || !m_MovingImage)
+  {
+    itkExceptionMacro("RigidRegistration needs a fixed and a moving image");
+  }
+  if (m_ShrinkFactors.empty() || m_ShrinkFactors.size() != m_SmoothingSigmasMm.size())
+  {
+    itkExceptionMacro("RigidRegistration needs as many smoothing sigmas as shrink factors");
+  }
+  m_LevelReports.clear();
+
+  // Initialisation: the centres of the two domains, then the centres of mass.
+  using InitializerType = itk::CenteredTransformInitializer<TransformType, VolumeType, VolumeType>;
+  m_InitialTransform = TransformType::New();
+  {
+    auto initializer = InitializerType::New();
+    initializer->SetTransform(m_InitialTransform);
+    initializer->SetFixedImage(m_FixedImage);
+    initializer->SetMovingImage(m_MovingImage);
+    initializer->GeometryOn();
+    initializer->InitializeTransform();
+    m_Initialization = "geometry";
+    this->Log("register: geometry initialisation, translation " + Vector3(m_InitialTransform->GetTranslation()) +
+              " mm");
+  }
+  {
+    auto moments = TransformType::New();
+    auto initializer = InitializerType::New();
+    initializer->SetTransform(moments);
+    initializer->SetFixedImage(m_FixedImage);
+    initializer->SetMovingImage(m_MovingImage);
+    initializer->MomentsOn();
+    try
+    {
+      initializer->InitializeTransform();
+      m_InitialTransform = moments;
+      m_Initialization = "moments";
+      this->Log("register: moments initialisation, translation " + Vector3(moments->GetTranslation()) + " mm");
+    }
+    catch (const itk::ExceptionObject &)
+    {
+      this->Log("register: moments initialisation impossible (an image without mass), geometry kept");
+    }
+  }
+  auto transform = TransformType::New();
+  transform->SetFixedParameters(m_InitialTransform->GetFixedParameters());
+  transform->SetParameters(m_InitialTransform->GetParameters());
+
+  auto metric = MetricType::New();
+  metric->SetNumberOfHistogramBins(m_NumberOfHistogramBins);
+  metric->SetUseMovingImageGradientFilter(false);
+  metric->SetUseFixedImageGradientFilter(false);
+  metric->SetMovingInterpolator(itk::LinearInterpolateImageFunction<VolumeType, double>::New());
+
+  auto scales = itk::RegistrationParameterScalesFromPhysicalShift<MetricType>::New();
+  scales->SetMetric(metric);
+
+  auto optimizer = OptimizerType::New();
+  optimizer->SetLearningRate(m_LearningRate);
+  optimizer->SetMinimumStepLength(m_MinimumStepLength);
+  optimizer->SetRelaxationFactor(0.5);
+  optimizer->SetNumberOfIterations(m_NumberOfIterations);
+  optimizer->SetGradientMagnitudeTolerance(1e-8);
+  optimizer->SetScalesEstimator(scales);
+  optimizer->SetDoEstimateLearningRateOnce(false);
+  optimizer->SetDoEstimateLearningRateAtEachIteration(false);
+  optimizer->SetReturnBestParametersAndValue(true);
+
+  auto registration = RegistrationType::New();
+  registration->SetFixedImage(m_FixedImage);
+  registration->SetMovingImage(m_MovingImage);
+  registration->SetMetric(metric);
+  registration->SetOptimizer(optimizer);
+  registration->SetInitialTransform(transform);
+  registration->InPlaceOn();
+
+  const unsigned int levels = static_cast<unsigned int>(m_ShrinkFactors.size());
+  RegistrationType::ShrinkFactorsArrayType shrink(levels);
+  RegistrationType::SmoothingSigmasArrayType sigmas(levels);
+  RegistrationType::MetricSamplingPercentageArrayType percentages(levels);
+  std::vector<double> percentList;
+  const double voxels = static_cast<double>(m_FixedImage->GetLargestPossibleRegion().GetNumberOfPixels());
+  for (unsigned int l = 0; l < levels; ++l)
+  {
+    shrink[l] = std::max(1u, m_ShrinkFactors[l]);
+    sigmas[l] = m_SmoothingSigmasMm[l];
+    const double f = static_cast<double>(shrink[l]);
+    percentages[l] = std::min(1.0, static_cast<double>(m_SamplesPerLevel) / std::max(1.0, voxels / (f * f * f)));
+    percentList.push_back(percentages[l]);
+  }
+  registration->SetNumberOfLevels(levels);
+  registration->SetShrinkFactorsPerLevel(shrink);
+  registration->SetSmoothingSigmasPerLevel(sigmas);
+  registration->SetSmoothingSigmasAreSpecifiedInPhysicalUnits(true);
+  registration->SetMetricSamplingStrategy(RegistrationType::MetricSamplingStrategyEnum::RANDOM);
+  registration->SetMetricSamplingPercentagePerLevel(percentages);
+  registration->MetricSamplingReinitializeSeed(m_RandomSeed);
+
+  auto observer = LevelObserver::New();
+  observer->Optimizer = optimizer;
+  observer->LearningRate = m_LearningRate;
+  observer->Shrink = m_ShrinkFactors;
+  observer->Sigmas = m_SmoothingSigmasMm;
+  observer->Percentages = percentList;
+  observer->Reports = &m_LevelReports;
+  observer->Logger = [this](const std::string & line) { this->Log(line); };
+  registration->AddObserver(itk::MultiResolutionIterationEvent(), observer);
+
+  registration->Update();
+  observer->CloseLevel();
+
+  m_Transform = TransformType::New();
+  m_Transform->SetFixedParameters(registration->GetTransform()->GetFixedParameters());
+  m_Transform->SetParameters(registration->GetTransform()->GetParameters());
+  m_FinalMetricValue = m_LevelReports.empty() ? optimizer->GetValue() : m_LevelReports.back().Metric;
+}
+
+void
+RigidRegistration::PrintSelf(std::ostream & os, itk::Indent indent) const
+{
+  Superclass::PrintSelf(os, indent);
+  os << indent << "NumberOfHistogramBins: " << m_NumberOfHistogramBins << "\n";
+  os << indent << "RandomSeed: " << m_RandomSeed << "\n";
+  os << indent << "NumberOfIterations: " << m_NumberOfIterations << "\n";
+  os << indent << "LearningRate: " << m_LearningRate << "\n";
+  os << indent << "MinimumStepLength: " << m_MinimumStepLength << "\n";
+  os << indent << "SamplesPerLevel: " << m_SamplesPerLevel << "\n";
+  os << indent << "Initialization: " << m_Initialization << "\n";
+  os << indent << "FinalMetricValue: " << m_FinalMetricValue << "\n";
+}
+
+} // namespace depvr
