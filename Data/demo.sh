@@ -23,3 +23,5 @@ common=(--reference "$data/reference.nii.gz" --dependent "$data/dependent.nii.gz
 for f in pots_a_independent pots_b_fused pots_c_dependent pots_d_fused_weighted; do
   echo "$out/$f.png  (sidecar $out/$f.json)"
 done
+# The real pair (Debian's mricron-data): simulated PET, registration, fused views.
+bash "$(dirname "$0")/demo-real.sh" "$depvr" "$out"
