@@ -39,3 +39,15 @@ depvr_add_gtest(depvrCommandLineGTest
 # The executable itself, as a user runs it: exit statuses and the error line.
 add_test(NAME depvr.cli.NoArgumentsIsUsageError
   COMMAND ${CMAKE_COMMAND} -DDEPVR=$<TARGET_FILE:depvr> -P ${PROJECT_SOURCE_DIR}/Testing/depvrExitStatus.cmake)
+
+depvr_add_gtest(depvrRegistrationGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Modules/Registration/test/depvrRigidRegistrationGTest.cxx
+  LIBRARIES depvrRegistration depvrRendering)
+
+depvr_add_gtest(depvrPreprocessingGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Modules/Preprocessing/test/depvrPreprocessingGTest.cxx
+  LIBRARIES depvrPreprocessing)
+
+depvr_add_gtest(depvrSimulatedPETGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Modules/Phantom/test/depvrSimulatedPETGTest.cxx
+  LIBRARIES depvrPhantom depvrIO)

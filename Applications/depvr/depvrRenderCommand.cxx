@@ -1,6 +1,8 @@
 #include "depvrCLI.h"
 #include "depvrCommands.h"
 #include "depvrDependentRenderingImageFilter.h"
+#include "depvrGradientWeightingImageFilter.h"
+#include "depvrWindowLevelImageFilter.h"
 #include "depvrHSVFusionImageFilter.h"
 #include "depvrMaterialTransferFunction.h"
 #include "depvrPictures.h"
@@ -50,6 +52,10 @@ Default transfer functions, from percentiles P of the volume's finite non-zero v
   dependent opacity  sigmoid, offset P75, slope 4/(P95-P50), maximum 0.3 per mm
   dependent colour   P1:black -> P99:white (the grey level that HSV fusion turns into hue)
 Opacity is per mm of ray path (DESIGN.md); v in the volume's own units.
+With --ref-window/--dep-window or --gradient-weight, the volume is first mapped onto [0,1]
+(window/level: clamp = thesis fig. 5.12, zero = fig. 5.13; gradient weighting: thesis 5.2.4,
+(1-w) N(reference) + w N(|grad G_sigma * reference|)) and v refers to that [0,1] volume; the
+default transfer functions are then taken from its percentiles.
 )";
 
 struct RenderOptions
@@ -66,7 +72,27 @@ struct RenderOptions
   std::string OutReference, OutDependent, OutDepth, OutTermination, Scene;
   unsigned int Threads = 0;
   bool Progress = false;
+  // Reading and preprocessing (issue 3).
+  uint64_t ReferenceFrame = 0, DependentFrame = 0;
+  std::string ReferenceSeries, DependentSeries, MemoryLimit = "8G";
+  double GradientWeight = 0.0, GradientSigma = GradientWeightingImageFilter::kSigmaDefaultMm;
+  std::string RefWindow, RefWindowMode = "clamp", DepWindow, DepWindowMode = "clamp";
 };
+
+/** Window/level of one volume, "LOW,HIGH" in its own units, onto [0,1]. */
+VolumeType::Pointer
+ApplyWindow(const VolumeType * image, const std::vector<double> & window, WindowLevelEnums::Mode mode)
+{
+  auto filter = WindowLevelImageFilter<VolumeType>::New();
+  filter->SetInput(image);
+  filter->SetLower(window[0]);
+  filter->SetUpper(window[1]);
+  filter->SetMode(mode);
+  filter->Update();
+  VolumeType::Pointer out = filter->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
 
 std::string
 Describe(const PiecewiseLinearTransferFunction & f, bool opacity)
@@ -346,6 +372,24 @@ RunRender(const std::vector<std::string> & args)
   app.add_option("--depth-limit", o.DepthLimit, "single-pass | two-pass (identical pictures)")->capture_default_str();
   app.add_option("--scene", o.Scene, "JSON file of option names and values; the command line overrides it");
   app.add_flag("--progress", o.Progress, "report progress on stderr even when it is not a terminal");
+  app.add_option("--reference-frame", o.ReferenceFrame, "frame of a 4D reference")->capture_default_str();
+  app.add_option("--dependent-frame", o.DependentFrame, "frame of a 4D dependent (e.g. a dynamic PET)")
+    ->capture_default_str();
+  app.add_option("--reference-series", o.ReferenceSeries, "DICOM series of a reference directory with several");
+  app.add_option("--dependent-series", o.DependentSeries, "DICOM series of a dependent directory with several");
+  app.add_option("--memory-limit", o.MemoryLimit, "largest volume read, as float (e.g. 8G, 512M)")
+    ->capture_default_str();
+  app.add_option("--gradient-weight", o.GradientWeight,
+                 "w in [0,1]: reference' = (1-w) N(reference) + w N(|gradient|) (thesis 5.2.4; 0: off)")
+    ->capture_default_str();
+  app.add_option("--gradient-sigma", o.GradientSigma, "Gaussian sigma of the gradient, mm (0: central differences)")
+    ->capture_default_str();
+  app.add_option("--ref-window", o.RefWindow, "LOW,HIGH: window of the reference, mapped onto [0,1]");
+  app.add_option("--ref-window-mode", o.RefWindowMode, "clamp | zero: values outside the window (figs 5.12/5.13)")
+    ->capture_default_str();
+  app.add_option("--dep-window", o.DepWindow, "LOW,HIGH: window of the dependent, mapped onto [0,1]");
+  app.add_option("--dep-window-mode", o.DepWindowMode, "clamp | zero: values outside the window")
+    ->capture_default_str();
 
   if (!ParseArguments(app, ExpandScene(app, args)))
   {
@@ -452,6 +496,50 @@ RunRender(const std::vector<std::string> & args)
   {
     sigmoid = ParseNumberList(o.DepSigmoid, 2, "--dep-sigmoid");
   }
+  ReadOptions referenceRead, dependentRead;
+  referenceRead.MemoryLimitBytes = dependentRead.MemoryLimitBytes = ParseMemorySize(o.MemoryLimit, "--memory-limit");
+  referenceRead.Frame = o.ReferenceFrame;
+  dependentRead.Frame = o.DependentFrame;
+  referenceRead.Series = o.ReferenceSeries;
+  dependentRead.Series = o.DependentSeries;
+  if (!(o.GradientWeight >= 0.0 && o.GradientWeight <= 1.0))
+  {
+    throw UserError("--gradient-weight", "must be in [0, 1]");
+  }
+  if (!(o.GradientSigma >= 0.0) || !std::isfinite(o.GradientSigma))
+  {
+    throw UserError("--gradient-sigma", "must be a non-negative number of mm");
+  }
+  std::vector<double> refWindow, depWindow;
+  WindowLevelEnums::Mode refWindowMode, depWindowMode;
+  try
+  {
+    refWindowMode = WindowLevelModeFromString(o.RefWindowMode);
+  }
+  catch (const std::invalid_argument & e)
+  {
+    throw UserError("--ref-window-mode", e.what());
+  }
+  try
+  {
+    depWindowMode = WindowLevelModeFromString(o.DepWindowMode);
+  }
+  catch (const std::invalid_argument & e)
+  {
+    throw UserError("--dep-window-mode", e.what());
+  }
+  if (!o.RefWindow.empty())
+  {
+    refWindow = ParseNumberList(o.RefWindow, 2, "--ref-window");
+    if (!(refWindow[1] > refWindow[0]))
+      throw UserError("--ref-window", "LOW must be below HIGH");
+  }
+  if (!o.DepWindow.empty())
+  {
+    depWindow = ParseNumberList(o.DepWindow, 2, "--dep-window");
+    if (!(depWindow[1] > depWindow[0]))
+      throw UserError("--dep-window", "LOW must be below HIGH");
+  }
   const bool needDependent = mode != DependentRenderingEnums::Mode::Reference;
   if (needDependent && o.Dependent.empty())
   {
@@ -534,11 +622,33 @@ RunRender(const std::vector<std::string> & args)
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);
 
   const auto startRead = Clock::now();
-  VolumeType::Pointer reference = ReadVolume(o.Reference);
+  VolumeType::Pointer reference = ReadVolume(o.Reference, referenceRead);
   VolumeType::Pointer dependent;
   if (!o.Dependent.empty())
   {
-    dependent = ReadVolume(o.Dependent);
+    dependent = ReadVolume(o.Dependent, dependentRead);
+  }
+  // Preprocessing: the gradient is taken on the reference before its window (thesis 5.2.4).
+  {
+    VolumeType::Pointer windowed;
+    if (!refWindow.empty())
+      windowed = ApplyWindow(reference, refWindow, refWindowMode);
+    if (o.GradientWeight > 0.0)
+    {
+      auto weighting = GradientWeightingImageFilter::New();
+      weighting->SetReferenceImage(reference);
+      if (windowed)
+        weighting->SetValueImage(windowed);
+      weighting->SetWeight(o.GradientWeight);
+      weighting->SetSigmaMm(o.GradientSigma);
+      weighting->Update();
+      windowed = weighting->GetOutput();
+      windowed->DisconnectPipeline();
+    }
+    if (windowed)
+      reference = windowed;
+    if (dependent && !depWindow.empty())
+      dependent = ApplyWindow(dependent, depWindow, depWindowMode);
   }
   AffineTransformType::ConstPointer transform;
   if (!o.Transform.empty())
@@ -711,6 +821,14 @@ RunRender(const std::vector<std::string> & args)
   p["threads"] = threads;
   p["depth_limit"] = o.DepthLimit;
   p["transfer_functions"] = tfJson;
+  p["preprocessing"] = { { "gradient_weight", o.GradientWeight },
+                         { "gradient_sigma_mm", o.GradientSigma },
+                         { "ref_window", refWindow.empty() ? Json(nullptr) : Json(refWindow) },
+                         { "ref_window_mode", o.RefWindowMode },
+                         { "dep_window", depWindow.empty() ? Json(nullptr) : Json(depWindow) },
+                         { "dep_window_mode", o.DepWindowMode },
+                         { "reference_frame", o.ReferenceFrame },
+                         { "dependent_frame", o.DependentFrame } };
   Json & cam = sidecar["camera"];
   cam["projection"] = "orthographic";
   cam["view"] = o.View;

@@ -12,7 +12,7 @@ namespace depvr
  * out = (1 - w) * N(value) + w * N(|grad (G_sigma * reference)|), where N(x) = (x - min) / (max - min)
  * over the finite voxels of x (0 where max = min), G_sigma a Gaussian of SigmaMm mm (recursive
  * Gaussian derivatives, ITK's GradientMagnitudeRecursiveGaussianImageFilter; central differences
- * in mm when SigmaMm = 0) and w = Weight in [0, 1]. value is the reference, or the optional
+ * in mm when SigmaMm = 0 or an axis has fewer than 4 voxels) and w = Weight in [0, 1]. value is the reference, or the optional
  * ValueImage (e.g. the windowed reference, already in [0, 1], taken as is): the thesis computes
  * the gradient before the window removes white matter. The output lies in [0, 1], on the
  * reference's grid. Float 3D.

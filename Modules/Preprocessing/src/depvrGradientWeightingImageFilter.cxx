@@ -59,7 +59,10 @@ GradientWeightingImageFilter::GenerateData()
   }
 
   VolumeType::Pointer gradient;
-  if (m_SigmaMm > 0.0)
+  // Recursive Gaussians need four voxels along each axis; thinner images use central differences.
+  const auto size = reference->GetLargestPossibleRegion().GetSize();
+  const bool thin = size[0] < 4 || size[1] < 4 || size[2] < 4;
+  if (m_SigmaMm > 0.0 && !thin)
   {
     auto filter = itk::GradientMagnitudeRecursiveGaussianImageFilter<VolumeType, VolumeType>::New();
     filter->SetInput(reference);

@@ -1,0 +1,130 @@
+// Properties of the simulated FDG-PET built from Debian's mricron-data (ch2bet + AAL).
+#include "depvrSimulatedPET.h"
+#include "depvrVolumeIO.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
+#include "itkLinearInterpolateImageFunction.h"
+#include "gtest/gtest.h"
+#include <algorithm>
+#include <sys/stat.h>
+
+using namespace depvr;
+
+namespace
+{
+const std::string kTemplates = "/usr/share/mricron/templates";
+
+bool
+Installed()
+{
+  struct stat st;
+  return ::stat((kTemplates + "/ch2bet.nii.gz").c_str(), &st) == 0 &&
+         ::stat((kTemplates + "/aal.nii.gz").c_str(), &st) == 0;
+}
+
+class SimulatedPETOnCh2 : public ::testing::Test
+{
+protected:
+  static void
+  SetUpTestSuite()
+  {
+    if (!Installed())
+      return;
+    s_MRI = ReadVolume(kTemplates + "/ch2bet.nii.gz");
+    s_Atlas = ReadVolume(kTemplates + "/aal.nii.gz");
+    s_Simulation = SimulatedPET::New();
+    s_Simulation->SetMRI(s_MRI);
+    s_Simulation->SetAtlas(s_Atlas);
+    s_Simulation->Generate();
+    s_Interpolator = itk::LinearInterpolateImageFunction<VolumeType, double>::New();
+    s_Interpolator->SetInputImage(s_Simulation->GetPET());
+  }
+  static void
+  TearDownTestSuite()
+  {
+    s_Simulation = nullptr;
+    s_Interpolator = nullptr;
+  }
+  void
+  SetUp() override
+  {
+    if (!Installed())
+      GTEST_SKIP() << "mricron-data is not installed (scripts/install-deps.sh installs it)";
+  }
+  /** The PET at the image of an MRI point under the true transform. */
+  static double
+  PETAt(const itk::Point<double, 3> & mriPoint)
+  {
+    const auto q = s_Simulation->GetTrueTransform()->TransformPoint(mriPoint);
+    return s_Interpolator->IsInsideBuffer(q) ? s_Interpolator->Evaluate(q) : 0.0;
+  }
+  /** Mean PET over the brain voxels of the MRI for which select(label, point) holds. */
+  template <typename F>
+  static double
+  MeanOver(F select, unsigned int stride = 2)
+  {
+    double sum = 0.0;
+    std::size_t n = 0;
+    const auto region = s_MRI->GetLargestPossibleRegion();
+    for (itk::ImageRegionConstIteratorWithIndex<VolumeType> it(s_Atlas, region); !it.IsAtEnd(); ++it)
+    {
+      const auto & i = it.GetIndex();
+      if (i[0] % stride || i[1] % stride || i[2] % stride || !(s_MRI->GetPixel(i) > 0))
+        continue;
+      VolumeType::PointType x;
+      s_MRI->TransformIndexToPhysicalPoint(i, x);
+      if (select(static_cast<int>(std::lround(it.Get())), x))
+      {
+        sum += PETAt(x);
+        ++n;
+      }
+    }
+    return n ? sum / static_cast<double>(n) : 0.0;
+  }
+  static VolumeType::Pointer s_MRI, s_Atlas;
+  static SimulatedPET::Pointer s_Simulation;
+  static itk::LinearInterpolateImageFunction<VolumeType, double>::Pointer s_Interpolator;
+};
+VolumeType::Pointer SimulatedPETOnCh2::s_MRI, SimulatedPETOnCh2::s_Atlas;
+SimulatedPET::Pointer SimulatedPETOnCh2::s_Simulation;
+itk::LinearInterpolateImageFunction<VolumeType, double>::Pointer SimulatedPETOnCh2::s_Interpolator;
+} // namespace
+
+TEST_F(SimulatedPETOnCh2, HasTwoMillimetreVoxelsAndAKnownMisalignment)
+{
+  const auto * pet = s_Simulation->GetPET();
+  for (int a = 0; a < 3; ++a)
+    EXPECT_DOUBLE_EQ(pet->GetSpacing()[a], 2.0);
+  const auto * t = s_Simulation->GetTrueTransform();
+  EXPECT_NEAR(t->GetAngleX(), 3.0 * 3.14159265358979 / 180.0, 1e-9);
+  EXPECT_NEAR(t->GetTranslation()[0], 6.0, 1e-12);
+}
+
+TEST_F(SimulatedPETOnCh2, HotSpotsAreHotterThanTheirSurroundings)
+{
+  for (const auto & spot : { s_Simulation->GetDeepHotSpot(), s_Simulation->GetSuperficialHotSpot() })
+  {
+    const double centre = PETAt(spot);
+    const double shell = MeanOver([&](int, const itk::Point<double, 3> & x) {
+      const double d = x.EuclideanDistanceTo(spot);
+      return d > 15.0 && d < 25.0;
+    });
+    EXPECT_GT(centre, 1.5 * shell) << spot;
+  }
+}
+
+TEST_F(SimulatedPETOnCh2, HypometabolicTemporalLobeIsLowerThanTheOtherSide)
+{
+  const double left = MeanOver([](int label, const itk::Point<double, 3> &) {
+    return SimulatedPET::IsLateralTemporal(label) && label % 2 == 1;
+  });
+  const double right = MeanOver([](int label, const itk::Point<double, 3> &) {
+    return SimulatedPET::IsLateralTemporal(label) && label % 2 == 0;
+  });
+  EXPECT_LT(left, 0.85 * right) << "left " << left << ", right " << right;
+  // Grey matter above white matter: cortex (labels) against the unlabelled brightest T1 voxels.
+  const double cortex = MeanOver([](int label, const itk::Point<double, 3> &) { return label >= 1 && label <= 70; });
+  const double white = MeanOver([](int label, const itk::Point<double, 3> & x) {
+    return label == 0 && s_MRI->GetPixel(s_MRI->TransformPhysicalPointToIndex(x)) > 115;
+  });
+  EXPECT_GT(cortex, 1.3 * white) << "cortex " << cortex << ", white " << white;
+}

@@ -1,0 +1,271 @@
+// Rigid registration, resampling, target registration error, and rendering a dependent on its own
+// grid (through a transform) against rendering it resampled onto the reference grid.
+#include "depvrDependentRenderingImageFilter.h"
+#include "depvrPiecewiseLinearTransferFunction.h"
+#include "depvrResampleVolume.h"
+#include "depvrRigidRegistration.h"
+#include "depvrSigmoidTransferFunction.h"
+#include "depvrTargetRegistrationError.h"
+#include "itkAffineTransform.h"
+#include "itkEuler3DTransform.h"
+#include "itkSmoothingRecursiveGaussianImageFilter.h"
+#include "itkImageRegionIteratorWithIndex.h"
+#include "gtest/gtest.h"
+#include <cmath>
+
+using namespace depvr;
+
+namespace
+{
+constexpr double kPi = 3.14159265358979323846;
+
+double
+Smoothstep(double d, double width) // 1 inside (d < 0), 0 outside, smooth over width mm
+{
+  const double t = std::min(1.0, std::max(0.0, 0.5 - d / width));
+  return t * t * (3.0 - 2.0 * t);
+}
+
+double
+Ellipsoid(const itk::Point<double, 3> & x, double cx, double cy, double cz, double a, double b, double c)
+{
+  const double u = (x[0] - cx) / a, v = (x[1] - cy) / b, w = (x[2] - cz) / c;
+  // Signed distance, approximately, in mm (scaled by the smallest semi-axis).
+  return (std::sqrt(u * u + v * v + w * w) - 1.0) * std::min(a, std::min(b, c));
+}
+
+/** A "head": a soft ellipsoid with three inner structures of different intensities. */
+double
+Anatomy(const itk::Point<double, 3> & x)
+{
+  const double head = Smoothstep(Ellipsoid(x, 0, 0, 0, 50, 60, 45), 3.0);
+  double v = 0.3 * head;
+  v += 0.7 * Smoothstep(Ellipsoid(x, 20, 10, 5, 15, 15, 15), 3.0);
+  v += 0.4 * Smoothstep(Ellipsoid(x, -15, -20, -10, 10, 20, 8), 3.0);
+  v += 0.2 * Smoothstep(Ellipsoid(x, 0, 30, 20, 8, 8, 8), 3.0);
+  return v;
+}
+
+/** The other modality: inverted contrast inside the head, dark outside. */
+double
+OtherModality(const itk::Point<double, 3> & x)
+{
+  const double head = Smoothstep(Ellipsoid(x, 0, 0, 0, 50, 60, 45), 3.0);
+  return head * (1.3 - Anatomy(x));
+}
+
+VolumeType::Pointer
+Grid(std::array<unsigned long, 3> size, double spacing, double angleZ, std::array<double, 3> origin)
+{
+  auto v = VolumeType::New();
+  VolumeType::RegionType region;
+  region.SetSize({ { size[0], size[1], size[2] } });
+  v->SetRegions(region);
+  VolumeType::SpacingType s;
+  s.Fill(spacing);
+  v->SetSpacing(s);
+  VolumeType::DirectionType d;
+  d.SetIdentity();
+  d(0, 0) = std::cos(angleZ), d(0, 1) = -std::sin(angleZ);
+  d(1, 0) = std::sin(angleZ), d(1, 1) = std::cos(angleZ);
+  v->SetDirection(d);
+  VolumeType::PointType o;
+  for (int a = 0; a < 3; ++a)
+    o[a] = origin[a];
+  v->SetOrigin(o);
+  v->Allocate();
+  return v;
+}
+
+template <typename F>
+void
+Fill(VolumeType * v, F f)
+{
+  itk::ImageRegionIteratorWithIndex<VolumeType> it(v, v->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it)
+  {
+    VolumeType::PointType x;
+    v->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+    it.Set(static_cast<float>(f(x)));
+  }
+}
+
+using EulerType = itk::Euler3DTransform<double>;
+
+EulerType::Pointer
+KnownTransform()
+{
+  auto t = EulerType::New();
+  t->SetRotation(5 * kPi / 180, -3 * kPi / 180, 8 * kPi / 180);
+  EulerType::OutputVectorType shift;
+  shift[0] = 4, shift[1] = -6, shift[2] = 3;
+  t->SetTranslation(shift);
+  return t;
+}
+
+struct Pair
+{
+  VolumeType::Pointer Fixed, Moving;
+  EulerType::Pointer Truth;
+};
+
+/** Fixed: the anatomy on a 2 mm grid. Moving: the other modality seen through T (moving(q) =
+ * other(T^-1(q))), on a rotated 3 mm grid, blurred by a 3 mm Gaussian (isotropic, so blurring
+ * after the rigid motion equals blurring before it). */
+Pair
+MultiModalPair()
+{
+  Pair p;
+  p.Truth = KnownTransform();
+  auto inverse = EulerType::New();
+  p.Truth->GetInverse(inverse);
+  p.Fixed = Grid({ { 60, 70, 56 } }, 2.0, 0.0, { { -59, -69, -55 } });
+  Fill(p.Fixed, Anatomy);
+  auto moving = Grid({ { 46, 52, 40 } }, 3.0, 0.15, { { -62, -80, -58 } });
+  Fill(moving, [&](const itk::Point<double, 3> & q) { return OtherModality(inverse->TransformPoint(q)); });
+  auto blur = itk::SmoothingRecursiveGaussianImageFilter<VolumeType, VolumeType>::New();
+  blur->SetInput(moving);
+  blur->SetSigma(3.0);
+  blur->Update();
+  p.Moving = blur->GetOutput();
+  return p;
+}
+} // namespace
+
+TEST(RigidRegistration, RecoversAKnownTransformOfAMultiModalPairWithinHalfAMillimetre)
+{
+  const Pair p = MultiModalPair();
+  auto registration = RigidRegistration::New();
+  registration->SetFixedImage(p.Fixed);
+  registration->SetMovingImage(p.Moving);
+  registration->Update();
+  const auto tre = ComputeTargetRegistrationError(registration->GetTransform(), p.Truth, p.Fixed, 2);
+  const auto before = ComputeTargetRegistrationError(registration->GetInitialTransform(), p.Truth, p.Fixed, 2);
+  ASSERT_GT(tre.Points, 5000u);
+  EXPECT_GT(before.Mean, 3.0); // the problem is not solved by the initialisation alone
+  EXPECT_LE(tre.Mean, 0.5) << "max " << tre.Maximum << ", before " << before.Mean;
+  ASSERT_EQ(registration->GetLevelReports().size(), 3u);
+  EXPECT_LT(registration->GetFinalMetricValue(), 0.0); // negated mutual information
+}
+
+TEST(RigidRegistration, SameInputsGiveTheSameTransform)
+{
+  const Pair p = MultiModalPair();
+  std::vector<double> parameters[2];
+  for (auto & result : parameters)
+  {
+    auto registration = RigidRegistration::New();
+    registration->SetFixedImage(p.Fixed);
+    registration->SetMovingImage(p.Moving);
+    registration->SetShrinkFactors({ 4, 2 });
+    registration->SetSmoothingSigmasMm({ 2.0, 1.0 });
+    registration->Update();
+    const auto & q = registration->GetTransform()->GetParameters();
+    result.assign(q.begin(), q.end());
+  }
+  // Equal up to the summation order of the metric's per-thread accumulators.
+  ASSERT_EQ(parameters[0].size(), parameters[1].size());
+  for (std::size_t k = 0; k < parameters[0].size(); ++k)
+    EXPECT_NEAR(parameters[0][k], parameters[1][k], 1e-9) << k;
+}
+
+TEST(TargetRegistrationError, IsTheLengthOfATranslationAndZeroForEqualTransforms)
+{
+  auto mask = Grid({ { 5, 6, 7 } }, 1.5, 0.3, { { 1, 2, 3 } });
+  mask->FillBuffer(1.0f);
+  auto a = EulerType::New();
+  a->SetRotation(0.1, 0.2, 0.3);
+  auto b = EulerType::New();
+  b->SetFixedParameters(a->GetFixedParameters());
+  b->SetParameters(a->GetParameters());
+  EXPECT_DOUBLE_EQ(ComputeTargetRegistrationError(a, b, mask, 1).Mean, 0.0);
+  EulerType::OutputVectorType shift;
+  shift[0] = 3, shift[1] = 4, shift[2] = 0;
+  b->SetTranslation(shift);
+  const auto e = ComputeTargetRegistrationError(a, b, mask, 1);
+  EXPECT_NEAR(e.Mean, 5.0, 1e-9);
+  EXPECT_NEAR(e.Maximum, 5.0, 1e-9);
+  EXPECT_EQ(e.Points, 5u * 6u * 7u);
+}
+
+TEST(ResampleVolume, ATranslationByOneVoxelShiftsTheValues)
+{
+  auto v = Grid({ { 6, 5, 4 } }, 2.0, 0.0, { { 0, 0, 0 } });
+  Fill(v, [](const itk::Point<double, 3> & x) { return x[0] + 10 * x[1] + 100 * x[2]; });
+  auto shift = itk::AffineTransform<double, 3>::New();
+  itk::AffineTransform<double, 3>::OutputVectorType t;
+  t[0] = 2.0, t[1] = 0.0, t[2] = 0.0;
+  shift->SetTranslation(t);
+  for (auto interpolator : { InterpolationEnums::Interpolator::Linear, InterpolationEnums::Interpolator::Nearest,
+                             InterpolationEnums::Interpolator::BSpline })
+  {
+    const auto out = ResampleVolume(v, v, shift, interpolator);
+    VolumeType::IndexType i{ { 2, 3, 1 } }, j{ { 3, 3, 1 } }, last{ { 5, 0, 0 } };
+    EXPECT_NEAR(out->GetPixel(i), v->GetPixel(j), 1e-3) << interpolator;
+    EXPECT_EQ(out->GetPixel(last), 0.0f) << interpolator; // outside the moving domain
+  }
+}
+
+TEST(DependentOnItsOwnGrid, RendersLikeTheDependentResampledOntoTheReferenceGrid)
+{
+  // Reference: the anatomy on its grid. Dependent: a smooth field on a rotated, coarser grid,
+  // placed by a rigid transform; or the same field resampled (trilinearly) onto the reference grid.
+  auto reference = Grid({ { 60, 70, 56 } }, 2.0, 0.0, { { -59, -69, -55 } });
+  Fill(reference, Anatomy);
+  const auto truth = KnownTransform();
+  auto affine = itk::AffineTransform<double, 3>::New();
+  affine->SetMatrix(truth->GetMatrix());
+  affine->SetOffset(truth->GetOffset());
+  // Large enough to hold the whole moved reference domain: both renderings see the same field.
+  auto dependent = Grid({ { 64, 70, 56 } }, 3.0, 0.15, { { -80, -110, -85 } });
+  Fill(dependent, [](const itk::Point<double, 3> & q) {
+    return 0.5 + 0.4 * std::sin(q[0] / 17.0) * std::cos(q[1] / 23.0) + 0.1 * std::sin(q[2] / 13.0);
+  });
+  const auto resampled = ResampleVolume(dependent, reference, affine, InterpolationEnums::Interpolator::Linear);
+
+  auto render = [&](const VolumeType * dep, const DependentRenderingImageFilter::TransformType * t) {
+    auto camera = Camera::New();
+    camera->SetView(CameraEnums::View::Left);
+    auto refTF = PiecewiseLinearTransferFunction::New();
+    refTF->SetOpacityPoints({ { 0.2, 0.0 }, { 0.6, 0.3 } });
+    refTF->SetColorPoints({ { 0.0, { { 1, 1, 1 } } }, { 1.0, { { 1, 1, 1 } } } });
+    auto depTF = SigmoidTransferFunction::New();
+    depTF->SetOffset(0.5);
+    depTF->SetSlope(8.0);
+    depTF->SetMaximumOpacity(0.2);
+    depTF->SetColorPoints({ { 0.0, { { 0, 0, 0 } } }, { 1.0, { { 1, 1, 1 } } } });
+    auto r = DependentRenderingImageFilter::New();
+    r->SetReferenceImage(reference);
+    r->SetDependentImage(dep);
+    r->SetTransform(t);
+    r->SetCamera(camera);
+    r->SetReferenceTransferFunction(refTF);
+    r->SetDependentTransferFunction(depTF);
+    r->SetSize({ { 48, 48 } });
+    r->SetStep(1.0);
+    r->Update();
+    RGBAImageType::Pointer out = r->GetDependentOutput();
+    out->DisconnectPipeline();
+    return out;
+  };
+  const auto own = render(dependent, affine);
+  const auto onReference = render(resampled, nullptr);
+  // Interpolating twice (3 mm grid -> 2 mm grid -> ray sample) differs from once by the
+  // trilinear error of the field: |f''| h^2 / 8 with |f''| <= 0.4 / 17^2 per mm^2, h = 3 mm,
+  // about 0.002 per sample; composited colours differ by less than a few times that.
+  double worst = 0.0, sum = 0.0;
+  std::size_t covered = 0;
+  const std::size_t n = own->GetLargestPossibleRegion().GetNumberOfPixels();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const auto & a = own->GetBufferPointer()[i];
+    const auto & b = onReference->GetBufferPointer()[i];
+    for (unsigned int c = 0; c < 4; ++c)
+      worst = std::max(worst, static_cast<double>(std::abs(a[c] - b[c])));
+    sum += std::abs(a[3] - b[3]);
+    covered += a[3] > 0.01f;
+  }
+  EXPECT_GT(covered, n / 4); // the dependent is seen over much of the picture
+  EXPECT_LT(worst, 0.02);
+  EXPECT_LT(sum / static_cast<double>(n), 0.002);
+}
