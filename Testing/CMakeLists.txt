@@ -51,3 +51,11 @@ depvr_add_gtest(depvrPreprocessingGTest
 depvr_add_gtest(depvrSimulatedPETGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Modules/Phantom/test/depvrSimulatedPETGTest.cxx
   LIBRARIES depvrPhantom depvrIO)
+
+# Reader errors through the command line, and the real pair (mricron-data) end to end: the latter
+# is labelled slow (about 10 s: simulation, registration, a small render).
+add_executable(depvrRealDataGTest ${PROJECT_SOURCE_DIR}/Testing/depvrRealDataGTest.cxx)
+target_link_libraries(depvrRealDataGTest PRIVATE depvrApp GTest::gtest GTest::gtest_main)
+gtest_discover_tests(depvrRealDataGTest TEST_FILTER "GeometryErrors.*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(depvrRealDataGTest TEST_FILTER "RealData.*" DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 LABELS slow)

@@ -263,10 +263,83 @@ NiftiExpectedBytes(const std::string & path, uint64_t & expected, bool & pair)
   return false;
 }
 
+/** MetaImage (.mha/.mhd) with uncompressed data, LOCAL or in one raw file: the bytes expected and
+ * the bytes present. */
+bool
+MetaImageBytes(const std::string & path, uint64_t & expected, uint64_t & present)
+{
+  const std::string p = Lower(path);
+  if (!EndsWith(p, ".mha") && !EndsWith(p, ".mhd"))
+    return false;
+  std::ifstream f(path, std::ios::binary);
+  std::string line;
+  uint64_t voxels = 1, channels = 1, bytes = 0;
+  bool compressed = false;
+  while (std::getline(f, line))
+  {
+    const auto eq = line.find('=');
+    if (eq == std::string::npos)
+      return false;
+    std::string key = line.substr(0, eq), value = line.substr(eq + 1);
+    key.erase(key.find_last_not_of(" \t\r") + 1);
+    value.erase(0, value.find_first_not_of(" \t"));
+    value.erase(value.find_last_not_of(" \t\r") + 1);
+    if (key == "DimSize")
+    {
+      std::istringstream v(value);
+      uint64_t n;
+      voxels = 1;
+      while (v >> n)
+        voxels *= n;
+    }
+    else if (key == "ElementNumberOfChannels")
+      channels = std::stoull(value);
+    else if (key == "CompressedData")
+      compressed = Lower(value) == "true";
+    else if (key == "ElementType")
+    {
+      static const std::pair<const char *, uint64_t> sizes[] = {
+        { "MET_CHAR", 1 },  { "MET_UCHAR", 1 }, { "MET_SHORT", 2 },    { "MET_USHORT", 2 },
+        { "MET_INT", 4 },   { "MET_UINT", 4 },  { "MET_LONG", 4 },     { "MET_ULONG", 4 },
+        { "MET_LONG_LONG", 8 }, { "MET_ULONG_LONG", 8 }, { "MET_FLOAT", 4 }, { "MET_DOUBLE", 8 } };
+      for (const auto & s : sizes)
+        if (value == s.first)
+          bytes = s.second;
+    }
+    else if (key == "ElementDataFile")
+    {
+      if (compressed || bytes == 0)
+        return false;
+      expected = voxels * channels * bytes;
+      struct stat st;
+      if (value == "LOCAL")
+      {
+        const auto headerEnd = static_cast<uint64_t>(f.tellg());
+        if (::stat(path.c_str(), &st) != 0)
+          return false;
+        present = static_cast<uint64_t>(st.st_size) - headerEnd;
+        return true;
+      }
+      if (value.find(' ') != std::string::npos || value.find('%') != std::string::npos || value == "LIST")
+        return false; // several data files
+      const std::string data = value[0] == '/' ? value : DirectoryOf(path) + "/" + value;
+      present = ::stat(data.c_str(), &st) == 0 ? static_cast<uint64_t>(st.st_size) : 0;
+      return true;
+    }
+  }
+  return false;
+}
+
 void
 CheckDataLength(const std::string & path)
 {
-  uint64_t expected = 0;
+  uint64_t expected = 0, present = 0;
+  if (MetaImageBytes(path, expected, present) && present < expected)
+  {
+    std::ostringstream msg;
+    msg << "data is shorter than the header claims (" << present << " bytes, expected " << expected << ")";
+    throw UserError(path, msg.str());
+  }
   bool pair = false;
   if (!NiftiExpectedBytes(path, expected, pair))
   {
