@@ -29,6 +29,7 @@ depvr_add_gtest(depvrPhantomGTest
 
 depvr_add_gtest(depvrIOGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrVolumeIOGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrVolumeReaderGTest.cxx
   LIBRARIES depvrIO)
 
 depvr_add_gtest(depvrCommandLineGTest
@@ -49,3 +50,22 @@ endif()
 add_test(NAME depvr.bench.VTKRunsSideBySideUnderXvfb
   COMMAND ${CMAKE_COMMAND} -DDEPVR=$<TARGET_FILE:depvr> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
           -P ${PROJECT_SOURCE_DIR}/Testing/depvrBenchVTK.cmake)
+depvr_add_gtest(depvrRegistrationGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Modules/Registration/test/depvrRigidRegistrationGTest.cxx
+  LIBRARIES depvrRegistration depvrRendering)
+
+depvr_add_gtest(depvrPreprocessingGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Modules/Preprocessing/test/depvrPreprocessingGTest.cxx
+  LIBRARIES depvrPreprocessing)
+
+depvr_add_gtest(depvrSimulatedPETGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Modules/Phantom/test/depvrSimulatedPETGTest.cxx
+  LIBRARIES depvrPhantom depvrIO)
+
+# Reader errors through the command line, and the real pair (mricron-data) end to end: the latter
+# is labelled slow (about 10 s: simulation, registration, a small render).
+add_executable(depvrRealDataGTest ${PROJECT_SOURCE_DIR}/Testing/depvrRealDataGTest.cxx)
+target_link_libraries(depvrRealDataGTest PRIVATE depvrApp GTest::gtest GTest::gtest_main)
+gtest_discover_tests(depvrRealDataGTest TEST_FILTER "GeometryErrors.*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+gtest_discover_tests(depvrRealDataGTest TEST_FILTER "RealData.*" DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 LABELS slow)

@@ -22,6 +22,8 @@ commands:
   phantom   write a built-in test pair (phantom pots: the thesis' pots)
   info      print a volume's geometry and value range as JSON
   bench     time a turntable of renders; --accuracy: time against error
+  register  rigidly register a moving volume (PET) to a fixed one (MRI): an ITK transform file
+  simulate-pet  build a simulated FDG-PET from an MRI and the AAL atlas, misaligned by a known transform
 
 'depvr <command> --help' lists the options of a command with their defaults.
 )";
@@ -131,7 +133,15 @@ RunMain(const std::vector<std::string> & args)
     {
       return RunBench(rest);
     }
-    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom or info (see depvr --help)");
+    if (command == "register")
+    {
+      return RunRegister(rest);
+    }
+    if (command == "simulate-pet")
+    {
+      return RunSimulatePET(rest);
+    }
+    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register or simulate-pet (see depvr --help)");
   }
   catch (const CLI::CallForHelp &)
   {

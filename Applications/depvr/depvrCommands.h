@@ -26,6 +26,10 @@ int
 RunInfo(const std::vector<std::string> & args);
 int
 RunBench(const std::vector<std::string> & args);
+int
+RunRegister(const std::vector<std::string> & args);
+int
+RunSimulatePET(const std::vector<std::string> & args);
 
 } // namespace depvr
 
