@@ -38,3 +38,10 @@ depvr_add_gtest(depvrCommandLineGTest
 # The executable itself, as a user runs it: exit statuses and the error line.
 add_test(NAME depvr.cli.NoArgumentsIsUsageError
   COMMAND ${CMAKE_COMMAND} -DDEPVR=$<TARGET_FILE:depvr> -P ${PROJECT_SOURCE_DIR}/Testing/depvrExitStatus.cmake)
+
+# Issue 5: the stress matrix and convergence study (label stress), bad input and determinism
+# through the command line, and a leak check of repeated renders.
+add_executable(depvrStressGTest ${PROJECT_SOURCE_DIR}/Testing/depvrStressGTest.cxx)
+target_link_libraries(depvrStressGTest PRIVATE depvrRendering depvrIO GTest::gtest GTest::gtest_main)
+target_include_directories(depvrStressGTest PRIVATE ${PROJECT_SOURCE_DIR}/Testing)
+gtest_discover_tests(depvrStressGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS stress)
