@@ -176,6 +176,13 @@ inline float
 SampleAlpha(const ClassificationTable & table, float value, bool interior, double weight, unsigned int & index,
             float & fraction)
 {
+  if (!std::isfinite(value))
+  {
+    // NaN and +-Inf voxels are empty (README): any sample whose trilinear stencil meets one.
+    index = 0;
+    fraction = 0.0f;
+    return 0.0f;
+  }
   const float position = table.Position(value);
   const float alphaStep = table.AlphaStepAt(position, index, fraction);
   if (interior)
