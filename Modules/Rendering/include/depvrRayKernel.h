@@ -198,8 +198,11 @@ SampleAlpha(const ClassificationTable & table, float value, bool interior, doubl
 inline void
 ShadeSample(const ClassificationTable::Entry & e, const float g[3], const float dir[3], float rgb[3])
 {
-  const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-  if (!(len2 > 1e-20f))
+  // In double: |g|^2 overflows float for gradients above ~1.8e19 per mm (large values or
+  // fine spacing), which made every such sample unlit.
+  const double gx = g[0], gy = g[1], gz = g[2];
+  const double len2 = gx * gx + gy * gy + gz * gz;
+  if (!(len2 > 1e-20))
   {
     // No gradient, no normal: ambient plus the unlit diffuse colour, no highlight.
     for (int k = 0; k < 3; ++k)
@@ -209,7 +212,7 @@ ShadeSample(const ClassificationTable::Entry & e, const float g[3], const float 
     return;
   }
   // Normal n = -g / |g|; light vector l = -dir: n . l = g . dir / |g|.
-  const float ndotl = (g[0] * dir[0] + g[1] * dir[1] + g[2] * dir[2]) / std::sqrt(len2);
+  const float ndotl = static_cast<float>((gx * dir[0] + gy * dir[1] + gz * dir[2]) / std::sqrt(len2));
   const float diffuse = ndotl > 0.0f ? ndotl : 0.0f;
   // The half vector equals l when light and eye coincide.
   const float specular = diffuse > 0.0f ? std::pow(diffuse, e.Exponent) : 0.0f;
