@@ -46,3 +46,9 @@ add_executable(depvrStressGTest ${PROJECT_SOURCE_DIR}/Testing/depvrStressGTest.c
 target_link_libraries(depvrStressGTest PRIVATE depvrRendering depvrIO GTest::gtest GTest::gtest_main)
 target_include_directories(depvrStressGTest PRIVATE ${PROJECT_SOURCE_DIR}/Testing)
 gtest_discover_tests(depvrStressGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS stress)
+
+find_package(ZLIB REQUIRED)
+add_executable(depvrRobustnessGTest ${PROJECT_SOURCE_DIR}/Testing/depvrBadInputGTest.cxx
+  ${PROJECT_SOURCE_DIR}/Testing/depvrDeterminismGTest.cxx)
+target_link_libraries(depvrRobustnessGTest PRIVATE depvrApp GTest::gtest GTest::gtest_main ZLIB::ZLIB)
+gtest_discover_tests(depvrRobustnessGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -43,6 +43,11 @@ constexpr double kDepSigmoidOffsetPercentile = 75.0;
 constexpr double kDepSigmoidMaxDefault = 0.3; // per mm
 constexpr double kColorLowPercentile = 1.0;
 constexpr double kColorHighPercentile = 99.0;
+/** Step bounds, mm: below a tenth of a micron or above a kilometre a step is a typo (and a
+ * step of 1e-300 would overflow the sample count); rays of more samples are refused too. */
+constexpr double kMinimumStepMm = 1e-4;
+constexpr double kMaximumStepMm = 1e6;
+constexpr double kMaximumSamplesPerRay = 1e8;
 
 const char * kDefaultsHelp = R"(
 Default transfer functions, from percentiles P of the volume's finite non-zero voxels:
@@ -393,6 +398,12 @@ RunRender(const std::vector<std::string> & args)
   {
     throw UserError("--step", "must be a positive number of mm");
   }
+  if (o.Step < kMinimumStepMm || o.Step > kMaximumStepMm)
+  {
+    std::ostringstream msg;
+    msg << "must be from " << kMinimumStepMm << " to " << kMaximumStepMm << " mm";
+    throw UserError("--step", msg.str());
+  }
   if (!(o.Threshold > 0.0 && o.Threshold <= 1.0))
   {
     throw UserError("--threshold", "must be in (0, 1]");
@@ -546,6 +557,21 @@ RunRender(const std::vector<std::string> & args)
     transform = ReadAffineTransform(o.Transform);
   }
   const double readMs = Since(startRead);
+  {
+    // The longest ray is the reference domain's diagonal.
+    const auto corners = DependentRenderingImageFilter::DomainCorners(reference);
+    double diagonal = 0.0;
+    for (const auto & a : corners)
+      for (const auto & b : corners)
+        diagonal = std::max(diagonal, std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]));
+    if (diagonal / o.Step > kMaximumSamplesPerRay)
+    {
+      std::ostringstream msg;
+      msg << "rays of up to " << diagonal << " mm would take " << diagonal / o.Step << " samples each, above "
+          << kMaximumSamplesPerRay << "; use a larger step";
+      throw UserError("--step", msg.str());
+    }
+  }
 
   // Transfer functions: the user's, or defaults from the data.
   TransferFunction::Pointer refFunction;

@@ -112,11 +112,17 @@ ExpandScene(const CLI::App & app, const std::vector<std::string> & args)
     {
       throw UserError(scenePath, "unknown option '" + key + "'");
     }
+    const nlohmann::json & v = item.value();
     if (given.count(key))
     {
-      continue; // the command line overrides the scene
+      // The command line overrides the scene, but a malformed value is still an error.
+      if (option->get_type_size() != 0 && v.is_array())
+        for (std::size_t i = 0; i < v.size(); ++i)
+          ScalarText(v[i], key);
+      else if (option->get_type_size() != 0)
+        ScalarText(v, key);
+      continue;
     }
-    const nlohmann::json & v = item.value();
     if (option->get_type_size() == 0)
     {
       if (!v.is_boolean())

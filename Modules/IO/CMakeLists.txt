@@ -1,3 +1,6 @@
 add_library(depvrIO STATIC src/depvrVolumeIO.cxx)
 target_include_directories(depvrIO PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrIO PUBLIC depvrCore)
+# zlib: the NIfTI length check reads .nii.gz streams (Issue 5).
+find_package(ZLIB REQUIRED)
+target_link_libraries(depvrIO PRIVATE ZLIB::ZLIB)

@@ -20,6 +20,7 @@ struct VolumeHeader
   std::string Path;
   std::string PixelType;     // component type on disk, e.g. "int16"
   unsigned int Components{ 1 };
+  unsigned int ComponentBytes{ 4 }; // bytes of one voxel on disk (all components)
   unsigned int Dimensions{ 3 };
   std::vector<uint64_t> Size; // all dimensions of the file
   std::vector<double> Spacing;

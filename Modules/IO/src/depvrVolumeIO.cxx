@@ -13,7 +13,9 @@
 #include <cstring>
 #include <sstream>
 #include <sys/stat.h>
+#include <fcntl.h>
 #include <unistd.h>
+#include <zlib.h>
 
 namespace depvr
 {
@@ -75,6 +77,132 @@ CheckReadableFile(const std::string & path)
   }
 }
 
+/** Silences stderr (fd 2) for its lifetime: ITK's NIfTI and MetaIO libraries print their own
+ * diagnostics there, and the contract allows exactly one error line (DESIGN.md 3). */
+class QuietStderr
+{
+public:
+  QuietStderr()
+  {
+    std::fflush(stderr);
+    m_Saved = ::dup(STDERR_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (m_Saved >= 0 && null >= 0)
+    {
+      ::dup2(null, STDERR_FILENO);
+    }
+    if (null >= 0)
+    {
+      ::close(null);
+    }
+  }
+  ~QuietStderr()
+  {
+    std::fflush(stderr);
+    if (m_Saved >= 0)
+    {
+      ::dup2(m_Saved, STDERR_FILENO);
+      ::close(m_Saved);
+    }
+  }
+  QuietStderr(const QuietStderr &) = delete;
+  QuietStderr &
+  operator=(const QuietStderr &) = delete;
+
+private:
+  int m_Saved{ -1 };
+};
+
+/** ITK's NIfTI reader repairs what it should refuse: zero or NaN pixdim become 1, and data
+ * shorter than the header claims (a cut file, a truncated gzip stream) is read as zeros. The
+ * raw header and the (decompressed) length are checked here. */
+void
+CheckNiftiFile(const std::string & path)
+{
+  gzFile f = ::gzopen(path.c_str(), "rb"); // reads plain files as they are
+  if (!f)
+  {
+    throw UserError(path, "cannot be opened");
+  }
+  unsigned char h[348];
+  const int got = ::gzread(f, h, sizeof h);
+  if (got != static_cast<int>(sizeof h))
+  {
+    ::gzclose(f);
+    throw UserError(path, "NIfTI header is truncated");
+  }
+  int32_t sizeofHdr;
+  std::memcpy(&sizeofHdr, h, 4);
+  const bool swap = sizeofHdr != 348;
+  auto i16 = [&](int at) {
+    uint16_t v;
+    std::memcpy(&v, h + at, 2);
+    if (swap)
+      v = static_cast<uint16_t>((v >> 8) | (v << 8));
+    return static_cast<int16_t>(v);
+  };
+  auto f32 = [&](int at) {
+    uint32_t v;
+    std::memcpy(&v, h + at, 4);
+    if (swap)
+      v = __builtin_bswap32(v);
+    float x;
+    std::memcpy(&x, &v, 4);
+    return x;
+  };
+  if (swap && __builtin_bswap32(static_cast<uint32_t>(sizeofHdr)) != 348)
+  {
+    ::gzclose(f);
+    return; // not NIfTI-1 (e.g. NIfTI-2): ITK's own checks apply
+  }
+  const int ndim = i16(40);
+  const int bitpix = i16(72);
+  double expected = f32(108); // vox_offset
+  double voxels = 1.0;
+  for (int d = 1; d <= ndim && d <= 7; ++d)
+  {
+    voxels *= std::max<int>(1, i16(40 + 2 * d));
+  }
+  for (int d = 1; d <= std::min(3, ndim); ++d)
+  {
+    const float spacing = f32(76 + 4 * d);
+    if (!std::isfinite(spacing) || spacing == 0.0f)
+    {
+      ::gzclose(f);
+      std::ostringstream msg;
+      msg << "spacing (pixdim) " << spacing << " along axis " << d - 1 << " is not a positive number";
+      throw UserError(path, msg.str());
+    }
+  }
+  if (ndim < 1 || ndim > 7 || bitpix <= 0 || !(expected >= 0.0))
+  {
+    ::gzclose(f);
+    return; // ITK refuses these with its own message
+  }
+  expected += voxels * bitpix / 8.0;
+  double length = static_cast<double>(sizeof h);
+  std::vector<char> buffer(1 << 20);
+  while (length < expected)
+  {
+    const int n = ::gzread(f, buffer.data(), static_cast<unsigned>(buffer.size()));
+    if (n <= 0)
+    {
+      break;
+    }
+    length += n;
+  }
+  int error = Z_OK;
+  ::gzerror(f, &error);
+  ::gzclose(f);
+  if (length < expected || (error != Z_OK && error != Z_STREAM_END))
+  {
+    std::ostringstream msg;
+    msg << "data is shorter than the header claims (" << static_cast<uint64_t>(length) << " of "
+        << static_cast<uint64_t>(expected) << " bytes; a cut or truncated file?)";
+    throw UserError(path, msg.str());
+  }
+}
+
 std::string
 DirectoryOf(const std::string & path)
 {
@@ -94,6 +222,69 @@ BaseName(const std::string & path)
 }
 } // namespace
 
+/** MetaIO reads uncompressed data shorter than the header claims without complaint (the rest
+ * is left as it was): the data's length is checked against the header's size here. */
+void
+CheckMetaImageFile(const std::string & path, uint64_t expectedBytes)
+{
+  FILE * f = std::fopen(path.c_str(), "rb");
+  if (!f)
+  {
+    throw UserError(path, "cannot be opened");
+  }
+  std::string header;
+  char line[4096];
+  bool compressed = false;
+  std::string dataFile;
+  while (std::fgets(line, sizeof line, f))
+  {
+    header += line;
+    std::string l = Lower(line);
+    const auto eq = l.find('=');
+    if (eq == std::string::npos)
+      continue;
+    std::string key = l.substr(0, eq);
+    key.erase(key.find_last_not_of(" \t") + 1);
+    std::string value = std::string(line).substr(eq + 1);
+    value.erase(0, value.find_first_not_of(" \t"));
+    value.erase(value.find_last_not_of(" \t\r\n") + 1);
+    if (key == "compresseddata" && Lower(value) == "true")
+      compressed = true;
+    if (key == "elementdatafile")
+    {
+      dataFile = value;
+      break;
+    }
+  }
+  std::fclose(f);
+  if (compressed || dataFile.empty())
+  {
+    return;
+  }
+  struct stat st;
+  uint64_t available = 0;
+  if (Lower(dataFile) == "local")
+  {
+    if (::stat(path.c_str(), &st) != 0)
+      return;
+    available = static_cast<uint64_t>(st.st_size) - std::min<uint64_t>(st.st_size, header.size());
+  }
+  else
+  {
+    if (dataFile.find(' ') != std::string::npos || Lower(dataFile) == "list")
+      return; // file lists and patterns: ITK's checks apply
+    const std::string data = dataFile[0] == '/' ? dataFile : DirectoryOf(path) + "/" + dataFile;
+    if (::stat(data.c_str(), &st) != 0)
+      throw UserError(path, "data file '" + dataFile + "' cannot be read (" + std::strerror(errno) + ")");
+    available = static_cast<uint64_t>(st.st_size);
+  }
+  if (available < expectedBytes)
+  {
+    throw UserError(path, "data is shorter than the header claims (" + std::to_string(available) + " of " +
+                            std::to_string(expectedBytes) + " bytes)");
+  }
+}
+
 VolumeHeader
 ReadVolumeHeader(const std::string & path)
 {
@@ -107,6 +298,7 @@ ReadVolumeHeader(const std::string & path)
   io->SetFileName(path);
   try
   {
+    QuietStderr quiet;
     io->ReadImageInformation();
   }
   catch (const itk::ExceptionObject & e)
@@ -118,6 +310,7 @@ ReadVolumeHeader(const std::string & path)
   h.Dimensions = io->GetNumberOfDimensions();
   h.Components = io->GetNumberOfComponents();
   h.PixelType = itk::ImageIOBase::GetComponentTypeAsString(io->GetComponentType());
+  h.ComponentBytes = static_cast<unsigned int>(io->GetComponentSize()) * h.Components;
   if (h.Dimensions < 2 || h.Dimensions > 4)
   {
     throw UserError(path, "has " + std::to_string(h.Dimensions) + " dimensions, expected 3 (or 2, or 4)");
@@ -195,10 +388,23 @@ ReadVolume(const std::string & path, uint64_t memoryLimitBytes)
         << " MiB";
     throw UserError(path, msg.str());
   }
+  const std::string lower = Lower(path);
+  if (EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz"))
+  {
+    CheckNiftiFile(path);
+  }
+  if (EndsWith(lower, ".mha") || EndsWith(lower, ".mhd"))
+  {
+    uint64_t all = 1;
+    for (uint64_t n : h.Size)
+      all *= n;
+    CheckMetaImageFile(path, all * h.ComponentBytes);
+  }
   auto reader = itk::ImageFileReader<VolumeType>::New();
   reader->SetFileName(path);
   try
   {
+    QuietStderr quiet;
     reader->Update();
   }
   catch (const itk::ExceptionObject & e)
@@ -219,11 +425,16 @@ ReadAffineTransform(const std::string & path)
   reader->SetFileName(path);
   try
   {
+    QuietStderr quiet;
     reader->Update();
   }
   catch (const itk::ExceptionObject & e)
   {
     throw UserError(path, "not a readable ITK transform file (" + Describe(e) + ")");
+  }
+  catch (const std::exception & e) // ITK's parser throws std::out_of_range on some garbage
+  {
+    throw UserError(path, std::string("not a readable ITK transform file (") + e.what() + ")");
   }
   const auto * list = reader->GetTransformList();
   if (!list || list->empty())
@@ -324,6 +535,7 @@ AtomicOutputs::WriteImage(const TImage * image, const std::string & path)
   writer->SetUseCompression(true);
   try
   {
+    QuietStderr quiet;
     writer->Update();
   }
   catch (const itk::ExceptionObject & e)
