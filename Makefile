@@ -25,3 +25,35 @@ demo: build
 
 clean:
 	rm -rf $(BUILD_DIR) out
+
+SHELL := /bin/bash
+
+# Issue 5: ASan + UBSan build (clang) running the unit tests, and bounded libFuzzer runs.
+SANITIZE_DIR ?= build-sanitize
+SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -fsanitize=fuzzer-no-link
+FUZZ_SECONDS ?= 60
+SANITIZE_CTEST_ARGS ?=
+FUZZ_TARGETS = Options TransferFunction Scene ReadVolume
+
+.PHONY: build-sanitize test-sanitize fuzz
+
+build-sanitize: deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+	  -DCMAKE_CXX_COMPILER=clang++ -DDEPVR_BUILD_FUZZERS=ON "-DCMAKE_C_FLAGS=$(SANITIZE_FLAGS)" \
+	  "-DCMAKE_CXX_FLAGS=$(SANITIZE_FLAGS)" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
+	cmake --build $(SANITIZE_DIR) -j $(JOBS)
+
+test-sanitize: build-sanitize
+	cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
+
+fuzz: build-sanitize
+	@for t in $(FUZZ_TARGETS); do \
+	  mkdir -p $(SANITIZE_DIR)/fuzz-corpus/$$t $(SANITIZE_DIR)/fuzz-artifacts; \
+	  echo "fuzz: depvrFuzz$$t for $(FUZZ_SECONDS) s"; \
+	  ASAN_OPTIONS=detect_leaks=1 $(SANITIZE_DIR)/bin/depvrFuzz$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+	    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+	    -artifact_prefix=$(SANITIZE_DIR)/fuzz-artifacts/$$t- \
+	    $(SANITIZE_DIR)/fuzz-corpus/$$t Testing/fuzz/corpus/$$t 2>&1 | grep -E "stat::number_of_executed_units|stat::new_units_added|ERROR|SUMMARY|Test unit written" ; \
+	  test $${PIPESTATUS[0]} -eq 0 || exit 1; \
+	done
