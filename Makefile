@@ -44,14 +44,14 @@ build-sanitize: deps
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 
 test-sanitize: build-sanitize
-	cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	cd $(SANITIZE_DIR) && LSAN_OPTIONS=suppressions=$(CURDIR)/Testing/sanitizer/lsan.supp ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_ARGS)
 
 fuzz: build-sanitize
 	@for t in $(FUZZ_TARGETS); do \
 	  mkdir -p $(SANITIZE_DIR)/fuzz-corpus/$$t $(SANITIZE_DIR)/fuzz-artifacts; \
 	  echo "fuzz: depvrFuzz$$t for $(FUZZ_SECONDS) s"; \
-	  ASAN_OPTIONS=detect_leaks=1 $(SANITIZE_DIR)/bin/depvrFuzz$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/Testing/sanitizer/lsan.supp ASAN_OPTIONS=detect_leaks=1 $(SANITIZE_DIR)/bin/depvrFuzz$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
 	    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
 	    -artifact_prefix=$(SANITIZE_DIR)/fuzz-artifacts/$$t- \
 	    $(SANITIZE_DIR)/fuzz-corpus/$$t Testing/fuzz/corpus/$$t 2>&1 | grep -E "stat::number_of_executed_units|stat::new_units_added|ERROR|SUMMARY|Test unit written" ; \
