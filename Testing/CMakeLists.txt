@@ -42,7 +42,8 @@ add_test(NAME depvr.cli.NoArgumentsIsUsageError
 # Issue 5: the stress matrix and convergence study (label stress), bad input and determinism
 # through the command line, and a leak check of repeated renders.
 add_executable(depvrStressGTest ${PROJECT_SOURCE_DIR}/Testing/depvrStressGTest.cxx
-  ${PROJECT_SOURCE_DIR}/Testing/depvrConvergenceGTest.cxx ${PROJECT_SOURCE_DIR}/Testing/depvrLeakGTest.cxx)
+  ${PROJECT_SOURCE_DIR}/Testing/depvrConvergenceGTest.cxx ${PROJECT_SOURCE_DIR}/Testing/depvrLeakGTest.cxx
+  ${PROJECT_SOURCE_DIR}/Testing/depvrFuzzRegressionGTest.cxx)
 target_link_libraries(depvrStressGTest PRIVATE depvrRendering depvrIO GTest::gtest GTest::gtest_main)
 target_include_directories(depvrStressGTest PRIVATE ${PROJECT_SOURCE_DIR}/Testing)
 gtest_discover_tests(depvrStressGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS stress)

@@ -82,7 +82,7 @@ template <typename TPoint, typename TGet>
 double
 Interpolate(const std::vector<TPoint> & points, double value, TGet get)
 {
-  if (value <= points.front().Value)
+  if (!(value > points.front().Value)) // NaN too: upper_bound would return end()
   {
     return get(points.front());
   }

@@ -1,0 +1,26 @@
+// Regression cases of crashes found by the fuzzers (Testing/fuzz); the crashing inputs are also
+// kept in the seed corpora so that every fuzzing run replays them.
+#include "depvrClassificationTable.h"
+#include "depvrPiecewiseLinearTransferFunction.h"
+#include "gtest/gtest.h"
+#include <cmath>
+
+using namespace depvr;
+
+// depvrFuzzTransferFunction, regression-nan-evaluate: points near +-1e308 made the table's
+// sample values NaN (the range overflows to inf, times 0), and Evaluate(NaN) read past the end
+// of the point list (std::upper_bound returned end()). NaN now reads the first point.
+TEST(FuzzRegression, EvaluatingNaNOrAnOverflowingRangeStaysInsideThePoints)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { -1e308, 0.0 }, { 1e308, 0.5 } });
+  f->SetColorPoints({ { -1e308, { { 0, 0, 0 } } }, { 0.0, { { 0.5, 0.5, 0.5 } } }, { 1e308, { { 1, 1, 1 } } } });
+  EXPECT_EQ(f->EvaluateOpacity(std::nan("")), 0.0);
+  EXPECT_EQ(f->EvaluateColor(std::nan(""))[0], 0.0);
+  ClassificationTable table;
+  table.Build(*f, PhongParameters{}, 0.5, 64);
+  unsigned int index;
+  float fraction;
+  const float a = table.AlphaStepAt(table.Position(1.0f), index, fraction);
+  EXPECT_TRUE(std::isfinite(a));
+}
