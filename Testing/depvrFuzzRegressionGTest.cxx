@@ -22,5 +22,5 @@ TEST(FuzzRegression, EvaluatingNaNOrAnOverflowingRangeStaysInsideThePoints)
   unsigned int index;
   float fraction;
   const float a = table.AlphaStepAt(table.Position(1.0f), index, fraction);
-  EXPECT_TRUE(std::isfinite(a));
+  EXPECT_TRUE(a >= 0.0f && a <= 1.0f) << a; // was NaN: the table's values overflowed
 }

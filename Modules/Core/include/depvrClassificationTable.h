@@ -4,6 +4,7 @@
 #include "depvrTransferFunction.h"
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace depvr
@@ -41,6 +42,10 @@ public:
         unsigned int entries = kDefaultEntries)
   {
     function.GetValueRange(m_Lower, m_Upper);
+    // A range wider than the largest double (points near +-1e308) would make every sample
+    // value inf or NaN: keep it finite; values beyond read the end entries.
+    m_Lower = std::max(m_Lower, -0.25 * std::numeric_limits<double>::max());
+    m_Upper = std::min(m_Upper, 0.25 * std::numeric_limits<double>::max());
     if (!(m_Upper > m_Lower))
     {
       m_Upper = m_Lower + 1.0;
