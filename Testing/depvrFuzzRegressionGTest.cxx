@@ -2,6 +2,7 @@
 // kept in the seed corpora so that every fuzzing run replays them.
 #include "depvrClassificationTable.h"
 #include "depvrPiecewiseLinearTransferFunction.h"
+#include "depvrSigmoidTransferFunction.h"
 #include "gtest/gtest.h"
 #include <cmath>
 
@@ -23,4 +24,19 @@ TEST(FuzzRegression, EvaluatingNaNOrAnOverflowingRangeStaysInsideThePoints)
   float fraction;
   const float a = table.AlphaStepAt(table.Position(1.0f), index, fraction);
   EXPECT_TRUE(a >= 0.0f && a <= 1.0f) << a; // was NaN: the table's values overflowed
+}
+
+// depvrFuzzTransferFunction, regression-nan-slope: a sigmoid with a NaN slope gave NaN opacities,
+// which std::clamp let into the table. NaN opacity is now empty.
+TEST(FuzzRegression, NaNOpacityTabulatesAsEmpty)
+{
+  auto s = SigmoidTransferFunction::New();
+  s->SetOffset(0.3);
+  s->SetSlope(std::nan(""));
+  s->SetColorPoints({ { 0.0, { { 0, 0, 0 } } }, { 1.0, { { 1, 1, 1 } } } });
+  ClassificationTable table;
+  table.Build(*s, PhongParameters{}, 0.5, 64);
+  unsigned int index;
+  float fraction;
+  EXPECT_EQ(table.AlphaStepAt(table.Position(0.5f), index, fraction), 0.0f);
 }

@@ -61,7 +61,8 @@ public:
       const double v = m_Lower + (m_Upper - m_Lower) * i / (entries - 1);
       const Classification c = function.Evaluate(v, phong);
       Entry & e = m_Entries[i];
-      const double a = std::clamp(c.Opacity, 0.0, 1.0);
+      // Not std::clamp: it passes NaN through (a sigmoid with a NaN slope, say); NaN is empty.
+      const double a = c.Opacity > 0.0 ? std::min(c.Opacity, 1.0) : 0.0;
       e.AlphaPerMm = static_cast<float>(a);
       e.AlphaStep = static_cast<float>(CorrectOpacity(a, stepMm));
       for (int k = 0; k < 3; ++k)
