@@ -180,6 +180,9 @@ protected:
                                   std::string(256, '\0') },
       { "mha-missing-data-file.mha",
         "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_FLOAT\nElementDataFile = nowhere.raw\n" },
+      // depvrFuzzReadVolume regression: an unknown ElementType made ITK throw outside our checks.
+      { "mha-unknown-type.mha", "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_FLmSize\n"
+                                "ElementDataFile = LOCAL\n" + std::string(256, '\0') },
       { "vector.nii", NiftiHeader({ 5, 4, 4, 4, 1, 3 }, { 1, 1, 1 }) + FloatData(192) },
     };
     (void)raw;

@@ -310,7 +310,14 @@ ReadVolumeHeader(const std::string & path)
   h.Dimensions = io->GetNumberOfDimensions();
   h.Components = io->GetNumberOfComponents();
   h.PixelType = itk::ImageIOBase::GetComponentTypeAsString(io->GetComponentType());
-  h.ComponentBytes = static_cast<unsigned int>(io->GetComponentSize()) * h.Components;
+  try
+  {
+    h.ComponentBytes = static_cast<unsigned int>(io->GetComponentSize()) * h.Components;
+  }
+  catch (const itk::ExceptionObject &) // ITK throws for an unknown component type
+  {
+    throw UserError(path, "has an unknown or unsupported voxel type");
+  }
   if (h.Dimensions < 2 || h.Dimensions > 4)
   {
     throw UserError(path, "has " + std::to_string(h.Dimensions) + " dimensions, expected 3 (or 2, or 4)");
