@@ -186,6 +186,14 @@ protected:
       { "vector.nii", NiftiHeader({ 5, 4, 4, 4, 1, 3 }, { 1, 1, 1 }) + FloatData(192) },
     };
     (void)raw;
+    {
+      // depvrFuzzReadVolume regression: a vox_offset above 2^64 (the length check's message
+      // cast it to an integer: undefined behaviour).
+      std::string h = NiftiHeader({ 3, 4, 4, 4 }, { 1, 1, 1 }) + FloatData(64);
+      const float huge = 1e30f;
+      std::memcpy(&h[108], &huge, 4);
+      s_Files.emplace_back("nifti-huge-vox-offset.nii", h);
+    }
     for (const auto & f : s_Files)
       WriteAll(s_In + "/" + f.first, f.second);
     ::mkdir((s_In + "/a-directory.nii.gz").c_str(), 0755);

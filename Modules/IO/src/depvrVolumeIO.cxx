@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <iomanip>
 #include <sstream>
 #include <sys/stat.h>
 #include <fcntl.h>
@@ -197,8 +198,9 @@ CheckNiftiFile(const std::string & path)
   if (length < expected || (error != Z_OK && error != Z_STREAM_END))
   {
     std::ostringstream msg;
-    msg << "data is shorter than the header claims (" << static_cast<uint64_t>(length) << " of "
-        << static_cast<uint64_t>(expected) << " bytes; a cut or truncated file?)";
+    // Doubles, not integers: a fuzzed vox_offset can exceed 2^64 (casting it was undefined).
+    msg << std::setprecision(15) << "data is shorter than the header claims (" << length << " of " << expected
+        << " bytes; a cut or truncated file?)";
     throw UserError(path, msg.str());
   }
 }
