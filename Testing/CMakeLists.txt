@@ -69,3 +69,23 @@ target_link_libraries(depvrRealDataGTest PRIVATE depvrApp GTest::gtest GTest::gt
 gtest_discover_tests(depvrRealDataGTest TEST_FILTER "GeometryErrors.*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 gtest_discover_tests(depvrRealDataGTest TEST_FILTER "RealData.*" DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 LABELS slow)
+
+# Issue 5: the stress matrix and convergence study (label stress), bad input and determinism
+# through the command line, and a leak check of repeated renders.
+add_executable(depvrStressGTest ${PROJECT_SOURCE_DIR}/Testing/depvrStressGTest.cxx
+  ${PROJECT_SOURCE_DIR}/Testing/depvrConvergenceGTest.cxx ${PROJECT_SOURCE_DIR}/Testing/depvrLeakGTest.cxx
+  ${PROJECT_SOURCE_DIR}/Testing/depvrFuzzRegressionGTest.cxx)
+target_link_libraries(depvrStressGTest PRIVATE depvrRendering depvrIO GTest::gtest GTest::gtest_main)
+target_include_directories(depvrStressGTest PRIVATE ${PROJECT_SOURCE_DIR}/Testing)
+gtest_discover_tests(depvrStressGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS stress)
+
+find_package(ZLIB REQUIRED)
+add_executable(depvrRobustnessGTest ${PROJECT_SOURCE_DIR}/Testing/depvrBadInputGTest.cxx
+  ${PROJECT_SOURCE_DIR}/Testing/depvrDeterminismGTest.cxx)
+target_link_libraries(depvrRobustnessGTest PRIVATE depvrApp GTest::gtest GTest::gtest_main ZLIB::ZLIB)
+gtest_discover_tests(depvrRobustnessGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+option(DEPVR_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
+if(DEPVR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()

@@ -7,7 +7,10 @@ execute_process(COMMAND ${DEPVR} phantom pots --output-dir ${dir} --size 16 --to
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "phantom failed: ${status}")
 endif()
-execute_process(COMMAND xvfb-run -a ${DEPVR} bench --reference ${dir}/reference.nii.gz
+# A random first display number: concurrent xvfb-run -a calls all start probing at :99.
+string(RANDOM LENGTH 3 ALPHABET 0123456789 display)
+math(EXPR display "200 + ${display}")
+execute_process(COMMAND xvfb-run -a -n ${display} ${DEPVR} bench --reference ${dir}/reference.nii.gz
   --dependent ${dir}/dependent.nii.gz --ref-opacity 0.3:0,1:0.8 --size 24x24 --frames 3 --vtk
   --accuracy --accuracy-size 12x12 --accuracy-repeats 1 --truth-min-step 0.06 --json ${dir}/b.json
   --accuracy-plot ${dir}/plot.png --vtk-picture ${dir}/vtk.png

@@ -4,6 +4,7 @@
 #include "depvrTransferFunction.h"
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace depvr
@@ -41,6 +42,10 @@ public:
         unsigned int entries = kDefaultEntries)
   {
     function.GetValueRange(m_Lower, m_Upper);
+    // A range wider than the largest double (points near +-1e308) would make every sample
+    // value inf or NaN: keep it finite; values beyond read the end entries.
+    m_Lower = std::max(m_Lower, -0.25 * std::numeric_limits<double>::max());
+    m_Upper = std::min(m_Upper, 0.25 * std::numeric_limits<double>::max());
     if (!(m_Upper > m_Lower))
     {
       m_Upper = m_Lower + 1.0;
@@ -57,7 +62,8 @@ public:
       const double v = m_Lower + (m_Upper - m_Lower) * i / (entries - 1);
       const Classification c = function.Evaluate(v, phong);
       Entry & e = m_Entries[i];
-      const double a = std::clamp(c.Opacity, 0.0, 1.0);
+      // Not std::clamp: it passes NaN through (a sigmoid with a NaN slope, say); NaN is empty.
+      const double a = c.Opacity > 0.0 ? std::min(c.Opacity, 1.0) : 0.0;
       e.AlphaPerMm = static_cast<float>(a);
       e.AlphaStep = static_cast<float>(CorrectOpacity(a, stepMm));
       for (int k = 0; k < 3; ++k)

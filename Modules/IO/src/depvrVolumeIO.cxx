@@ -11,6 +11,9 @@
 #include "itkTransformFileReader.h"
 #include "itkTransformFileWriter.h"
 #include <algorithm>
+#include <fcntl.h>
+#include <iomanip>
+#include <zlib.h>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -521,6 +524,133 @@ FormatName(const itk::ImageIOBase * io)
   return io_ == std::string::npos ? n : n.substr(0, io_);
 }
 
+/** Silences stderr (fd 2) for its lifetime: ITK's NIfTI and MetaIO libraries print their own
+ * diagnostics there, and the contract allows exactly one error line (DESIGN.md 3). */
+class QuietStderr
+{
+public:
+  QuietStderr()
+  {
+    std::fflush(stderr);
+    m_Saved = ::dup(STDERR_FILENO);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (m_Saved >= 0 && null >= 0)
+    {
+      ::dup2(null, STDERR_FILENO);
+    }
+    if (null >= 0)
+    {
+      ::close(null);
+    }
+  }
+  ~QuietStderr()
+  {
+    std::fflush(stderr);
+    if (m_Saved >= 0)
+    {
+      ::dup2(m_Saved, STDERR_FILENO);
+      ::close(m_Saved);
+    }
+  }
+  QuietStderr(const QuietStderr &) = delete;
+  QuietStderr &
+  operator=(const QuietStderr &) = delete;
+
+private:
+  int m_Saved{ -1 };
+};
+
+/** ITK's NIfTI reader repairs what it should refuse: zero or NaN pixdim become 1, and data
+ * shorter than the header claims (a cut file, a truncated gzip stream) is read as zeros. The
+ * raw header and the (decompressed) length are checked here. */
+void
+CheckNiftiFile(const std::string & path)
+{
+  gzFile f = ::gzopen(path.c_str(), "rb"); // reads plain files as they are
+  if (!f)
+  {
+    throw UserError(path, "cannot be opened");
+  }
+  unsigned char h[348];
+  const int got = ::gzread(f, h, sizeof h);
+  if (got != static_cast<int>(sizeof h))
+  {
+    ::gzclose(f);
+    throw UserError(path, "NIfTI header is truncated");
+  }
+  int32_t sizeofHdr;
+  std::memcpy(&sizeofHdr, h, 4);
+  const bool swap = sizeofHdr != 348;
+  auto i16 = [&](int at) {
+    uint16_t v;
+    std::memcpy(&v, h + at, 2);
+    if (swap)
+      v = static_cast<uint16_t>((v >> 8) | (v << 8));
+    return static_cast<int16_t>(v);
+  };
+  auto f32 = [&](int at) {
+    uint32_t v;
+    std::memcpy(&v, h + at, 4);
+    if (swap)
+      v = __builtin_bswap32(v);
+    float x;
+    std::memcpy(&x, &v, 4);
+    return x;
+  };
+  if (swap && __builtin_bswap32(static_cast<uint32_t>(sizeofHdr)) != 348)
+  {
+    ::gzclose(f);
+    return; // not NIfTI-1 (e.g. NIfTI-2): ITK's own checks apply
+  }
+  const int ndim = i16(40);
+  const int bitpix = i16(72);
+  double expected = f32(108); // vox_offset
+  double voxels = 1.0;
+  for (int d = 1; d <= ndim && d <= 7; ++d)
+  {
+    voxels *= std::max<int>(1, i16(40 + 2 * d));
+  }
+  for (int d = 1; d <= std::min(3, ndim); ++d)
+  {
+    const float spacing = f32(76 + 4 * d);
+    if (!std::isfinite(spacing) || spacing == 0.0f)
+    {
+      ::gzclose(f);
+      std::ostringstream msg;
+      msg << "spacing (pixdim) " << spacing << " along axis " << d - 1 << " is not a positive number";
+      throw UserError(path, msg.str());
+    }
+  }
+  if (ndim < 1 || ndim > 7 || bitpix <= 0 || !(expected >= 0.0))
+  {
+    ::gzclose(f);
+    return; // ITK refuses these with its own message
+  }
+  expected += voxels * bitpix / 8.0;
+  double length = static_cast<double>(sizeof h);
+  std::vector<char> buffer(1 << 20);
+  while (length < expected)
+  {
+    const int n = ::gzread(f, buffer.data(), static_cast<unsigned>(buffer.size()));
+    if (n <= 0)
+    {
+      break;
+    }
+    length += n;
+  }
+  int error = Z_OK;
+  ::gzerror(f, &error);
+  ::gzclose(f);
+  if (length < expected || (error != Z_OK && error != Z_STREAM_END))
+  {
+    std::ostringstream msg;
+    // Doubles, not integers: a fuzzed vox_offset can exceed 2^64 (casting it was undefined).
+    msg << std::setprecision(15) << "data is shorter than the header claims (" << length << " of " << expected
+        << " bytes; a cut or truncated file?)";
+    throw UserError(path, msg.str());
+  }
+}
+
 itk::ImageIOBase::Pointer
 OpenFile(const std::string & path, VolumeHeader & h)
 {
@@ -534,11 +664,20 @@ OpenFile(const std::string & path, VolumeHeader & h)
   io->SetFileName(path);
   try
   {
+    QuietStderr quiet;
     io->ReadImageInformation();
   }
   catch (const itk::ExceptionObject & e)
   {
     throw UserError(path, Describe(e));
+  }
+  try
+  {
+    (void)io->GetComponentSize();
+  }
+  catch (const itk::ExceptionObject &) // ITK throws for an unknown component type
+  {
+    throw UserError(path, "has an unknown or unsupported voxel type");
   }
   h.Path = path;
   h.Format = FormatName(io);
@@ -567,7 +706,6 @@ OpenFile(const std::string & path, VolumeHeader & h)
   }
   h.Frames = h.Dimensions == 4 ? h.Size[3] : 1;
   CheckGeometry(h);
-  CheckDataLength(path);
   return io;
 }
 
@@ -714,6 +852,13 @@ ReadVolume(const std::string & path, const ReadOptions & options)
     voxels *= h.Frames; // the whole file is read before the frame is extracted
   }
   CheckMemory(h, voxels, options.MemoryLimitBytes);
+  // After the memory check: a header claiming too much is refused for that, not for its data.
+  CheckDataLength(path);
+  const std::string lower = Lower(path);
+  if (EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz"))
+  {
+    CheckNiftiFile(path); // pixdim 0 or NaN, and truncated .nii.gz streams, which ITK accepts
+  }
   try
   {
     if (h.Dimensions == 4)
@@ -723,6 +868,7 @@ ReadVolume(const std::string & path, const ReadOptions & options)
     // ITK's readers apply the file's scaling (NIfTI scl_slope/scl_inter) when the output is float.
     auto reader = itk::ImageFileReader<VolumeType>::New();
     reader->SetFileName(path);
+    QuietStderr quiet;
     reader->Update();
     VolumeType::Pointer image = reader->GetOutput();
     image->DisconnectPipeline();
@@ -743,11 +889,16 @@ ReadAffineTransform(const std::string & path)
   reader->SetFileName(path);
   try
   {
+    QuietStderr quiet;
     reader->Update();
   }
   catch (const itk::ExceptionObject & e)
   {
     throw UserError(path, "not a readable ITK transform file (" + Describe(e) + ")");
+  }
+  catch (const std::exception & e) // ITK's parser throws std::out_of_range on some garbage
+  {
+    throw UserError(path, std::string("not a readable ITK transform file (") + e.what() + ")");
   }
   const auto * list = reader->GetTransformList();
   if (!list || list->empty())
@@ -908,6 +1059,7 @@ AtomicOutputs::WriteImage(const TImage * image, const std::string & path)
   writer->SetUseCompression(true);
   try
   {
+    QuietStderr quiet;
     writer->Update();
   }
   catch (const itk::ExceptionObject & e)

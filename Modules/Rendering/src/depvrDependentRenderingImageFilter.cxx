@@ -149,6 +149,10 @@ DependentSample(const RenderContext & c, const PixelRay & r, long k, const Cell 
 {
   const SampleRange & s = r.Samples;
   const float value = Trilinear(c.Dependent.Data, cell);
+  if (!std::isfinite(value))
+  {
+    return acc.A >= c.Threshold; // NaN and +-Inf voxels are empty, as in SampleAlpha
+  }
   const ClassificationTable & table = *c.DependentTable;
   const float position = table.Position(value);
   float e[4];

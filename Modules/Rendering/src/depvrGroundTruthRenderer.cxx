@@ -105,7 +105,8 @@ Clip(const VolumeType * image, const Vector3d & o, const Vector3d & d, double & 
         return false;
       continue;
     }
-    double ta = (-1e-9 - a[k]) / b, tb = (hi + 1e-9 - a[k]) / b;
+    // The exact faces: samples on them then pass Inside's tolerance.
+    double ta = (0.0 - a[k]) / b, tb = (hi - a[k]) / b;
     if (ta > tb)
       std::swap(ta, tb);
     t0 = std::max(t0, ta);
@@ -228,8 +229,10 @@ GroundTruthRenderer::Render(unsigned int column, unsigned int row) const
   {
     const double t = t0 + static_cast<double>(k) * step;
     const Vector3d p{ { o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2] } };
-    const Classification c = m_RefTF->Evaluate(ValueAt(m_Reference, p), m_Settings.Phong);
-    const double alpha = Correct(c.Opacity, Weight(k, last, length, step));
+    const double value = ValueAt(m_Reference, p);
+    const Classification c = m_RefTF->Evaluate(value, m_Settings.Phong);
+    // Non-finite samples (a NaN or Inf voxel in the stencil) are empty (README).
+    const double alpha = std::isfinite(value) ? Correct(c.Opacity, Weight(k, last, length, step)) : 0.0;
     if (alpha > 0)
     {
       const std::array<double, 3> rgb = m_Settings.Shading ? Shade(c, GradientAt(p), d) : c.Color;
@@ -266,7 +269,10 @@ GroundTruthRenderer::Render(unsigned int column, unsigned int row) const
     }
     if (!Inside(m_Dependent, IndexOf(m_Dependent, p)))
       continue;
-    const Classification c = m_DepTF->Evaluate(ValueAt(m_Dependent, p), m_Settings.Phong);
+    const double value = ValueAt(m_Dependent, p);
+    if (!std::isfinite(value))
+      continue;
+    const Classification c = m_DepTF->Evaluate(value, m_Settings.Phong);
     const double alpha = Correct(c.Opacity, Weight(k, last, length, step));
     const double tr = (1 - a) * alpha;
     r += tr * c.Color[0];
