@@ -32,6 +32,10 @@ SHELL := /bin/bash
 SANITIZE_DIR ?= build-sanitize
 SANITIZE_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -fsanitize=fuzzer-no-link
 FUZZ_SECONDS ?= 60
+# FUZZ_RUNS > 0: a fixed number of inputs from seed 1 instead of a time budget, so that a CI
+# run repeats exactly what passed here (time-bounded runs explore differently each time).
+FUZZ_RUNS ?= 0
+FUZZ_BOUND = $(if $(filter-out 0,$(FUZZ_RUNS)),-runs=$(FUZZ_RUNS) -seed=1,-max_total_time=$(FUZZ_SECONDS))
 SANITIZE_CTEST_ARGS ?=
 FUZZ_TARGETS = Options TransferFunction Scene ReadVolume
 
@@ -50,10 +54,24 @@ test-sanitize: build-sanitize
 fuzz: build-sanitize
 	@for t in $(FUZZ_TARGETS); do \
 	  mkdir -p $(SANITIZE_DIR)/fuzz-corpus/$$t $(SANITIZE_DIR)/fuzz-artifacts; \
-	  echo "fuzz: depvrFuzz$$t for $(FUZZ_SECONDS) s"; \
-	  LSAN_OPTIONS=suppressions=$(CURDIR)/Testing/sanitizer/lsan.supp ASAN_OPTIONS=detect_leaks=1 $(SANITIZE_DIR)/bin/depvrFuzz$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+	  echo "fuzz: depvrFuzz$$t ($(FUZZ_BOUND))"; \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/Testing/sanitizer/lsan.supp ASAN_OPTIONS=detect_leaks=1 $(SANITIZE_DIR)/bin/depvrFuzz$$t $(FUZZ_BOUND) -max_len=4096 \
 	    -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
 	    -artifact_prefix=$(SANITIZE_DIR)/fuzz-artifacts/$$t- \
 	    $(SANITIZE_DIR)/fuzz-corpus/$$t Testing/fuzz/corpus/$$t 2>&1 | grep -E "stat::number_of_executed_units|stat::new_units_added|ERROR|SUMMARY|Test unit written" ; \
 	  test $${PIPESTATUS[0]} -eq 0 || exit 1; \
+	done
+
+# CI's fuzzing: each target for a fixed number of inputs from seed 1 (about 30 s each here), so a
+# CI run repeats exactly what passed before landing; `make fuzz` explores for FUZZ_SECONDS.
+FUZZ_CI_RUNS_Options = 100000
+FUZZ_CI_RUNS_TransferFunction = 300000
+FUZZ_CI_RUNS_Scene = 8000
+FUZZ_CI_RUNS_ReadVolume = 1500
+.PHONY: fuzz-ci
+fuzz-ci: build-sanitize
+	@for t in $(FUZZ_TARGETS); do \
+	  case $$t in Options) n=$(FUZZ_CI_RUNS_Options);; TransferFunction) n=$(FUZZ_CI_RUNS_TransferFunction);; \
+	    Scene) n=$(FUZZ_CI_RUNS_Scene);; *) n=$(FUZZ_CI_RUNS_ReadVolume);; esac; \
+	  $(MAKE) --no-print-directory fuzz FUZZ_TARGETS=$$t FUZZ_RUNS=$$n || exit 1; \
 	done

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -486,16 +487,20 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   renderer->Update();
   const double firstMs = Since(startFirst);
 
-  std::vector<double> frameMs, refMs, depMs;
+  std::vector<double> frameMs, refMs, depMs, cpuMs;
   uint64_t refSamples = 0, depSamples = 0;
   for (unsigned int k = 0; k < options.Frames; ++k)
   {
     camera->SetAzimuth(baseAzimuth + 360.0 * k / options.Frames);
     renderer->Modified(); // every frame renders, also one whose camera did not move
     const auto t = Clock::now();
+    const std::clock_t cpu = std::clock();
     renderer->Update();
     c.Picture(renderer->GetReferenceOutput(), renderer->GetDependentOutput());
     frameMs.push_back(Since(t));
+    // Process CPU time of all threads: a measure of work that other load on the machine
+    // disturbs less than wall time does.
+    cpuMs.push_back(1000.0 * static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC);
     refMs.push_back(renderer->GetReferencePassMilliseconds());
     depMs.push_back(renderer->GetDependentPassMilliseconds());
     refSamples += renderer->GetReferenceSampleCount();
@@ -523,6 +528,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   j["median_ms"] = Median(frameMs);
   j["min_ms"] = *std::min_element(frameMs.begin(), frameMs.end());
   j["max_ms"] = *std::max_element(frameMs.begin(), frameMs.end());
+  j["cpu_median_ms"] = Median(cpuMs);
   j["reference_pass_median_ms"] = Median(refMs);
   j["dependent_pass_median_ms"] = Median(depMs);
   j["first_frame_ms"] = firstMs;
@@ -541,7 +547,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
             << "\n  frame ms: median " << std::fixed << std::setprecision(2) << Median(frameMs) << "  min "
             << j["min_ms"].get<double>() << "  max " << j["max_ms"].get<double>() << "  (reference pass "
             << Median(refMs) << ", dependent pass " << Median(depMs) << ")\n  first frame " << firstMs
-            << " ms; samples/frame " << std::setprecision(0) << samplesPerFrame << " (" << std::setprecision(1)
+            << " ms; CPU per frame (all threads) " << Median(cpuMs) << " ms; samples/frame " << std::setprecision(0) << samplesPerFrame << " (" << std::setprecision(1)
             << j["samples_per_second"].get<double>() / 1e6 << " M/s)" << std::endl;
 #ifdef DEPVR_WITH_VTK
   if (options.Vtk)

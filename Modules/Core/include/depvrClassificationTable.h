@@ -24,6 +24,19 @@ class ClassificationTable
 {
 public:
   static constexpr unsigned int kDefaultEntries = 4096;
+  /** Opacities below this (per mm) are 0: along a metre of ray they add at most 1e-4, and a
+   * sigmoid, never exactly 0, would otherwise make the whole dependent domain non-empty for
+   * empty-space skipping. GroundTruthRenderer applies the same floor. */
+  static constexpr double kOpacityFloorPerMm = 1e-7;
+
+  /** The opacity per mm that the renderer uses for a transfer function's value: clamped to
+   * [0, 1], NaN as 0, below kOpacityFloorPerMm as 0. */
+  static double
+  EffectiveOpacity(double opacity)
+  {
+    const double a = opacity > 0.0 ? (opacity < 1.0 ? opacity : 1.0) : 0.0;
+    return a < kOpacityFloorPerMm ? 0.0 : a;
+  }
 
   struct Entry
   {
@@ -63,7 +76,7 @@ public:
       const Classification c = function.Evaluate(v, phong);
       Entry & e = m_Entries[i];
       // Not std::clamp: it passes NaN through (a sigmoid with a NaN slope, say); NaN is empty.
-      const double a = c.Opacity > 0.0 ? std::min(c.Opacity, 1.0) : 0.0;
+      const double a = EffectiveOpacity(c.Opacity);
       e.AlphaPerMm = static_cast<float>(a);
       e.AlphaStep = static_cast<float>(CorrectOpacity(a, stepMm));
       for (int k = 0; k < 3; ++k)

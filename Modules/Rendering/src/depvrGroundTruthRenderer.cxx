@@ -1,5 +1,6 @@
 #include "depvrGroundTruthRenderer.h"
 
+#include "depvrClassificationTable.h"
 #include "itkMultiThreaderBase.h"
 #include <algorithm>
 #include <cmath>
@@ -70,7 +71,7 @@ Interpolate(const VolumeType * image, itk::ContinuousIndex<double, 3> c, TGet ge
 double
 Correct(double alpha, double w)
 {
-  alpha = std::clamp(alpha, 0.0, 1.0);
+  alpha = ClassificationTable::EffectiveOpacity(alpha); // the renderer's floor, part of the model
   return alpha >= 1.0 ? (w > 0 ? 1.0 : 0.0) : 1.0 - std::pow(1.0 - alpha, w);
 }
 
