@@ -70,6 +70,7 @@ public:
     m_Scale = (entries - 1) / (m_Upper - m_Lower);
     m_Last = static_cast<float>(entries - 1);
     m_AnyOpaque = false;
+    bool exponentUniform = true;
     for (unsigned int i = 0; i < entries; ++i)
     {
       const double v = m_Lower + (m_Upper - m_Lower) * i / (entries - 1);
@@ -89,12 +90,39 @@ public:
       e.Exponent = static_cast<float>(c.Exponent);
       e.Padding = 0.0f;
       m_Alpha[i] = e.AlphaStep;
+      exponentUniform = exponentUniform && (i == 0 || e.Exponent == m_Entries[0].Exponent);
       m_Unshaded[4 * i + 0] = e.AlphaStep;
       m_Unshaded[4 * i + 1] = e.Color[0];
       m_Unshaded[4 * i + 2] = e.Color[1];
       m_Unshaded[4 * i + 3] = e.Color[2];
       m_AnyOpaque = m_AnyOpaque || a > 0.0;
     }
+    // One exponent for the whole function (all but material maps): x^n from a table.
+    m_SpecularTable.clear();
+    if (exponentUniform)
+    {
+      m_SpecularTable.resize(kSpecularEntries + 1);
+      for (unsigned int i = 0; i <= kSpecularEntries; ++i)
+      {
+        m_SpecularTable[i] = static_cast<float>(std::pow(static_cast<double>(i) / kSpecularEntries,
+                                                          static_cast<double>(m_Entries[0].Exponent)));
+      }
+    }
+  }
+
+  /** n . l raised to the specular exponent: from the table when the exponent is uniform. */
+  float
+  Specular(float ndotl, float exponent) const
+  {
+    if (m_SpecularTable.empty())
+    {
+      return std::pow(ndotl, exponent);
+    }
+    const float p = ndotl * kSpecularEntries;
+    unsigned int i = static_cast<unsigned int>(p);
+    i = i >= kSpecularEntries ? kSpecularEntries - 1 : i;
+    const float f = p - static_cast<float>(i);
+    return m_SpecularTable[i] + f * (m_SpecularTable[i + 1] - m_SpecularTable[i]);
   }
 
   /** alpha_d = 1 - (1 - alpha)^d for opacity alpha per mm and a path of d mm. */
@@ -189,6 +217,8 @@ private:
   std::vector<Entry> m_Entries;
   std::vector<float> m_Alpha;
   std::vector<float> m_Unshaded; // alpha step, r, g, b per entry
+  static constexpr unsigned int kSpecularEntries = 1024;
+  std::vector<float> m_SpecularTable;
   double m_Lower{ 0.0 };
   double m_Upper{ 1.0 };
   double m_Scale{ 1.0 };

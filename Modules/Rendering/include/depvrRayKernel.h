@@ -259,7 +259,8 @@ GradientAt(const VolumeView & v, const Cell & c, float g[3])
 
 /** Phong with the light and the eye at the camera (direction of view `dir`). */
 inline void
-ShadeSample(const ClassificationTable::Entry & e, const float g[3], const float dir[3], float rgb[3])
+ShadeSample(const ClassificationTable & table, const ClassificationTable::Entry & e, const float g[3],
+            const float dir[3], float rgb[3])
 {
   // In double: |g|^2 overflows float for gradients above ~1.8e19 per mm (large values or
   // fine spacing), which made every such sample unlit.
@@ -278,7 +279,7 @@ ShadeSample(const ClassificationTable::Entry & e, const float g[3], const float 
   const float ndotl = static_cast<float>((gx * dir[0] + gy * dir[1] + gz * dir[2]) / std::sqrt(len2));
   const float diffuse = ndotl > 0.0f ? ndotl : 0.0f;
   // The half vector equals l when light and eye coincide.
-  const float specular = diffuse > 0.0f ? std::pow(diffuse, e.Exponent) : 0.0f;
+  const float specular = diffuse > 0.0f ? table.Specular(diffuse, e.Exponent) : 0.0f;
   for (int k = 0; k < 3; ++k)
   {
     const float c = e.Ambient[k] + e.Diffuse[k] * diffuse + e.Specular[k] * specular;

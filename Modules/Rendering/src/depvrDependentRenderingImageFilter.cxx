@@ -136,7 +136,7 @@ ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell 
     {
       float g[3];
       GradientAt(c.Reference, cell, g);
-      ShadeSample(e, g, c.DirectionF, rgb);
+      ShadeSample(*c.ReferenceTable, e, g, c.DirectionF, rgb);
     }
     acc.Add(alpha, rgb[0], rgb[1], rgb[2]);
   }
