@@ -7,14 +7,22 @@ execute_process(COMMAND ${DEPVR} phantom pots --output-dir ${dir} --size 16 --to
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "phantom failed: ${status}")
 endif()
-# A random first display number: concurrent xvfb-run -a calls all start probing at :99.
-string(RANDOM LENGTH 3 ALPHABET 0123456789 display)
-math(EXPR display "200 + ${display}")
-execute_process(COMMAND xvfb-run -a -n ${display} ${DEPVR} bench --reference ${dir}/reference.nii.gz
-  --dependent ${dir}/dependent.nii.gz --ref-opacity 0.3:0,1:0.8 --size 24x24 --frames 3 --vtk
-  --accuracy --accuracy-size 12x12 --accuracy-repeats 1 --truth-min-step 0.06 --json ${dir}/b.json
-  --accuracy-plot ${dir}/plot.png --vtk-picture ${dir}/vtk.png
-  RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+# Xvfb under heavy load sometimes refuses the first connection ("bad X server connection"): up
+# to three attempts, each from a random first display number (concurrent xvfb-run -a calls all
+# start probing at :99).
+foreach(attempt 1 2 3)
+  string(RANDOM LENGTH 3 ALPHABET 0123456789 display)
+  math(EXPR display "200 + ${display}")
+  execute_process(COMMAND xvfb-run -a -n ${display} ${DEPVR} bench --reference ${dir}/reference.nii.gz
+    --dependent ${dir}/dependent.nii.gz --ref-opacity 0.3:0,1:0.8 --size 24x24 --frames 3 --vtk
+    --accuracy --accuracy-size 12x12 --accuracy-repeats 1 --truth-min-step 0.06 --json ${dir}/b.json
+    --accuracy-plot ${dir}/plot.png --vtk-picture ${dir}/vtk.png
+    RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+
+  if(status EQUAL 0 OR NOT err MATCHES "bad X server connection")
+    break()
+  endif()
+endforeach()
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "bench --vtk failed (${status}): ${err}")
 endif()

@@ -242,7 +242,12 @@ NiftiExpectedBytes(const std::string & path, uint64_t & expected, bool & pair)
       uint32_t offBits = i32(108, swap);
       float offset;
       std::memcpy(&offset, &offBits, 4);
-      expected = (pair ? 0 : static_cast<uint64_t>(std::max(0.0f, offset))) + voxels * (bitpix / 8);
+      // A garbage vox_offset (NaN, 1e30) must not be cast: that is undefined behaviour.
+      if (!(offset >= 0.0f && offset < 1.8e19f))
+      {
+        return false; // ITK and CheckNiftiFile refuse such headers with their own message
+      }
+      expected = (pair ? 0 : static_cast<uint64_t>(offset)) + voxels * (bitpix / 8);
       return true;
     }
     if (sizeofHdr == 540 && got >= 540)
