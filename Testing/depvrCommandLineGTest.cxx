@@ -204,6 +204,17 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
     { "phantom", "teapot", "--output-dir", m_Out + "/t" },
     { "phantom", "pots", "--output-dir", m_Out + "/p", "--size", "2" },
     { "frobnicate" },
+    { "bench", "--reference", s_Data + "/reference.nii.gz", "--dependent", s_Data + "/dependent.nii.gz", "--frames",
+      "0" },
+    { "bench", "--reference", s_Data + "/reference.nii.gz", "--dependent", s_Data + "/dependent.nii.gz",
+      "--accuracy-size", "0x5" },
+    { "bench", "--reference", s_Data + "/reference.nii.gz", "--dependent", s_Data + "/dependent.nii.gz", "--json",
+      m_Out + "/no/such/dir/b.json" },
+    { "bench", "--reference", m_Out + "/garbage.nii.gz", "--mode", "reference" },
+    { "register", "--fixed", m_Out + "/missing.nii", "--moving", s_Data + "/dependent.nii.gz", "-o",
+      m_Out + "/t.tfm" },
+    { "register", "--fixed", s_Data + "/reference.nii.gz", "--moving", m_Out + "/garbage.nii.gz", "-o",
+      m_Out + "/t.tfm" },
   };
   for (const auto & args : cases)
   {
