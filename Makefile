@@ -38,9 +38,9 @@ FUZZ_SECONDS ?= 60
 # run repeats exactly what passed here (time-bounded runs explore differently each time).
 FUZZ_RUNS ?= 0
 FUZZ_BOUND = $(if $(filter-out 0,$(FUZZ_RUNS)),-runs=$(FUZZ_RUNS) -seed=1,-max_total_time=$(FUZZ_SECONDS))
-# VTK's OpenGL ray caster under Xvfb is exercised by the Release run; under ASan it only adds
-# Mesa's own leaks and minutes.
-SANITIZE_CTEST_ARGS ?= -E VTKRunsSideBySide
+# VTK's OpenGL ray caster under Xvfb and the valgrind leak check run in the Release build; under
+# ASan the first only adds Mesa's own leaks and the second cannot run.
+SANITIZE_CTEST_ARGS ?= -E "VTKRunsSideBySide|TwoHundredFramesLeakNothing"
 FUZZ_TARGETS = Options TransferFunction Scene ReadVolume
 
 .PHONY: build-sanitize test-sanitize fuzz

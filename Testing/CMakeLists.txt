@@ -89,3 +89,8 @@ option(DEPVR_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 if(DEPVR_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+add_test(NAME depvr.bench.TwoHundredFramesLeakNothing
+  COMMAND ${CMAKE_COMMAND} -DDEPVR=$<TARGET_FILE:depvr> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+          -P ${PROJECT_SOURCE_DIR}/Testing/depvrBenchLeak.cmake)
+set_tests_properties(depvr.bench.TwoHundredFramesLeakNothing PROPERTIES LABELS slow)
