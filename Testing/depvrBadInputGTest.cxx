@@ -1,6 +1,7 @@
 // Bad input for every entry point in this tree (render, info, phantom, scene JSON), issue 5:
 // each case exits 2 with exactly one line 'depvr: error: <what>: <why>', leaves no file in the
 // output directory, and leaves every input byte-identical with its modification time.
+#include "depvrCommandLineTesting.h"
 #include "depvrCommands.h"
 #include "depvrVolumeIO.h"
 #include "gtest/gtest.h"
@@ -114,21 +115,8 @@ Nrrd(const std::string & fields, std::size_t dataBytes)
          std::string(dataBytes, '\0');
 }
 
-struct Result
-{
-  int Status;
-  std::string Err;
-};
-
-Result
-RunCommand(const std::vector<std::string> & args)
-{
-  ::testing::internal::CaptureStderr();
-  ::testing::internal::CaptureStdout();
-  const int status = RunMain(args);
-  ::testing::internal::GetCapturedStdout();
-  return { status, ::testing::internal::GetCapturedStderr() };
-}
+using depvr::testing::Result;
+using depvr::testing::RunCommand;
 
 class BadInput : public ::testing::Test
 {

@@ -1,4 +1,5 @@
 // The command-line contract of DESIGN.md 3, exercised in-process through RunMain.
+#include "depvrCommandLineTesting.h"
 #include "depvrCommands.h"
 #include "depvrVolumeIO.h"
 #include "nlohmann/json.hpp"
@@ -12,46 +13,11 @@ using namespace depvr;
 
 namespace
 {
-std::string
-TempDir()
-{
-  char pattern[] = "/tmp/depvrCLIXXXXXX";
-  return ::mkdtemp(pattern);
-}
-
-bool
-Exists(const std::string & path)
-{
-  struct stat st;
-  return ::stat(path.c_str(), &st) == 0;
-}
-
-int
-CountFiles(const std::string & dir)
-{
-  int n = 0;
-  DIR * d = ::opendir(dir.c_str());
-  while (dirent * e = ::readdir(d))
-    n += std::string(e->d_name) != "." && std::string(e->d_name) != "..";
-  ::closedir(d);
-  return n;
-}
-
-struct Result
-{
-  int Status;
-  std::string Err;
-};
-
-Result
-RunCommand(const std::vector<std::string> & args)
-{
-  ::testing::internal::CaptureStderr();
-  ::testing::internal::CaptureStdout();
-  const int status = RunMain(args);
-  ::testing::internal::GetCapturedStdout();
-  return { status, ::testing::internal::GetCapturedStderr() };
-}
+using depvr::testing::CountFiles;
+using depvr::testing::Exists;
+using depvr::testing::Result;
+using depvr::testing::RunCommand;
+using depvr::testing::TempDir;
 
 class CommandLine : public ::testing::Test
 {

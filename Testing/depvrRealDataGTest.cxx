@@ -1,5 +1,6 @@
 // Command-line tests of issue 3: geometry errors of the reader (exit 2, one error line, no output),
 // register on a small synthetic pair, and the real pair (mricron-data) end to end.
+#include "depvrCommandLineTesting.h"
 #include "depvrCommands.h"
 #include "depvrVolumeIO.h"
 #include "nlohmann/json.hpp"
@@ -14,46 +15,12 @@ using namespace depvr;
 
 namespace
 {
-std::string
-TempDir()
-{
-  char pattern[] = "/tmp/depvrRealXXXXXX";
-  return ::mkdtemp(pattern);
-}
+using depvr::testing::Exists;
+using depvr::testing::Result;
+using depvr::testing::TempDir;
+const auto RunDepvr = depvr::testing::RunCommand;
 
-bool
-Exists(const std::string & path)
-{
-  struct stat st;
-  return ::stat(path.c_str(), &st) == 0;
-}
-
-struct Result
-{
-  int Status;
-  std::string Out, Err;
-};
-
-Result
-RunDepvr(const std::vector<std::string> & args)
-{
-  ::testing::internal::CaptureStderr();
-  ::testing::internal::CaptureStdout();
-  const int status = RunMain(args);
-  std::string out = ::testing::internal::GetCapturedStdout();
-  return { status, out, ::testing::internal::GetCapturedStderr() };
-}
-
-int
-CountFiles(const std::string & dir)
-{
-  int n = 0;
-  DIR * d = ::opendir(dir.c_str());
-  while (dirent * e = ::readdir(d))
-    n += std::string(e->d_name) != "." && std::string(e->d_name) != "..";
-  ::closedir(d);
-  return n;
-}
+using depvr::testing::CountFiles;
 
 /** A MetaImage with a text header and float data of n voxels (n from DimSize unless given). */
 void
