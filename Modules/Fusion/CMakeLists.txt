@@ -1,4 +1,5 @@
 add_library(depvrFusion STATIC
+  src/depvrFusionImageFilter.cxx
   src/depvrHSVFusionImageFilter.cxx
   src/depvrWeightedFusionImageFilter.cxx
   src/depvrPictures.cxx

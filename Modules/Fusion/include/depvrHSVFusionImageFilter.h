@@ -1,8 +1,7 @@
 #ifndef depvrHSVFusionImageFilter_h
 #define depvrHSVFusionImageFilter_h
 
-#include "depvrImageTypes.h"
-#include "itkImageToImageFilter.h"
+#include "depvrFusionImageFilter.h"
 #include <array>
 
 namespace depvr
@@ -28,51 +27,31 @@ HSVToRGB(double hueDegrees, double saturation, double value);
  *
  * \sa HSVFusionColor, WeightedFusionImageFilter, DependentRenderingImageFilter
  */
-class HSVFusionImageFilter : public itk::ImageToImageFilter<RGBAImageType, RGBImageType>
+class HSVFusionImageFilter : public FusionImageFilter
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(HSVFusionImageFilter);
   using Self = HSVFusionImageFilter;
-  using Superclass = itk::ImageToImageFilter<RGBAImageType, RGBImageType>;
+  using Superclass = FusionImageFilter;
   using Pointer = itk::SmartPointer<Self>;
   using ConstPointer = itk::SmartPointer<const Self>;
   itkNewMacro(Self);
-  itkTypeMacro(HSVFusionImageFilter, itk::ImageToImageFilter);
-
-  using ColorType = std::array<double, 3>;
-
-  void
-  SetReferenceImage(const RGBAImageType * image);
-  void
-  SetDependentImage(const RGBAImageType * image);
+  itkTypeMacro(HSVFusionImageFilter, FusionImageFilter);
 
   /** HSV saturation where the dependent is defined, in [0,1] (default 1). */
   itkSetClampMacro(Saturation, double, 0.0, 1.0);
   itkGetConstMacro(Saturation, double);
-  /** Linear RGB behind the reference image (default black). */
-  void
-  SetBackground(const ColorType & background)
-  {
-    m_Background = background;
-    this->Modified();
-  }
-  const ColorType &
-  GetBackground() const
-  {
-    return m_Background;
-  }
 
 protected:
-  HSVFusionImageFilter();
+  HSVFusionImageFilter() = default;
   ~HSVFusionImageFilter() override = default;
-  void
-  DynamicThreadedGenerateData(const OutputImageRegionType & region) override;
+  OutputPixelType
+  FusePixel(const InputPixelType & reference, const InputPixelType & dependent) const override;
   void
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
   double m_Saturation{ 1.0 };
-  ColorType m_Background{ { 0.0, 0.0, 0.0 } };
 };
 
 } // namespace depvr

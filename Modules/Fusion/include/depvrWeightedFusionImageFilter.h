@@ -1,8 +1,7 @@
 #ifndef depvrWeightedFusionImageFilter_h
 #define depvrWeightedFusionImageFilter_h
 
-#include "depvrImageTypes.h"
-#include "itkImageToImageFilter.h"
+#include "depvrFusionImageFilter.h"
 #include <array>
 
 namespace depvr
@@ -13,53 +12,35 @@ namespace depvr
  *
  * \sa HSVFusionImageFilter, DependentRenderingImageFilter
  */
-class WeightedFusionImageFilter : public itk::ImageToImageFilter<RGBAImageType, RGBImageType>
+class WeightedFusionImageFilter : public FusionImageFilter
 {
 public:
   ITK_DISALLOW_COPY_AND_MOVE(WeightedFusionImageFilter);
   using Self = WeightedFusionImageFilter;
-  using Superclass = itk::ImageToImageFilter<RGBAImageType, RGBImageType>;
+  using Superclass = FusionImageFilter;
   using Pointer = itk::SmartPointer<Self>;
   using ConstPointer = itk::SmartPointer<const Self>;
   itkNewMacro(Self);
-  itkTypeMacro(WeightedFusionImageFilter, itk::ImageToImageFilter);
+  itkTypeMacro(WeightedFusionImageFilter, FusionImageFilter);
 
-  using ColorType = std::array<double, 3>;
-
-  void
-  SetReferenceImage(const RGBAImageType * image);
-  void
-  SetDependentImage(const RGBAImageType * image);
   /** Weight of the reference picture (default 0.5, >= 0). */
   itkSetMacro(ReferenceWeight, double);
   itkGetConstMacro(ReferenceWeight, double);
   /** Weight of the dependent picture (default 0.5, >= 0). */
   itkSetMacro(DependentWeight, double);
   itkGetConstMacro(DependentWeight, double);
-  void
-  SetBackground(const ColorType & background)
-  {
-    m_Background = background;
-    this->Modified();
-  }
-  const ColorType &
-  GetBackground() const
-  {
-    return m_Background;
-  }
 
 protected:
-  WeightedFusionImageFilter();
+  WeightedFusionImageFilter() = default;
   ~WeightedFusionImageFilter() override = default;
-  void
-  DynamicThreadedGenerateData(const OutputImageRegionType & region) override;
+  OutputPixelType
+  FusePixel(const InputPixelType & reference, const InputPixelType & dependent) const override;
   void
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
   double m_ReferenceWeight{ 0.5 };
   double m_DependentWeight{ 0.5 };
-  ColorType m_Background{ { 0.0, 0.0, 0.0 } };
 };
 
 } // namespace depvr

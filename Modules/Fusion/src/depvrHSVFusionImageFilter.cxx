@@ -1,7 +1,5 @@
 #include "depvrHSVFusionImageFilter.h"
 
-#include "itkImageRegionConstIterator.h"
-#include "itkImageRegionIterator.h"
 #include <algorithm>
 #include <cmath>
 
@@ -62,45 +60,20 @@ HSVFusionColor(double value, double dependentGrey, bool dependentDefined, double
   return HSVToRGB(240.0 * (1.0 - g), s, v);
 }
 
-HSVFusionImageFilter::HSVFusionImageFilter()
+HSVFusionImageFilter::OutputPixelType
+HSVFusionImageFilter::FusePixel(const InputPixelType & r, const InputPixelType & d) const
 {
-  this->SetNumberOfRequiredInputs(2);
-  this->DynamicMultiThreadingOn();
-}
-
-void
-HSVFusionImageFilter::SetReferenceImage(const RGBAImageType * image)
-{
-  this->SetNthInput(0, const_cast<RGBAImageType *>(image));
-}
-
-void
-HSVFusionImageFilter::SetDependentImage(const RGBAImageType * image)
-{
-  this->SetNthInput(1, const_cast<RGBAImageType *>(image));
-}
-
-void
-HSVFusionImageFilter::DynamicThreadedGenerateData(const OutputImageRegionType & region)
-{
-  itk::ImageRegionConstIterator<RGBAImageType> ref(this->GetInput(0), region);
-  itk::ImageRegionConstIterator<RGBAImageType> dep(this->GetInput(1), region);
-  itk::ImageRegionIterator<RGBImageType> out(this->GetOutput(), region);
-  for (; !out.IsAtEnd(); ++ref, ++dep, ++out)
-  {
-    const auto & r = ref.Get();
-    const auto & d = dep.Get();
-    const double transmit = 1.0 - r[3];
-    const double value = Luminance(r[0] + transmit * m_Background[0], r[1] + transmit * m_Background[1],
-                                   r[2] + transmit * m_Background[2]);
-    const double grey = Luminance(d[0], d[1], d[2]);
-    const auto rgb = HSVFusionColor(value, grey, d[3] > 0.0f, m_Saturation);
-    RGBImageType::PixelType p;
-    p[0] = static_cast<float>(rgb[0]);
-    p[1] = static_cast<float>(rgb[1]);
-    p[2] = static_cast<float>(rgb[2]);
-    out.Set(p);
-  }
+  const ColorType & background = this->GetBackground();
+  const double transmit = 1.0 - r[3];
+  const double value = Luminance(r[0] + transmit * background[0], r[1] + transmit * background[1],
+                                 r[2] + transmit * background[2]);
+  const double grey = Luminance(d[0], d[1], d[2]);
+  const auto rgb = HSVFusionColor(value, grey, d[3] > 0.0f, m_Saturation);
+  OutputPixelType p;
+  p[0] = static_cast<float>(rgb[0]);
+  p[1] = static_cast<float>(rgb[1]);
+  p[2] = static_cast<float>(rgb[2]);
+  return p;
 }
 
 void
