@@ -89,3 +89,9 @@ option(DEPVR_BUILD_FUZZERS "Build the libFuzzer targets (clang)" OFF)
 if(DEPVR_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
+
+# Issue 6: cutting, search depth, comparison compositings, picking, cursor, slices.
+depvr_add_gtest(depvrExploreGTest
+  SOURCES
+    ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrDependentRenderingExploreGTest.cxx
+  LIBRARIES depvrRendering)

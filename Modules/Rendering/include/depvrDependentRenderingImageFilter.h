@@ -8,6 +8,7 @@
 #include "depvrTransferFunction.h"
 #include "itkImageToImageFilter.h"
 #include "itkMatrixOffsetTransformBase.h"
+#include <array>
 #include <atomic>
 #include <vector>
 
@@ -30,7 +31,23 @@ public:
     SinglePass, // both volumes on one traversal (thesis 5.1.1.2)
     TwoPass     // reference pass writes the termination map, dependent pass reads it (4.3, 5.1.2)
   };
+  /** How the dependent image is made from the dependent samples of a ray (issue 6, comparison
+   * renderings). All but Intermix honour the mode's depth limit, the cutting and the search depth. */
+  enum class DependentCompositing : uint8_t
+  {
+    Over,     // front-to-back "over" of the dependent's own opacity and colour (default)
+    Intermix, // opacity of the reference, colour of the dependent (Manssour et al. 2002)
+    Maximum,  // colour of the largest dependent value (MIP), opacity 1
+    Average   // colour of the mean dependent value, opacity 1
+  };
 };
+std::string
+ToString(DependentRenderingEnums::DependentCompositing compositing);
+std::ostream &
+operator<<(std::ostream & os, DependentRenderingEnums::DependentCompositing compositing);
+/** over | intermix | mip | average; throws std::invalid_argument for other names. */
+DependentRenderingEnums::DependentCompositing
+DependentCompositingFromString(const std::string & name);
 std::ostream &
 operator<<(std::ostream & os, DependentRenderingEnums::Mode mode);
 std::ostream &
@@ -146,6 +163,60 @@ public:
   itkGetConstMacro(ReferenceColorRequired, bool);
   itkBooleanMacro(ReferenceColorRequired);
 
+  /** Axis-aligned box in LPS mm, {X0, X1, Y0, Y1, Z0, Z1}; infinite bounds are allowed. */
+  using BoxType = std::array<double, 6>;
+  /** Cutting (issue 6), on both volumes and so on termination. Samples keep their positions
+   * t_k = t_0 + k * Step (t_0 the entry into the reference domain); a sample whose position lies
+   * outside the clip box (faces included in the box) or inside the cut box (faces included in
+   * the cut) is removed: it has no opacity in either volume. Removed samples do not change the
+   * path weights of the others, so the cut face is placed to within one step. Default: the
+   * clip box is all of space and there is no cut box. Axis-aligned clip planes are clip boxes
+   * with infinite bounds on the other sides. */
+  void
+  SetClipBox(const BoxType & box);
+  const BoxType &
+  GetClipBox() const
+  {
+    return m_ClipBox;
+  }
+  /** A cut box with X0 > X1 (the default) removes nothing. */
+  void
+  SetCutBox(const BoxType & box);
+  const BoxType &
+  GetCutBox() const
+  {
+    return m_CutBox;
+  }
+  /** Surface search depth, mm (issue 6; default +infinity: off). The dependent is composited only
+   * over the samples k with k_s <= k and (k - k_s) * Step < SearchDepth, k_s being the reference
+   * surface: the first sample with reference opacity > 0 (after cutting). So 0 shows no
+   * dependent, and a ray without a reference surface shows none. The mode's depth limit applies
+   * as well. Uses the two-pass traversal. */
+  itkSetMacro(SearchDepth, double);
+  itkGetConstMacro(SearchDepth, double);
+  using DependentCompositingEnum = DependentRenderingEnums::DependentCompositing;
+  itkSetEnumMacro(DependentCompositing, DependentCompositingEnum);
+  itkGetConstMacro(DependentCompositing, DependentCompositingEnum);
+
+  /** What one pixel's ray meets (depvr pick): computed by the same code as the picture. */
+  struct PickResult
+  {
+    bool Hit{ false };              // the ray meets the reference domain
+    bool Terminated{ false };       // the reference ray became opaque
+    double DepthMm{ 0.0 };          // termination depth from the entry into the reference domain
+    Vector3d TerminationPoint{ { 0, 0, 0 } };
+    long SurfaceSample{ -1 };       // first sample with reference opacity > 0
+    /** Dependent values (finite ones, trilinear) over the visible samples: those the dependent
+     * image composites (in front of the termination in limited modes, after cutting, within the
+     * search depth). */
+    long DependentCount{ 0 };
+    double DependentMaximum{ 0.0 };
+    double DependentMean{ 0.0 };
+  };
+  /** Traces the ray of one pixel with the current parameters (updates the output information). */
+  PickResult
+  Pick(unsigned int column, unsigned int row);
+
   RGBAImageType *
   GetReferenceOutput();
   RGBAImageType *
@@ -245,6 +316,10 @@ private:
   ModeEnum m_Mode{ ModeEnum::Fused };
   DepthLimitEnum m_DepthLimit{ DepthLimitEnum::SinglePass };
   bool m_ReferenceColorRequired{ false };
+  BoxType m_ClipBox;
+  BoxType m_CutBox;
+  double m_SearchDepth;
+  DependentCompositingEnum m_DependentCompositing{ DependentCompositingEnum::Over };
 
   CameraFrame m_Frame;
   std::atomic<uint64_t> m_ReferenceSamples{ 0 };

@@ -30,7 +30,41 @@ struct RenderContext
   double Step{ 0.5 };
   float Threshold{ 0.97f };
   bool HasDependent{ false };
+  // Cutting (off by default: then every ray has the one segment [0, Last]).
+  bool Cutting{ false };
+  double Clip[6]{ -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL };
+  double Cut[6]{ 1, 0, 1, 0, 1, 0 };
+  bool HasCut{ false };
 };
+
+/** Parameter interval [t0, t1] of the ray o + t d inside an axis-aligned world box. */
+inline bool
+BoxInterval(const double box[6], const double o[3], const double d[3], double & t0, double & t1)
+{
+  t0 = -HUGE_VAL;
+  t1 = HUGE_VAL;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double lo = box[2 * a], hi = box[2 * a + 1];
+    if (std::abs(d[a]) < 1e-300)
+    {
+      if (o[a] < lo || o[a] > hi)
+      {
+        return false;
+      }
+      continue;
+    }
+    double ta = (lo - o[a]) / d[a];
+    double tb = (hi - o[a]) / d[a];
+    if (ta > tb)
+    {
+      std::swap(ta, tb);
+    }
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  return t0 <= t1;
+}
 
 /** Sample k of a ray at index position idx(t0 + k d) = (A + t0 B) + k (d B): still computed from
  * k (DESIGN.md: never by repeated addition), with the per-ray terms folded. */
@@ -63,8 +97,65 @@ struct PixelRay
   SampleRay DependentSamples;
   long DependentFirst{ 0 }; // samples of the dependent domain: [DependentFirst, DependentLast]
   long DependentLast{ -1 };
+  // The samples that cutting keeps: up to two runs [SegmentFirst[g], SegmentLast[g]].
+  int Segments{ 0 };
+  long SegmentFirst[2]{ 0, 0 };
+  long SegmentLast[2]{ -1, -1 };
   bool Hit{ false };
 };
+
+/** Sample indices k with t_0 + k * step in [ta, tb] (up to a tolerance), clamped to [0, last]. */
+inline void
+SampleIndices(const SampleRange & s, double ta, double tb, long & first, long & last)
+{
+  const double f = std::max(0.0, std::ceil((ta - s.T0) / s.Step - 1e-9));
+  const double l = std::min(static_cast<double>(s.Last), std::floor((tb - s.T0) / s.Step + 1e-9));
+  first = f > static_cast<double>(s.Last) ? s.Last + 1 : static_cast<long>(f);
+  last = l < 0.0 ? -1 : static_cast<long>(l);
+}
+
+/** The runs of samples that the clip box keeps and the cut box does not remove. */
+inline void
+CutRay(const RenderContext & c, PixelRay & r)
+{
+  r.Segments = 0;
+  double ta, tb;
+  if (!BoxInterval(c.Clip, r.Origin, c.Direction, ta, tb))
+  {
+    return;
+  }
+  long first, last;
+  SampleIndices(r.Samples, ta, tb, first, last);
+  if (first > last)
+  {
+    return;
+  }
+  long cutFirst = last + 1, cutLast = last; // empty
+  double ua, ub;
+  if (c.HasCut && BoxInterval(c.Cut, r.Origin, c.Direction, ua, ub))
+  {
+    SampleIndices(r.Samples, ua, ub, cutFirst, cutLast);
+  }
+  if (cutFirst > cutLast)
+  {
+    r.SegmentFirst[0] = first;
+    r.SegmentLast[0] = last;
+    r.Segments = 1;
+    return;
+  }
+  if (first < cutFirst)
+  {
+    r.SegmentFirst[r.Segments] = first;
+    r.SegmentLast[r.Segments] = std::min(last, cutFirst - 1);
+    ++r.Segments;
+  }
+  if (last > cutLast)
+  {
+    r.SegmentFirst[r.Segments] = std::max(first, cutLast + 1);
+    r.SegmentLast[r.Segments] = last;
+    ++r.Segments;
+  }
+}
 
 inline PixelRay
 SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
@@ -83,6 +174,16 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
   r.Hit = true;
   r.Samples = MakeSampleRange(t0, t1, c.Step);
   r.ReferenceSamples = MakeSampleRay(r.Reference, r.Samples);
+  if (!c.Cutting)
+  {
+    r.Segments = 1;
+    r.SegmentFirst[0] = 0;
+    r.SegmentLast[0] = r.Samples.Last;
+  }
+  else
+  {
+    CutRay(c, r);
+  }
   if (c.HasDependent)
   {
     r.Dependent = ToIndexRay(c.Dependent, r.Origin, c.Direction);
@@ -180,26 +281,29 @@ TraceReference(const RenderContext & c, const PixelRay & r, Accumulator & acc, u
   const SampleRange & s = r.Samples;
   const EmptySpaceGrid * grid = c.ReferenceGrid;
   Cell cell;
-  for (long k = 0; k <= s.Last;)
+  for (int g = 0; g < r.Segments; ++g)
   {
-    LocateSample(c.Reference, r.ReferenceSamples, k, cell);
-    if (grid && grid->IsEmpty(cell))
+    for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g];)
     {
-      k = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.Step, k);
-      continue;
+      LocateSample(c.Reference, r.ReferenceSamples, k, cell);
+      if (grid && grid->IsEmpty(cell))
+      {
+        k = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.Step, k);
+        continue;
+      }
+      ++samples;
+      if (ReferenceSample<Color, Shade>(c, r, k, cell, acc))
+      {
+        return k;
+      }
+      ++k;
     }
-    ++samples;
-    if (ReferenceSample<Color, Shade>(c, r, k, cell, acc))
-    {
-      return k;
-    }
-    ++k;
   }
   return -1;
 }
 
-/** Dependent ray over samples [first, last]. */
-inline void
+/** Dependent ray over samples [first, last]; returns true when it has become opaque. */
+inline bool
 TraceDependent(const RenderContext & c, const PixelRay & r, long first, long last, Accumulator & acc,
                uint64_t & samples)
 {
@@ -217,10 +321,131 @@ TraceDependent(const RenderContext & c, const PixelRay & r, long first, long las
     ++samples;
     if (DependentSample(c, r, k, cell, acc))
     {
-      return;
+      return true;
     }
     ++k;
   }
+  return false;
+}
+
+/** Dependent ray over the samples of [first, last] that cutting keeps. */
+inline void
+TraceDependentSegments(const RenderContext & c, const PixelRay & r, long first, long last, Accumulator & acc,
+                       uint64_t & samples)
+{
+  for (int g = 0; g < r.Segments; ++g)
+  {
+    const long a = std::max(first, r.SegmentFirst[g]);
+    const long b = std::min(last, r.SegmentLast[g]);
+    if (a <= b && TraceDependent(c, r, a, b, acc, samples))
+    {
+      return;
+    }
+  }
+}
+
+/** The first kept sample with reference opacity > 0 (the reference surface), or -1. */
+inline long
+FindSurface(const RenderContext & c, const PixelRay & r, uint64_t & samples)
+{
+  const SampleRange & s = r.Samples;
+  Cell cell;
+  for (int g = 0; g < r.Segments; ++g)
+  {
+    for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g]; ++k)
+    {
+      LocateSample(c.Reference, r.ReferenceSamples, k, cell);
+      ++samples;
+      unsigned int ti;
+      float tf;
+      const float value = Trilinear(c.Reference.Data, cell);
+      if (SampleAlpha(*c.ReferenceTable, value, k != 0 && k != s.Last, s.Weight(k), ti, tf) > 0.0f)
+      {
+        return k;
+      }
+    }
+  }
+  return -1;
+}
+
+/** Finite trilinear dependent values over the kept samples of [first, last]. */
+struct DependentStatistics
+{
+  long Count{ 0 };
+  double Maximum{ -HUGE_VAL };
+  double Sum{ 0.0 };
+};
+
+inline DependentStatistics
+GatherDependent(const RenderContext & c, const PixelRay & r, long first, long last, uint64_t & samples)
+{
+  DependentStatistics st;
+  Cell cell;
+  for (int g = 0; g < r.Segments; ++g)
+  {
+    const long a = std::max(first, r.SegmentFirst[g]);
+    const long b = std::min(last, r.SegmentLast[g]);
+    for (long k = a; k <= b; ++k)
+    {
+      LocateSample(c.Dependent, r.DependentSamples, k, cell);
+      ++samples;
+      const float value = Trilinear(c.Dependent.Data, cell);
+      if (std::isfinite(value))
+      {
+        ++st.Count;
+        st.Maximum = std::max(st.Maximum, static_cast<double>(value));
+        st.Sum += value;
+      }
+    }
+  }
+  return st;
+}
+
+/** Data intermixing (Manssour et al. 2002): the reference ray's opacities with the dependent's
+ * unshaded colour at each sample (its colour at the lowest value outside its domain or where it is
+ * not finite); ends at the reference termination, which it returns (or -1). */
+inline long
+TraceIntermix(const RenderContext & c, const PixelRay & r, Accumulator & acc, uint64_t & samples)
+{
+  const SampleRange & s = r.Samples;
+  const EmptySpaceGrid * grid = c.ReferenceGrid;
+  Cell cell, depCell;
+  for (int g = 0; g < r.Segments; ++g)
+  {
+    for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g];)
+    {
+      LocateSample(c.Reference, r.ReferenceSamples, k, cell);
+      if (grid && grid->IsEmpty(cell))
+      {
+        k = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.Step, k);
+        continue;
+      }
+      ++samples;
+      unsigned int ti;
+      float tf;
+      const float value = Trilinear(c.Reference.Data, cell);
+      const float alpha = SampleAlpha(*c.ReferenceTable, value, k != 0 && k != s.Last, s.Weight(k), ti, tf);
+      if (alpha > 0.0f)
+      {
+        float position = 0.0f;
+        if (k >= r.DependentFirst && k <= r.DependentLast)
+        {
+          LocateSample(c.Dependent, r.DependentSamples, k, depCell);
+          const float v = Trilinear(c.Dependent.Data, depCell);
+          position = std::isfinite(v) ? c.DependentTable->Position(v) : 0.0f;
+        }
+        float e[4];
+        c.DependentTable->UnshadedAt(position, e);
+        acc.Add(alpha, e[1], e[2], e[3]);
+        if (acc.A >= c.Threshold)
+        {
+          return k;
+        }
+      }
+      ++k;
+    }
+  }
+  return -1;
 }
 
 /** Both volumes on one traversal (thesis 5.1.1.2): returns the termination sample, or -1.
@@ -238,58 +463,61 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
   long refEmptyUntil = 0; // samples before this index are in an empty reference block
   long depEmptyUntil = 0;
   Cell refCell{}, depCell{};
-  for (long k = 0; k <= s.Last;)
+  for (int g = 0; g < r.Segments; ++g)
   {
-    const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
-    bool refEmpty = k < refEmptyUntil;
-    if (!refEmpty)
+    for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g];)
     {
-      LocateSample(c.Reference, r.ReferenceSamples, k, refCell);
-      if (refGrid && refGrid->IsEmpty(refCell))
+      const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
+      bool refEmpty = k < refEmptyUntil;
+      if (!refEmpty)
       {
-        refEmpty = true;
-        refEmptyUntil = NextSampleAfterBlock(*refGrid, r.Reference, refCell, s.T0, s.Step, k);
+        LocateSample(c.Reference, r.ReferenceSamples, k, refCell);
+        if (refGrid && refGrid->IsEmpty(refCell))
+        {
+          refEmpty = true;
+          refEmptyUntil = NextSampleAfterBlock(*refGrid, r.Reference, refCell, s.T0, s.Step, k);
+        }
       }
-    }
-    bool depEmpty = !dependentActive || k < depEmptyUntil;
-    if (!depEmpty)
-    {
-      LocateSample(c.Dependent, r.DependentSamples, k, depCell);
-      if (depGrid && depGrid->IsEmpty(depCell))
+      bool depEmpty = !dependentActive || k < depEmptyUntil;
+      if (!depEmpty)
       {
-        depEmpty = true;
-        depEmptyUntil = NextSampleAfterBlock(*depGrid, r.Dependent, depCell, s.T0, s.Step, k);
+        LocateSample(c.Dependent, r.DependentSamples, k, depCell);
+        if (depGrid && depGrid->IsEmpty(depCell))
+        {
+          depEmpty = true;
+          depEmptyUntil = NextSampleAfterBlock(*depGrid, r.Dependent, depCell, s.T0, s.Step, k);
+        }
       }
-    }
-    if (refEmpty && depEmpty)
-    {
-      // Leap to where either volume may have something again.
-      long next = refEmptyUntil;
-      if (dependentActive)
+      if (refEmpty && depEmpty)
       {
-        next = std::min(next, depEmptyUntil);
+        // Leap to where either volume may have something again.
+        long next = refEmptyUntil;
+        if (dependentActive)
+        {
+          next = std::min(next, depEmptyUntil);
+        }
+        else if (!dependentDone && k < r.DependentFirst)
+        {
+          next = std::min(next, r.DependentFirst);
+        }
+        k = std::max(next, k + 1);
+        continue;
       }
-      else if (!dependentDone && k < r.DependentFirst)
+      if (!refEmpty)
       {
-        next = std::min(next, r.DependentFirst);
+        ++refSamples;
+        if (ReferenceSample<Color, Shade>(c, r, k, refCell, ref))
+        {
+          return k;
+        }
       }
-      k = std::max(next, k + 1);
-      continue;
-    }
-    if (!refEmpty)
-    {
-      ++refSamples;
-      if (ReferenceSample<Color, Shade>(c, r, k, refCell, ref))
+      if (!depEmpty)
       {
-        return k;
+        ++depSamples;
+        dependentDone = DependentSample(c, r, k, depCell, dep);
       }
+      ++k;
     }
-    if (!depEmpty)
-    {
-      ++depSamples;
-      dependentDone = DependentSample(c, r, k, depCell, dep);
-    }
-    ++k;
   }
   return -1;
 }
@@ -351,6 +579,84 @@ MakeView(const VolumeType * image)
   return view;
 }
 
+/** The context shared by GenerateData and Pick: frame, step, views, tables and cutting. */
+void
+FillContext(RenderContext & c, const DependentRenderingImageFilter & f, const VolumeType * reference,
+            const ClassificationTable * referenceTable, const VolumeType * dependent,
+            const ClassificationTable * dependentTable)
+{
+  const CameraFrame & frame = f.GetCameraFrame();
+  c.Frame = frame;
+  for (int i = 0; i < 3; ++i)
+  {
+    c.Direction[i] = frame.Direction[i];
+    c.DirectionF[i] = static_cast<float>(frame.Direction[i]);
+  }
+  c.Step = f.GetStep();
+  c.Threshold = static_cast<float>(f.GetThreshold());
+  c.Reference = MakeView(reference);
+  c.ReferenceTable = referenceTable;
+  const auto & clip = f.GetClipBox();
+  const auto & cut = f.GetCutBox();
+  c.HasCut = cut[0] <= cut[1] && cut[2] <= cut[3] && cut[4] <= cut[5];
+  bool clipped = false;
+  for (int a = 0; a < 6; ++a)
+  {
+    c.Clip[a] = clip[a];
+    c.Cut[a] = cut[a];
+    clipped = clipped || std::isfinite(clip[a]);
+  }
+  c.Cutting = clipped || c.HasCut;
+  if (dependent)
+  {
+    c.Dependent = MakeView(dependent);
+    if (f.GetTransform())
+    {
+      FillMatrix(c.Dependent, dependent, f.GetTransform()->GetMatrix(), f.GetTransform()->GetOffset());
+    }
+    c.DependentTable = dependentTable;
+    // The comparison compositings look at the dependent's values, not only where it is opaque.
+    c.HasDependent = dependentTable->IsAnywhereOpaque() ||
+                     f.GetDependentCompositing() != DependentRenderingEnums::DependentCompositing::Over;
+  }
+}
+
+/** Number of samples from the surface on that the search depth admits: (k - k_s) * step < depth. */
+long
+SearchDepthSamples(double depth, double step)
+{
+  if (!(depth < HUGE_VAL))
+  {
+    return std::numeric_limits<long>::max() / 4;
+  }
+  const double n = std::ceil(depth / step - 1e-9);
+  return n <= 0.0 ? 0 : static_cast<long>(std::min(n, 1e15));
+}
+
+/** The dependent samples a pixel's dependent image composites: the dependent domain, in front of
+ * the termination in limited modes, within the search depth below the surface. */
+void
+VisibleDependentRange(const PixelRay & r, bool limited, long term, bool searchDepth, long surface,
+                      long searchSamples, long & first, long & last)
+{
+  first = r.DependentFirst;
+  last = r.DependentLast;
+  if (limited && term >= 0)
+  {
+    last = std::min(last, term - 1);
+  }
+  if (searchDepth)
+  {
+    if (surface < 0)
+    {
+      last = first - 1;
+      return;
+    }
+    first = std::max(first, surface);
+    last = std::min(last, surface + searchSamples - 1);
+  }
+}
+
 double
 Milliseconds(std::chrono::steady_clock::time_point since)
 {
@@ -407,6 +713,44 @@ ModeFromString(const std::string & name)
   throw std::invalid_argument("unknown mode '" + name + "' (expected fused, reference, dependent or independent)");
 }
 
+std::string
+ToString(DependentRenderingEnums::DependentCompositing compositing)
+{
+  switch (compositing)
+  {
+    case DependentRenderingEnums::DependentCompositing::Over:
+      return "over";
+    case DependentRenderingEnums::DependentCompositing::Intermix:
+      return "intermix";
+    case DependentRenderingEnums::DependentCompositing::Maximum:
+      return "mip";
+    case DependentRenderingEnums::DependentCompositing::Average:
+      return "average";
+  }
+  return "unknown";
+}
+
+std::ostream &
+operator<<(std::ostream & os, DependentRenderingEnums::DependentCompositing compositing)
+{
+  return os << ToString(compositing);
+}
+
+DependentRenderingEnums::DependentCompositing
+DependentCompositingFromString(const std::string & name)
+{
+  using C = DependentRenderingEnums::DependentCompositing;
+  for (auto m : { C::Over, C::Intermix, C::Maximum, C::Average })
+  {
+    if (ToString(m) == name)
+    {
+      return m;
+    }
+  }
+  throw std::invalid_argument("unknown dependent compositing '" + name +
+                              "' (expected over, intermix, mip or average)");
+}
+
 DependentRenderingEnums::DepthLimit
 DepthLimitFromString(const std::string & name)
 {
@@ -422,6 +766,9 @@ DepthLimitFromString(const std::string & name)
 }
 
 DependentRenderingImageFilter::DependentRenderingImageFilter()
+  : m_ClipBox{ { -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL } }
+  , m_CutBox{ { 1, 0, 1, 0, 1, 0 } }
+  , m_SearchDepth(HUGE_VAL)
 {
   m_Size.Fill(512);
   this->SetPrimaryInputName("ReferenceImage");
@@ -463,6 +810,26 @@ DependentRenderingImageFilter::SetTransform(const TransformType * transform)
   if (m_Transform != transform)
   {
     m_Transform = transform;
+    this->Modified();
+  }
+}
+
+void
+DependentRenderingImageFilter::SetClipBox(const BoxType & box)
+{
+  if (box != m_ClipBox)
+  {
+    m_ClipBox = box;
+    this->Modified();
+  }
+}
+
+void
+DependentRenderingImageFilter::SetCutBox(const BoxType & box)
+{
+  if (box != m_CutBox)
+  {
+    m_CutBox = box;
     this->Modified();
   }
 }
@@ -572,6 +939,24 @@ DependentRenderingImageFilter::VerifyPreconditions() ITKv5_CONST
   if (m_Size[0] == 0 || m_Size[1] == 0)
   {
     itkExceptionMacro("picture size must be at least 1x1");
+  }
+  if (std::isnan(m_SearchDepth) || m_SearchDepth < 0.0)
+  {
+    itkExceptionMacro("search depth must be a non-negative number of mm, got " << m_SearchDepth);
+  }
+  for (double b : m_ClipBox)
+  {
+    if (std::isnan(b))
+    {
+      itkExceptionMacro("clip box bounds must not be NaN");
+    }
+  }
+  for (double b : m_CutBox)
+  {
+    if (std::isnan(b))
+    {
+      itkExceptionMacro("cut box bounds must not be NaN");
+    }
   }
   if (m_Mode != ModeEnum::Reference)
   {
@@ -685,17 +1070,13 @@ DependentRenderingImageFilter::GenerateData()
   ClassificationTable referenceTable;
   ClassificationTable dependentTable;
   referenceTable.Build(*m_ReferenceTransferFunction, m_Phong, m_Step);
-  RenderContext c;
-  c.Frame = m_Frame;
-  for (int i = 0; i < 3; ++i)
+  if (dependent)
   {
-    c.Direction[i] = m_Frame.Direction[i];
-    c.DirectionF[i] = static_cast<float>(m_Frame.Direction[i]);
+    dependentTable.Build(*m_DependentTransferFunction, m_Phong, m_Step);
   }
-  c.Step = m_Step;
-  c.Threshold = static_cast<float>(m_Threshold);
-  c.Reference = MakeView(reference);
-  c.ReferenceTable = &referenceTable;
+  RenderContext c;
+  FillContext(c, *this, reference, &referenceTable, dependent, &dependentTable);
+  const bool over = m_DependentCompositing == DependentCompositingEnum::Over;
   m_ReferenceEmptyFraction = 0.0;
   m_DependentEmptyFraction = 0.0;
   if (m_EmptySpaceSkipping)
@@ -708,15 +1089,7 @@ DependentRenderingImageFilter::GenerateData()
   }
   if (dependent)
   {
-    dependentTable.Build(*m_DependentTransferFunction, m_Phong, m_Step);
-    c.Dependent = MakeView(dependent);
-    if (m_Transform)
-    {
-      FillMatrix(c.Dependent, dependent, m_Transform->GetMatrix(), m_Transform->GetOffset());
-    }
-    c.DependentTable = &dependentTable;
-    c.HasDependent = dependentTable.IsAnywhereOpaque();
-    if (m_EmptySpaceSkipping && c.HasDependent)
+    if (m_EmptySpaceSkipping && c.HasDependent && over)
     {
       detail::EmptySpaceGrid & grid = UpdateGrid(m_DependentGrid, dependent);
       grid.Classify(dependentTable);
@@ -729,7 +1102,11 @@ DependentRenderingImageFilter::GenerateData()
   m_DependentSamples = 0;
 
   const bool limited = m_Mode == ModeEnum::Fused || m_Mode == ModeEnum::Dependent;
-  const bool singlePass = limited && c.HasDependent && m_DepthLimit == DepthLimitEnum::SinglePass;
+  const bool searchDepth = m_SearchDepth < HUGE_VAL;
+  const long searchSamples = SearchDepthSamples(m_SearchDepth, m_Step);
+  // The search depth and the comparison compositings need the whole reference ray first.
+  const bool singlePass =
+    limited && c.HasDependent && m_DepthLimit == DepthLimitEnum::SinglePass && over && !searchDepth;
   const long width = static_cast<long>(m_Size[0]);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   itk::RGBAPixel<float> * refBuffer = refOut->GetBufferPointer();
@@ -738,6 +1115,8 @@ DependentRenderingImageFilter::GenerateData()
   itk::Vector<float, 3> * pointBuffer = pointOut->GetBufferPointer();
   // The termination sample per pixel, handed from the reference pass to the dependent pass.
   std::vector<long> termination(static_cast<std::size_t>(m_Size[0] * m_Size[1]), -1);
+  // The reference surface per pixel, only for the search depth.
+  std::vector<long> surfaces(searchDepth ? termination.size() : 0, -1);
 
   auto store = [&](long at, const PixelRay & r, long term, const Accumulator & ref) {
     itk::RGBAPixel<float> & p = refBuffer[at];
@@ -798,6 +1177,10 @@ DependentRenderingImageFilter::GenerateData()
                                   : TraceReference<false, false>(c, r, ref, samples));
           }
         }
+        if (searchDepth && r.Hit)
+        {
+          surfaces[at] = FindSurface(c, r, samples);
+        }
         store(at, r, term, ref);
         storeDependent(at, dep);
       }
@@ -819,12 +1202,36 @@ DependentRenderingImageFilter::GenerateData()
         Accumulator dep;
         if (r.Hit)
         {
-          long last = r.DependentLast;
-          if (limited && termination[at] >= 0)
+          long first, last;
+          VisibleDependentRange(r, limited, termination[at], searchDepth, searchDepth ? surfaces[at] : -1,
+                                searchSamples, first, last);
+          switch (m_DependentCompositing)
           {
-            last = std::min(last, termination[at] - 1);
+            case DependentCompositingEnum::Over:
+              TraceDependentSegments(c, r, first, last, dep, samples);
+              break;
+            case DependentCompositingEnum::Intermix:
+              TraceIntermix(c, r, dep, samples);
+              break;
+            case DependentCompositingEnum::Maximum:
+            case DependentCompositingEnum::Average:
+            {
+              const DependentStatistics st = GatherDependent(c, r, first, last, samples);
+              if (st.Count > 0)
+              {
+                const double v = m_DependentCompositing == DependentCompositingEnum::Maximum
+                                   ? st.Maximum
+                                   : st.Sum / static_cast<double>(st.Count);
+                float e[4];
+                dependentTable.UnshadedAt(dependentTable.Position(static_cast<float>(v)), e);
+                dep.R = e[1];
+                dep.G = e[2];
+                dep.B = e[3];
+                dep.A = 1.0f;
+              }
+              break;
+            }
           }
-          TraceDependent(c, r, r.DependentFirst, last, dep, samples);
         }
         storeDependent(at, dep);
       }
@@ -845,6 +1252,66 @@ DependentRenderingImageFilter::GenerateData()
   }
 }
 
+DependentRenderingImageFilter::PickResult
+DependentRenderingImageFilter::Pick(unsigned int column, unsigned int row)
+{
+  this->UpdateOutputInformation();
+  this->VerifyPreconditions();
+  if (column >= m_Size[0] || row >= m_Size[1])
+  {
+    itkExceptionMacro("pixel " << column << "," << row << " is outside the " << m_Size[0] << "x" << m_Size[1]
+                               << " picture");
+  }
+  const VolumeType * reference = this->GetReferenceImage();
+  const VolumeType * dependent = m_Mode == ModeEnum::Reference ? nullptr : this->GetDependentImage();
+  ClassificationTable referenceTable, dependentTable;
+  referenceTable.Build(*m_ReferenceTransferFunction, m_Phong, m_Step);
+  if (dependent)
+  {
+    dependentTable.Build(*m_DependentTransferFunction, m_Phong, m_Step);
+  }
+  RenderContext c;
+  FillContext(c, *this, reference, &referenceTable, dependent, &dependentTable);
+  c.HasDependent = dependent != nullptr; // values are reported even where the dependent is transparent
+  const PixelRay r = SetUpRay(c, column, row);
+  PickResult result;
+  if (!r.Hit)
+  {
+    return result;
+  }
+  result.Hit = true;
+  uint64_t samples = 0;
+  Accumulator acc;
+  const long term = TraceReference<false, false>(c, r, acc, samples);
+  result.SurfaceSample = FindSurface(c, r, samples);
+  if (term >= 0)
+  {
+    result.Terminated = true;
+    result.DepthMm = static_cast<double>(term) * r.Samples.Step;
+    const double t = r.Samples.T0 + result.DepthMm;
+    for (int i = 0; i < 3; ++i)
+    {
+      result.TerminationPoint[i] = r.Origin[i] + t * c.Direction[i];
+    }
+  }
+  if (dependent)
+  {
+    const bool limited = m_Mode == ModeEnum::Fused || m_Mode == ModeEnum::Dependent;
+    const bool searchDepth = m_SearchDepth < HUGE_VAL;
+    long first, last;
+    VisibleDependentRange(r, limited, term, searchDepth, result.SurfaceSample,
+                          SearchDepthSamples(m_SearchDepth, m_Step), first, last);
+    const DependentStatistics st = GatherDependent(c, r, first, last, samples);
+    result.DependentCount = st.Count;
+    if (st.Count > 0)
+    {
+      result.DependentMaximum = st.Maximum;
+      result.DependentMean = st.Sum / static_cast<double>(st.Count);
+    }
+  }
+  return result;
+}
+
 void
 DependentRenderingImageFilter::PrintSelf(std::ostream & os, itk::Indent indent) const
 {
@@ -855,7 +1322,9 @@ DependentRenderingImageFilter::PrintSelf(std::ostream & os, itk::Indent indent) 
      << indent << "Shading: " << (m_Shading ? "on" : "off") << '\n'
      << indent << "Mode: " << m_Mode << '\n'
      << indent << "DepthLimit: " << m_DepthLimit << '\n'
-     << indent << "EmptySpaceSkipping: " << (m_EmptySpaceSkipping ? "on" : "off") << '\n';
+     << indent << "EmptySpaceSkipping: " << (m_EmptySpaceSkipping ? "on" : "off") << '\n'
+     << indent << "SearchDepth: " << m_SearchDepth << " mm\n"
+     << indent << "DependentCompositing: " << m_DependentCompositing << '\n';
 }
 
 } // namespace depvr
