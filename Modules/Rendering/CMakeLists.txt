@@ -2,6 +2,7 @@ add_library(depvrRendering STATIC
   src/depvrDependentRenderingImageFilter.cxx
   src/depvrEmptySpaceGrid.cxx
   src/depvrGroundTruthRenderer.cxx
+  src/depvrCursorOverlay.cxx
   )
 target_include_directories(depvrRendering PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrRendering PUBLIC depvrCore)

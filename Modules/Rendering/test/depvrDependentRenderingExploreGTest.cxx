@@ -1,5 +1,6 @@
 // Issue 6: cutting, surface search depth, comparison compositings and picking of
 // DependentRenderingImageFilter, each against a formula on a synthetic volume.
+#include "depvrCursorOverlay.h"
 #include "depvrDependentRenderingImageFilter.h"
 #include "depvrPiecewiseLinearTransferFunction.h"
 #include "itkImageRegionIteratorWithIndex.h"
@@ -395,4 +396,62 @@ TEST(DependentRenderingPick, PickReturnsTheAnalyticTerminationPointAndDependentV
   FloatImageType::IndexType c{ { 1, 1 } };
   EXPECT_NEAR(f->GetTerminationPointOutput()->GetPixel(c)[1], yt, 1e-5);
   EXPECT_THROW(f->Pick(3, 0), itk::ExceptionObject);
+}
+
+// An opaque wall |y| <= 1 seen from anterior (rays along +y): a cursor in front of it is drawn
+// solid, one behind it dashed and dimmed, one in the wall solid only where its y line leaves
+// the wall towards the camera.
+TEST(DependentRenderingCursor, CursorLinesAreSolidInFrontOfTheWallAndDimmedBehindIt)
+{
+  auto ref = MakeVolume({ 33, 33, 9 }, { 1, 1, 1 }, [](const VolumeType::PointType & p) {
+    return std::abs(p[1]) <= 1.0 ? 1.0f : 0.0f;
+  });
+  auto tf = Ramp(0.0, 0.0, 1.0, 1.0);
+  auto f = MakeFilter(ref, nullptr, tf, nullptr, 66, 18, 0.25);
+  f->Update();
+  const CameraFrame & frame = f->GetCameraFrame();
+  CursorStyle style;
+  style.HalfLengthMm = 3.5; // the z lines stay inside the domain (|z| <= 4)
+  auto blank = [&]() {
+    auto picture = RGBImageType::New();
+    picture->SetRegions(f->GetReferenceOutput()->GetBufferedRegion());
+    picture->Allocate();
+    picture->FillBuffer(itk::RGBPixel<float>(0.0f));
+    return picture;
+  };
+  auto at = [&](RGBImageType * picture, double x, double z) {
+    const long column = std::lround((x - frame.Center[0]) / frame.PixelSpacing + 33 - 0.5);
+    const long row = std::lround(9 - 0.5 - (z - frame.Center[2]) / frame.PixelSpacing);
+    RGBImageType::IndexType idx{ { column, row } };
+    return picture->GetPixel(idx);
+  };
+  {
+    auto picture = blank();
+    const auto n = DrawCursor(picture, frame, f->GetTerminationPointOutput(), { { -8, -8, 0 } }, style);
+    EXPECT_GT(n.Visible, 0u);
+    EXPECT_EQ(n.Hidden, 0u);
+    EXPECT_EQ(at(picture, -8, 0)[0], 1.0f);
+    EXPECT_EQ(at(picture, -8, 0)[2], 0.0f);
+    EXPECT_EQ(at(picture, -4.5, 0)[1], 1.0f); // the x line's end
+    EXPECT_EQ(at(picture, -3.5, 0)[1], 0.0f); // beyond it
+  }
+  {
+    auto picture = blank();
+    const auto n = DrawCursor(picture, frame, f->GetTerminationPointOutput(), { { 8, 8, 0 } }, style);
+    EXPECT_EQ(n.Visible, 0u);
+    EXPECT_GT(n.Hidden, 0u);
+    EXPECT_FLOAT_EQ(at(picture, 8, 0)[0], 0.5f);
+    // Dashed: 4 pixels on, 4 off from the centre (0.53 mm pixels), on both sides.
+    EXPECT_FLOAT_EQ(at(picture, 9, 0)[0], 0.5f);
+    EXPECT_FLOAT_EQ(at(picture, 10.5, 0)[0], 0.0f);
+    EXPECT_FLOAT_EQ(at(picture, 7, 0)[0], 0.5f);
+    EXPECT_FLOAT_EQ(at(picture, 5.5, 0)[0], 0.0f);
+  }
+  {
+    auto picture = blank();
+    const auto n = DrawCursor(picture, frame, f->GetTerminationPointOutput(), { { 8, 0, 0 } }, style);
+    EXPECT_EQ(n.Visible, 1u); // the y line's pixel: its front part is before the wall
+    EXPECT_EQ(at(picture, 8, 0)[0], 1.0f);
+    EXPECT_FLOAT_EQ(at(picture, 9, 0)[0], 0.5f); // the x line runs inside the wall
+  }
 }
