@@ -24,6 +24,7 @@ commands:
   bench     time a turntable of renders; --accuracy: time against error
   register  rigidly register a moving volume (PET) to a fixed one (MRI): an ITK transform file
   simulate-pet  build a simulated FDG-PET from an MRI and the AAL atlas, misaligned by a known transform
+  pick      print as JSON what the ray of one pixel meets (termination point, voxels, values)
 
 'depvr <command> --help' lists the options of a command with their defaults.
 )";
@@ -140,6 +141,10 @@ RunMain(const std::vector<std::string> & args)
     if (command == "simulate-pet")
     {
       return RunSimulatePET(rest);
+    }
+    if (command == "pick")
+    {
+      return RunPick(rest);
     }
     return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register or simulate-pet (see depvr --help)");
   }

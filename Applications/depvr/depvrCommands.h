@@ -30,6 +30,8 @@ int
 RunRegister(const std::vector<std::string> & args);
 int
 RunSimulatePET(const std::vector<std::string> & args);
+int
+RunPick(const std::vector<std::string> & args);
 
 } // namespace depvr
 

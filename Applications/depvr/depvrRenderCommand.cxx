@@ -1,7 +1,9 @@
 #include "depvrCLI.h"
 #include "depvrBench.h"
 #include "depvrCommands.h"
+#include "depvrCursorOverlay.h"
 #include "depvrDependentRenderingImageFilter.h"
+#include "itkLinearInterpolateImageFunction.h"
 #include "depvrGradientWeightingImageFilter.h"
 #include "depvrWindowLevelImageFilter.h"
 #include "depvrHSVFusionImageFilter.h"
@@ -51,6 +53,8 @@ constexpr double kColorHighPercentile = 99.0;
 constexpr double kMinimumStepMm = 1e-4;
 constexpr double kMaximumStepMm = 1e6;
 constexpr double kMaximumSamplesPerRay = 1e8;
+/** Default half length of the 3D cursor lines, as a fraction of the picture's width. */
+constexpr double kCursorLengthFraction = 0.08;
 
 const char * kDefaultsHelp = R"(
 Default transfer functions, from percentiles P of the volume's finite non-zero voxels:
@@ -83,7 +87,74 @@ struct RenderOptions
   std::string ReferenceSeries, DependentSeries, MemoryLimit = "8G";
   double GradientWeight = 0.0, GradientSigma = GradientWeightingImageFilter::kSigmaDefaultMm;
   std::string RefWindow, RefWindowMode = "clamp", DepWindow, DepWindowMode = "clamp";
+  // Exploration (issue 6).
+  std::string ClipBox, CutBox, SearchDepth, DepComposite = "over", Cursor;
+  std::vector<std::string> ClipPlanes;
+  double CursorLength = 0.0;
 };
+
+/** depvr pick: the pixel whose ray is traced. */
+struct PickRequest
+{
+  std::string Pixel;
+};
+
+/** "X0,X1,Y0,Y1,Z0,Z1" in LPS mm, each low bound at most its high bound. */
+DependentRenderingImageFilter::BoxType
+BoxOption(const std::string & text, const char * option)
+{
+  const auto v = ParseNumberList(text, 6, option);
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(v[2 * a] <= v[2 * a + 1]))
+    {
+      throw UserError(option, "'" + text + "': each low bound must be at most its high bound (X0,X1,Y0,Y1,Z0,Z1)");
+    }
+  }
+  return { { v[0], v[1], v[2], v[3], v[4], v[5] } };
+}
+
+/** "x>MM", "y<MM", ... (LPS, mm; "cursor" for the cursor's coordinate): keeps the side where the
+ * inequality holds, by narrowing the clip box. */
+void
+ClipPlaneOption(const std::string & text, const std::vector<double> & cursor,
+                DependentRenderingImageFilter::BoxType & box)
+{
+  const char * option = "--clip-plane";
+  const std::string form = "'" + text + "' is not of the form x>MM, x<MM, y>MM, ... (MM a number or 'cursor')";
+  if (text.size() < 3 || (text[1] != '>' && text[1] != '<'))
+  {
+    throw UserError(option, form);
+  }
+  const char axisName = static_cast<char>(std::tolower(static_cast<unsigned char>(text[0])));
+  const int axis = axisName == 'x' ? 0 : (axisName == 'y' ? 1 : (axisName == 'z' ? 2 : -1));
+  if (axis < 0)
+  {
+    throw UserError(option, form);
+  }
+  const std::string value = text.substr(2);
+  double mm = 0.0;
+  if (value == "cursor")
+  {
+    if (cursor.empty())
+    {
+      throw UserError(option, "'" + text + "' needs --cursor");
+    }
+    mm = cursor[axis];
+  }
+  else
+  {
+    mm = ParseNumberList(value, 1, option)[0];
+  }
+  if (text[1] == '>')
+  {
+    box[2 * axis] = std::max(box[2 * axis], mm);
+  }
+  else
+  {
+    box[2 * axis + 1] = std::min(box[2 * axis + 1], mm);
+  }
+}
 
 /** Window/level of one volume, "LOW,HIGH" in its own units, onto [0,1]. */
 VolumeType::Pointer
@@ -327,6 +398,65 @@ protected:
 private:
   int m_Last{ -1 };
 };
+/** A volume at a world point: the nearest voxel's index and value and the trilinear value. */
+Json
+VolumeAtJson(const VolumeType * image, const itk::Point<double, 3> & point)
+{
+  Json j;
+  VolumeType::IndexType index;
+  const bool inside = image->TransformPhysicalPointToIndex(point, index);
+  j["inside"] = inside;
+  j["point_lps_mm"] = { point[0], point[1], point[2] };
+  if (!inside)
+  {
+    j["index"] = nullptr;
+    j["voxel_value"] = nullptr;
+    j["value"] = nullptr;
+    return j;
+  }
+  j["index"] = { index[0], index[1], index[2] };
+  j["voxel_value"] = image->GetPixel(index);
+  auto interpolator = itk::LinearInterpolateImageFunction<VolumeType, double>::New();
+  interpolator->SetInputImage(image);
+  const double value = interpolator->IsInsideBuffer(point) ? interpolator->Evaluate(point) : image->GetPixel(index);
+  j["value"] = std::isfinite(value) ? Json(value) : Json(nullptr);
+  return j;
+}
+
+Json
+PickJson(const DependentRenderingImageFilter::PickResult & r, unsigned int u, unsigned int v,
+         const VolumeType * reference, const VolumeType * dependent, const AffineTransformType * transform)
+{
+  Json j;
+  j["pixel"] = { u, v };
+  j["hit"] = r.Hit;
+  j["terminated"] = r.Terminated;
+  if (r.Terminated)
+  {
+    itk::Point<double, 3> p;
+    for (int i = 0; i < 3; ++i)
+      p[i] = r.TerminationPoint[i];
+    j["termination_point_lps_mm"] = { p[0], p[1], p[2] };
+    j["termination_depth_mm"] = r.DepthMm;
+    j["reference"] = VolumeAtJson(reference, p);
+    if (dependent)
+      j["dependent"] = VolumeAtJson(dependent, transform ? transform->TransformPoint(p) : p);
+  }
+  else
+  {
+    j["termination_point_lps_mm"] = nullptr;
+    j["termination_depth_mm"] = nullptr;
+  }
+  if (dependent)
+  {
+    Json visible;
+    visible["samples"] = r.DependentCount;
+    visible["maximum"] = r.DependentCount > 0 ? Json(r.DependentMaximum) : Json(nullptr);
+    visible["mean"] = r.DependentCount > 0 ? Json(r.DependentMean) : Json(nullptr);
+    j["visible_dependent"] = visible;
+  }
+  return j;
+}
 } // namespace
 
 int
@@ -335,17 +465,43 @@ RunRender(const std::vector<std::string> & args)
   return RunRenderOrBench(args, nullptr);
 }
 
+namespace
+{
+int
+RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench, PickRequest * pick);
+}
+
 int
 RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
 {
+  return RunRenderBenchOrPick(args, bench, nullptr);
+}
+
+int
+RunPick(const std::vector<std::string> & args)
+{
+  PickRequest pick;
+  return RunRenderBenchOrPick(args, nullptr, &pick);
+}
+
+namespace
+{
+int
+RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench, PickRequest * pick)
+{
   RenderOptions o;
-  CLI::App app(bench ? "Benchmark rendering: a turntable of frames, optionally the time-vs-error table."
-                     : "Render a reference and a dependent volume (dependent rendering, DESIGN.md).",
-               bench ? "depvr bench" : "depvr render");
+  CLI::App app(pick ? "Print as JSON what the ray of one pixel meets: termination point, voxels, values."
+                    : (bench ? "Benchmark rendering: a turntable of frames, optionally the time-vs-error table."
+                             : "Render a reference and a dependent volume (dependent rendering, DESIGN.md)."),
+               pick ? "depvr pick" : (bench ? "depvr bench" : "depvr render"));
   app.footer(kDefaultsHelp);
   app.add_option("--reference,-r", o.Reference, "reference volume (NIfTI, NRRD, MetaImage)")->required();
   app.add_option("--dependent,-d", o.Dependent, "dependent volume (needed except in --mode reference)");
-  if (!bench)
+  if (pick)
+  {
+    app.add_option("--pixel", pick->Pixel, "U,V: column and row of the picture (0,0 at the top left)")->required();
+  }
+  else if (!bench)
   {
     app.add_option("--output,-o", o.Output, "picture to write (.png; a .json sidecar goes beside it)")->required();
   }
@@ -353,7 +509,10 @@ RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
   {
     AddBenchOptions(app, *bench);
   }
-  app.add_option("--mode", o.Mode, "fused | reference | dependent | independent")->capture_default_str();
+  app.add_option("--mode", o.Mode,
+                 "fused | reference | dependent | independent | intermix | mip | average (the last three: "
+                 "comparison renderings of the dependent, in front of the wall)")
+    ->capture_default_str();
   app.add_option("--fusion", o.Fusion, "hsv | weighted (fused mode)")->capture_default_str();
   app.add_option("--saturation", o.Saturation, "HSV saturation where the dependent is defined, [0,1]")
     ->capture_default_str();
@@ -385,7 +544,7 @@ RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
   app.add_option("--dep-sigmoid-max", o.DepSigmoidMax, "maximum opacity per mm of the dependent sigmoid")
     ->capture_default_str();
   app.add_option("--transform", o.Transform, "ITK transform file: reference point -> dependent point");
-  if (!bench)
+  if (!bench && !pick)
   {
     app.add_option("--output-reference", o.OutReference, "reference intermediate image (.png, or RGBA .nrrd/.mha)");
     app.add_option("--output-dependent", o.OutDependent, "dependent intermediate image (.png, or RGBA .nrrd/.mha)");
@@ -416,6 +575,18 @@ RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
   app.add_option("--dep-window", o.DepWindow, "LOW,HIGH: window of the dependent, mapped onto [0,1]");
   app.add_option("--dep-window-mode", o.DepWindowMode, "clamp | zero: values outside the window")
     ->capture_default_str();
+  app.add_option("--clip-box", o.ClipBox, "X0,X1,Y0,Y1,Z0,Z1 (LPS mm): keep only the inside, in both volumes");
+  app.add_option("--cut-box", o.CutBox, "X0,X1,Y0,Y1,Z0,Z1 (LPS mm): remove the inside, in both volumes");
+  app.add_option("--clip-plane", o.ClipPlanes,
+                 "x>MM, x<MM, y>MM, ... (LPS mm, or 'cursor'): keep that side; repeatable, narrows the clip box");
+  app.add_option("--search-depth", o.SearchDepth,
+                 "MM: composite the dependent only from the reference surface to MM mm below it");
+  app.add_option("--dep-composite", o.DepComposite,
+                 "over | intermix | mip | average: how the dependent image is made (also in fused mode)")
+    ->capture_default_str();
+  app.add_option("--cursor", o.Cursor, "X,Y,Z (LPS mm): draw the 3D cursor; dashed and dimmed where hidden");
+  app.add_option("--cursor-length", o.CursorLength, "half length of the cursor lines, mm (0: 8% of the picture)")
+    ->capture_default_str();
 
   if (!ParseArguments(app, ExpandScene(app, args)))
   {
@@ -427,13 +598,79 @@ RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
   DependentRenderingEnums::Mode mode;
   DependentRenderingEnums::DepthLimit depthLimit;
   CameraEnums::View view;
+  DependentRenderingEnums::DependentCompositing compositing;
   try
   {
-    mode = ModeFromString(o.Mode);
+    compositing = DependentCompositingFromString(o.DepComposite);
   }
   catch (const std::invalid_argument & e)
   {
-    throw UserError("--mode", e.what());
+    throw UserError("--dep-composite", e.what());
+  }
+  if (o.Mode == "intermix" || o.Mode == "mip" || o.Mode == "average")
+  {
+    if (compositing != DependentRenderingEnums::DependentCompositing::Over)
+    {
+      throw UserError("--dep-composite", "cannot be combined with --mode " + o.Mode);
+    }
+    compositing = DependentCompositingFromString(o.Mode);
+    mode = DependentRenderingEnums::Mode::Dependent;
+  }
+  else
+  {
+    try
+    {
+      mode = ModeFromString(o.Mode);
+    }
+    catch (const std::invalid_argument & e)
+    {
+      throw UserError("--mode", std::string(e.what()).substr(0, std::string(e.what()).size() - 1) +
+                                  ", intermix, mip or average)");
+    }
+  }
+  std::vector<double> cursor;
+  if (!o.Cursor.empty())
+  {
+    cursor = ParseNumberList(o.Cursor, 3, "--cursor");
+  }
+  if (!(o.CursorLength >= 0.0) || !std::isfinite(o.CursorLength))
+  {
+    throw UserError("--cursor-length", "must be a non-negative number of mm");
+  }
+  DependentRenderingImageFilter::BoxType clipBox{ { -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL } };
+  DependentRenderingImageFilter::BoxType cutBox{ { 1, 0, 1, 0, 1, 0 } };
+  if (!o.ClipBox.empty())
+  {
+    clipBox = BoxOption(o.ClipBox, "--clip-box");
+  }
+  for (const std::string & plane : o.ClipPlanes)
+  {
+    ClipPlaneOption(plane, cursor, clipBox);
+  }
+  if (!o.CutBox.empty())
+  {
+    cutBox = BoxOption(o.CutBox, "--cut-box");
+  }
+  double searchDepth = HUGE_VAL;
+  if (!o.SearchDepth.empty())
+  {
+    searchDepth = ParseNumberList(o.SearchDepth, 1, "--search-depth")[0];
+    if (!(searchDepth >= 0.0))
+    {
+      throw UserError("--search-depth", "must be a non-negative number of mm");
+    }
+  }
+  std::vector<double> pickPixel;
+  if (pick)
+  {
+    pickPixel = ParseNumberList(pick->Pixel, 2, "--pixel");
+    for (double x : pickPixel)
+    {
+      if (!(x >= 0.0) || std::floor(x) != x)
+      {
+        throw UserError("--pixel", "'" + pick->Pixel + "': U and V must be whole numbers from 0");
+      }
+    }
   }
   try
   {
@@ -505,6 +742,10 @@ RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
     throw UserError("--exponent", "must be a non-negative number");
   }
   const itk::Size<2> size = ParseSize(o.Size);
+  if (pick && (pickPixel[0] >= size[0] || pickPixel[1] >= size[1]))
+  {
+    throw UserError("--pixel", "'" + pick->Pixel + "' is outside the " + o.Size + " picture");
+  }
   const std::vector<double> weights = ParseNumberList(o.Weights, 2, "--weights");
   if (weights[0] < 0.0 || weights[1] < 0.0)
   {
@@ -606,7 +847,7 @@ RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
   {
     CheckBenchOptions(*bench);
   }
-  else
+  else if (!pick)
   {
     CheckOutputPath(o.Output, "--output", true, false);
     outputs.emplace_back("--output", o.Output);
@@ -808,6 +1049,10 @@ RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
   renderer->SetDepthLimit(depthLimit);
   renderer->SetEmptySpaceSkipping(o.Skipping == "on");
   renderer->SetReferenceColorRequired(!o.OutReference.empty());
+  renderer->SetClipBox(clipBox);
+  renderer->SetCutBox(cutBox);
+  renderer->SetSearchDepth(searchDepth);
+  renderer->SetDependentCompositing(compositing);
   // More work units than threads balance rays of unequal length.
   renderer->SetNumberOfWorkUnits(std::min<unsigned int>(threads * 16, static_cast<unsigned int>(size[1])));
   if (ProgressWanted(o.Progress))
@@ -858,12 +1103,31 @@ RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
                           makePicture, threads, Since(startRead) };
     return RunBenchLoop(context, *bench);
   }
+  if (pick)
+  {
+    const auto u = static_cast<unsigned int>(pickPixel[0]), v = static_cast<unsigned int>(pickPixel[1]);
+    const auto result = renderer->Pick(u, v);
+    std::cout << PickJson(result, u, v, reference, needDependent ? dependent.GetPointer() : nullptr, transform)
+                   .dump(2)
+              << std::endl;
+    return kExitSuccess;
+  }
   const auto startRender = Clock::now();
   renderer->Update();
   const double renderMs = Since(startRender);
 
   const auto startFusion = Clock::now();
   RGBImageType::Pointer picture = makePicture(renderer->GetReferenceOutput(), renderer->GetDependentOutput());
+  CursorPixels cursorPixels;
+  CursorStyle cursorStyle;
+  if (!cursor.empty())
+  {
+    const CameraFrame & f = renderer->GetCameraFrame();
+    cursorStyle.HalfLengthMm =
+      o.CursorLength > 0.0 ? o.CursorLength : kCursorLengthFraction * f.PixelSpacing * static_cast<double>(f.Width);
+    cursorPixels = DrawCursor(picture, f, renderer->GetTerminationPointOutput(), { { cursor[0], cursor[1], cursor[2] } },
+                              cursorStyle);
+  }
   const double fusionMs = Since(startFusion);
 
   // The sidecar: everything needed to reproduce and interpret the picture.
@@ -892,6 +1156,26 @@ RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
   p["depth_limit"] = o.DepthLimit;
   p["skipping"] = o.Skipping;
   p["transfer_functions"] = tfJson;
+  {
+    auto bound = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };
+    Json clip = Json::array(), cut = Json::array();
+    for (int a = 0; a < 6; ++a)
+    {
+      clip.push_back(bound(clipBox[a]));
+      cut.push_back(cutBox[a]);
+    }
+    p["clip_box_lps_mm"] = clip; // null: unbounded
+    p["cut_box_lps_mm"] = o.CutBox.empty() ? Json(nullptr) : cut;
+    p["search_depth_mm"] = o.SearchDepth.empty() ? Json(nullptr) : Json(searchDepth);
+    p["dependent_compositing"] = ToString(compositing);
+    if (!cursor.empty())
+    {
+      p["cursor"] = { { "lps_mm", cursor },
+                      { "half_length_mm", cursorStyle.HalfLengthMm },
+                      { "visible_pixels", cursorPixels.Visible },
+                      { "hidden_pixels", cursorPixels.Hidden } };
+    }
+  }
   p["preprocessing"] = { { "gradient_weight", o.GradientWeight },
                          { "gradient_sigma_mm", o.GradientSigma },
                          { "ref_window", refWindow.empty() ? Json(nullptr) : Json(refWindow) },
@@ -961,5 +1245,6 @@ RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
   files.Commit();
   return kExitSuccess;
 }
+} // namespace
 
 } // namespace depvr
