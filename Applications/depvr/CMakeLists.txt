@@ -9,6 +9,7 @@ add_library(depvrApp STATIC
   depvrPlot.cxx
   depvrRegisterCommand.cxx
   depvrSimulatePETCommand.cxx
+  depvrBitmapFont.cxx
   )
 target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(depvrApp PUBLIC depvrRendering depvrFusion depvrIO depvrPhantom
