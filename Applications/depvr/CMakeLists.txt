@@ -10,6 +10,8 @@ add_library(depvrApp STATIC
   depvrRegisterCommand.cxx
   depvrSimulatePETCommand.cxx
   depvrBitmapFont.cxx
+  depvrSlicePanel.cxx
+  depvrSlicesCommand.cxx
   )
 target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(depvrApp PUBLIC depvrRendering depvrFusion depvrIO depvrPhantom

@@ -25,6 +25,7 @@ commands:
   register  rigidly register a moving volume (PET) to a fixed one (MRI): an ITK transform file
   simulate-pet  build a simulated FDG-PET from an MRI and the AAL atlas, misaligned by a known transform
   pick      print as JSON what the ray of one pixel meets (termination point, voxels, values)
+  slices    fused axial, coronal and sagittal slices through a cursor (the 2D viewer)
 
 'depvr <command> --help' lists the options of a command with their defaults.
 )";
@@ -145,6 +146,10 @@ RunMain(const std::vector<std::string> & args)
     if (command == "pick")
     {
       return RunPick(rest);
+    }
+    if (command == "slices")
+    {
+      return RunSlices(rest);
     }
     return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register or simulate-pet (see depvr --help)");
   }

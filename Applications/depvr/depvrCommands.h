@@ -32,6 +32,8 @@ int
 RunSimulatePET(const std::vector<std::string> & args);
 int
 RunPick(const std::vector<std::string> & args);
+int
+RunSlices(const std::vector<std::string> & args);
 
 } // namespace depvr
 

@@ -2,6 +2,7 @@
 #include "depvrBench.h"
 #include "depvrCommands.h"
 #include "depvrCursorOverlay.h"
+#include "depvrSlicePanel.h"
 #include "depvrDependentRenderingImageFilter.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "depvrGradientWeightingImageFilter.h"
@@ -91,6 +92,8 @@ struct RenderOptions
   std::string ClipBox, CutBox, SearchDepth, DepComposite = "over", Cursor;
   std::vector<std::string> ClipPlanes;
   double CursorLength = 0.0;
+  bool WithSlices = false;
+  std::string Display = "radiological";
 };
 
 /** depvr pick: the pixel whose ray is traced. */
@@ -587,6 +590,13 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   app.add_option("--cursor", o.Cursor, "X,Y,Z (LPS mm): draw the 3D cursor; dashed and dimmed where hidden");
   app.add_option("--cursor-length", o.CursorLength, "half length of the cursor lines, mm (0: 8% of the picture)")
     ->capture_default_str();
+  if (!bench && !pick)
+  {
+    app.add_flag("--with-slices", o.WithSlices,
+                 "put the fused axial, coronal and sagittal slices through the cursor beside the picture");
+    app.add_option("--display", o.Display, "radiological | neurological: left-right of the slices")
+      ->capture_default_str();
+  }
 
   if (!ParseArguments(app, ExpandScene(app, args)))
   {
@@ -636,6 +646,14 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   if (!(o.CursorLength >= 0.0) || !std::isfinite(o.CursorLength))
   {
     throw UserError("--cursor-length", "must be a non-negative number of mm");
+  }
+  if (o.Display != "radiological" && o.Display != "neurological")
+  {
+    throw UserError("--display", "'" + o.Display + "' (expected radiological or neurological)");
+  }
+  if (o.WithSlices && o.Dependent.empty())
+  {
+    throw UserError("--with-slices", "needs a dependent volume");
   }
   DependentRenderingImageFilter::BoxType clipBox{ { -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL } };
   DependentRenderingImageFilter::BoxType cutBox{ { 1, 0, 1, 0, 1, 0 } };
@@ -1120,6 +1138,11 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   RGBImageType::Pointer picture = makePicture(renderer->GetReferenceOutput(), renderer->GetDependentOutput());
   CursorPixels cursorPixels;
   CursorStyle cursorStyle;
+  if (o.WithSlices && cursor.empty())
+  {
+    const auto box = DomainBox(reference); // the shared cursor defaults to the domain's centre
+    cursor = { 0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]), 0.5 * (box[4] + box[5]) };
+  }
   if (!cursor.empty())
   {
     const CameraFrame & f = renderer->GetCameraFrame();
@@ -1210,7 +1233,21 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
       files.Write(image, path);
     }
   };
-  files.Write(ToPicture(picture), o.Output);
+  if (o.WithSlices)
+  {
+    // The slices show the volumes as rendered (after any window or gradient weighting).
+    SlicePanelOptions so;
+    so.Cursor = { { cursor[0], cursor[1], cursor[2] } };
+    so.Radiological = o.Display == "radiological";
+    so.Saturation = o.Saturation;
+    Json info;
+    files.Write(SideBySide(ToPicture(picture), SlicePanel(reference, dependent, transform, so, info)), o.Output);
+    sidecar["parameters"]["slices"] = info;
+  }
+  else
+  {
+    files.Write(ToPicture(picture), o.Output);
+  }
   if (!o.OutReference.empty())
     writeIntermediate(renderer->GetReferenceOutput(), o.OutReference);
   if (!o.OutDependent.empty())

@@ -2,6 +2,7 @@ add_library(depvrFusion STATIC
   src/depvrHSVFusionImageFilter.cxx
   src/depvrWeightedFusionImageFilter.cxx
   src/depvrPictures.cxx
+  src/depvrOrthoSlice.cxx
   )
 target_include_directories(depvrFusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrFusion PUBLIC depvrCore)

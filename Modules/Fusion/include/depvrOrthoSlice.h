@@ -1,0 +1,76 @@
+#ifndef depvrOrthoSlice_h
+#define depvrOrthoSlice_h
+
+#include "depvrImageTypes.h"
+#include "itkMatrixOffsetTransformBase.h"
+#include <array>
+#include <string>
+
+namespace depvr
+{
+/** The three orthogonal slices of the 2D fused viewer (issue 6, thesis 5.2). */
+enum class SliceOrientation : uint8_t
+{
+  Axial,    // normal z (LPS): anterior at the top
+  Coronal,  // normal y: superior at the top
+  Sagittal  // normal x: superior at the top, anterior on the left
+};
+std::string
+ToString(SliceOrientation orientation);
+
+/** Pixel grid of one slice through a cursor, in LPS mm. Pixel centres lie at
+ * cursor + (column - CursorColumn) * Spacing * HorizontalSign along HorizontalAxis and
+ * cursor + (row - CursorRow) * Spacing * VerticalSign along VerticalAxis (rows top to bottom),
+ * so the cursor is a pixel centre; the grid covers the given box. Radiological display puts the
+ * patient's right (-x) on the screen's left in axial and coronal slices (the patient seen from
+ * the feet or the front), neurological display puts it on the right; sagittal slices show
+ * anterior on the left in both. */
+struct SliceGeometry
+{
+  SliceOrientation Orientation{ SliceOrientation::Axial };
+  int HorizontalAxis{ 0 }, VerticalAxis{ 1 }, NormalAxis{ 2 };
+  double HorizontalSign{ 1.0 }, VerticalSign{ 1.0 };
+  std::array<double, 3> Cursor{ { 0, 0, 0 } };
+  double Spacing{ 1.0 };
+  unsigned int Width{ 1 }, Height{ 1 };
+  long CursorColumn{ 0 }, CursorRow{ 0 };
+
+  std::array<double, 3>
+  Point(long column, long row) const
+  {
+    std::array<double, 3> p = Cursor;
+    p[HorizontalAxis] += HorizontalSign * Spacing * static_cast<double>(column - CursorColumn);
+    p[VerticalAxis] += VerticalSign * Spacing * static_cast<double>(row - CursorRow);
+    return p;
+  }
+  /** Screen labels of the picture's left, right, top and bottom edges (L, R, A, P, S, I). */
+  std::array<char, 4>
+  EdgeLabels() const;
+};
+
+/** The slice grid over box {X0, X1, Y0, Y1, Z0, Z1} (LPS mm) through cursor. */
+SliceGeometry
+MakeSliceGeometry(SliceOrientation orientation, const std::array<double, 6> & box, const std::array<double, 3> & cursor,
+                  double spacing, bool radiological);
+
+/** Axis-aligned LPS box around a volume's domain (the box of its first and last voxel centres). */
+std::array<double, 6>
+DomainBox(const VolumeType * image);
+
+/** A volume's value at a world point by trilinear interpolation, NaN outside its domain. */
+double
+SampleVolume(const VolumeType * image, const std::array<double, 3> & point);
+
+/** One fused slice: at each pixel, HSVFusionColor(V, g, defined, saturation) with V the
+ * reference value (already window/levelled onto [0,1]; 0 outside its domain), g the dependent value
+ * at transform(point) (window/levelled onto [0,1]), defined where that point is inside the
+ * dependent's domain and g > 0 (above the window's low bound). The same colour table as the 3D
+ * HSVFusionImageFilter, so equal inputs give equal colours. Output linear RGB. */
+RGBImageType::Pointer
+FusedSlice(const VolumeType * reference, const VolumeType * dependent,
+           const itk::MatrixOffsetTransformBase<double, 3, 3> * transform, const SliceGeometry & geometry,
+           double saturation);
+
+} // namespace depvr
+
+#endif
