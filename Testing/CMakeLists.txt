@@ -94,4 +94,5 @@ endif()
 depvr_add_gtest(depvrExploreGTest
   SOURCES
     ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrDependentRenderingExploreGTest.cxx
-  LIBRARIES depvrRendering)
+    ${PROJECT_SOURCE_DIR}/Modules/Fusion/test/depvrOrthoSliceGTest.cxx
+  LIBRARIES depvrRendering depvrFusion)
