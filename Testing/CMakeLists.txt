@@ -96,3 +96,7 @@ depvr_add_gtest(depvrExploreGTest
     ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrDependentRenderingExploreGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/Fusion/test/depvrOrthoSliceGTest.cxx
   LIBRARIES depvrRendering depvrFusion)
+
+depvr_add_gtest(depvrExploreCommandLineGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Testing/depvrExploreCommandLineGTest.cxx
+  LIBRARIES depvrApp)

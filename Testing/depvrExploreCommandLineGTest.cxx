@@ -1,0 +1,236 @@
+// Issue 6 through the command line: pick, cutting and comparison options, the cursor, slices.
+#include "depvrCommands.h"
+#include "depvrVolumeIO.h"
+#include "itkImageFileReader.h"
+#include "itkImageRegionIteratorWithIndex.h"
+#include "nlohmann/json.hpp"
+#include "gtest/gtest.h"
+#include <cmath>
+#include <dirent.h>
+#include <fstream>
+#include <functional>
+#include <sys/stat.h>
+
+using namespace depvr;
+using Json = nlohmann::json;
+
+namespace
+{
+struct Result
+{
+  int Status;
+  std::string Out, Err;
+};
+
+Result
+RunDepvr(const std::vector<std::string> & args)
+{
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  const int status = RunMain(args);
+  std::string out = ::testing::internal::GetCapturedStdout();
+  return { status, out, ::testing::internal::GetCapturedStderr() };
+}
+
+int
+CountFiles(const std::string & dir)
+{
+  int n = 0;
+  DIR * d = ::opendir(dir.c_str());
+  while (dirent * e = ::readdir(d))
+    n += std::string(e->d_name) != "." && std::string(e->d_name) != "..";
+  ::closedir(d);
+  return n;
+}
+
+std::array<unsigned long, 2>
+PictureSize(const std::string & path)
+{
+  auto reader = itk::ImageFileReader<PictureType>::New();
+  reader->SetFileName(path);
+  reader->Update();
+  const auto s = reader->GetOutput()->GetLargestPossibleRegion().GetSize();
+  return { { s[0], s[1] } };
+}
+
+void
+WriteVolume(const std::string & path, const std::function<float(const VolumeType::PointType &)> & f)
+{
+  // 4 x 20 x 4 mm, y from -10 to 10 (spacing 1, 0.5, 1).
+  auto v = VolumeType::New();
+  VolumeType::RegionType region;
+  region.SetSize({ { 5, 41, 5 } });
+  v->SetRegions(region);
+  const double spacing[3] = { 1, 0.5, 1 };
+  v->SetSpacing(spacing);
+  const double origin[3] = { -2, -10, -2 };
+  v->SetOrigin(origin);
+  v->Allocate();
+  itk::ImageRegionIteratorWithIndex<VolumeType> it(v, region);
+  for (; !it.IsAtEnd(); ++it)
+  {
+    VolumeType::PointType p;
+    v->TransformIndexToPhysicalPoint(it.GetIndex(), p);
+    it.Set(f(p));
+  }
+  AtomicOutputs files;
+  files.Write(v.GetPointer(), path);
+  files.Commit();
+}
+
+class ExploreCommandLine : public ::testing::Test
+{
+protected:
+  static void
+  SetUpTestSuite()
+  {
+    char pattern[] = "/tmp/depvrExploreXXXXXX";
+    s_Data = ::mkdtemp(pattern);
+    WriteVolume(s_Data + "/slab.nrrd", [](const VolumeType::PointType &) { return 1.0f; });
+    WriteVolume(s_Data + "/ramp.nrrd", [](const VolumeType::PointType & p) { return static_cast<float>(p[1] + 20); });
+  }
+  void
+  SetUp() override
+  {
+    char pattern[] = "/tmp/depvrExploreOutXXXXXX";
+    m_Out = ::mkdtemp(pattern);
+  }
+  std::vector<std::string>
+  Command(const std::string & command, std::initializer_list<std::string> extra) const
+  {
+    std::vector<std::string> a{ command,         "--reference", s_Data + "/slab.nrrd", "--dependent",
+                                s_Data + "/ramp.nrrd", "--view",    "anterior",            "--shading",
+                                "off",           "--ref-opacity", "0:0.3,2:0.3",        "--dep-opacity",
+                                "0:0,40:0.1",    "--step",      "0.25" };
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+  static std::string s_Data;
+  std::string m_Out;
+};
+std::string ExploreCommandLine::s_Data;
+} // namespace
+
+// The slab with 0.3 per mm becomes opaque (0.97) at sample k, the first with
+// 1 - 0.7^(step/2 + k step) >= 0.97; the dependent v = y + 20 there and along the visible samples.
+TEST_F(ExploreCommandLine, PickPrintsTheAnalyticTerminationPointAndValues)
+{
+  const Result r = RunDepvr(Command("pick", { "--size", "3x3", "--pixel", "1,1" }));
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  const Json j = Json::parse(r.Out);
+  const double step = 0.25;
+  const double depth = std::log(0.03) / std::log(0.7);
+  const long k = static_cast<long>(std::ceil((depth - step / 2) / step));
+  const double yt = -10.0 + k * step;
+  ASSERT_TRUE(j["terminated"].get<bool>());
+  EXPECT_NEAR(j["termination_point_lps_mm"][1].get<double>(), yt, 1e-9);
+  EXPECT_NEAR(j["termination_point_lps_mm"][0].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(j["termination_depth_mm"].get<double>(), k * step, 1e-9);
+  EXPECT_NEAR(j["reference"]["value"].get<double>(), 1.0, 1e-6);
+  // The nearest voxel (a tie when the point lies half-way between two).
+  EXPECT_LE(std::abs(j["reference"]["index"][1].get<long>() - (yt + 10) / 0.5), 0.5 + 1e-9);
+  EXPECT_EQ(j["dependent"]["index"][0].get<long>(), 2);
+  EXPECT_NEAR(j["dependent"]["value"].get<double>(), yt + 20.0, 1e-4);
+  EXPECT_EQ(j["visible_dependent"]["samples"].get<long>(), k);
+  EXPECT_NEAR(j["visible_dependent"]["maximum"].get<double>(), yt - step + 20.0, 1e-4);
+  EXPECT_NEAR(j["visible_dependent"]["mean"].get<double>(), 0.5 * (-10.0 + yt - step) + 20.0, 1e-4);
+  // A clip plane moves the wall: the first kept sample is at y = -5.
+  const Result c = RunDepvr(Command("pick", { "--size", "3x3", "--pixel", "1,1", "--clip-plane", "y>-5.1" }));
+  ASSERT_EQ(c.Status, 0) << c.Err;
+  const long kc = static_cast<long>(std::ceil((depth - step) / step));
+  EXPECT_NEAR(Json::parse(c.Out)["termination_point_lps_mm"][1].get<double>(), -5.0 + kc * step, 1e-9);
+}
+
+TEST_F(ExploreCommandLine, RenderRecordsCuttingCompositingAndCursorInTheSidecar)
+{
+  const std::string out = m_Out + "/p.png";
+  const Result r = RunDepvr(Command("render", { "--size", "16x16", "-o", out, "--clip-box", "-1,1,-5,10,-2,2",
+                                           "--cut-box", "0,1,0,1,0,1", "--search-depth", "3", "--dep-composite",
+                                           "mip", "--cursor", "0,0,0" }));
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  std::ifstream in(m_Out + "/p.json");
+  const Json j = Json::parse(in);
+  EXPECT_EQ(j["parameters"]["clip_box_lps_mm"][2].get<double>(), -5.0);
+  EXPECT_EQ(j["parameters"]["cut_box_lps_mm"][1].get<double>(), 1.0);
+  EXPECT_EQ(j["parameters"]["search_depth_mm"].get<double>(), 3.0);
+  EXPECT_EQ(j["parameters"]["dependent_compositing"], "mip");
+  EXPECT_GT(j["parameters"]["cursor"]["visible_pixels"].get<long>() + j["parameters"]["cursor"]["hidden_pixels"].get<long>(), 0);
+  for (const std::string mode : { "intermix", "mip", "average" })
+  {
+    const Result m = RunDepvr(Command("render", { "--size", "8x8", "-o", m_Out + "/" + mode + ".png", "--mode", mode }));
+    EXPECT_EQ(m.Status, 0) << m.Err;
+    std::ifstream s(m_Out + "/" + mode + ".json");
+    EXPECT_EQ(Json::parse(s)["parameters"]["dependent_compositing"], mode);
+  }
+}
+
+TEST_F(ExploreCommandLine, BadExploreOptionsExitTwoWithOneLineAndNoFile)
+{
+  const std::vector<std::vector<std::string>> cases = {
+    { "render", "--clip-box", "1,0,0,1,0,1" },       { "render", "--clip-box", "1,2,3" },
+    { "render", "--cut-box", "a,b,c,d,e,f" },        { "render", "--clip-plane", "w>3" },
+    { "render", "--clip-plane", "x>cursor" },        { "render", "--clip-plane", "x=3" },
+    { "render", "--search-depth", "-1" },            { "render", "--search-depth", "nan" },
+    { "render", "--dep-composite", "sum" },          { "render", "--mode", "mip", "--dep-composite", "average" },
+    { "render", "--mode", "maximum" },               { "render", "--cursor", "1,2" },
+    { "render", "--cursor-length", "-3" },           { "render", "--display", "upside-down" },
+    { "pick", "--pixel", "3,0" },                    { "pick", "--pixel", "1.5,0" },
+    { "pick", "--pixel", "-1,0" },
+  };
+  for (const auto & c : cases)
+  {
+    std::vector<std::string> args = Command(c[0], { "--size", "3x3" });
+    args.insert(args.end(), c.begin() + 1, c.end());
+    if (c[0] == "render")
+      args.insert(args.end(), { "-o", m_Out + "/bad.png" });
+    const Result r = RunDepvr(args);
+    EXPECT_EQ(r.Status, 2) << c[1] << " " << c[2];
+    EXPECT_EQ(r.Err.rfind("depvr: error: --", 0), 0u) << r.Err;
+    EXPECT_EQ(std::count(r.Err.begin(), r.Err.end(), '\n'), 1) << r.Err;
+    EXPECT_TRUE(r.Out.empty());
+  }
+  for (const std::vector<std::string> & c : std::vector<std::vector<std::string>>{
+         { "--display", "sideways" }, { "--ref-window", "3,1" }, { "--cursor", "x,y,z" }, { "--spacing", "-1" } })
+  {
+    std::vector<std::string> args{ "slices", "-r", s_Data + "/slab.nrrd", "-d", s_Data + "/ramp.nrrd", "-o",
+                                   m_Out + "/bad.png" };
+    args.insert(args.end(), c.begin(), c.end());
+    const Result r = RunDepvr(args);
+    EXPECT_EQ(r.Status, 2) << c[0];
+    EXPECT_EQ(r.Err.rfind("depvr: error: " + c[0], 0), 0u) << r.Err;
+  }
+  EXPECT_EQ(CountFiles(m_Out), 0);
+}
+
+TEST_F(ExploreCommandLine, SlicesWriteThePanelAndItsGeometry)
+{
+  const Result r = RunDepvr({ "slices", "-r", s_Data + "/slab.nrrd", "-d", s_Data + "/ramp.nrrd", "-o", m_Out + "/s.png",
+                         "--cursor", "0,1,0", "--display", "neurological", "--dep-window", "10,30" });
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  std::ifstream in(m_Out + "/s.json");
+  const Json j = Json::parse(in);
+  const Json & s = j["parameters"]["slices"];
+  EXPECT_EQ(s["axial"]["left_right_top_bottom"], "LRAP");
+  // Finest spacing 0.5 mm: axial 4 x 20 mm -> 9 x 41 pixels, the cursor at y = 1 on row 22.
+  EXPECT_EQ(s["axial"]["width"], 9);
+  EXPECT_EQ(s["axial"]["height"], 41);
+  EXPECT_EQ(s["axial"]["cursor_pixel"][1], 22);
+  EXPECT_EQ(j["parameters"]["dep_window"][1].get<double>(), 30.0);
+  const auto size = PictureSize(m_Out + "/s.png");
+  EXPECT_EQ(size[1], 41u);
+  EXPECT_GT(size[0], 9u + 9u + 41u);
+  EXPECT_EQ(CountFiles(m_Out), 2);
+}
+
+TEST_F(ExploreCommandLine, RenderWithSlicesPutsThePanelBesideThePicture)
+{
+  const Result r = RunDepvr(Command("render", { "--size", "40x30", "-o", m_Out + "/w.png", "--with-slices" }));
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  const Result s = RunDepvr({ "slices", "-r", s_Data + "/slab.nrrd", "-d", s_Data + "/ramp.nrrd", "-o",
+                         m_Out + "/panel.png" });
+  ASSERT_EQ(s.Status, 0) << s.Err;
+  const auto w = PictureSize(m_Out + "/w.png");
+  const auto p = PictureSize(m_Out + "/panel.png");
+  EXPECT_EQ(w[0], 40u + 8u + p[0]);
+  EXPECT_EQ(w[1], std::max(30ul, p[1]));
+}
