@@ -12,6 +12,7 @@ add_library(depvrApp STATIC
   depvrBitmapFont.cxx
   depvrSlicePanel.cxx
   depvrSlicesCommand.cxx
+  depvrFiguresCommand.cxx
   )
 target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(depvrApp PUBLIC depvrRendering depvrFusion depvrIO depvrPhantom

@@ -26,6 +26,7 @@ commands:
   simulate-pet  build a simulated FDG-PET from an MRI and the AAL atlas, misaligned by a known transform
   pick      print as JSON what the ray of one pixel meets (termination point, voxels, values)
   slices    fused axial, coronal and sagittal slices through a cursor (the 2D viewer)
+  figures   regenerate the thesis' figures (pots, spheres, window/level, slices, comparisons)
 
 'depvr <command> --help' lists the options of a command with their defaults.
 )";
@@ -150,6 +151,10 @@ RunMain(const std::vector<std::string> & args)
     if (command == "slices")
     {
       return RunSlices(rest);
+    }
+    if (command == "figures")
+    {
+      return RunFigures(rest);
     }
     return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register or simulate-pet (see depvr --help)");
   }

@@ -34,6 +34,8 @@ int
 RunPick(const std::vector<std::string> & args);
 int
 RunSlices(const std::vector<std::string> & args);
+int
+RunFigures(const std::vector<std::string> & args);
 
 } // namespace depvr
 
