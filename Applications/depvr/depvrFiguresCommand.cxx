@@ -269,9 +269,10 @@ RunFigures(const std::vector<std::string> & args)
                                         "--dep-opacity", "0.2:0,0.6:0.5", "--dep-color", "0:0:0:0,1:1:1:1" };
     render(with(sph, { "--view", "right" }), "fig5_7a_spheres_right");
     render(with(sph, { "--view", "superior" }), "fig5_7b_spheres_superior");
-    // 5.14 / 5.15: gradient weighting (edges of the ventricles and sulci gain opacity) vs the cortex.
+    // 5.14 / 5.15: gradient weighting (edges of the ventricles and sulci gain opacity; the near, left
+    // hemisphere cut away) vs the cortex.
     render({ "--reference", mri, "--mode", "reference", "--size", px, "--view", "left", "--gradient-weight", "0.7",
-             "--cut-box", "-100,0,-150,150,-100,100" },
+             "--cut-box", "0,100,-150,150,-100,100" },
            "fig5_14_gradient_weighting_cut");
     render({ "--reference", mri, "--mode", "reference", "--size", px, "--view", "left" }, "fig5_15_cortex");
     // 5.16 / 5.17: the ortho slices and the 3D picture with the shared cursor (on the right hot spot
