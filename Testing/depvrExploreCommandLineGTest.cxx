@@ -175,7 +175,8 @@ TEST_F(ExploreCommandLine, BadExploreOptionsExitTwoWithOneLineAndNoFile)
     { "render", "--mode", "maximum" },               { "render", "--cursor", "1,2" },
     { "render", "--cursor-length", "-3" },           { "render", "--display", "upside-down" },
     { "pick", "--pixel", "3,0" },                    { "pick", "--pixel", "1.5,0" },
-    { "pick", "--pixel", "-1,0" },
+    { "pick", "--pixel", "-1,0" },                   { "bench", "--accuracy", "--mode", "mip" },
+    { "bench", "--accuracy", "--cut-box", "0,1,0,1,0,1" },
   };
   for (const auto & c : cases)
   {

@@ -587,9 +587,12 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   app.add_option("--dep-composite", o.DepComposite,
                  "over | intermix | mip | average: how the dependent image is made (also in fused mode)")
     ->capture_default_str();
-  app.add_option("--cursor", o.Cursor, "X,Y,Z (LPS mm): draw the 3D cursor; dashed and dimmed where hidden");
-  app.add_option("--cursor-length", o.CursorLength, "half length of the cursor lines, mm (0: 8% of the picture)")
-    ->capture_default_str();
+  if (!bench)
+  {
+    app.add_option("--cursor", o.Cursor, "X,Y,Z (LPS mm): draw the 3D cursor; dashed and dimmed where hidden");
+    app.add_option("--cursor-length", o.CursorLength, "half length of the cursor lines, mm (0: 8% of the picture)")
+      ->capture_default_str();
+  }
   if (!bench && !pick)
   {
     app.add_flag("--with-slices", o.WithSlices,
@@ -668,6 +671,13 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   if (!o.CutBox.empty())
   {
     cutBox = BoxOption(o.CutBox, "--cut-box");
+  }
+  if (bench && bench->Accuracy &&
+      (!o.ClipBox.empty() || !o.CutBox.empty() || !o.ClipPlanes.empty() || !o.SearchDepth.empty() ||
+       compositing != DependentRenderingEnums::DependentCompositing::Over))
+  {
+    // The ground truth renderer implements the optical model of DESIGN.md only.
+    throw UserError("--accuracy", "cannot be combined with cutting, --search-depth or comparison modes");
   }
   double searchDepth = HUGE_VAL;
   if (!o.SearchDepth.empty())
