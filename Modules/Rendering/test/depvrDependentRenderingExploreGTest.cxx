@@ -455,3 +455,40 @@ TEST(DependentRenderingCursor, CursorLinesAreSolidInFrontOfTheWallAndDimmedBehin
     EXPECT_FLOAT_EQ(at(picture, 9, 0)[0], 0.5f); // the x line runs inside the wall
   }
 }
+
+// Empty-space skipping leaps only over samples of opacity 0, with or without the new features.
+TEST(DependentRenderingCutting, EmptySpaceSkippingChangesNoBitWithTheExplorationFeatures)
+{
+  auto ref = MakeVolume({ 40, 40, 40 }, { 1, 1, 1 }, [](const VolumeType::PointType & p) {
+    return std::hypot(p[0], p[1], p[2]) < 15 ? static_cast<float>(0.5 + 0.5 * std::sin(0.3 * p[0])) : 0.0f;
+  });
+  auto dep = MakeVolume({ 40, 40, 40 }, { 1, 1, 1 }, [](const VolumeType::PointType & p) {
+    return std::hypot(p[0] - 4, p[1], p[2] + 3) < 6 ? 1.0f : 0.0f;
+  });
+  auto rtf = Ramp(0.3, 0.0, 1.0, 0.3);
+  auto dtf = Ramp(0.2, 0.0, 1.0, 0.4);
+  for (Compositing comp : { Compositing::Over, Compositing::Intermix, Compositing::Maximum, Compositing::Average })
+  {
+    for (int feature = 0; feature < 3; ++feature)
+    {
+      Filter::Pointer f[2];
+      for (int skip = 0; skip < 2; ++skip)
+      {
+        f[skip] = MakeFilter(ref, dep, rtf, dtf, 32, 32, 0.4);
+        f[skip]->GetCamera()->SetAzimuth(25);
+        f[skip]->GetCamera()->SetElevation(-15);
+        f[skip]->SetDependentCompositing(comp);
+        f[skip]->SetEmptySpaceSkipping(skip == 1);
+        if (feature == 0)
+          f[skip]->SetCutBox({ { -20, 2, -20, 1, -5, 20 } });
+        if (feature == 1)
+          f[skip]->SetSearchDepth(6.0);
+        if (feature == 2)
+          f[skip]->SetClipBox({ { -kInf, 5, -kInf, kInf, -8, kInf } });
+        f[skip]->Update();
+      }
+      EXPECT_TRUE(SameBits(f[0]->GetReferenceOutput(), f[1]->GetReferenceOutput())) << ToString(comp) << feature;
+      EXPECT_TRUE(SameBits(f[0]->GetDependentOutput(), f[1]->GetDependentOutput())) << ToString(comp) << feature;
+    }
+  }
+}
