@@ -57,3 +57,8 @@ fuzz: build-sanitize
 	    $(SANITIZE_DIR)/fuzz-corpus/$$t Testing/fuzz/corpus/$$t 2>&1 | grep -E "stat::number_of_executed_units|stat::new_units_added|ERROR|SUMMARY|Test unit written" ; \
 	  test $${PIPESTATUS[0]} -eq 0 || exit 1; \
 	done
+
+# Issue 6: the thesis' figures (README "Exploring"), from the pots and Debian's mricron-data.
+.PHONY: figures
+figures: build
+	$(BUILD_DIR)/bin/depvr figures --output-dir out/figures --templates "$$(bash Data/mricron-data.sh)"

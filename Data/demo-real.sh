@@ -25,3 +25,12 @@ for view in left right superior; do
   "$depvr" render "${common[@]}" --view "$view" -o "$out/real_fused_$view.png"
   echo "$out/real_fused_$view.png  (sidecar $out/real_fused_$view.json)"
 done
+# Issue 6: the 2D fused viewer through a cursor, and the 3D picture with that cursor and the slices;
+# pick what the centre pixel's ray meets.
+cursor=20,-10,15
+"$depvr" slices --reference "$mri" --dependent "$data/pet.nii.gz" --transform "$data/T.tfm" \
+  --cursor "$cursor" -o "$out/real_slices.png"
+"$depvr" render "${common[@]}" --view left --azimuth -30 --cursor "$cursor" --clip-plane "x<cursor" \
+  --with-slices -o "$out/real_cursor_with_slices.png"
+"$depvr" pick "${common[@]}" --view left --pixel 256,256 > "$out/real_pick_centre.json"
+echo "$out/real_slices.png $out/real_cursor_with_slices.png $out/real_pick_centre.json"
