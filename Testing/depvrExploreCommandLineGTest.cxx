@@ -235,3 +235,19 @@ TEST_F(ExploreCommandLine, RenderWithSlicesPutsThePanelBesideThePicture)
   EXPECT_EQ(w[0], 40u + 8u + p[0]);
   EXPECT_EQ(w[1], std::max(30ul, p[1]));
 }
+
+TEST_F(ExploreCommandLine, FiguresOfBuiltInDataAreWrittenWithSidecars)
+{
+  const Result r = RunDepvr({ "figures", "--output-dir", m_Out + "/f", "--no-real", "--size", "32", "--pots-size", "16" });
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  for (const std::string name : { "fig5_3a_independent", "fig5_3b_fused", "fig5_3c_dependent", "fig5_3d_weighted",
+                                  "explore_pots_cut_cursor" })
+  {
+    EXPECT_EQ(PictureSize(m_Out + "/f/" + name + ".png")[0], 32u) << name;
+    std::ifstream in(m_Out + "/f/" + name + ".json");
+    EXPECT_EQ(Json::parse(in)["command"], "render");
+  }
+  EXPECT_EQ(PictureSize(m_Out + "/f/fig5_12_window_clamp.png")[0], 480u);
+  EXPECT_EQ(PictureSize(m_Out + "/f/fig5_13_window_zero.png")[0], 480u);
+  EXPECT_EQ(RunDepvr({ "figures", "--output-dir", m_Out + "/g", "--templates", m_Out + "/none" }).Status, 2);
+}

@@ -189,7 +189,7 @@ int
 RunFigures(const std::vector<std::string> & args)
 {
   std::string dir, templates = "/usr/share/mricron/templates";
-  unsigned int size = 384;
+  unsigned int size = 384, potsSize = 128;
   bool noReal = false;
   CLI::App app("Regenerate the thesis' figures: 5.3 a-d (pots), 5.7 (two spheres in the MRI), 5.12/5.13 (window/\n"
                "level curves), 5.14/5.15 (gradient weighting), 5.16/5.17 (slices and 3D with cursor), and a\n"
@@ -198,11 +198,14 @@ RunFigures(const std::vector<std::string> & args)
   app.add_option("--output-dir", dir, "directory of the figures (PNG + JSON sidecars) and their data")->required();
   app.add_option("--templates", templates, "mricron-data templates (ch2bet.nii.gz, aal.nii.gz)")->capture_default_str();
   app.add_option("--size", size, "picture size in pixels (square)")->capture_default_str();
+  app.add_option("--pots-size", potsSize, "voxels per axis of the pots phantom")->capture_default_str();
   app.add_flag("--no-real", noReal, "only the figures of built-in data (pots, window/level curves)");
   if (!ParseArguments(app, args))
     return kExitSuccess;
   if (size < 16 || size > 4096)
     throw UserError("--size", "must be from 16 to 4096");
+  if (potsSize < 8 || potsSize > 512)
+    throw UserError("--pots-size", "must be from 8 to 512");
   const std::string mri = templates + "/ch2bet.nii.gz", atlas = templates + "/aal.nii.gz";
   if (!noReal && (!FileExists(mri) || !FileExists(atlas)))
     throw UserError("--templates", "'" + templates + "' lacks ch2bet.nii.gz or aal.nii.gz (install mricron-data, or --no-real)");
@@ -222,7 +225,7 @@ RunFigures(const std::vector<std::string> & args)
 
   // 5.3 a-d: the pots (as Data/demo.sh).
   if (!FileExists(data + "/reference.nii.gz") || !FileExists(data + "/dependent.nii.gz"))
-    Depvr({ "phantom", "pots", "--output-dir", data });
+    Depvr({ "phantom", "pots", "--output-dir", data, "--size", std::to_string(potsSize) });
   const std::vector<std::string> pots{ "--reference", data + "/reference.nii.gz", "--dependent",
                                        data + "/dependent.nii.gz", "--view", "anterior", "--elevation", "45",
                                        "--size", px, "--ref-opacity", "0.3:0,0.55:0.35,0.65:0.35,0.9:1",
