@@ -79,3 +79,8 @@ fuzz-ci: build-sanitize
 	    Scene) n=$(FUZZ_CI_RUNS_Scene);; *) n=$(FUZZ_CI_RUNS_ReadVolume);; esac; \
 	  $(MAKE) --no-print-directory fuzz FUZZ_TARGETS=$$t FUZZ_RUNS=$$n || exit 1; \
 	done
+
+# Issue 6: the thesis' figures (README "Exploring"), from the pots and Debian's mricron-data.
+.PHONY: figures
+figures: build
+	$(BUILD_DIR)/bin/depvr figures --output-dir out/figures --templates "$$(bash Data/mricron-data.sh)"

@@ -94,3 +94,14 @@ add_test(NAME depvr.bench.TwoHundredFramesLeakNothing
   COMMAND ${CMAKE_COMMAND} -DDEPVR=$<TARGET_FILE:depvr> -DWORK=${CMAKE_CURRENT_BINARY_DIR}
           -P ${PROJECT_SOURCE_DIR}/Testing/depvrBenchLeak.cmake)
 set_tests_properties(depvr.bench.TwoHundredFramesLeakNothing PROPERTIES LABELS slow)
+
+# Issue 6: cutting, search depth, comparison compositings, picking, cursor, slices.
+depvr_add_gtest(depvrExploreGTest
+  SOURCES
+    ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrDependentRenderingExploreGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/Fusion/test/depvrOrthoSliceGTest.cxx
+  LIBRARIES depvrRendering depvrFusion)
+
+depvr_add_gtest(depvrExploreCommandLineGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Testing/depvrExploreCommandLineGTest.cxx
+  LIBRARIES depvrApp)

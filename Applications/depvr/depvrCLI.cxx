@@ -24,6 +24,9 @@ commands:
   bench     time a turntable of renders; --accuracy: time against error
   register  rigidly register a moving volume (PET) to a fixed one (MRI): an ITK transform file
   simulate-pet  build a simulated FDG-PET from an MRI and the AAL atlas, misaligned by a known transform
+  pick      print as JSON what the ray of one pixel meets (termination point, voxels, values)
+  slices    fused axial, coronal and sagittal slices through a cursor (the 2D viewer)
+  figures   regenerate the thesis' figures (pots, spheres, window/level, slices, comparisons)
 
 'depvr <command> --help' lists the options of a command with their defaults.
 )";
@@ -141,7 +144,19 @@ RunMain(const std::vector<std::string> & args)
     {
       return RunSimulatePET(rest);
     }
-    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register or simulate-pet (see depvr --help)");
+    if (command == "pick")
+    {
+      return RunPick(rest);
+    }
+    if (command == "slices")
+    {
+      return RunSlices(rest);
+    }
+    if (command == "figures")
+    {
+      return RunFigures(rest);
+    }
+    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register, simulate-pet, pick, slices or figures (see depvr --help)");
   }
   catch (const CLI::CallForHelp &)
   {

@@ -30,6 +30,12 @@ int
 RunRegister(const std::vector<std::string> & args);
 int
 RunSimulatePET(const std::vector<std::string> & args);
+int
+RunPick(const std::vector<std::string> & args);
+int
+RunSlices(const std::vector<std::string> & args);
+int
+RunFigures(const std::vector<std::string> & args);
 
 } // namespace depvr
 
