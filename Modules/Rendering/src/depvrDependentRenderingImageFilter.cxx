@@ -30,6 +30,7 @@ struct RenderContext
   double Step{ 0.5 };
   float Threshold{ 0.97f };
   bool HasDependent{ false };
+  bool SameGrid{ false }; // the dependent's index map equals the reference's: one cell serves both
   // Cutting (off by default: then every ray has the one segment [0, Last]).
   bool Cutting{ false };
   double Clip[6]{ -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL };
@@ -469,9 +470,11 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
     {
       const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
       bool refEmpty = k < refEmptyUntil;
+      bool refLocated = false;
       if (!refEmpty)
       {
         LocateSample(c.Reference, r.ReferenceSamples, k, refCell);
+        refLocated = true;
         if (refGrid && refGrid->IsEmpty(refCell))
         {
           refEmpty = true;
@@ -481,7 +484,14 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
       bool depEmpty = !dependentActive || k < depEmptyUntil;
       if (!depEmpty)
       {
-        LocateSample(c.Dependent, r.DependentSamples, k, depCell);
+        if (c.SameGrid && refLocated)
+        {
+          depCell = refCell; // the same arithmetic on the same numbers: the same cell
+        }
+        else
+        {
+          LocateSample(c.Dependent, r.DependentSamples, k, depCell);
+        }
         if (depGrid && depGrid->IsEmpty(depCell))
         {
           depEmpty = true;
@@ -618,6 +628,16 @@ FillContext(RenderContext & c, const DependentRenderingImageFilter & f, const Vo
     // The comparison compositings look at the dependent's values, not only where it is opaque.
     c.HasDependent = dependentTable->IsAnywhereOpaque() ||
                      f.GetDependentCompositing() != DependentRenderingEnums::DependentCompositing::Over;
+    // A PET resampled onto the MRI grid: the cell of a sample is the same in both volumes.
+    c.SameGrid = true;
+    for (int i = 0; i < 3; ++i)
+    {
+      c.SameGrid = c.SameGrid && c.Dependent.Size[i] == c.Reference.Size[i] && c.Dependent.O[i] == c.Reference.O[i];
+      for (int j = 0; j < 3; ++j)
+      {
+        c.SameGrid = c.SameGrid && c.Dependent.M[i][j] == c.Reference.M[i][j];
+      }
+    }
   }
 }
 
