@@ -159,21 +159,6 @@ ClipPlaneOption(const std::string & text, const std::vector<double> & cursor,
   }
 }
 
-/** Window/level of one volume, "LOW,HIGH" in its own units, onto [0,1]. */
-VolumeType::Pointer
-ApplyWindow(const VolumeType * image, const std::vector<double> & window, WindowLevelEnums::Mode mode)
-{
-  auto filter = WindowLevelImageFilter<VolumeType>::New();
-  filter->SetInput(image);
-  filter->SetLower(window[0]);
-  filter->SetUpper(window[1]);
-  filter->SetMode(mode);
-  filter->Update();
-  VolumeType::Pointer out = filter->GetOutput();
-  out->DisconnectPipeline();
-  return out;
-}
-
 std::string
 Describe(const PiecewiseLinearTransferFunction & f, bool opacity)
 {
@@ -945,7 +930,7 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   {
     VolumeType::Pointer windowed;
     if (!refWindow.empty())
-      windowed = ApplyWindow(reference, refWindow, refWindowMode);
+      windowed = ApplyWindowLevel(reference, refWindow[0], refWindow[1], refWindowMode);
     if (o.GradientWeight > 0.0)
     {
       auto weighting = GradientWeightingImageFilter::New();
@@ -961,7 +946,7 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
     if (windowed)
       reference = windowed;
     if (dependent && !depWindow.empty())
-      dependent = ApplyWindow(dependent, depWindow, depWindowMode);
+      dependent = ApplyWindowLevel(dependent, depWindow[0], depWindow[1], depWindowMode);
   }
   AffineTransformType::ConstPointer transform;
   if (!o.Transform.empty())

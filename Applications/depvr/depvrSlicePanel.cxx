@@ -18,20 +18,6 @@ constexpr int kLabelScale = 2;
 const std::array<unsigned char, 3> kLineColor{ { 255, 220, 0 } };
 const std::array<unsigned char, 3> kTextColor{ { 255, 255, 255 } };
 
-VolumeType::Pointer
-Windowed(const VolumeType * image, const std::vector<double> & window, WindowLevelEnums::Mode mode)
-{
-  auto filter = WindowLevelImageFilter<VolumeType>::New();
-  filter->SetInput(image);
-  filter->SetLower(window[0]);
-  filter->SetUpper(window[1]);
-  filter->SetMode(mode);
-  filter->Update();
-  VolumeType::Pointer out = filter->GetOutput();
-  out->DisconnectPipeline();
-  return out;
-}
-
 std::vector<double>
 DefaultWindow(const VolumeType * image, const std::vector<double> & given)
 {
@@ -128,8 +114,8 @@ SlicePanel(const VolumeType * reference, const VolumeType * dependent,
 {
   const auto refWindow = DefaultWindow(reference, options.ReferenceWindow);
   const auto depWindow = DefaultWindow(dependent, options.DependentWindow);
-  const VolumeType::Pointer ref = Windowed(reference, refWindow, options.ReferenceMode);
-  const VolumeType::Pointer dep = Windowed(dependent, depWindow, options.DependentMode);
+  const VolumeType::Pointer ref = ApplyWindowLevel(reference, refWindow[0], refWindow[1], options.ReferenceMode);
+  const VolumeType::Pointer dep = ApplyWindowLevel(dependent, depWindow[0], depWindow[1], options.DependentMode);
   double spacing = options.Spacing;
   if (!(spacing > 0.0))
   {

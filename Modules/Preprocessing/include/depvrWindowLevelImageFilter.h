@@ -88,6 +88,11 @@ private:
   ModeEnum m_Mode{ ModeEnum::Clamp };
 };
 
+/** One volume through the window [lower, upper] onto [0,1] (clamp or zero outside), as a new
+ * image detached from the pipeline: what render and the slice views apply to their inputs. */
+itk::Image<float, 3>::Pointer
+ApplyWindowLevel(const itk::Image<float, 3> * image, double lower, double upper, WindowLevelEnums::Mode mode);
+
 } // namespace depvr
 
 #endif

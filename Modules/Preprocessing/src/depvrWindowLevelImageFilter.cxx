@@ -76,4 +76,18 @@ WindowLevelImageFilter<TImage>::PrintSelf(std::ostream & os, itk::Indent indent)
 template class WindowLevelImageFilter<itk::Image<float, 2>>;
 template class WindowLevelImageFilter<itk::Image<float, 3>>;
 
+itk::Image<float, 3>::Pointer
+ApplyWindowLevel(const itk::Image<float, 3> * image, double lower, double upper, WindowLevelEnums::Mode mode)
+{
+  auto filter = WindowLevelImageFilter<itk::Image<float, 3>>::New();
+  filter->SetInput(image);
+  filter->SetLower(lower);
+  filter->SetUpper(upper);
+  filter->SetMode(mode);
+  filter->Update();
+  itk::Image<float, 3>::Pointer out = filter->GetOutput();
+  out->DisconnectPipeline();
+  return out;
+}
+
 } // namespace depvr
