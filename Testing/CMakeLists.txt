@@ -17,6 +17,7 @@ depvr_add_gtest(depvrCoreGTest
 depvr_add_gtest(depvrRenderingGTest
   SOURCES
     ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrDependentRenderingImageFilterGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrEmptySpaceGridGTest.cxx
   LIBRARIES depvrRendering depvrPhantom)
 
 depvr_add_gtest(depvrFusionGTest

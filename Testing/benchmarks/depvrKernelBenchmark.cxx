@@ -49,7 +49,7 @@ void
 SampleClassifyComposite(benchmark::State & state)
 {
   Scene scene(128, 0.0);
-  const IndexRay ray{ { 1.0, 2.0, 0.5 }, { 0.577, 0.577, 0.577 } };
+  const IndexRay ray{ { 1.0, 2.0, 0.5 }, { 0.577, 0.577, 0.577 }, { 1.0 / 0.577, 1.0 / 0.577, 1.0 / 0.577 } };
   for (auto _ : state)
   {
     Accumulator acc;
@@ -75,7 +75,7 @@ void
 SampleShadeComposite(benchmark::State & state)
 {
   Scene scene(128, 0.0);
-  const IndexRay ray{ { 1.0, 2.0, 0.5 }, { 0.577, 0.577, 0.577 } };
+  const IndexRay ray{ { 1.0, 2.0, 0.5 }, { 0.577, 0.577, 0.577 }, { 1.0 / 0.577, 1.0 / 0.577, 1.0 / 0.577 } };
   const float dir[3] = { 0.577f, 0.577f, 0.577f };
   for (auto _ : state)
   {
@@ -109,7 +109,7 @@ void
 CellTraversalWithLeaps(benchmark::State & state)
 {
   Scene scene(128, state.range(0) / 100.0);
-  const IndexRay ray{ { 60.3, 61.7, 0.0 }, { 0.05, 0.03, 0.998 } };
+  const IndexRay ray{ { 60.3, 61.7, 0.0 }, { 0.05, 0.03, 0.998 }, { 1.0 / 0.05, 1.0 / 0.03, 1.0 / 0.998 } };
   long visited = 0;
   for (auto _ : state)
   {
@@ -121,7 +121,7 @@ CellTraversalWithLeaps(benchmark::State & state)
       LocateCell(scene.View, idx, cell);
       if (scene.Grid.IsEmpty(cell))
       {
-        k = NextSampleAfterBlock(scene.Grid, ray, cell, 0.0, 0.5, k);
+        k = NextSampleAfterBlock(scene.Grid, ray, cell, 0.0, 1.0 / 0.5, k);
         continue;
       }
       ++visited;

@@ -253,7 +253,7 @@ public:
   itkGetConstMacro(ReferenceEmptyFraction, double);
   itkGetConstMacro(DependentEmptyFraction, double);
 
-  /** Leap over blocks of 8^3 cells that the transfer functions make transparent (default on);
+  /** Leap over blocks of 4^3 cells that the transfer functions make transparent (default on);
    * pictures are bit-identical either way. */
   itkSetMacro(EmptySpaceSkipping, bool);
   itkGetConstMacro(EmptySpaceSkipping, bool);

@@ -18,11 +18,16 @@ namespace detail
  * changes no bit of the picture. The min/max grid depends on the volume only and is built once;
  * Classify is O(blocks) with a prefix count over the table, so changing the transfer function
  * costs well under a millisecond.
+ *
+ * Classify also stores, per empty block, its chessboard distance d (in blocks) to the nearest
+ * non-empty block: the cube of (2d - 1)^3 blocks around it is empty, so a ray leaps out of that
+ * cube at once ("proximity clouds", Cohen and Sheffer 1994) instead of block by block; across the
+ * empty space around a head that is a few leaps per ray instead of twenty or thirty.
  */
 class EmptySpaceGrid
 {
 public:
-  static constexpr long kBlock = 8; // cells per block and axis
+  static constexpr long kBlock = 4; // cells per block and axis
 
   void
   Build(const VolumeView & volume);
@@ -40,33 +45,54 @@ public:
   bool
   IsEmpty(const Cell & c) const
   {
+    return Distance(c) != 0;
+  }
+
+  /** 0 for a block with something visible, else the chessboard distance in blocks to the
+   * nearest such block (at most kMaxDistance). */
+  unsigned int
+  Distance(const Cell & c) const
+  {
     // Cell indices are never negative: shifts, not signed divisions.
     const unsigned long bx = static_cast<unsigned long>(c.I[0]) / kBlock;
     const unsigned long by = static_cast<unsigned long>(c.I[1]) / kBlock;
     const unsigned long bz = static_cast<unsigned long>(c.I[2]) / kBlock;
-    return m_Empty[bx + m_BlocksU[0] * (by + m_BlocksU[1] * bz)] != 0;
+    return m_Empty[bx + m_BlocksU[0] * (by + m_BlocksU[1] * bz)];
   }
 
   /** Ray parameter where the ray r leaves the block containing cell c. */
   double
   BlockExit(const IndexRay & r, const Cell & c) const
   {
+    return CubeExit(r, c, 1);
+  }
+
+  /** Ray parameter where the ray r leaves the cube of blocks within chessboard distance
+   * d - 1 of the block containing cell c (d = 1: that block alone). */
+  double
+  CubeExit(const IndexRay & r, const Cell & c, unsigned int d) const
+  {
+    const long reach = static_cast<long>(d);
     double exit = HUGE_VAL;
     for (int a = 0; a < 3; ++a)
     {
+      const long block = c.I[a] / kBlock;
+      // The reciprocal is off by an ulp at most: far inside the callers' tolerance.
       if (r.B[a] > 0.0)
       {
-        const double face = static_cast<double>((c.I[a] / kBlock + 1) * kBlock);
-        exit = std::min(exit, (face - r.A[a]) / r.B[a]);
+        const double face = static_cast<double>((block + reach) * kBlock);
+        exit = std::min(exit, (face - r.A[a]) * r.InvB[a]);
       }
       else if (r.B[a] < 0.0)
       {
-        const double face = static_cast<double>((c.I[a] / kBlock) * kBlock);
-        exit = std::min(exit, (face - r.A[a]) / r.B[a]);
+        const double face = static_cast<double>((block - reach + 1) * kBlock);
+        exit = std::min(exit, (face - r.A[a]) * r.InvB[a]);
       }
     }
     return exit;
   }
+
+  static constexpr unsigned int kMaxDistance = 255;
 
   /** Fraction of blocks marked empty by the last Classify. */
   double
@@ -78,15 +104,22 @@ private:
   std::vector<float> m_Min;
   std::vector<float> m_Max;
   std::vector<uint8_t> m_HasNaN;
-  std::vector<uint8_t> m_Empty;
+  std::vector<uint8_t> m_Empty; // 0: visible; else the chessboard distance to a visible block
+
+  void
+  ComputeDistances();
 };
 
-/** First sample index after leaving the block of cell c (never <= k). */
+/** First sample index after leaving the empty cube around the block of cell c, an empty block
+ * (never <= k). Samples before the exit lie in empty blocks, so skipping them changes nothing. */
 inline long
-NextSampleAfterBlock(const EmptySpaceGrid & grid, const IndexRay & r, const Cell & c, double t0, double step, long k)
+NextSampleAfterBlock(const EmptySpaceGrid & grid, const IndexRay & r, const Cell & c, double t0, double inverseStep,
+                     long k)
 {
-  const double exit = grid.BlockExit(r, c);
-  const double next = std::ceil((exit - t0) / step - 1e-9);
+  const unsigned int d = grid.Distance(c);
+  const double exit = grid.CubeExit(r, c, d > 0 ? d : 1);
+  // The tolerance lands early rather than late: a sample before the exit is merely located again.
+  const double next = std::ceil((exit - t0) * inverseStep - 1e-9);
   if (!(next > static_cast<double>(k)))
   {
     return k + 1;

@@ -86,6 +86,7 @@ struct IndexRay
 {
   double A[3];
   double B[3];
+  double InvB[3]; // 1 / B, or 0 where B is 0: leaps multiply instead of dividing
 };
 
 inline IndexRay
@@ -96,6 +97,7 @@ ToIndexRay(const VolumeView & v, const double p[3], const double dir[3])
   {
     r.A[i] = v.O[i] + v.M[i][0] * p[0] + v.M[i][1] * p[1] + v.M[i][2] * p[2];
     r.B[i] = v.M[i][0] * dir[0] + v.M[i][1] * dir[1] + v.M[i][2] * dir[2];
+    r.InvB[i] = r.B[i] != 0.0 ? 1.0 / r.B[i] : 0.0;
   }
   return r;
 }
@@ -135,6 +137,7 @@ struct SampleRange
 {
   double T0;
   double Step;
+  double InvStep;
   long Last;           // index of the last sample
   double FirstWeight;  // path (mm) of sample 0
   double LastWeight;   // path (mm) of sample Last (when Last > 0)
@@ -152,6 +155,7 @@ MakeSampleRange(double t0, double t1, double step)
   SampleRange s;
   s.T0 = t0;
   s.Step = step;
+  s.InvStep = 1.0 / step;
   const double length = std::max(0.0, t1 - t0);
   s.Last = static_cast<long>(std::floor(length / step + 1e-9));
   if (s.Last == 0)

@@ -289,7 +289,7 @@ TraceReference(const RenderContext & c, const PixelRay & r, Accumulator & acc, u
       LocateSample(c.Reference, r.ReferenceSamples, k, cell);
       if (grid && grid->IsEmpty(cell))
       {
-        k = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.Step, k);
+        k = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.InvStep, k);
         continue;
       }
       ++samples;
@@ -316,7 +316,7 @@ TraceDependent(const RenderContext & c, const PixelRay & r, long first, long las
     LocateSample(c.Dependent, r.DependentSamples, k, cell);
     if (grid && grid->IsEmpty(cell))
     {
-      k = NextSampleAfterBlock(*grid, r.Dependent, cell, s.T0, s.Step, k);
+      k = NextSampleAfterBlock(*grid, r.Dependent, cell, s.T0, s.InvStep, k);
       continue;
     }
     ++samples;
@@ -418,7 +418,7 @@ TraceIntermix(const RenderContext & c, const PixelRay & r, Accumulator & acc, ui
       LocateSample(c.Reference, r.ReferenceSamples, k, cell);
       if (grid && grid->IsEmpty(cell))
       {
-        k = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.Step, k);
+        k = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.InvStep, k);
         continue;
       }
       ++samples;
@@ -478,7 +478,7 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
         if (refGrid && refGrid->IsEmpty(refCell))
         {
           refEmpty = true;
-          refEmptyUntil = NextSampleAfterBlock(*refGrid, r.Reference, refCell, s.T0, s.Step, k);
+          refEmptyUntil = NextSampleAfterBlock(*refGrid, r.Reference, refCell, s.T0, s.InvStep, k);
         }
       }
       bool depEmpty = !dependentActive || k < depEmptyUntil;
@@ -495,7 +495,7 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
         if (depGrid && depGrid->IsEmpty(depCell))
         {
           depEmpty = true;
-          depEmptyUntil = NextSampleAfterBlock(*depGrid, r.Dependent, depCell, s.T0, s.Step, k);
+          depEmptyUntil = NextSampleAfterBlock(*depGrid, r.Dependent, depCell, s.T0, s.InvStep, k);
         }
       }
       if (refEmpty && depEmpty)

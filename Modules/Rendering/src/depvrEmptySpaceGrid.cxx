@@ -96,6 +96,57 @@ EmptySpaceGrid::Classify(const ClassificationTable & table)
     }
     m_Empty[b] = opaque ? 0 : 1;
   }
+  ComputeDistances();
+}
+
+void
+EmptySpaceGrid::ComputeDistances()
+{
+  // Two-pass chamfer with all 26 neighbours at weight 1: exact for the chessboard metric.
+  // Blocks outside the grid count as empty: rays leave the domain there anyway.
+  const long nx = m_Blocks[0], ny = m_Blocks[1], nz = m_Blocks[2];
+  std::vector<unsigned int> d(m_Empty.size());
+  const unsigned int far = kMaxDistance;
+  for (std::size_t b = 0; b < d.size(); ++b)
+  {
+    d[b] = m_Empty[b] ? far : 0;
+  }
+  auto at = [&](long x, long y, long z) { return static_cast<std::size_t>(x + nx * (y + ny * z)); };
+  auto pass = [&](int sign) {
+    const long x0 = sign > 0 ? 0 : nx - 1, y0 = sign > 0 ? 0 : ny - 1, z0 = sign > 0 ? 0 : nz - 1;
+    for (long iz = 0, z = z0; iz < nz; ++iz, z += sign)
+      for (long iy = 0, y = y0; iy < ny; ++iy, y += sign)
+        for (long ix = 0, x = x0; ix < nx; ++ix, x += sign)
+        {
+          unsigned int & here = d[at(x, y, z)];
+          if (here == 0)
+          {
+            continue;
+          }
+          // The 13 neighbours visited before this block in this pass' raster order.
+          for (long dz = -1; dz <= 0; ++dz)
+            for (long dy = -1; dy <= 1; ++dy)
+              for (long dx = -1; dx <= 1; ++dx)
+              {
+                if (dz == 0 && (dy > 0 || (dy == 0 && dx >= 0)))
+                {
+                  continue;
+                }
+                const long qx = x + sign * dx, qy = y + sign * dy, qz = z + sign * dz;
+                if (qx < 0 || qy < 0 || qz < 0 || qx >= nx || qy >= ny || qz >= nz)
+                {
+                  continue;
+                }
+                here = std::min(here, d[at(qx, qy, qz)] + 1);
+              }
+        }
+  };
+  pass(1);
+  pass(-1);
+  for (std::size_t b = 0; b < d.size(); ++b)
+  {
+    m_Empty[b] = static_cast<uint8_t>(std::min(d[b], far));
+  }
 }
 
 double
@@ -108,7 +159,7 @@ EmptySpaceGrid::EmptyFraction() const
   std::size_t empty = 0;
   for (uint8_t e : m_Empty)
   {
-    empty += e;
+    empty += e != 0 ? 1 : 0;
   }
   return static_cast<double>(empty) / static_cast<double>(m_Empty.size());
 }

@@ -1,0 +1,186 @@
+#include "depvrEmptySpaceGrid.h"
+#include "depvrPiecewiseLinearTransferFunction.h"
+#include "gtest/gtest.h"
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace depvr;
+using namespace depvr::detail;
+
+namespace
+{
+/** A volume of zeros with a few random voxels set to 1. */
+struct SparseVolume
+{
+  std::vector<float> Voxels;
+  VolumeView View;
+
+  SparseVolume(long nx, long ny, long nz, int blobs, unsigned seed)
+    : Voxels(static_cast<std::size_t>(nx * ny * nz), 0.0f)
+  {
+    std::mt19937 rng(seed);
+    for (int b = 0; b < blobs; ++b)
+    {
+      const long x = std::uniform_int_distribution<long>(0, nx - 1)(rng);
+      const long y = std::uniform_int_distribution<long>(0, ny - 1)(rng);
+      const long z = std::uniform_int_distribution<long>(0, nz - 1)(rng);
+      Voxels[static_cast<std::size_t>(x + nx * (y + ny * z))] = 1.0f;
+    }
+    View.Data = Voxels.data();
+    View.Size[0] = nx;
+    View.Size[1] = ny;
+    View.Size[2] = nz;
+    View.Stride[0] = 1;
+    View.Stride[1] = nx;
+    View.Stride[2] = nx * ny;
+    View.Finish();
+  }
+};
+
+ClassificationTable
+OpaqueAboveHalf()
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { 0.0, 0.0 }, { 0.5, 0.0 }, { 0.6, 0.5 }, { 1.0, 0.5 } });
+  f->SetColorPoints({ { 0.0, { { 1, 1, 1 } } }, { 1.0, { { 1, 1, 1 } } } });
+  ClassificationTable table;
+  table.Build(*f, PhongParameters(), 0.5);
+  return table;
+}
+
+Cell
+CellOfBlock(long bx, long by, long bz)
+{
+  Cell c{};
+  c.I[0] = bx * EmptySpaceGrid::kBlock;
+  c.I[1] = by * EmptySpaceGrid::kBlock;
+  c.I[2] = bz * EmptySpaceGrid::kBlock;
+  return c;
+}
+} // namespace
+
+TEST(EmptySpaceGrid, DistanceIsTheChessboardDistanceToTheNearestVisibleBlock)
+{
+  SparseVolume volume(61, 47, 53, 7, 3);
+  EmptySpaceGrid grid;
+  grid.Build(volume.View);
+  grid.Classify(OpaqueAboveHalf());
+  const long k = EmptySpaceGrid::kBlock;
+  long blocks[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    blocks[a] = (volume.View.Size[a] - 1 + k - 1) / k;
+  }
+  // Brute force: a block is visible when any voxel that its cells read is 1.
+  std::vector<std::array<long, 3>> visible;
+  for (long bz = 0; bz < blocks[2]; ++bz)
+    for (long by = 0; by < blocks[1]; ++by)
+      for (long bx = 0; bx < blocks[0]; ++bx)
+      {
+        bool any = false;
+        const long b[3] = { bx, by, bz };
+        long lo[3], hi[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          lo[a] = b[a] * k;
+          hi[a] = std::min((b[a] + 1) * k, volume.View.Size[a] - 1);
+        }
+        for (long z = lo[2]; z <= hi[2]; ++z)
+          for (long y = lo[1]; y <= hi[1]; ++y)
+            for (long x = lo[0]; x <= hi[0]; ++x)
+            {
+              any = any || volume.Voxels[static_cast<std::size_t>(x + 61 * (y + 47 * z))] > 0.5f;
+            }
+        if (any)
+        {
+          visible.push_back({ bx, by, bz });
+        }
+      }
+  ASSERT_FALSE(visible.empty());
+  long farthest = 0;
+  for (long bz = 0; bz < blocks[2]; ++bz)
+    for (long by = 0; by < blocks[1]; ++by)
+      for (long bx = 0; bx < blocks[0]; ++bx)
+      {
+        long expected = 1L << 30;
+        for (const auto & v : visible)
+        {
+          expected = std::min(expected, std::max({ std::abs(v[0] - bx), std::abs(v[1] - by), std::abs(v[2] - bz) }));
+        }
+        expected = std::min<long>(expected, EmptySpaceGrid::kMaxDistance);
+        farthest = std::max(farthest, expected);
+        ASSERT_EQ(static_cast<long>(grid.Distance(CellOfBlock(bx, by, bz))), expected) << bx << "," << by << "," << bz;
+      }
+  EXPECT_GT(farthest, 2); // the volume has empty cubes wider than one block
+}
+
+TEST(EmptySpaceGrid, LeapsSkipOnlySamplesInEmptyBlocks)
+{
+  SparseVolume volume(70, 66, 58, 5, 8);
+  EmptySpaceGrid grid;
+  grid.Build(volume.View);
+  grid.Classify(OpaqueAboveHalf());
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  long leaps = 0, longLeaps = 0;
+  for (int ray = 0; ray < 400; ++ray)
+  {
+    IndexRay r;
+    double len = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      r.B[a] = n(rng);
+      // A few rays along axes and diagonals, where faces are met exactly.
+      if (ray % 4 == 0)
+      {
+        r.B[a] = a == ray % 3 ? 1.0 : 0.0;
+      }
+      len += r.B[a] * r.B[a];
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      r.B[a] /= std::sqrt(len);
+      r.InvB[a] = r.B[a] != 0.0 ? 1.0 / r.B[a] : 0.0;
+    }
+    // Start inside the domain, integral or not.
+    for (int a = 0; a < 3; ++a)
+    {
+      const double x = u(rng) * static_cast<double>(volume.View.Size[a] - 1);
+      r.A[a] = ray % 8 == 0 ? std::floor(x) : x;
+    }
+    double t0, t1;
+    ASSERT_TRUE(ClipToDomain(volume.View, r, t0, t1));
+    const SampleRange s = MakeSampleRange(t0, t1, 0.25 + 0.5 * u(rng));
+    for (long k = 0; k <= s.Last;)
+    {
+      auto locate = [&](long i, Cell & c) {
+        const double t = s.T0 + static_cast<double>(i) * s.Step;
+        const double idx[3] = { r.A[0] + t * r.B[0], r.A[1] + t * r.B[1], r.A[2] + t * r.B[2] };
+        LocateCell(volume.View, idx, c);
+      };
+      Cell c;
+      locate(k, c);
+      if (!grid.IsEmpty(c))
+      {
+        ++k;
+        continue;
+      }
+      const long next = NextSampleAfterBlock(grid, r, c, s.T0, s.InvStep, k);
+      ASSERT_GT(next, k);
+      for (long i = k + 1; i < std::min(next, s.Last + 1); ++i)
+      {
+        Cell skipped;
+        locate(i, skipped);
+        ASSERT_TRUE(grid.IsEmpty(skipped)) << "ray " << ray << " leapt over visible sample " << i;
+      }
+      ++leaps;
+      longLeaps += next - k > 2 * EmptySpaceGrid::kBlock / s.Step ? 1 : 0;
+      k = next;
+    }
+  }
+  EXPECT_GT(leaps, 400);
+  EXPECT_GT(longLeaps, 100); // leaps across several blocks at once happened
+}
