@@ -333,6 +333,7 @@ private:
   double m_DependentEmptyFraction{ 0.0 };
   GridCache m_ReferenceGrid;
   GridCache m_DependentGrid;
+  detail::EmptySpaceGrid m_PairGrid; // empty where both are, when they share one voxel grid
 };
 
 } // namespace depvr

@@ -32,9 +32,16 @@ public:
   void
   Build(const VolumeView & volume);
 
-  /** Marks the blocks whose value range the table maps to opacity 0 everywhere. */
+  /** Marks the blocks whose value range the table maps to opacity 0 everywhere; returns at once
+   * when the table's zero-opacity entries are those of the previous call. */
   void
   Classify(const ClassificationTable & table);
+
+  /** The grid of a pair of volumes on one voxel grid: a block is empty where it is empty in both
+   * classified grids a and b (which must have the same size). Recomputed only when either of
+   * them was classified anew since the last call. */
+  void
+  Combine(const EmptySpaceGrid & a, const EmptySpaceGrid & b);
 
   bool
   IsBuilt() const
@@ -105,6 +112,15 @@ private:
   std::vector<float> m_Max;
   std::vector<uint8_t> m_HasNaN;
   std::vector<uint8_t> m_Empty; // 0: visible; else the chessboard distance to a visible block
+
+  // What the last Classify saw: the same table again changes nothing.
+  bool m_Classified{ false };
+  unsigned long m_Version{ 0 }; // incremented whenever the empty flags change
+  const EmptySpaceGrid * m_CombinedFrom[2]{ nullptr, nullptr };
+  unsigned long m_CombinedVersions[2]{ 0, 0 };
+  std::vector<uint8_t> m_ClassifiedOpaque;
+  double m_ClassifiedLower{ 0.0 };
+  double m_ClassifiedUpper{ 0.0 };
 
   void
   ComputeDistances();

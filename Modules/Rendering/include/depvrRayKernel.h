@@ -211,22 +211,31 @@ SampleAlpha(const ClassificationTable & table, float value, bool interior, doubl
   return static_cast<float>(ClassificationTable::CorrectOpacity(e.AlphaPerMm, weight));
 }
 
-/** Gradient (world units) of the volume at a sample: central differences at the cell's eight
- * voxels (one-sided on the domain's faces, 0 along axes of one voxel), interpolated trilinearly,
- * then mapped from index to world by the transpose of the world -> index matrix. Computed only
- * for the shaded samples that are not transparent (a few per ray with early termination), so
- * no gradient volume is kept in memory. */
+/** The central differences at a cell's eight voxels along each axis (one-sided on the domain's
+ * faces, 0 along axes of one voxel): Row[a][q1][q2][0..1] is the derivative along axis a at the
+ * two voxels of the row across the other axes b1 = a+1, b2 = a+2 (mod 3). They depend on the
+ * cell only, so consecutive samples in one cell (about half of them at half-voxel steps) share
+ * them. */
+struct CellGradients
+{
+  long Base{ -1 }; // the cell these belong to (-1: none yet)
+  float Row[3][2][2][2];
+};
+
 inline void
-GradientAt(const VolumeView & v, const Cell & c, float g[3])
+ComputeCellGradients(const VolumeView & v, const Cell & c, CellGradients & out)
 {
   const float * d = v.Data;
-  float gi[3];
+  out.Base = c.Base;
   for (int a = 0; a < 3; ++a)
   {
     const long n = v.Size[a];
     if (n < 2)
     {
-      gi[a] = 0.0f;
+      for (int q = 0; q < 8; ++q)
+      {
+        (&out.Row[a][0][0][0])[q] = 0.0f;
+      }
       continue;
     }
     const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
@@ -234,20 +243,42 @@ GradientAt(const VolumeView & v, const Cell & c, float g[3])
     const long i1 = i0 + 1;
     const long im = i0 > 0 ? i0 - 1 : i0;
     const long i2 = i1 < n - 1 ? i1 + 1 : i1;
-    const float inv0 = 1.0f / static_cast<float>(i1 - im);
-    const float inv1 = 1.0f / static_cast<float>(i2 - i0);
+    // 1 / (i1 - im) and 1 / (i2 - i0): exactly 0.5 inside, 1 on a face.
+    const float inv0 = i0 > 0 ? 0.5f : 1.0f;
+    const float inv1 = i1 < n - 1 ? 0.5f : 1.0f;
     const long s = v.Stride[a];
     const long base = c.Base - i0 * s; // the row's voxel at index 0 along axis a
-    // Derivative along a at the cell's two voxels, for each of the four rows across b1, b2.
-    float row[2][2];
     for (int q1 = 0; q1 < 2; ++q1)
     {
       for (int q2 = 0; q2 < 2; ++q2)
       {
         const long at = base + (q1 ? c.D[b1] : 0) + (q2 ? c.D[b2] : 0);
         const float dm = d[at + im * s], d0 = d[at + i0 * s], d1 = d[at + i1 * s], d2 = d[at + i2 * s];
-        const float g0 = (d1 - dm) * inv0;
-        const float g1 = (d2 - d0) * inv1;
+        out.Row[a][q1][q2][0] = (d1 - dm) * inv0;
+        out.Row[a][q1][q2][1] = (d2 - d0) * inv1;
+      }
+    }
+  }
+}
+
+/** Gradient (world units) at a sample of the cell whose differences are g: the differences
+ * interpolated trilinearly, then mapped from index to world by the transpose of the world ->
+ * index matrix. Computed only for the shaded samples that are not transparent (a few per ray
+ * with early termination), so no gradient volume is kept in memory. */
+inline void
+InterpolateGradient(const VolumeView & v, const Cell & c, const CellGradients & cg, float g[3])
+{
+  float gi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
+    float row[2][2];
+    for (int q1 = 0; q1 < 2; ++q1)
+    {
+      for (int q2 = 0; q2 < 2; ++q2)
+      {
+        const float g0 = cg.Row[a][q1][q2][0];
+        const float g1 = cg.Row[a][q1][q2][1];
         row[q1][q2] = g0 + c.F[a] * (g1 - g0);
       }
     }
@@ -259,6 +290,25 @@ GradientAt(const VolumeView & v, const Cell & c, float g[3])
   {
     g[i] = static_cast<float>(v.M[0][i] * gi[0] + v.M[1][i] * gi[1] + v.M[2][i] * gi[2]);
   }
+}
+
+/** The gradient at a sample, reusing the cell's differences when the previous call was in the
+ * same cell. */
+inline void
+GradientAt(const VolumeView & v, const Cell & c, CellGradients & cache, float g[3])
+{
+  if (cache.Base != c.Base)
+  {
+    ComputeCellGradients(v, c, cache);
+  }
+  InterpolateGradient(v, c, cache, g);
+}
+
+inline void
+GradientAt(const VolumeView & v, const Cell & c, float g[3])
+{
+  CellGradients cache;
+  GradientAt(v, c, cache, g);
 }
 
 /** Phong with the light and the eye at the camera (direction of view `dir`). */

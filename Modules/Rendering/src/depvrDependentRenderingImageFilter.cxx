@@ -24,6 +24,7 @@ struct RenderContext
   const ClassificationTable * DependentTable{ nullptr };
   const EmptySpaceGrid * ReferenceGrid{ nullptr }; // nullptr: no skipping
   const EmptySpaceGrid * DependentGrid{ nullptr };
+  const EmptySpaceGrid * PairGrid{ nullptr }; // SameGrid only: empty where both volumes are
   CameraFrame Frame;
   double Direction[3]{ 0, 0, 1 };
   float DirectionF[3]{ 0, 0, 1 };
@@ -213,7 +214,8 @@ LocateSample(const VolumeView & v, const SampleRay & ray, long k, Cell & cell)
 /** Composites reference sample k (in cell); returns true when the ray has become opaque. */
 template <bool Color, bool Shade>
 DEPVR_INLINE bool
-ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, Accumulator & acc)
+ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, Accumulator & acc,
+                CellGradients & gradients)
 {
   const SampleRange & s = r.Samples;
   const float value = Trilinear(c.Reference.Data, cell);
@@ -237,7 +239,7 @@ ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell 
     if (Shade)
     {
       float g[3];
-      GradientAt(c.Reference, cell, g);
+      GradientAt(c.Reference, cell, gradients, g);
       ShadeSample(*c.ReferenceTable, e, g, c.DirectionF, rgb);
     }
     acc.Add(alpha, rgb[0], rgb[1], rgb[2]);
@@ -282,6 +284,7 @@ TraceReference(const RenderContext & c, const PixelRay & r, Accumulator & acc, u
   const SampleRange & s = r.Samples;
   const EmptySpaceGrid * grid = c.ReferenceGrid;
   Cell cell;
+  CellGradients gradients;
   for (int g = 0; g < r.Segments; ++g)
   {
     for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g];)
@@ -293,7 +296,7 @@ TraceReference(const RenderContext & c, const PixelRay & r, Accumulator & acc, u
         continue;
       }
       ++samples;
-      if (ReferenceSample<Color, Shade>(c, r, k, cell, acc))
+      if (ReferenceSample<Color, Shade>(c, r, k, cell, acc, gradients))
       {
         return k;
       }
@@ -464,6 +467,7 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
   long refEmptyUntil = 0; // samples before this index are in an empty reference block
   long depEmptyUntil = 0;
   Cell refCell{}, depCell{};
+  CellGradients gradients;
   for (int g = 0; g < r.Segments; ++g)
   {
     for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g];)
@@ -516,7 +520,7 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
       if (!refEmpty)
       {
         ++refSamples;
-        if (ReferenceSample<Color, Shade>(c, r, k, refCell, ref))
+        if (ReferenceSample<Color, Shade>(c, r, k, refCell, ref, gradients))
         {
           return k;
         }
@@ -525,6 +529,59 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
       {
         ++depSamples;
         dependentDone = DependentSample(c, r, k, depCell, dep);
+      }
+      ++k;
+    }
+  }
+  return -1;
+}
+
+/** TraceBoth for a dependent on the reference's voxel grid (PairGrid set): one cell per sample
+ * serves both volumes, and while the dependent is active the ray leaps only where both are
+ * empty, over the pair's grid; inside it each volume's own block flags say which one samples.
+ * Half the leaps of TraceBoth and the same picture bit for bit: a sample in an empty block of a
+ * volume has opacity 0 there, whichever way it is skipped. */
+template <bool Color, bool Shade>
+inline long
+TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumulator & dep,
+                  uint64_t & refSamples, uint64_t & depSamples)
+{
+  const SampleRange & s = r.Samples;
+  const EmptySpaceGrid * refGrid = c.ReferenceGrid;
+  const EmptySpaceGrid * depGrid = c.DependentGrid;
+  const EmptySpaceGrid * pairGrid = c.PairGrid;
+  bool dependentDone = false;
+  Cell cell{};
+  CellGradients gradients;
+  for (int g = 0; g < r.Segments; ++g)
+  {
+    for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g];)
+    {
+      const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
+      LocateSample(c.Reference, r.ReferenceSamples, k, cell);
+      const EmptySpaceGrid * leap = dependentActive ? pairGrid : refGrid;
+      if (leap && leap->IsEmpty(cell))
+      {
+        long next = NextSampleAfterBlock(*leap, r.Reference, cell, s.T0, s.InvStep, k);
+        if (!dependentDone && k < r.DependentFirst)
+        {
+          next = std::min(next, r.DependentFirst);
+        }
+        k = std::max(next, k + 1);
+        continue;
+      }
+      if (!(refGrid && refGrid->IsEmpty(cell)))
+      {
+        ++refSamples;
+        if (ReferenceSample<Color, Shade>(c, r, k, cell, ref, gradients))
+        {
+          return k;
+        }
+      }
+      if (dependentActive && !(depGrid && depGrid->IsEmpty(cell)))
+      {
+        ++depSamples;
+        dependentDone = DependentSample(c, r, k, cell, dep);
       }
       ++k;
     }
@@ -1116,6 +1173,11 @@ DependentRenderingImageFilter::GenerateData()
       m_DependentEmptyFraction = grid.EmptyFraction();
       c.DependentGrid = m_DependentEmptyFraction > 0.0 ? &grid : nullptr;
     }
+    if (c.SameGrid && c.ReferenceGrid && c.DependentGrid)
+    {
+      m_PairGrid.Combine(*c.ReferenceGrid, *c.DependentGrid);
+      c.PairGrid = m_PairGrid.EmptyFraction() > 0.0 ? &m_PairGrid : nullptr;
+    }
   }
   m_PrecomputeMilliseconds = Milliseconds(start);
   m_ReferenceSamples = 0;
@@ -1186,9 +1248,18 @@ DependentRenderingImageFilter::GenerateData()
         {
           if (singlePass)
           {
-            term = shade ? TraceBoth<true, true>(c, r, ref, dep, samples, depSamples)
-                         : (color ? TraceBoth<true, false>(c, r, ref, dep, samples, depSamples)
-                                  : TraceBoth<false, false>(c, r, ref, dep, samples, depSamples));
+            if (c.PairGrid)
+            {
+              term = shade ? TraceBothSameGrid<true, true>(c, r, ref, dep, samples, depSamples)
+                           : (color ? TraceBothSameGrid<true, false>(c, r, ref, dep, samples, depSamples)
+                                    : TraceBothSameGrid<false, false>(c, r, ref, dep, samples, depSamples));
+            }
+            else
+            {
+              term = shade ? TraceBoth<true, true>(c, r, ref, dep, samples, depSamples)
+                           : (color ? TraceBoth<true, false>(c, r, ref, dep, samples, depSamples)
+                                    : TraceBoth<false, false>(c, r, ref, dep, samples, depSamples));
+            }
           }
           else
           {

@@ -22,6 +22,8 @@ EmptySpaceGrid::Build(const VolumeView & v)
   m_Max.assign(count, -std::numeric_limits<float>::infinity());
   m_HasNaN.assign(count, 0);
   m_Empty.assign(count, 0);
+  m_Classified = false;
+  ++m_Version;
   // A block of cells [b * kBlock, (b + 1) * kBlock) reads voxels b * kBlock .. (b + 1) * kBlock
   // (the far corners of its last cells), clamped to the volume: blocks share their faces.
   auto range = [&](int a, long b, long & lo, long & hi) {
@@ -61,15 +63,31 @@ EmptySpaceGrid::Build(const VolumeView & v)
 void
 EmptySpaceGrid::Classify(const ClassificationTable & table)
 {
-  // prefix[i] = number of table entries below i with non-zero step opacity.
+  // Emptiness depends on where the table's step opacity is zero, nothing else: a turntable
+  // with one transfer function classifies (and computes distances) once.
   const std::size_t n = table.GetNumberOfEntries();
-  std::vector<uint32_t> prefix(n + 1, 0);
+  std::vector<uint8_t> opaque(n);
   for (std::size_t i = 0; i < n; ++i)
   {
     unsigned int index;
     float fraction;
-    const float alpha = table.AlphaStepAt(static_cast<float>(i), index, fraction);
-    prefix[i + 1] = prefix[i] + (alpha > 0.0f ? 1u : 0u);
+    opaque[i] = table.AlphaStepAt(static_cast<float>(i), index, fraction) > 0.0f ? 1 : 0;
+  }
+  if (m_Classified && opaque == m_ClassifiedOpaque && table.GetLower() == m_ClassifiedLower &&
+      table.GetUpper() == m_ClassifiedUpper)
+  {
+    return;
+  }
+  m_Classified = true;
+  ++m_Version;
+  m_ClassifiedOpaque = opaque;
+  m_ClassifiedLower = table.GetLower();
+  m_ClassifiedUpper = table.GetUpper();
+  // prefix[i] = number of table entries below i with non-zero step opacity.
+  std::vector<uint32_t> prefix(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    prefix[i + 1] = prefix[i] + opaque[i];
   }
   auto anyOpaque = [&](long lo, long hi) {
     lo = std::max<long>(lo, 0);
@@ -97,6 +115,35 @@ EmptySpaceGrid::Classify(const ClassificationTable & table)
     m_Empty[b] = opaque ? 0 : 1;
   }
   ComputeDistances();
+}
+
+void
+EmptySpaceGrid::Combine(const EmptySpaceGrid & a, const EmptySpaceGrid & b)
+{
+  if (m_CombinedFrom[0] == &a && m_CombinedFrom[1] == &b && m_CombinedVersions[0] == a.m_Version &&
+      m_CombinedVersions[1] == b.m_Version && m_Empty.size() == a.m_Empty.size())
+  {
+    return;
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    m_Blocks[i] = a.m_Blocks[i];
+    m_BlocksU[i] = a.m_BlocksU[i];
+  }
+  m_Min.clear();
+  m_Max.clear();
+  m_HasNaN.clear();
+  m_Empty.resize(a.m_Empty.size());
+  for (std::size_t i = 0; i < m_Empty.size(); ++i)
+  {
+    m_Empty[i] = a.m_Empty[i] != 0 && b.m_Empty[i] != 0 ? 1 : 0;
+  }
+  ComputeDistances();
+  m_Classified = false;
+  m_CombinedFrom[0] = &a;
+  m_CombinedFrom[1] = &b;
+  m_CombinedVersions[0] = a.m_Version;
+  m_CombinedVersions[1] = b.m_Version;
 }
 
 void

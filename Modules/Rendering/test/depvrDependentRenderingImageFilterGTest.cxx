@@ -590,3 +590,48 @@ TEST(DependentRenderingImageFilter, EmptySpaceSkippingChangesNoBitAndTakesFewerS
       EXPECT_GT(out[1]->GetReferenceEmptyFraction(), 0.5);
     }
 }
+
+// A PET resampled onto the MRI: both volumes on one voxel grid, so the single pass leaps over
+// the blocks empty in both and samples each volume only in its own visible blocks. Sparse boxes
+// that overlap in part, seen obliquely, so rays cross blocks empty in one volume only.
+TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFewerSamples)
+{
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  auto boxes = [&](double cx, double cy, double cz) {
+    return [&, cx, cy, cz](const VolumeType::PointType & p) {
+      const bool in = (std::abs(p[0] - cx) < 7 && std::abs(p[1] - cy) < 6 && std::abs(p[2] - cz) < 8) ||
+                      (std::abs(p[0] + cx) < 3 && std::abs(p[1] + cy) < 4 && std::abs(p[2]) < 3);
+      return in ? u(rng) : 0.0f;
+    };
+  };
+  auto ref = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(-4, 3, 2));
+  auto dep = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(5, -2, -3));
+  auto rtf = Ramp(0.3, 0.0, 1.0, 0.6);
+  auto dtf = Ramp(0.1, 0.0, 1.0, 0.3);
+  for (double azimuth : { 0.0, 37.0, 101.0 })
+    for (bool shading : { false, true })
+    {
+      Filter::Pointer out[3];
+      for (int i = 0; i < 3; ++i)
+      {
+        out[i] = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
+        out[i]->GetCamera()->SetAzimuth(azimuth);
+        out[i]->GetCamera()->SetElevation(17);
+        out[i]->SetShading(shading);
+        out[i]->SetMode(Mode::Fused);
+        // 0: no skipping, 1: single pass with skipping, 2: two passes with skipping.
+        out[i]->SetEmptySpaceSkipping(i > 0);
+        out[i]->SetDepthLimit(i == 2 ? DepthLimit::TwoPass : DepthLimit::SinglePass);
+        out[i]->Update();
+      }
+      for (int i = 1; i < 3; ++i)
+      {
+        EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[i]->GetReferenceOutput())) << azimuth << " " << i;
+        EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[i]->GetDependentOutput())) << azimuth << " " << i;
+        EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[i]->GetTerminationDepthOutput()));
+      }
+      EXPECT_LT(out[1]->GetReferenceSampleCount(), out[0]->GetReferenceSampleCount() / 2);
+      EXPECT_LT(out[1]->GetDependentSampleCount(), out[0]->GetDependentSampleCount() / 2);
+    }
+}
