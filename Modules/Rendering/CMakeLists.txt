@@ -1,6 +1,7 @@
 add_library(depvrRendering STATIC
   src/depvrDependentRenderingImageFilter.cxx
   src/depvrEmptySpaceGrid.cxx
+  src/depvrEmptySpaceFootprint.cxx
   src/depvrGroundTruthRenderer.cxx
   src/depvrCursorOverlay.cxx
   )

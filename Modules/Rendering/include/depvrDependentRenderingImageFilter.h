@@ -3,6 +3,7 @@
 
 #include "depvrCamera.h"
 #include "depvrClassificationTable.h"
+#include "depvrEmptySpaceFootprint.h"
 #include "depvrEmptySpaceGrid.h"
 #include "depvrImageTypes.h"
 #include "depvrTransferFunction.h"
@@ -334,6 +335,8 @@ private:
   GridCache m_ReferenceGrid;
   GridCache m_DependentGrid;
   detail::EmptySpaceGrid m_PairGrid; // empty where both are, when they share one voxel grid
+  detail::EmptySpaceFootprint m_ReferenceFootprint;
+  detail::EmptySpaceFootprint m_DependentFootprint;
 };
 
 } // namespace depvr

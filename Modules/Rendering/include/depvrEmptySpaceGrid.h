@@ -55,6 +55,19 @@ public:
     return Distance(c) != 0;
   }
 
+  /** Blocks per axis. */
+  long
+  GetNumberOfBlocks(int axis) const
+  {
+    return m_Blocks[axis];
+  }
+
+  bool
+  IsBlockEmpty(long bx, long by, long bz) const
+  {
+    return m_Empty[static_cast<std::size_t>(bx + m_Blocks[0] * (by + m_Blocks[1] * bz))] != 0;
+  }
+
   /** 0 for a block with something visible, else the chessboard distance in blocks to the
    * nearest such block (at most kMaxDistance). */
   unsigned int

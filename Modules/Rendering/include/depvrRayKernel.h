@@ -97,7 +97,20 @@ ToIndexRay(const VolumeView & v, const double p[3], const double dir[3])
   {
     r.A[i] = v.O[i] + v.M[i][0] * p[0] + v.M[i][1] * p[1] + v.M[i][2] * p[2];
     r.B[i] = v.M[i][0] * dir[0] + v.M[i][1] * dir[1] + v.M[i][2] * dir[2];
-    r.InvB[i] = r.B[i] != 0.0 ? 1.0 / r.B[i] : 0.0;
+    r.InvB[i] = std::abs(r.B[i]) < 1e-300 ? 0.0 : 1.0 / r.B[i];
+  }
+  return r;
+}
+
+/** The ray through p with the direction terms (B, InvB) of `direction`, which all rays of an
+ * orthographic frame share: only A is computed per ray. */
+inline IndexRay
+ToIndexRay(const VolumeView & v, const double p[3], const IndexRay & direction)
+{
+  IndexRay r = direction;
+  for (int i = 0; i < 3; ++i)
+  {
+    r.A[i] = v.O[i] + v.M[i][0] * p[0] + v.M[i][1] * p[1] + v.M[i][2] * p[2];
   }
   return r;
 }
@@ -119,8 +132,9 @@ ClipToDomain(const VolumeView & v, const IndexRay & r, double & t0, double & t1)
       }
       continue;
     }
-    double ta = (-kFaceTolerance - r.A[a]) / r.B[a];
-    double tb = (hi + kFaceTolerance - r.A[a]) / r.B[a];
+    // InvB, not a division: the faces carry kFaceTolerance, far above the ulp this costs.
+    double ta = (-kFaceTolerance - r.A[a]) * r.InvB[a];
+    double tb = (hi + kFaceTolerance - r.A[a]) * r.InvB[a];
     if (ta > tb)
     {
       std::swap(ta, tb);
@@ -157,7 +171,7 @@ MakeSampleRange(double t0, double t1, double step)
   s.Step = step;
   s.InvStep = 1.0 / step;
   const double length = std::max(0.0, t1 - t0);
-  s.Last = static_cast<long>(std::floor(length / step + 1e-9));
+  s.Last = static_cast<long>(std::floor(length * s.InvStep + 1e-9));
   if (s.Last == 0)
   {
     s.FirstWeight = length;

@@ -1,5 +1,6 @@
 #include "depvrDependentRenderingImageFilter.h"
 
+#include "depvrEmptySpaceFootprint.h"
 #include "depvrEmptySpaceGrid.h"
 #include "depvrRayKernel.h"
 #include "itkMultiThreaderBase.h"
@@ -25,7 +26,12 @@ struct RenderContext
   const EmptySpaceGrid * ReferenceGrid{ nullptr }; // nullptr: no skipping
   const EmptySpaceGrid * DependentGrid{ nullptr };
   const EmptySpaceGrid * PairGrid{ nullptr }; // SameGrid only: empty where both volumes are
+  // Per pixel, where its ray may first meet a visible block of each volume (nullptr: at t0).
+  const EmptySpaceFootprint * ReferenceFootprint{ nullptr };
+  const EmptySpaceFootprint * DependentFootprint{ nullptr };
   CameraFrame Frame;
+  IndexRay ReferenceDirection{}; // B and InvB of every ray in the reference, A unused
+  IndexRay DependentDirection{};
   double Direction[3]{ 0, 0, 1 };
   float DirectionF[3]{ 0, 0, 1 };
   double Step{ 0.5 };
@@ -99,6 +105,9 @@ struct PixelRay
   SampleRay DependentSamples;
   long DependentFirst{ 0 }; // samples of the dependent domain: [DependentFirst, DependentLast]
   long DependentLast{ -1 };
+  // Samples before these lie in empty blocks of the reference / the dependent (footprints).
+  long ReferenceEntry{ 0 };
+  long DependentEntry{ 0 };
   // The samples that cutting keeps: up to two runs [SegmentFirst[g], SegmentLast[g]].
   int Segments{ 0 };
   long SegmentFirst[2]{ 0, 0 };
@@ -167,7 +176,7 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
   r.Origin[0] = o[0];
   r.Origin[1] = o[1];
   r.Origin[2] = o[2];
-  r.Reference = ToIndexRay(c.Reference, r.Origin, c.Direction);
+  r.Reference = ToIndexRay(c.Reference, r.Origin, c.ReferenceDirection);
   double t0, t1;
   if (!ClipToDomain(c.Reference, r.Reference, t0, t1))
   {
@@ -175,6 +184,14 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
   }
   r.Hit = true;
   r.Samples = MakeSampleRange(t0, t1, c.Step);
+  if (c.ReferenceFootprint)
+  {
+    r.ReferenceEntry = c.ReferenceFootprint->FirstSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
+  }
+  if (c.DependentFootprint)
+  {
+    r.DependentEntry = c.DependentFootprint->FirstSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
+  }
   r.ReferenceSamples = MakeSampleRay(r.Reference, r.Samples);
   if (!c.Cutting)
   {
@@ -188,13 +205,13 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
   }
   if (c.HasDependent)
   {
-    r.Dependent = ToIndexRay(c.Dependent, r.Origin, c.Direction);
+    r.Dependent = ToIndexRay(c.Dependent, r.Origin, c.DependentDirection);
     r.DependentSamples = MakeSampleRay(r.Dependent, r.Samples);
     double d0, d1;
     if (ClipToDomain(c.Dependent, r.Dependent, d0, d1))
     {
-      const double first = std::ceil((d0 - t0) / c.Step - 1e-9);
-      const double last = std::floor((d1 - t0) / c.Step + 1e-9);
+      const double first = std::ceil((d0 - t0) * r.Samples.InvStep - 1e-9);
+      const double last = std::floor((d1 - t0) * r.Samples.InvStep + 1e-9);
       r.DependentFirst = static_cast<long>(std::max(0.0, first));
       r.DependentLast = static_cast<long>(std::min(static_cast<double>(r.Samples.Last), last));
     }
@@ -287,7 +304,7 @@ TraceReference(const RenderContext & c, const PixelRay & r, Accumulator & acc, u
   CellGradients gradients;
   for (int g = 0; g < r.Segments; ++g)
   {
-    for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g];)
+    for (long k = std::max(r.SegmentFirst[g], r.ReferenceEntry); k <= r.SegmentLast[g];)
     {
       LocateSample(c.Reference, r.ReferenceSamples, k, cell);
       if (grid && grid->IsEmpty(cell))
@@ -314,7 +331,7 @@ TraceDependent(const RenderContext & c, const PixelRay & r, long first, long las
   const SampleRange & s = r.Samples;
   const EmptySpaceGrid * grid = c.DependentGrid;
   Cell cell;
-  for (long k = first; k <= last;)
+  for (long k = std::max(first, r.DependentEntry); k <= last;)
   {
     LocateSample(c.Dependent, r.DependentSamples, k, cell);
     if (grid && grid->IsEmpty(cell))
@@ -468,9 +485,10 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
   long depEmptyUntil = 0;
   Cell refCell{}, depCell{};
   CellGradients gradients;
+  const long entry = std::min(r.ReferenceEntry, r.DependentEntry);
   for (int g = 0; g < r.Segments; ++g)
   {
-    for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g];)
+    for (long k = std::max(r.SegmentFirst[g], entry); k <= r.SegmentLast[g];)
     {
       const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
       bool refEmpty = k < refEmptyUntil;
@@ -553,9 +571,10 @@ TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref
   bool dependentDone = false;
   Cell cell{};
   CellGradients gradients;
+  const long entry = std::min(r.ReferenceEntry, r.DependentEntry);
   for (int g = 0; g < r.Segments; ++g)
   {
-    for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g];)
+    for (long k = std::max(r.SegmentFirst[g], entry); k <= r.SegmentLast[g];)
     {
       const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
       LocateSample(c.Reference, r.ReferenceSamples, k, cell);
@@ -696,6 +715,9 @@ FillContext(RenderContext & c, const DependentRenderingImageFilter & f, const Vo
       }
     }
   }
+  const double zero[3] = { 0.0, 0.0, 0.0 };
+  c.ReferenceDirection = ToIndexRay(c.Reference, zero, c.Direction);
+  c.DependentDirection = ToIndexRay(c.Dependent, zero, c.Direction);
 }
 
 /** Number of samples from the surface on that the search depth admits: (k - k_s) * step < depth. */
@@ -1178,6 +1200,17 @@ DependentRenderingImageFilter::GenerateData()
       m_PairGrid.Combine(*c.ReferenceGrid, *c.DependentGrid);
       c.PairGrid = m_PairGrid.EmptyFraction() > 0.0 ? &m_PairGrid : nullptr;
     }
+  }
+  // Where each pixel's ray may first meet something: the view changes every frame, so these do.
+  if (c.ReferenceGrid)
+  {
+    m_ReferenceFootprint.Compute(*c.ReferenceGrid, c.Reference, c.Frame);
+    c.ReferenceFootprint = &m_ReferenceFootprint;
+  }
+  if (c.DependentGrid && c.HasDependent)
+  {
+    m_DependentFootprint.Compute(*c.DependentGrid, c.Dependent, c.Frame);
+    c.DependentFootprint = &m_DependentFootprint;
   }
   m_PrecomputeMilliseconds = Milliseconds(start);
   m_ReferenceSamples = 0;

@@ -1,3 +1,4 @@
+#include "depvrEmptySpaceFootprint.h"
 #include "depvrEmptySpaceGrid.h"
 #include "depvrPiecewiseLinearTransferFunction.h"
 #include "gtest/gtest.h"
@@ -183,4 +184,83 @@ TEST(EmptySpaceGrid, LeapsSkipOnlySamplesInEmptyBlocks)
   }
   EXPECT_GT(leaps, 400);
   EXPECT_GT(longLeaps, 100); // leaps across several blocks at once happened
+}
+
+// The footprint must never be later than the first sample, along any pixel's ray, whose cell is
+// in a visible block; here with an oblique, anisotropic index map and an oblique camera.
+TEST(EmptySpaceFootprint, NoPixelsRayMeetsAVisibleBlockBeforeItsDepth)
+{
+  SparseVolume volume(37, 29, 33, 6, 17);
+  // idx = M p + O: a rotation about z by 30 degrees with spacings 1.5, 0.8 and 1.1 mm.
+  const double c30 = std::cos(M_PI / 6), s30 = std::sin(M_PI / 6);
+  const double spacing[3] = { 1.5, 0.8, 1.1 };
+  const double rot[3][3] = { { c30, s30, 0 }, { -s30, c30, 0 }, { 0, 0, 1 } };
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      volume.View.M[i][j] = rot[i][j] / spacing[i];
+    }
+    volume.View.O[i] = 0.5 * static_cast<double>(volume.View.Size[i] - 1);
+  }
+  EmptySpaceGrid grid;
+  grid.Build(volume.View);
+  grid.Classify(OpaqueAboveHalf());
+  // An orthonormal frame looking along (1, 2, -1) / |.|.
+  CameraFrame frame;
+  const double n = std::sqrt(6.0);
+  frame.Direction = { { 1 / n, 2 / n, -1 / n } };
+  frame.Right = { { 2 / std::sqrt(5.0), -1 / std::sqrt(5.0), 0 } };
+  frame.Up = { { frame.Right[1] * frame.Direction[2] - frame.Right[2] * frame.Direction[1],
+                 frame.Right[2] * frame.Direction[0] - frame.Right[0] * frame.Direction[2],
+                 frame.Right[0] * frame.Direction[1] - frame.Right[1] * frame.Direction[0] } };
+  frame.Center = { { 1.0, -2.0, 0.5 } };
+  frame.PixelSpacing = 0.9;
+  frame.Width = 70;
+  frame.Height = 64;
+  EmptySpaceFootprint footprint;
+  footprint.Compute(grid, volume.View, frame);
+  long hits = 0, misses = 0;
+  for (unsigned int row = 0; row < frame.Height; ++row)
+  {
+    for (unsigned int column = 0; column < frame.Width; ++column)
+    {
+      const Vector3d o = frame.RayOrigin(column, row);
+      double first = HUGE_VAL;
+      for (double t = -80.0; t < 80.0 && first == HUGE_VAL; t += 0.05)
+      {
+        double idx[3];
+        bool inside = true;
+        for (int i = 0; i < 3; ++i)
+        {
+          double p[3];
+          for (int a = 0; a < 3; ++a)
+          {
+            p[a] = o[a] + t * frame.Direction[a];
+          }
+          idx[i] = volume.View.O[i] + volume.View.M[i][0] * p[0] + volume.View.M[i][1] * p[1] + volume.View.M[i][2] * p[2];
+          inside = inside && idx[i] >= 0.0 && idx[i] <= static_cast<double>(volume.View.Size[i] - 1);
+        }
+        if (!inside)
+        {
+          continue;
+        }
+        Cell c;
+        LocateCell(volume.View, idx, c);
+        if (!grid.IsEmpty(c))
+        {
+          first = t;
+        }
+      }
+      const double depth = footprint.Depth(column, row);
+      if (first < HUGE_VAL)
+      {
+        ++hits;
+        ASSERT_LE(depth, first) << column << "," << row;
+      }
+      misses += depth < HUGE_VAL ? 0 : 1;
+    }
+  }
+  EXPECT_GT(hits, 100);
+  EXPECT_GT(misses, 100); // rays beside every visible block start nowhere
 }

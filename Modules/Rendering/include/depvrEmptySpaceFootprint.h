@@ -1,0 +1,66 @@
+#ifndef depvrEmptySpaceFootprint_h
+#define depvrEmptySpaceFootprint_h
+
+#include "depvrCamera.h"
+#include "depvrEmptySpaceGrid.h"
+#include <cmath>
+#include <vector>
+
+namespace depvr
+{
+namespace detail
+{
+/** \brief Per pixel of an orthographic frame, a depth before which its ray meets no visible
+ * block of a grid.
+ *
+ * Only the visible blocks with an empty or missing neighbour among their 26 can be the first
+ * visible block on a ray (consecutive blocks along a line are 26-neighbours, and rays start on
+ * the domain's faces). Each is splatted as the screen rectangle around its eight corners, one
+ * pixel wider on each side, at the depth of its nearest corner. A ray meets a box only inside
+ * its rectangle and not before its nearest corner, so every sample in front of the pixel's depth
+ * lies in an empty block and the ray starts there: rays pay no leaps for the space in front of
+ * the object, and rays beside it none at all. Nothing that is composited changes.
+ */
+class EmptySpaceFootprint
+{
+public:
+  /** Splats the grid's visible surface blocks of volume v (index map idx = M p + O). */
+  void
+  Compute(const EmptySpaceGrid & grid, const VolumeView & v, const CameraFrame & frame);
+
+  /** Lower bound of the ray parameter t (ray o + t d of RayOrigin) at which the pixel's ray
+   * can meet a visible block; +inf when it meets none. */
+  double
+  Depth(unsigned int column, unsigned int row) const
+  {
+    return m_Depth[static_cast<std::size_t>(row) * m_Width + column];
+  }
+
+  /** First sample index k (of t_k = t0 + k step) that may lie in a visible block. */
+  long
+  FirstSample(unsigned int column, unsigned int row, double t0, double inverseStep, long last) const
+  {
+    const double depth = Depth(column, row);
+    if (!(depth < HUGE_VAL))
+    {
+      return last + 1;
+    }
+    // One sample earlier than the bound: rounding of positions stays far inside a step.
+    const double k = std::floor((depth - t0) * inverseStep) - 1.0;
+    return k <= 0.0 ? 0 : (k > static_cast<double>(last) ? last + 1 : static_cast<long>(k));
+  }
+
+  /** Fraction of pixels whose ray meets no visible block. */
+  double
+  MissFraction() const;
+
+private:
+  unsigned int m_Width{ 0 };
+  unsigned int m_Height{ 0 };
+  std::vector<double> m_Depth;
+};
+
+} // namespace detail
+} // namespace depvr
+
+#endif
