@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <vector>
+#include <xmmintrin.h>
 
 namespace depvr
 {
@@ -69,6 +70,12 @@ public:
     m_Unshaded.resize(4 * entries);
     m_Scale = (entries - 1) / (m_Upper - m_Lower);
     m_Last = static_cast<float>(entries - 1);
+    // Positions in float where the range and scale are far inside float's (every realistic
+    // function): two float operations per sample instead of two conversions to double and back.
+    const double big = 1e30, small = 1e-30;
+    m_FloatPosition = std::abs(m_Lower) < big && std::abs(m_Upper) < big && m_Scale > small && m_Scale < big;
+    m_LowerF = static_cast<float>(m_Lower);
+    m_ScaleF = static_cast<float>(m_Scale);
     m_AnyOpaque = false;
     bool exponentUniform = true;
     for (unsigned int i = 0; i < entries; ++i)
@@ -141,7 +148,7 @@ public:
   float
   Position(float value) const
   {
-    float p = static_cast<float>((value - m_Lower) * m_Scale);
+    float p = m_FloatPosition ? (value - m_LowerF) * m_ScaleF : static_cast<float>((value - m_Lower) * m_Scale);
     p = p > 0.0f ? p : 0.0f;
     p = p < m_Last ? p : m_Last;
     return p;
@@ -172,10 +179,10 @@ public:
     i = i > last ? last : i;
     const float f = position - static_cast<float>(i);
     const float * a = &m_Unshaded[4 * i];
-    for (int k = 0; k < 4; ++k)
-    {
-      out[k] = a[k] + f * (a[k + 4] - a[k]);
-    }
+    // The same a + f (b - a) in each lane as the scalar loop, so the same bits.
+    const __m128 lo = _mm_loadu_ps(a);
+    const __m128 hi = _mm_loadu_ps(a + 4);
+    _mm_storeu_ps(out, _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f), _mm_sub_ps(hi, lo))));
   }
 
   /** Interpolated entry (all fields) at index + fraction. */
@@ -185,9 +192,13 @@ public:
     const float * a = reinterpret_cast<const float *>(&m_Entries[index]);
     const float * b = reinterpret_cast<const float *>(&m_Entries[index + 1]);
     float * o = reinterpret_cast<float *>(&out);
-    for (unsigned int k = 0; k < sizeof(Entry) / sizeof(float); ++k)
+    static_assert(sizeof(Entry) == 16 * sizeof(float), "four lanes of four");
+    const __m128 f = _mm_set1_ps(fraction);
+    for (unsigned int k = 0; k < 16; k += 4)
     {
-      o[k] = a[k] + fraction * (b[k] - a[k]);
+      const __m128 lo = _mm_loadu_ps(a + k);
+      const __m128 hi = _mm_loadu_ps(b + k);
+      _mm_storeu_ps(o + k, _mm_add_ps(lo, _mm_mul_ps(f, _mm_sub_ps(hi, lo))));
     }
   }
 
@@ -222,6 +233,9 @@ private:
   double m_Lower{ 0.0 };
   double m_Upper{ 1.0 };
   double m_Scale{ 1.0 };
+  float m_LowerF{ 0.0f };
+  float m_ScaleF{ 1.0f };
+  bool m_FloatPosition{ false };
   float m_Last{ 1.0f };
   bool m_AnyOpaque{ false };
 };
