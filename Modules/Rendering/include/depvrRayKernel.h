@@ -234,6 +234,7 @@ struct CellGradients
 {
   long Base{ -1 }; // the cell these belong to (-1: none yet)
   float Row[3][2][2][2];
+  float M[3][3]; // the volume's world -> index matrix in float, for the per-sample product
 };
 
 inline void
@@ -241,6 +242,13 @@ ComputeCellGradients(const VolumeView & v, const Cell & c, CellGradients & out)
 {
   const float * d = v.Data;
   out.Base = c.Base;
+  for (int i = 0; i < 3; ++i)
+  {
+    for (int j = 0; j < 3; ++j)
+    {
+      out.M[i][j] = static_cast<float>(v.M[i][j]);
+    }
+  }
   for (int a = 0; a < 3; ++a)
   {
     const long n = v.Size[a];
@@ -280,7 +288,7 @@ ComputeCellGradients(const VolumeView & v, const Cell & c, CellGradients & out)
  * index matrix. Computed only for the shaded samples that are not transparent (a few per ray
  * with early termination), so no gradient volume is kept in memory. */
 inline void
-InterpolateGradient(const VolumeView & v, const Cell & c, const CellGradients & cg, float g[3])
+InterpolateGradient(const Cell & c, const CellGradients & cg, float g[3])
 {
   float gi[3];
   for (int a = 0; a < 3; ++a)
@@ -302,7 +310,7 @@ InterpolateGradient(const VolumeView & v, const Cell & c, const CellGradients & 
   }
   for (int i = 0; i < 3; ++i)
   {
-    g[i] = static_cast<float>(v.M[0][i] * gi[0] + v.M[1][i] * gi[1] + v.M[2][i] * gi[2]);
+    g[i] = cg.M[0][i] * gi[0] + cg.M[1][i] * gi[1] + cg.M[2][i] * gi[2];
   }
 }
 
@@ -315,7 +323,7 @@ GradientAt(const VolumeView & v, const Cell & c, CellGradients & cache, float g[
   {
     ComputeCellGradients(v, c, cache);
   }
-  InterpolateGradient(v, c, cache, g);
+  InterpolateGradient(c, cache, g);
 }
 
 inline void
@@ -330,21 +338,32 @@ inline void
 ShadeSample(const ClassificationTable & table, const ClassificationTable::Entry & e, const float g[3],
             const float dir[3], float rgb[3])
 {
-  // In double: |g|^2 overflows float for gradients above ~1.8e19 per mm (large values or
-  // fine spacing), which made every such sample unlit.
-  const double gx = g[0], gy = g[1], gz = g[2];
-  const double len2 = gx * gx + gy * gy + gz * gz;
-  if (!(len2 > 1e-20))
+  const float m = std::max(std::abs(g[0]), std::max(std::abs(g[1]), std::abs(g[2])));
+  float ndotl;
+  if (m >= 1e-9f && m <= 1e15f)
   {
-    // No gradient, no normal: ambient plus the unlit diffuse colour, no highlight.
-    for (int k = 0; k < 3; ++k)
-    {
-      rgb[k] = std::min(1.0f, e.Ambient[k] + e.Diffuse[k]);
-    }
-    return;
+    // |g|^2 between 1e-18 and 3e30: float holds it, and it is lit (above 1e-20).
+    const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+    ndotl = (g[0] * dir[0] + g[1] * dir[1] + g[2] * dir[2]) / std::sqrt(len2);
   }
-  // Normal n = -g / |g|; light vector l = -dir: n . l = g . dir / |g|.
-  const float ndotl = static_cast<float>((gx * dir[0] + gy * dir[1] + gz * dir[2]) / std::sqrt(len2));
+  else
+  {
+    // In double: |g|^2 overflows float for gradients above ~1.8e19 per mm (large values or
+    // fine spacing), which made every such sample unlit.
+    const double gx = g[0], gy = g[1], gz = g[2];
+    const double len2 = gx * gx + gy * gy + gz * gz;
+    if (!(len2 > 1e-20))
+    {
+      // No gradient, no normal: ambient plus the unlit diffuse colour, no highlight.
+      for (int k = 0; k < 3; ++k)
+      {
+        rgb[k] = std::min(1.0f, e.Ambient[k] + e.Diffuse[k]);
+      }
+      return;
+    }
+    // Normal n = -g / |g|; light vector l = -dir: n . l = g . dir / |g|.
+    ndotl = static_cast<float>((gx * dir[0] + gy * dir[1] + gz * dir[2]) / std::sqrt(len2));
+  }
   const float diffuse = ndotl > 0.0f ? ndotl : 0.0f;
   // The half vector equals l when light and eye coincide.
   const float specular = diffuse > 0.0f ? table.Specular(diffuse, e.Exponent) : 0.0f;
