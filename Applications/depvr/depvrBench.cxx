@@ -487,7 +487,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   renderer->Update();
   const double firstMs = Since(startFirst);
 
-  std::vector<double> frameMs, refMs, depMs, cpuMs;
+  std::vector<double> frameMs, refMs, depMs, cpuMs, preMs;
   uint64_t refSamples = 0, depSamples = 0;
   for (unsigned int k = 0; k < options.Frames; ++k)
   {
@@ -502,6 +502,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
     // disturbs less than wall time does.
     cpuMs.push_back(1000.0 * static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC);
     refMs.push_back(renderer->GetReferencePassMilliseconds());
+    preMs.push_back(renderer->GetPrecomputeMilliseconds());
     depMs.push_back(renderer->GetDependentPassMilliseconds());
     refSamples += renderer->GetReferenceSampleCount();
     depSamples += renderer->GetDependentSampleCount();
@@ -531,6 +532,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   j["cpu_median_ms"] = Median(cpuMs);
   j["reference_pass_median_ms"] = Median(refMs);
   j["dependent_pass_median_ms"] = Median(depMs);
+  j["precompute_median_ms"] = Median(preMs); // tables, block flags, footprints: before the rays
   j["first_frame_ms"] = firstMs;
   j["read_ms"] = c.ReadMilliseconds;
   j["samples"] = samplesPerFrame;
@@ -546,7 +548,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
             << ToString(renderer->GetDepthLimit()) << ", skipping " << (renderer->GetEmptySpaceSkipping() ? "on" : "off")
             << "\n  frame ms: median " << std::fixed << std::setprecision(2) << Median(frameMs) << "  min "
             << j["min_ms"].get<double>() << "  max " << j["max_ms"].get<double>() << "  (reference pass "
-            << Median(refMs) << ", dependent pass " << Median(depMs) << ")\n  first frame " << firstMs
+            << Median(refMs) << ", dependent pass " << Median(depMs) << ", set-up " << Median(preMs) << ")\n  first frame " << firstMs
             << " ms; CPU per frame (all threads) " << Median(cpuMs) << " ms; samples/frame " << std::setprecision(0) << samplesPerFrame << " (" << std::setprecision(1)
             << j["samples_per_second"].get<double>() / 1e6 << " M/s)" << std::endl;
 #ifdef DEPVR_WITH_VTK

@@ -332,6 +332,20 @@ private:
   double m_DependentPassMilliseconds{ 0.0 };
   double m_ReferenceEmptyFraction{ 0.0 };
   double m_DependentEmptyFraction{ 0.0 };
+  /** A table is rebuilt only when its function (pointer or MTime), the step or Phong change. */
+  struct TableCache
+  {
+    ClassificationTable Table;
+    const TransferFunction * Function{ nullptr };
+    itk::ModifiedTimeType Time{ 0 };
+    double Step{ 0.0 };
+    PhongParameters Phong;
+  };
+  const ClassificationTable &
+  UpdateTable(TableCache & cache, const TransferFunction & function);
+  TableCache m_ReferenceTable;
+  TableCache m_DependentTable;
+
   GridCache m_ReferenceGrid;
   GridCache m_DependentGrid;
   detail::EmptySpaceGrid m_PairGrid; // empty where both are, when they share one voxel grid

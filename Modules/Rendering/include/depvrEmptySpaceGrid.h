@@ -114,9 +114,12 @@ public:
 
   static constexpr unsigned int kMaxDistance = 255;
 
-  /** Fraction of blocks marked empty by the last Classify. */
+  /** Fraction of blocks marked empty by the last Classify or Combine. */
   double
-  EmptyFraction() const;
+  EmptyFraction() const
+  {
+    return m_EmptyFraction;
+  }
 
 private:
   long m_Blocks[3]{ 0, 0, 0 };
@@ -135,6 +138,9 @@ private:
   double m_ClassifiedLower{ 0.0 };
   double m_ClassifiedUpper{ 0.0 };
 
+  double m_EmptyFraction{ 0.0 };
+
+  /** The distances, and the empty fraction, from the empty flags. */
   void
   ComputeDistances();
 };

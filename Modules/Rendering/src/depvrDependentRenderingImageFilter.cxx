@@ -1142,6 +1142,23 @@ DependentRenderingImageFilter::UpdateGrid(GridCache & cache, const VolumeType * 
   return cache.Grid;
 }
 
+const ClassificationTable &
+DependentRenderingImageFilter::UpdateTable(TableCache & cache, const TransferFunction & function)
+{
+  const bool same = cache.Function == &function && cache.Time == function.GetMTime() && cache.Step == m_Step &&
+                    cache.Phong.Ambient == m_Phong.Ambient && cache.Phong.Diffuse == m_Phong.Diffuse &&
+                    cache.Phong.Specular == m_Phong.Specular && cache.Phong.Exponent == m_Phong.Exponent;
+  if (!same)
+  {
+    cache.Table.Build(function, m_Phong, m_Step);
+    cache.Function = &function;
+    cache.Time = function.GetMTime();
+    cache.Step = m_Step;
+    cache.Phong = m_Phong;
+  }
+  return cache.Table;
+}
+
 void
 DependentRenderingImageFilter::GenerateData()
 {
@@ -1166,13 +1183,9 @@ DependentRenderingImageFilter::GenerateData()
   const bool color = m_Mode == ModeEnum::Fused || m_Mode == ModeEnum::Reference || m_ReferenceColorRequired;
   const bool shade = color && m_Shading;
 
-  ClassificationTable referenceTable;
-  ClassificationTable dependentTable;
-  referenceTable.Build(*m_ReferenceTransferFunction, m_Phong, m_Step);
-  if (dependent)
-  {
-    dependentTable.Build(*m_DependentTransferFunction, m_Phong, m_Step);
-  }
+  const ClassificationTable & referenceTable = UpdateTable(m_ReferenceTable, *m_ReferenceTransferFunction);
+  const ClassificationTable & dependentTable =
+    dependent ? UpdateTable(m_DependentTable, *m_DependentTransferFunction) : m_DependentTable.Table;
   RenderContext c;
   FillContext(c, *this, reference, &referenceTable, dependent, &dependentTable);
   const bool over = m_DependentCompositing == DependentCompositingEnum::Over;
@@ -1201,18 +1214,6 @@ DependentRenderingImageFilter::GenerateData()
       c.PairGrid = m_PairGrid.EmptyFraction() > 0.0 ? &m_PairGrid : nullptr;
     }
   }
-  // Where each pixel's ray may first meet something: the view changes every frame, so these do.
-  if (c.ReferenceGrid)
-  {
-    m_ReferenceFootprint.Compute(*c.ReferenceGrid, c.Reference, c.Frame);
-    c.ReferenceFootprint = &m_ReferenceFootprint;
-  }
-  if (c.DependentGrid && c.HasDependent)
-  {
-    m_DependentFootprint.Compute(*c.DependentGrid, c.Dependent, c.Frame);
-    c.DependentFootprint = &m_DependentFootprint;
-  }
-  m_PrecomputeMilliseconds = Milliseconds(start);
   m_ReferenceSamples = 0;
   m_DependentSamples = 0;
 
@@ -1222,6 +1223,29 @@ DependentRenderingImageFilter::GenerateData()
   // The search depth and the comparison compositings need the whole reference ray first.
   const bool singlePass =
     limited && c.HasDependent && m_DepthLimit == DepthLimitEnum::SinglePass && over && !searchDepth;
+
+  // Where each pixel's ray may first meet something: the view changes every frame, so these do.
+  if (singlePass && c.PairGrid)
+  {
+    // The single pass on one voxel grid starts at the nearer of the two: the pair's footprint.
+    m_ReferenceFootprint.Compute(*c.PairGrid, c.Reference, c.Frame);
+    c.ReferenceFootprint = &m_ReferenceFootprint;
+    c.DependentFootprint = &m_ReferenceFootprint;
+  }
+  else
+  {
+    if (c.ReferenceGrid)
+    {
+      m_ReferenceFootprint.Compute(*c.ReferenceGrid, c.Reference, c.Frame);
+      c.ReferenceFootprint = &m_ReferenceFootprint;
+    }
+    if (c.DependentGrid && c.HasDependent)
+    {
+      m_DependentFootprint.Compute(*c.DependentGrid, c.Dependent, c.Frame);
+      c.DependentFootprint = &m_DependentFootprint;
+    }
+  }
+  m_PrecomputeMilliseconds = Milliseconds(start);
   const long width = static_cast<long>(m_Size[0]);
   const float nan = std::numeric_limits<float>::quiet_NaN();
   itk::RGBAPixel<float> * refBuffer = refOut->GetBufferPointer();

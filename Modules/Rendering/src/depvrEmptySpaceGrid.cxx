@@ -22,6 +22,7 @@ EmptySpaceGrid::Build(const VolumeView & v)
   m_Max.assign(count, -std::numeric_limits<float>::infinity());
   m_HasNaN.assign(count, 0);
   m_Empty.assign(count, 0);
+  m_EmptyFraction = 0.0;
   m_Classified = false;
   ++m_Version;
   // A block of cells [b * kBlock, (b + 1) * kBlock) reads voxels b * kBlock .. (b + 1) * kBlock
@@ -190,26 +191,15 @@ EmptySpaceGrid::ComputeDistances()
   };
   pass(1);
   pass(-1);
+  std::size_t empty = 0;
   for (std::size_t b = 0; b < d.size(); ++b)
   {
     m_Empty[b] = static_cast<uint8_t>(std::min(d[b], far));
+    empty += d[b] != 0 ? 1 : 0;
   }
+  m_EmptyFraction = d.empty() ? 0.0 : static_cast<double>(empty) / static_cast<double>(d.size());
 }
 
-double
-EmptySpaceGrid::EmptyFraction() const
-{
-  if (m_Empty.empty())
-  {
-    return 0.0;
-  }
-  std::size_t empty = 0;
-  for (uint8_t e : m_Empty)
-  {
-    empty += e != 0 ? 1 : 0;
-  }
-  return static_cast<double>(empty) / static_cast<double>(m_Empty.size());
-}
 
 } // namespace detail
 } // namespace depvr
