@@ -635,3 +635,46 @@ TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFe
       EXPECT_LT(out[1]->GetDependentSampleCount(), out[0]->GetDependentSampleCount() / 2);
     }
 }
+
+// The filter keeps its tables and block flags across updates: a changed transfer function, step
+// or Phong setting must still give what a fresh filter gives.
+TEST(DependentRenderingImageFilter, ChangedTransferFunctionStepOrPhongRenderLikeAFreshFilter)
+{
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  auto blob = [&](const VolumeType::PointType & p) {
+    return std::abs(p[0]) < 8 && std::abs(p[1] - 2) < 6 && std::abs(p[2]) < 9 ? u(rng) : 0.0f;
+  };
+  auto ref = MakeVolume({ 36, 33, 35 }, { 1.0, 1.0, 1.0 }, blob);
+  auto dep = MakeVolume({ 36, 33, 35 }, { 1.0, 1.0, 1.0 }, blob);
+  auto rtf = Ramp(0.3, 0.0, 1.0, 0.6);
+  auto dtf = Ramp(0.1, 0.0, 1.0, 0.3);
+  auto kept = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Left, 40, 38, 0.5);
+  kept->SetMode(Mode::Fused);
+  kept->SetShading(true);
+  kept->Update();
+  for (int change = 0; change < 4; ++change)
+  {
+    if (change == 0)
+      rtf->SetOpacityPoints({ { 0.6, 0.0 }, { 1.0, 0.9 } });
+    if (change == 1)
+      dtf->SetOpacityPoints({ { 0.0, 0.0 }, { 0.5, 0.8 } });
+    if (change == 2)
+      kept->SetStep(0.3);
+    PhongParameters phong = kept->GetPhong();
+    if (change == 3)
+    {
+      phong.Diffuse = 0.2;
+      phong.Exponent = 5.0;
+      kept->SetPhong(phong);
+    }
+    kept->Update();
+    auto fresh = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Left, 40, 38, kept->GetStep());
+    fresh->SetMode(Mode::Fused);
+    fresh->SetShading(true);
+    fresh->SetPhong(phong);
+    fresh->Update();
+    EXPECT_TRUE(SameBits(kept->GetReferenceOutput(), fresh->GetReferenceOutput())) << change;
+    EXPECT_TRUE(SameBits(kept->GetDependentOutput(), fresh->GetDependentOutput())) << change;
+  }
+}
