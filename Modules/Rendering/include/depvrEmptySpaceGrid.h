@@ -55,6 +55,22 @@ public:
     return Distance(c) != 0;
   }
 
+  /** Linear index of the block containing cell c: grids of one voxel grid share it. */
+  std::size_t
+  BlockOf(const Cell & c) const
+  {
+    const unsigned long bx = static_cast<unsigned long>(c.I[0]) / kBlock;
+    const unsigned long by = static_cast<unsigned long>(c.I[1]) / kBlock;
+    const unsigned long bz = static_cast<unsigned long>(c.I[2]) / kBlock;
+    return bx + m_BlocksU[0] * (by + m_BlocksU[1] * bz);
+  }
+
+  bool
+  IsEmptyAt(std::size_t block) const
+  {
+    return m_Empty[block] != 0;
+  }
+
   /** Blocks per axis. */
   long
   GetNumberOfBlocks(int axis) const

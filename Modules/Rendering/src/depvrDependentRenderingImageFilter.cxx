@@ -554,7 +554,8 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
   return -1;
 }
 
-/** TraceBoth for a dependent on the reference's voxel grid (PairGrid set): one cell per sample
+/** TraceBoth for a dependent on the reference's voxel grid (PairGrid set, and so both volumes'
+ * grids, all with one block layout): one cell per sample
  * serves both volumes, and while the dependent is active the ray leaps only where both are
  * empty, over the pair's grid; inside it each volume's own block flags say which one samples.
  * Half the leaps of TraceBoth and the same picture bit for bit: a sample in an empty block of a
@@ -578,8 +579,9 @@ TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref
     {
       const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
       LocateSample(c.Reference, r.ReferenceSamples, k, cell);
+      const std::size_t block = pairGrid->BlockOf(cell); // the same block in all three grids
       const EmptySpaceGrid * leap = dependentActive ? pairGrid : refGrid;
-      if (leap && leap->IsEmpty(cell))
+      if (leap->IsEmptyAt(block))
       {
         long next = NextSampleAfterBlock(*leap, r.Reference, cell, s.T0, s.InvStep, k);
         if (!dependentDone && k < r.DependentFirst)
@@ -589,7 +591,7 @@ TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref
         k = std::max(next, k + 1);
         continue;
       }
-      if (!(refGrid && refGrid->IsEmpty(cell)))
+      if (!refGrid->IsEmptyAt(block))
       {
         ++refSamples;
         if (ReferenceSample<Color, Shade>(c, r, k, cell, ref, gradients))
@@ -597,7 +599,7 @@ TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref
           return k;
         }
       }
-      if (dependentActive && !(depGrid && depGrid->IsEmpty(cell)))
+      if (dependentActive && !depGrid->IsEmptyAt(block))
       {
         ++depSamples;
         dependentDone = DependentSample(c, r, k, cell, dep);
