@@ -570,9 +570,14 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
     j["vtk_reference_median_ms"] = vtkMedian;
     j["vtk_first_ms"] = v.FirstMilliseconds;
     j["pair_over_vtk"] = vtkMedian > 0 ? Median(frameMs) / vtkMedian : 0.0;
+    // CPU time is disturbed less by other load than wall time (VTK's X server work not counted).
+    const double vtkCpu = Median(v.CpuMilliseconds);
+    j["vtk_reference_cpu_median_ms"] = vtkCpu;
+    j["pair_over_vtk_cpu"] = vtkCpu > 0 ? Median(cpuMs) / vtkCpu : 0.0;
     std::cout << "  VTK vtkFixedPointVolumeRayCastMapper, reference alone, same view/size/step: median " << std::fixed
               << std::setprecision(2) << vtkMedian << " ms (first " << v.FirstMilliseconds
-              << " ms); depvr pair / VTK single = " << j["pair_over_vtk"].get<double>() << std::endl;
+              << " ms); depvr pair / VTK single = " << j["pair_over_vtk"].get<double>() << "; in CPU time "
+              << Median(cpuMs) << " / " << vtkCpu << " = " << j["pair_over_vtk_cpu"].get<double>() << std::endl;
   }
 #else
   if (options.Vtk)

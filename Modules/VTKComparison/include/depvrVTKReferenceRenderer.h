@@ -14,6 +14,7 @@ struct VTKRenderResult
   RGBImageType::Pointer Picture; // linear RGB in [0,1], row 0 at the top, over black
   double FirstMilliseconds = 0.0; // first render (VTK computes its normals then)
   std::vector<double> Milliseconds; // the timed renders after the first
+  std::vector<double> CpuMilliseconds; // their process CPU time, all threads (this process only)
 };
 
 /** \brief Renders the reference volume alone with VTK 9.1's vtkFixedPointVolumeRayCastMapper,

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 
 namespace depvr
 {
@@ -133,8 +134,10 @@ RenderReferenceWithVTK(const VolumeType * image, const PiecewiseLinearTransferFu
   {
     volume->Modified();
     start = Clock::now();
+    const std::clock_t cpu = std::clock();
     window->Render();
     result.Milliseconds.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+    result.CpuMilliseconds.push_back(1000.0 * static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC);
   }
   vtkNew<vtkUnsignedCharArray> pixels;
   window->GetPixelData(0, 0, static_cast<int>(frame.Width) - 1, static_cast<int>(frame.Height) - 1, 0, pixels);
