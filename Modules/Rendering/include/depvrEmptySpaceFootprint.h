@@ -46,7 +46,7 @@ public:
       return last + 1;
     }
     // One sample earlier than the bound: rounding of positions stays far inside a step.
-    const double k = std::floor((depth - t0) * inverseStep) - 1.0;
+    const double k = Floor((depth - t0) * inverseStep) - 1.0;
     return k <= 0.0 ? 0 : (k > static_cast<double>(last) ? last + 1 : static_cast<long>(k));
   }
 

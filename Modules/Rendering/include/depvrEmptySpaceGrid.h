@@ -170,7 +170,7 @@ NextSampleAfterBlock(const EmptySpaceGrid & grid, const IndexRay & r, const Cell
   const unsigned int d = grid.Distance(c);
   const double exit = grid.CubeExit(r, c, d > 0 ? d : 1);
   // The tolerance lands early rather than late: a sample before the exit is merely located again.
-  const double next = std::ceil((exit - t0) * inverseStep - 1e-9);
+  const double next = Ceil((exit - t0) * inverseStep - 1e-9);
   if (!(next > static_cast<double>(k)))
   {
     return k + 1;

@@ -10,6 +10,32 @@ namespace depvr
 {
 namespace detail
 {
+/** std::floor and std::ceil, the same values, inline: without SSE4.1 (Debian's x86-64 baseline)
+ * they are library calls, and rays take several per set-up and one per leap. Exact for
+ * |x| < 2^52, where doubles are integers or truncate exactly; beyond that, and for NaN, the
+ * library's. */
+inline double
+Floor(double x)
+{
+  if (!(std::abs(x) < 4.0e15))
+  {
+    return std::floor(x);
+  }
+  const double t = static_cast<double>(static_cast<long>(x));
+  return t > x ? t - 1.0 : t;
+}
+
+inline double
+Ceil(double x)
+{
+  if (!(std::abs(x) < 4.0e15))
+  {
+    return std::ceil(x);
+  }
+  const double t = static_cast<double>(static_cast<long>(x));
+  return t < x ? t + 1.0 : t;
+}
+
 /** A volume as the inner loop sees it: raw voxels, strides, and the world -> continuous index
  * map idx = M * p + O. No virtual calls, no allocation. */
 struct VolumeView
@@ -171,7 +197,7 @@ MakeSampleRange(double t0, double t1, double step)
   s.Step = step;
   s.InvStep = 1.0 / step;
   const double length = std::max(0.0, t1 - t0);
-  s.Last = static_cast<long>(std::floor(length * s.InvStep + 1e-9));
+  s.Last = static_cast<long>(Floor(length * s.InvStep + 1e-9));
   if (s.Last == 0)
   {
     s.FirstWeight = length;

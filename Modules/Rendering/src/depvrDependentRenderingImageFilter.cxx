@@ -119,8 +119,8 @@ struct PixelRay
 inline void
 SampleIndices(const SampleRange & s, double ta, double tb, long & first, long & last)
 {
-  const double f = std::max(0.0, std::ceil((ta - s.T0) / s.Step - 1e-9));
-  const double l = std::min(static_cast<double>(s.Last), std::floor((tb - s.T0) / s.Step + 1e-9));
+  const double f = std::max(0.0, Ceil((ta - s.T0) / s.Step - 1e-9));
+  const double l = std::min(static_cast<double>(s.Last), Floor((tb - s.T0) / s.Step + 1e-9));
   first = f > static_cast<double>(s.Last) ? s.Last + 1 : static_cast<long>(f);
   last = l < 0.0 ? -1 : static_cast<long>(l);
 }
@@ -210,8 +210,8 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
     double d0, d1;
     if (ClipToDomain(c.Dependent, r.Dependent, d0, d1))
     {
-      const double first = std::ceil((d0 - t0) * r.Samples.InvStep - 1e-9);
-      const double last = std::floor((d1 - t0) * r.Samples.InvStep + 1e-9);
+      const double first = Ceil((d0 - t0) * r.Samples.InvStep - 1e-9);
+      const double last = Floor((d1 - t0) * r.Samples.InvStep + 1e-9);
       r.DependentFirst = static_cast<long>(std::max(0.0, first));
       r.DependentLast = static_cast<long>(std::min(static_cast<double>(r.Samples.Last), last));
     }
