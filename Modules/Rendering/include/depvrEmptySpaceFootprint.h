@@ -33,7 +33,7 @@ public:
   double
   Depth(unsigned int column, unsigned int row) const
   {
-    return m_Depth[static_cast<std::size_t>(row) * m_Width + column];
+    return static_cast<double>(m_Depth[static_cast<std::size_t>(row) * m_Width + column]);
   }
 
   /** First sample index k (of t_k = t0 + k step) that may lie in a visible block. */
@@ -57,7 +57,7 @@ public:
 private:
   unsigned int m_Width{ 0 };
   unsigned int m_Height{ 0 };
-  std::vector<double> m_Depth;
+  std::vector<float> m_Depth; // rounded down from double: half the memory, never later
 };
 
 } // namespace detail

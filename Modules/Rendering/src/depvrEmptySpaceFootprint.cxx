@@ -1,6 +1,8 @@
 #include "depvrEmptySpaceFootprint.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace depvr
 {
@@ -32,7 +34,7 @@ EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid, const VolumeView & v, 
 {
   m_Width = frame.Width;
   m_Height = frame.Height;
-  m_Depth.assign(static_cast<std::size_t>(m_Width) * m_Height, HUGE_VAL);
+  m_Depth.assign(static_cast<std::size_t>(m_Width) * m_Height, std::numeric_limits<float>::infinity());
   double inv[3][3];
   Invert(v.M, inv);
   const long n[3] = { grid.GetNumberOfBlocks(0), grid.GetNumberOfBlocks(1), grid.GetNumberOfBlocks(2) };
@@ -104,10 +106,15 @@ EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid, const VolumeView & v, 
         const long rHi = static_cast<long>(std::min(r1, static_cast<double>(m_Height - 1)));
         // A millimetre-scale margin in depth on top of the sample's: the frame's axes are
         // orthonormal only up to rounding.
-        const double depth = tmin - 1e-6 * (1.0 + std::abs(tmin));
+        const double exact = tmin - 1e-6 * (1.0 + std::abs(tmin));
+        float depth = static_cast<float>(exact);
+        if (static_cast<double>(depth) > exact)
+        {
+          depth = std::nextafter(depth, -std::numeric_limits<float>::infinity());
+        }
         for (long r = rLo; r <= rHi; ++r)
         {
-          double * row = m_Depth.data() + static_cast<std::size_t>(r) * m_Width;
+          float * row = m_Depth.data() + static_cast<std::size_t>(r) * m_Width;
           for (long c = cLo; c <= cHi; ++c)
           {
             row[c] = std::min(row[c], depth);
@@ -124,9 +131,9 @@ EmptySpaceFootprint::MissFraction() const
     return 0.0;
   }
   std::size_t miss = 0;
-  for (double d : m_Depth)
+  for (float d : m_Depth)
   {
-    miss += d < HUGE_VAL ? 0 : 1;
+    miss += d == std::numeric_limits<float>::infinity() ? 1 : 0;
   }
   return static_cast<double>(miss) / static_cast<double>(m_Depth.size());
 }
