@@ -50,10 +50,6 @@ public:
     return k <= 0.0 ? 0 : (k > static_cast<double>(last) ? last + 1 : static_cast<long>(k));
   }
 
-  /** Fraction of pixels whose ray meets no visible block. */
-  double
-  MissFraction() const;
-
 private:
   unsigned int m_Width{ 0 };
   unsigned int m_Height{ 0 };

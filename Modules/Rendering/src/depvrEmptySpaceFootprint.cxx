@@ -123,20 +123,5 @@ EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid, const VolumeView & v, 
       }
 }
 
-double
-EmptySpaceFootprint::MissFraction() const
-{
-  if (m_Depth.empty())
-  {
-    return 0.0;
-  }
-  std::size_t miss = 0;
-  for (float d : m_Depth)
-  {
-    miss += d == std::numeric_limits<float>::infinity() ? 1 : 0;
-  }
-  return static_cast<double>(miss) / static_cast<double>(m_Depth.size());
-}
-
 } // namespace detail
 } // namespace depvr
