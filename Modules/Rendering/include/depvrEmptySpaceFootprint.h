@@ -6,10 +6,8 @@
 #include <cmath>
 #include <vector>
 
-namespace depvr
-{
-namespace detail
-{
+namespace depvr {
+namespace detail {
 /** \brief Per pixel of an orthographic frame, a depth before which its ray meets no visible
  * block of a grid.
  *
@@ -25,24 +23,20 @@ class EmptySpaceFootprint
 {
 public:
   /** Splats the grid's visible surface blocks of volume v (index map idx = M p + O). */
-  void
-  Compute(const EmptySpaceGrid & grid, const VolumeView & v, const CameraFrame & frame);
+  void Compute(const EmptySpaceGrid & grid, const VolumeView & v, const CameraFrame & frame);
 
   /** Lower bound of the ray parameter t (ray o + t d of RayOrigin) at which the pixel's ray
    * can meet a visible block; +inf when it meets none. */
-  double
-  Depth(unsigned int column, unsigned int row) const
+  double Depth(unsigned int column, unsigned int row) const
   {
     return static_cast<double>(m_Depth[static_cast<std::size_t>(row) * m_Width + column]);
   }
 
   /** First sample index k (of t_k = t0 + k step) that may lie in a visible block. */
-  long
-  FirstSample(unsigned int column, unsigned int row, double t0, double inverseStep, long last) const
+  long FirstSample(unsigned int column, unsigned int row, double t0, double inverseStep, long last) const
   {
     const double depth = Depth(column, row);
-    if (!(depth < HUGE_VAL))
-    {
+    if (!(depth < HUGE_VAL)) {
       return last + 1;
     }
     // One sample earlier than the bound: rounding of positions stays far inside a step.
@@ -54,6 +48,11 @@ private:
   unsigned int m_Width{ 0 };
   unsigned int m_Height{ 0 };
   std::vector<float> m_Depth; // rounded down from double: half the memory, never later
+  // The surface blocks (x, y, z) of the grid last seen: they change with the classification,
+  // not with the view.
+  const EmptySpaceGrid * m_SurfaceOf{ nullptr };
+  unsigned long m_SurfaceVersion{ 0 };
+  std::vector<long> m_Surface;
 };
 
 } // namespace detail

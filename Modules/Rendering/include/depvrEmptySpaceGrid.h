@@ -71,6 +71,13 @@ public:
     return m_Empty[block] != 0;
   }
 
+  /** Changes whenever the empty flags may have changed (Build, Classify, Combine). */
+  unsigned long
+  GetVersion() const
+  {
+    return m_Version;
+  }
+
   /** Blocks per axis. */
   long
   GetNumberOfBlocks(int axis) const

@@ -4,24 +4,18 @@
 #include <cmath>
 #include <limits>
 
-namespace depvr
-{
-namespace detail
-{
-namespace
-{
+namespace depvr {
+namespace detail {
+namespace {
 /** Inverse of a 3x3 matrix by cofactors (the index maps are well conditioned: spacing and
  * direction cosines). */
-void
-Invert(const double m[3][3], double inv[3][3])
+void Invert(const double m[3][3], double inv[3][3])
 {
   const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
                      m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
                      m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-  for (int i = 0; i < 3; ++i)
-  {
-    for (int j = 0; j < 3; ++j)
-    {
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
       const int a = (j + 1) % 3, b = (j + 2) % 3, c = (i + 1) % 3, d = (i + 2) % 3;
       inv[i][j] = (m[a][c] * m[b][d] - m[a][d] * m[b][c]) / det;
     }
@@ -29,8 +23,9 @@ Invert(const double m[3][3], double inv[3][3])
 }
 } // namespace
 
-void
-EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid, const VolumeView & v, const CameraFrame & frame)
+void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
+                                  const VolumeView & v,
+                                  const CameraFrame & frame)
 {
   m_Width = frame.Width;
   m_Height = frame.Height;
@@ -42,85 +37,83 @@ EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid, const VolumeView & v, 
   auto emptyOrOutside = [&](long x, long y, long z) {
     return x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2] || grid.IsBlockEmpty(x, y, z);
   };
+  if (m_SurfaceOf != &grid || m_SurfaceVersion != grid.GetVersion()) {
+    m_Surface.clear();
+    for (long bz = 0; bz < n[2]; ++bz)
+      for (long by = 0; by < n[1]; ++by)
+        for (long bx = 0; bx < n[0]; ++bx) {
+          if (grid.IsBlockEmpty(bx, by, bz)) {
+            continue;
+          }
+          bool surface = false;
+          for (long dz = -1; dz <= 1 && !surface; ++dz)
+            for (long dy = -1; dy <= 1 && !surface; ++dy)
+              for (long dx = -1; dx <= 1 && !surface; ++dx) {
+                surface = (dx || dy || dz) && emptyOrOutside(bx + dx, by + dy, bz + dz);
+              }
+          if (surface) {
+            m_Surface.insert(m_Surface.end(), { bx, by, bz });
+          }
+        }
+    m_SurfaceOf = &grid;
+    m_SurfaceVersion = grid.GetVersion();
+  }
   const double s = frame.PixelSpacing;
-  for (long bz = 0; bz < n[2]; ++bz)
-    for (long by = 0; by < n[1]; ++by)
-      for (long bx = 0; bx < n[0]; ++bx)
-      {
-        if (grid.IsBlockEmpty(bx, by, bz))
-        {
-          continue;
-        }
-        bool surface = false;
-        for (long dz = -1; dz <= 1 && !surface; ++dz)
-          for (long dy = -1; dy <= 1 && !surface; ++dy)
-            for (long dx = -1; dx <= 1 && !surface; ++dx)
-            {
-              surface = (dx || dy || dz) && emptyOrOutside(bx + dx, by + dy, bz + dz);
-            }
-        if (!surface)
-        {
-          continue;
-        }
-        // The block's box of voxel positions, and its corners on screen.
-        const long b[3] = { bx, by, bz };
-        double lo[3], hi[3];
-        for (int a = 0; a < 3; ++a)
-        {
-          lo[a] = static_cast<double>(b[a] * k);
-          hi[a] = static_cast<double>(std::min((b[a] + 1) * k, std::max<long>(v.Size[a] - 1, 0)));
-        }
-        double umin = HUGE_VAL, umax = -HUGE_VAL, vmin = HUGE_VAL, vmax = -HUGE_VAL, tmin = HUGE_VAL;
-        for (int corner = 0; corner < 8; ++corner)
-        {
-          const double idx[3] = { (corner & 1) ? hi[0] : lo[0], (corner & 2) ? hi[1] : lo[1],
-                                  (corner & 4) ? hi[2] : lo[2] };
-          double q[3]; // world position minus the frame's centre
-          for (int i = 0; i < 3; ++i)
-          {
-            q[i] = inv[i][0] * (idx[0] - v.O[0]) + inv[i][1] * (idx[1] - v.O[1]) + inv[i][2] * (idx[2] - v.O[2]) -
-                   frame.Center[i];
-          }
-          const double u = q[0] * frame.Right[0] + q[1] * frame.Right[1] + q[2] * frame.Right[2];
-          const double w = q[0] * frame.Up[0] + q[1] * frame.Up[1] + q[2] * frame.Up[2];
-          const double t = q[0] * frame.Direction[0] + q[1] * frame.Direction[1] + q[2] * frame.Direction[2];
-          umin = std::min(umin, u);
-          umax = std::max(umax, u);
-          vmin = std::min(vmin, w);
-          vmax = std::max(vmax, w);
-          tmin = std::min(tmin, t);
-        }
-        // Pixel (c, r) has its ray at u = (c + 0.5 - W/2) s, v = (H/2 - r - 0.5) s; one pixel
-        // of margin on each side.
-        const double c0 = std::floor(umin / s + 0.5 * m_Width - 0.5) - 1.0;
-        const double c1 = std::ceil(umax / s + 0.5 * m_Width - 0.5) + 1.0;
-        const double r0 = std::floor(0.5 * m_Height - 0.5 - vmax / s) - 1.0;
-        const double r1 = std::ceil(0.5 * m_Height - 0.5 - vmin / s) + 1.0;
-        if (c1 < 0.0 || r1 < 0.0 || c0 >= m_Width || r0 >= m_Height)
-        {
-          continue;
-        }
-        const long cLo = static_cast<long>(std::max(c0, 0.0));
-        const long cHi = static_cast<long>(std::min(c1, static_cast<double>(m_Width - 1)));
-        const long rLo = static_cast<long>(std::max(r0, 0.0));
-        const long rHi = static_cast<long>(std::min(r1, static_cast<double>(m_Height - 1)));
-        // A millimetre-scale margin in depth on top of the sample's: the frame's axes are
-        // orthonormal only up to rounding.
-        const double exact = tmin - 1e-6 * (1.0 + std::abs(tmin));
-        float depth = static_cast<float>(exact);
-        if (static_cast<double>(depth) > exact)
-        {
-          depth = std::nextafter(depth, -std::numeric_limits<float>::infinity());
-        }
-        for (long r = rLo; r <= rHi; ++r)
-        {
-          float * row = m_Depth.data() + static_cast<std::size_t>(r) * m_Width;
-          for (long c = cLo; c <= cHi; ++c)
-          {
-            row[c] = std::min(row[c], depth);
-          }
-        }
+  for (std::size_t q = 0; q < m_Surface.size(); q += 3) {
+    const long bx = m_Surface[q], by = m_Surface[q + 1], bz = m_Surface[q + 2];
+    // The block's box of voxel positions, and its corners on screen.
+    const long b[3] = { bx, by, bz };
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = static_cast<double>(b[a] * k);
+      hi[a] = static_cast<double>(std::min((b[a] + 1) * k, std::max<long>(v.Size[a] - 1, 0)));
+    }
+    double umin = HUGE_VAL, umax = -HUGE_VAL, vmin = HUGE_VAL, vmax = -HUGE_VAL, tmin = HUGE_VAL;
+    for (int corner = 0; corner < 8; ++corner) {
+      const double idx[3] = { (corner & 1) ? hi[0] : lo[0],
+                              (corner & 2) ? hi[1] : lo[1],
+                              (corner & 4) ? hi[2] : lo[2] };
+      double q[3]; // world position minus the frame's centre
+      for (int i = 0; i < 3; ++i) {
+        q[i] = inv[i][0] * (idx[0] - v.O[0]) + inv[i][1] * (idx[1] - v.O[1]) + inv[i][2] * (idx[2] - v.O[2]) -
+               frame.Center[i];
       }
+      const double u = q[0] * frame.Right[0] + q[1] * frame.Right[1] + q[2] * frame.Right[2];
+      const double w = q[0] * frame.Up[0] + q[1] * frame.Up[1] + q[2] * frame.Up[2];
+      const double t = q[0] * frame.Direction[0] + q[1] * frame.Direction[1] + q[2] * frame.Direction[2];
+      umin = std::min(umin, u);
+      umax = std::max(umax, u);
+      vmin = std::min(vmin, w);
+      vmax = std::max(vmax, w);
+      tmin = std::min(tmin, t);
+    }
+    // Pixel (c, r) has its ray at u = (c + 0.5 - W/2) s, v = (H/2 - r - 0.5) s; one pixel
+    // of margin on each side.
+    const double c0 = std::floor(umin / s + 0.5 * m_Width - 0.5) - 1.0;
+    const double c1 = std::ceil(umax / s + 0.5 * m_Width - 0.5) + 1.0;
+    const double r0 = std::floor(0.5 * m_Height - 0.5 - vmax / s) - 1.0;
+    const double r1 = std::ceil(0.5 * m_Height - 0.5 - vmin / s) + 1.0;
+    if (c1 < 0.0 || r1 < 0.0 || c0 >= m_Width || r0 >= m_Height) {
+      continue;
+    }
+    const long cLo = static_cast<long>(std::max(c0, 0.0));
+    const long cHi = static_cast<long>(std::min(c1, static_cast<double>(m_Width - 1)));
+    const long rLo = static_cast<long>(std::max(r0, 0.0));
+    const long rHi = static_cast<long>(std::min(r1, static_cast<double>(m_Height - 1)));
+    // A millimetre-scale margin in depth on top of the sample's: the frame's axes are
+    // orthonormal only up to rounding.
+    const double exact = tmin - 1e-6 * (1.0 + std::abs(tmin));
+    float depth = static_cast<float>(exact);
+    if (static_cast<double>(depth) > exact) {
+      depth = std::nextafter(depth, -std::numeric_limits<float>::infinity());
+    }
+    for (long r = rLo; r <= rHi; ++r) {
+      float * row = m_Depth.data() + static_cast<std::size_t>(r) * m_Width;
+      for (long c = cLo; c <= cHi; ++c) {
+        row[c] = std::min(row[c], depth);
+      }
+    }
+  }
 }
 
 } // namespace detail

@@ -141,6 +141,7 @@ EmptySpaceGrid::Combine(const EmptySpaceGrid & a, const EmptySpaceGrid & b)
   }
   ComputeDistances();
   m_Classified = false;
+  ++m_Version;
   m_CombinedFrom[0] = &a;
   m_CombinedFrom[1] = &b;
   m_CombinedVersions[0] = a.m_Version;
