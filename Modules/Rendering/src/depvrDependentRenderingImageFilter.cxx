@@ -203,7 +203,15 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
   {
     CutRay(c, r);
   }
-  if (c.HasDependent)
+  if (c.HasDependent && c.SameGrid)
+  {
+    // The same index map: the same ray, domain and samples as the reference's.
+    r.Dependent = r.Reference;
+    r.DependentSamples = r.ReferenceSamples;
+    r.DependentFirst = 0;
+    r.DependentLast = r.Samples.Last;
+  }
+  else if (c.HasDependent)
   {
     r.Dependent = ToIndexRay(c.Dependent, r.Origin, c.DependentDirection);
     r.DependentSamples = MakeSampleRay(r.Dependent, r.Samples);
