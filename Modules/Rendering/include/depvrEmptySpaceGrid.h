@@ -96,18 +96,7 @@ public:
   unsigned int
   Distance(const Cell & c) const
   {
-    // Cell indices are never negative: shifts, not signed divisions.
-    const unsigned long bx = static_cast<unsigned long>(c.I[0]) / kBlock;
-    const unsigned long by = static_cast<unsigned long>(c.I[1]) / kBlock;
-    const unsigned long bz = static_cast<unsigned long>(c.I[2]) / kBlock;
-    return m_Empty[bx + m_BlocksU[0] * (by + m_BlocksU[1] * bz)];
-  }
-
-  /** Ray parameter where the ray r leaves the block containing cell c. */
-  double
-  BlockExit(const IndexRay & r, const Cell & c) const
-  {
-    return CubeExit(r, c, 1);
+    return m_Empty[BlockOf(c)];
   }
 
   /** Ray parameter where the ray r leaves the cube of blocks within chessboard distance
