@@ -134,4 +134,29 @@ CellTraversalWithLeaps(benchmark::State & state)
 BENCHMARK(CellTraversalWithLeaps)->Arg(0)->Arg(50)->Arg(90);
 } // namespace
 
+/** Classify after a transfer-function change (block flags, distances, cell flags) on a volume of
+ * the size of ch2bet (181 x 217 x 181 would be; 192^3 here) with a transparent lower part:
+ * what an edit in the explore view costs before the next frame. */
+void
+ClassifyAfterTransferFunctionChange(benchmark::State & state)
+{
+  Scene scene(192, static_cast<double>(state.range(0)) / 100.0);
+  ClassificationTable tables[2];
+  for (int i = 0; i < 2; ++i)
+  {
+    auto f = PiecewiseLinearTransferFunction::New();
+    f->SetOpacityPoints({ { 0.3 + 0.1 * i, 0.0 }, { 1.0, 0.05 } });
+    f->SetColorPoints({ { 0.0, { { 0, 0, 0 } } }, { 1.0, { { 1, 1, 1 } } } });
+    tables[i].Build(*f, PhongParameters(), 0.5);
+  }
+  int which = 0;
+  for (auto _ : state)
+  {
+    which = 1 - which;
+    scene.Grid.Classify(tables[which]);
+    benchmark::DoNotOptimize(scene.Grid.EmptyFraction());
+  }
+}
+BENCHMARK(ClassifyAfterTransferFunctionChange)->Arg(50)->Arg(80)->Unit(benchmark::kMillisecond);
+
 BENCHMARK_MAIN();

@@ -23,6 +23,11 @@ namespace detail
  * non-empty block: the cube of (2d - 1)^3 blocks around it is empty, so a ray leaps out of that
  * cube at once ("proximity clouds", Cohen and Sheffer 1994) instead of block by block; across the
  * empty space around a head that is a few leaps per ray instead of twenty or thirty.
+ *
+ * Inside visible blocks, Classify also keeps one bit per cell (a few MB for a 512^3 volume): clear
+ * where the cell's eight corners lie in one run of zero-opacity table entries. Near a brain's
+ * surface two thirds of the samples in visible blocks are transparent (sulci, the CSF band); the
+ * renderer skips each of them with one bit test instead of interpolating and classifying it.
  */
 class EmptySpaceGrid
 {
@@ -69,6 +74,16 @@ public:
   IsEmptyAt(std::size_t block) const
   {
     return m_Empty[block] != 0;
+  }
+
+  /** False when every sample in cell c has opacity 0 (the cell's eight corners lie in a range
+   * the table maps to 0): then skipping that one sample changes nothing. Classified grids only
+   * (not Combine's). */
+  bool
+  IsCellVisible(const Cell & c) const
+  {
+    const unsigned long b = static_cast<unsigned long>(c.Base);
+    return (m_CellVisible[b >> 6] >> (b & 63)) & 1u;
   }
 
   /** Changes whenever the empty flags may have changed (Build, Classify, Combine). */
@@ -140,6 +155,8 @@ private:
   std::vector<float> m_Max;
   std::vector<uint8_t> m_HasNaN;
   std::vector<uint8_t> m_Empty; // 0: visible; else the chessboard distance to a visible block
+  VolumeView m_View;             // the volume of the last Build, for the cell flags
+  std::vector<uint64_t> m_CellVisible; // one bit per cell, at the index of its first voxel
 
   // What the last Classify saw: the same table again changes nothing.
   bool m_Classified{ false };
@@ -151,6 +168,10 @@ private:
   double m_ClassifiedUpper{ 0.0 };
 
   double m_EmptyFraction{ 0.0 };
+
+  /** The cell flags of the visible blocks; opaque[i] says whether table entry i is. */
+  void
+  ClassifyCells(const ClassificationTable & table, const std::vector<uint8_t> & opaque);
 
   /** The distances, and the empty fraction, from the empty flags. */
   void

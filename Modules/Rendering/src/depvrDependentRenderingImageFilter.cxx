@@ -320,10 +320,13 @@ TraceReference(const RenderContext & c, const PixelRay & r, Accumulator & acc, u
         k = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.InvStep, k);
         continue;
       }
-      ++samples;
-      if (ReferenceSample<Color, Shade>(c, r, k, cell, acc, gradients))
+      if (!grid || grid->IsCellVisible(cell))
       {
-        return k;
+        ++samples;
+        if (ReferenceSample<Color, Shade>(c, r, k, cell, acc, gradients))
+        {
+          return k;
+        }
       }
       ++k;
     }
@@ -347,10 +350,13 @@ TraceDependent(const RenderContext & c, const PixelRay & r, long first, long las
       k = NextSampleAfterBlock(*grid, r.Dependent, cell, s.T0, s.InvStep, k);
       continue;
     }
-    ++samples;
-    if (DependentSample(c, r, k, cell, acc))
+    if (!grid || grid->IsCellVisible(cell))
     {
-      return true;
+      ++samples;
+      if (DependentSample(c, r, k, cell, acc))
+      {
+        return true;
+      }
     }
     ++k;
   }
@@ -449,6 +455,11 @@ TraceIntermix(const RenderContext & c, const PixelRay & r, Accumulator & acc, ui
         k = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.InvStep, k);
         continue;
       }
+      if (grid && !grid->IsCellVisible(cell))
+      {
+        ++k;
+        continue;
+      }
       ++samples;
       unsigned int ti;
       float tf;
@@ -543,7 +554,7 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
         k = std::max(next, k + 1);
         continue;
       }
-      if (!refEmpty)
+      if (!refEmpty && (!refGrid || refGrid->IsCellVisible(refCell)))
       {
         ++refSamples;
         if (ReferenceSample<Color, Shade>(c, r, k, refCell, ref, gradients))
@@ -551,7 +562,7 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
           return k;
         }
       }
-      if (!depEmpty)
+      if (!depEmpty && (!depGrid || depGrid->IsCellVisible(depCell)))
       {
         ++depSamples;
         dependentDone = DependentSample(c, r, k, depCell, dep);
@@ -599,7 +610,7 @@ TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref
         k = std::max(next, k + 1);
         continue;
       }
-      if (!refGrid->IsEmptyAt(block))
+      if (!refGrid->IsEmptyAt(block) && refGrid->IsCellVisible(cell))
       {
         ++refSamples;
         if (ReferenceSample<Color, Shade>(c, r, k, cell, ref, gradients))
@@ -607,7 +618,7 @@ TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref
           return k;
         }
       }
-      if (dependentActive && !depGrid->IsEmptyAt(block))
+      if (dependentActive && !depGrid->IsEmptyAt(block) && depGrid->IsCellVisible(cell))
       {
         ++depSamples;
         dependentDone = DependentSample(c, r, k, cell, dep);

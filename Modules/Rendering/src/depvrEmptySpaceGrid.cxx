@@ -2,12 +2,109 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace depvr
 {
 namespace detail
 {
+namespace
+{
+// The table entries a sample can read when it is interpolated from voxels in [low, high]: from
+// floor(position(low)) to ceil(position(high)), the values widened by a relative margin far
+// above float rounding (a trilinear sample may leave its corners' range by an ulp). Both keys
+// are non-decreasing in the value.
+long
+LowKey(const ClassificationTable & table, float low)
+{
+  const float lowValue = low - 1e-5f * std::max(std::abs(low), 1e-30f);
+  return static_cast<long>(std::floor(table.Position(lowValue)));
+}
+
+long
+HighKey(const ClassificationTable & table, float high)
+{
+  const float highValue = high + 1e-5f * std::max(std::abs(high), 1e-30f);
+  return static_cast<long>(std::ceil(table.Position(highValue)));
+}
+
+// Floats in the order of their values as unsigned integers (for bisection over floats).
+uint32_t
+OrderedKey(float x)
+{
+  uint32_t u;
+  std::memcpy(&u, &x, sizeof u);
+  return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
+}
+
+float
+FromOrderedKey(uint32_t k)
+{
+  const uint32_t u = (k & 0x80000000u) ? (k & 0x7fffffffu) : ~k;
+  float x;
+  std::memcpy(&x, &u, sizeof x);
+  return x;
+}
+
+/** The value interval [Low, High] of one run of zero-opacity entries [r0, r1]: a sample
+ * interpolated from finite voxels in [lo, hi] reads entries of that run alone exactly when
+ * lo >= Low and hi <= High. Found by bisection on the very keys the block test uses, so cells
+ * and blocks agree. */
+struct ZeroRun
+{
+  float Low;
+  float High;
+};
+
+bool
+MakeZeroRun(const ClassificationTable & table, long r0, long r1, ZeroRun & run)
+{
+  const uint32_t first = OrderedKey(-std::numeric_limits<float>::max());
+  const uint32_t last = OrderedKey(std::numeric_limits<float>::max());
+  // Smallest value whose low key is >= r0.
+  if (LowKey(table, FromOrderedKey(last)) < r0)
+  {
+    return false;
+  }
+  uint32_t a = first, b = last;
+  while (a < b)
+  {
+    const uint32_t m = a + (b - a) / 2;
+    if (LowKey(table, FromOrderedKey(m)) >= r0)
+    {
+      b = m;
+    }
+    else
+    {
+      a = m + 1;
+    }
+  }
+  run.Low = FromOrderedKey(a);
+  // Largest value whose high key is <= r1.
+  if (HighKey(table, FromOrderedKey(first)) > r1)
+  {
+    return false;
+  }
+  a = first;
+  b = last;
+  while (a < b)
+  {
+    const uint32_t m = a + (b - a + 1) / 2;
+    if (HighKey(table, FromOrderedKey(m)) <= r1)
+    {
+      a = m;
+    }
+    else
+    {
+      b = m - 1;
+    }
+  }
+  run.High = FromOrderedKey(a);
+  return run.Low <= run.High;
+}
+} // namespace
+
 void
 EmptySpaceGrid::Build(const VolumeView & v)
 {
@@ -25,6 +122,7 @@ EmptySpaceGrid::Build(const VolumeView & v)
   m_EmptyFraction = 0.0;
   m_Classified = false;
   ++m_Version;
+  m_View = v;
   // A block of cells [b * kBlock, (b + 1) * kBlock) reads voxels b * kBlock .. (b + 1) * kBlock
   // (the far corners of its last cells), clamped to the volume: blocks share their faces.
   auto range = [&](int a, long b, long & lo, long & hi) {
@@ -105,16 +203,11 @@ EmptySpaceGrid::Classify(const ClassificationTable & table)
     }
     if (!opaque && m_Min[b] <= m_Max[b])
     {
-      // A sample interpolated from these voxels reads the entries from floor(position(min)) to
-      // ceil(position(max)); a relative margin far above float rounding widens the range.
-      const float lowValue = m_Min[b] - 1e-5f * std::max(std::abs(m_Min[b]), 1e-30f);
-      const float highValue = m_Max[b] + 1e-5f * std::max(std::abs(m_Max[b]), 1e-30f);
-      const long lo = static_cast<long>(std::floor(table.Position(lowValue)));
-      const long hi = static_cast<long>(std::ceil(table.Position(highValue)));
-      opaque = anyOpaque(lo, hi);
+      opaque = anyOpaque(LowKey(table, m_Min[b]), HighKey(table, m_Max[b]));
     }
     m_Empty[b] = opaque ? 0 : 1;
   }
+  ClassifyCells(table, opaque);
   ComputeDistances();
 }
 
@@ -146,6 +239,150 @@ EmptySpaceGrid::Combine(const EmptySpaceGrid & a, const EmptySpaceGrid & b)
   m_CombinedFrom[1] = &b;
   m_CombinedVersions[0] = a.m_Version;
   m_CombinedVersions[1] = b.m_Version;
+}
+
+void
+EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const std::vector<uint8_t> & opaque)
+{
+  // The runs of zero-opacity entries, as value intervals; beyond kMaxRuns of them the cells of
+  // the others stay visible (only a cost, never a changed picture).
+  constexpr std::size_t kMaxRuns = 16;
+  ZeroRun runs[kMaxRuns];
+  std::size_t count = 0;
+  const long n = static_cast<long>(opaque.size());
+  for (long i = 0; i < n && count < kMaxRuns;)
+  {
+    if (opaque[i])
+    {
+      ++i;
+      continue;
+    }
+    long j = i;
+    while (j + 1 < n && !opaque[j + 1])
+    {
+      ++j;
+    }
+    if (MakeZeroRun(table, i, j, runs[count]))
+    {
+      ++count;
+    }
+    i = j + 1;
+  }
+  auto transparent = [&](float lo, float hi) {
+    for (std::size_t r = 0; r < count; ++r)
+    {
+      if (lo >= runs[r].Low && hi <= runs[r].High)
+      {
+        return true;
+      }
+    }
+    return false;
+  };
+
+  const VolumeView & v = m_View;
+  const std::size_t voxels = static_cast<std::size_t>(v.Size[0] * v.Size[1] * v.Size[2]);
+  m_CellVisible.assign((voxels + 63) / 64, 0);
+  auto mark = [&](long base) {
+    const std::size_t at = static_cast<std::size_t>(base);
+    m_CellVisible[at >> 6] |= uint64_t{ 1 } << (at & 63);
+  };
+  constexpr long K = kBlock;
+  for (long bz = 0; bz < m_Blocks[2]; ++bz)
+    for (long by = 0; by < m_Blocks[1]; ++by)
+      for (long bx = 0; bx < m_Blocks[0]; ++bx)
+      {
+        const std::size_t block = static_cast<std::size_t>(bx + m_Blocks[0] * (by + m_Blocks[1] * bz));
+        if (m_Empty[block])
+        {
+          continue; // every cell of it is transparent: the bits stay 0
+        }
+        const long c0[3] = { bx * K, by * K, bz * K };
+        long cells[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          cells[a] = std::min(c0[a] + K - 1, v.Hi[a]) - c0[a] + 1;
+        }
+        const bool finite = !m_HasNaN[block] && std::isfinite(m_Min[block]) && std::isfinite(m_Max[block]);
+        if (!finite)
+        {
+          // Cells that read a NaN or an infinite voxel stay visible; the others by their corners.
+          for (long z = 0; z < cells[2]; ++z)
+            for (long y = 0; y < cells[1]; ++y)
+              for (long x = 0; x < cells[0]; ++x)
+              {
+                const long base = (c0[0] + x) * v.Stride[0] + (c0[1] + y) * v.Stride[1] + (c0[2] + z) * v.Stride[2];
+                float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+                bool allFinite = true;
+                for (int q = 0; q < 8; ++q)
+                {
+                  const float value = v.Data[base + ((q & 1) ? v.Next[0] : 0) + ((q & 2) ? v.Next[1] : 0) +
+                                             ((q & 4) ? v.Next[2] : 0)];
+                  allFinite = allFinite && std::isfinite(value);
+                  lo = std::min(lo, value);
+                  hi = std::max(hi, value);
+                }
+                if (!allFinite || !transparent(lo, hi))
+                {
+                  mark(base);
+                }
+              }
+          continue;
+        }
+        // Min and max over each cell's corners, separably: along x, then y, then z.
+        float mn[K + 1][K + 1][K], mx[K + 1][K + 1][K];
+        for (long z = 0; z <= cells[2]; ++z)
+          for (long y = 0; y <= cells[1]; ++y)
+          {
+            const long zz = c0[2] + (v.Next[2] ? z : 0);
+            const long yy = c0[1] + (v.Next[1] ? y : 0);
+            const float * row = v.Data + yy * v.Stride[1] + zz * v.Stride[2] + c0[0];
+            for (long x = 0; x < cells[0]; ++x)
+            {
+              const float p = row[x], q = row[x + (v.Next[0] ? 1 : 0)];
+              mn[z][y][x] = std::min(p, q);
+              mx[z][y][x] = std::max(p, q);
+            }
+          }
+        for (long z = 0; z <= cells[2]; ++z)
+          for (long y = 0; y < cells[1]; ++y)
+            for (long x = 0; x < cells[0]; ++x)
+            {
+              mn[z][y][x] = std::min(mn[z][y][x], mn[z][y + 1][x]);
+              mx[z][y][x] = std::max(mx[z][y][x], mx[z][y + 1][x]);
+            }
+        for (long z = 0; z < cells[2]; ++z)
+          for (long y = 0; y < cells[1]; ++y)
+          {
+            // The row's cells are consecutive bits: set them in one or two words.
+            uint64_t row = 0;
+            for (long x = 0; x < cells[0]; ++x)
+            {
+              const float lo = std::min(mn[z][y][x], mn[z + 1][y][x]);
+              const float hi = std::max(mx[z][y][x], mx[z + 1][y][x]);
+              row |= transparent(lo, hi) ? 0u : uint64_t{ 1 } << x;
+            }
+            if (row && v.Stride[0] != 1)
+            {
+              for (long x = 0; x < cells[0]; ++x)
+              {
+                if ((row >> x) & 1u)
+                {
+                  mark((c0[0] + x) * v.Stride[0] + (c0[1] + y) * v.Stride[1] + (c0[2] + z) * v.Stride[2]);
+                }
+              }
+            }
+            else if (row)
+            {
+              const std::size_t at = static_cast<std::size_t>(c0[0] + (c0[1] + y) * v.Stride[1] + (c0[2] + z) * v.Stride[2]);
+              const unsigned int shift = static_cast<unsigned int>(at & 63);
+              m_CellVisible[at >> 6] |= row << shift;
+              if (shift + static_cast<unsigned int>(cells[0]) > 64)
+              {
+                m_CellVisible[(at >> 6) + 1] |= row >> (64 - shift);
+              }
+            }
+          }
+      }
 }
 
 void

@@ -4,6 +4,7 @@
 #include "gtest/gtest.h"
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -184,6 +185,116 @@ TEST(EmptySpaceGrid, LeapsSkipOnlySamplesInEmptyBlocks)
   }
   EXPECT_GT(leaps, 400);
   EXPECT_GT(longLeaps, 100); // leaps across several blocks at once happened
+}
+
+// A cell flagged transparent must have opacity exactly 0 at every point the renderer could sample
+// in it, interior or end sample; and the flags must catch the cells well inside each of the
+// table's zero runs (below, between and above its opaque ranges), not only mark everything
+// visible. Volumes with NaN and infinite voxels and with an axis of one voxel.
+TEST(EmptySpaceGrid, CellsFlaggedTransparentHaveOnlyTransparentSamples)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { -1.0, 0.0 }, { 0.2, 0.0 }, { 0.35, 0.4 }, { 0.5, 0.0 }, { 0.9, 0.0 }, { 1.0, 0.6 },
+                        { 1.3, 0.0 }, { 2.0, 0.0 } });
+  f->SetColorPoints({ { -1.0, { { 1, 1, 1 } } }, { 2.0, { { 1, 1, 1 } } } });
+  ClassificationTable table;
+  table.Build(*f, PhongParameters(), 0.5);
+  // Value intervals that are transparent with room to spare (the runs shrunk by 0.02).
+  const double runs[3][2] = { { -1.0, 0.18 }, { 0.52, 0.88 }, { 1.32, 2.0 } };
+
+  const long sizes[2][3] = { { 23, 19, 17 }, { 9, 1, 13 } };
+  for (const auto & size : sizes)
+  {
+    const long nx = size[0], ny = size[1], nz = size[2];
+    std::vector<float> voxels(static_cast<std::size_t>(nx * ny * nz));
+    std::mt19937 rng(static_cast<unsigned>(nx * 7 + ny));
+    // A smooth field over [-1, 2] (so cells span few values and many lie inside one run), with
+    // a few non-finite voxels.
+    std::uniform_real_distribution<double> phase(0.0, 6.28);
+    const double p0 = phase(rng), p1 = phase(rng), p2 = phase(rng);
+    for (long z = 0; z < nz; ++z)
+      for (long y = 0; y < ny; ++y)
+        for (long x = 0; x < nx; ++x)
+        {
+          const double v = 0.5 + 1.5 * std::sin(0.31 * x + p0) * std::cos(0.23 * y + p1) * std::sin(0.19 * z + p2);
+          voxels[static_cast<std::size_t>(x + nx * (y + ny * z))] = static_cast<float>(v);
+        }
+    voxels[5] = std::numeric_limits<float>::quiet_NaN();
+    voxels[voxels.size() / 2] = std::numeric_limits<float>::infinity();
+    voxels[voxels.size() - 3] = -std::numeric_limits<float>::infinity();
+    VolumeView view;
+    view.Data = voxels.data();
+    view.Size[0] = nx;
+    view.Size[1] = ny;
+    view.Size[2] = nz;
+    view.Stride[0] = 1;
+    view.Stride[1] = nx;
+    view.Stride[2] = nx * ny;
+    view.Finish();
+    EmptySpaceGrid grid;
+    grid.Build(view);
+    grid.Classify(table);
+
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    long caught[3] = { 0, 0, 0 };
+    long transparentCells = 0, cells = 0;
+    for (long z = 0; z <= view.Hi[2]; ++z)
+      for (long y = 0; y <= view.Hi[1]; ++y)
+        for (long x = 0; x <= view.Hi[0]; ++x)
+        {
+          ++cells;
+          const double corner[3] = { static_cast<double>(x), static_cast<double>(y), static_cast<double>(z) };
+          Cell c;
+          LocateCell(view, corner, c);
+          // The corners' range, in double, independently of the grid.
+          double lo = HUGE_VAL, hi = -HUGE_VAL;
+          bool finite = true;
+          for (int q = 0; q < 8; ++q)
+          {
+            const float v = voxels[static_cast<std::size_t>(c.Base + ((q & 1) ? c.D[0] : 0) +
+                                                            ((q & 2) ? c.D[1] : 0) + ((q & 4) ? c.D[2] : 0))];
+            finite = finite && std::isfinite(v);
+            lo = std::min(lo, static_cast<double>(v));
+            hi = std::max(hi, static_cast<double>(v));
+          }
+          const bool visible = grid.IsCellVisible(c);
+          for (int r = 0; r < 3; ++r)
+          {
+            if (finite && lo >= runs[r][0] && hi <= runs[r][1])
+            {
+              ASSERT_FALSE(visible) << "cell " << x << "," << y << "," << z << " lies inside zero run " << r;
+              ++caught[r];
+            }
+          }
+          if (visible)
+          {
+            continue;
+          }
+          ++transparentCells;
+          for (int i = 0; i < 40; ++i)
+          {
+            // Corners, face points and random points of the cell.
+            double idx[3];
+            for (int a = 0; a < 3; ++a)
+            {
+              const double w = i < 8 ? ((i >> a) & 1) : (i < 14 ? (i % 2 ? 1.0 : 0.0) : u(rng));
+              idx[a] = corner[a] + (view.Size[a] > 1 ? w : 0.0);
+            }
+            Cell s;
+            LocateCell(view, idx, s);
+            const float value = Trilinear(view.Data, s);
+            unsigned int index;
+            float fraction;
+            ASSERT_EQ(SampleAlpha(table, value, true, 0.5, index, fraction), 0.0f) << x << "," << y << "," << z;
+            ASSERT_EQ(SampleAlpha(table, value, false, 0.3, index, fraction), 0.0f) << x << "," << y << "," << z;
+          }
+        }
+    for (int r = 0; r < 3; ++r)
+    {
+      EXPECT_GT(caught[r], 0) << "no cell inside zero run " << r << " of the " << nx << "x" << ny << "x" << nz << " volume";
+    }
+    EXPECT_LT(transparentCells, cells); // and some cells are visible
+  }
 }
 
 // The footprint must never be later than the first sample, along any pixel's ray, whose cell is
