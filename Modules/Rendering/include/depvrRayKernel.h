@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <xmmintrin.h>
 
 namespace depvr
 {
@@ -263,6 +264,47 @@ struct CellGradients
   float M[3][3]; // the volume's world -> index matrix in float, for the per-sample product
 };
 
+/** The differences of a cell at least one voxel away from every face (all of them central):
+ * the rows along x are four adjacent voxels and the rows along y and z pairs of adjacent
+ * voxels, so it takes 20 vector loads instead of 48 scalar ones, and each subtraction and
+ * halving runs four lanes wide. The same operations on the same numbers as the scalar loop. */
+inline void
+ComputeInteriorCellGradients(const float * d, const Cell & c, CellGradients & out)
+{
+  const long sy = c.D[1], sz = c.D[2];
+  const __m128 half = _mm_set1_ps(0.5f);
+  auto pair = [d](long at) { return _mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64 *>(d + at)); };
+  // Along x: Row[0][q1 (y)][q2 (z)] from the rows x-1 .. x+2 at (y+q1, z) and (y+q1, z+1).
+  for (int q1 = 0; q1 < 2; ++q1)
+  {
+    const long at = c.Base - 1 + (q1 ? sy : 0);
+    const __m128 u0 = _mm_loadu_ps(d + at);
+    const __m128 u1 = _mm_loadu_ps(d + at + sz);
+    const __m128 hi = _mm_shuffle_ps(u0, u1, _MM_SHUFFLE(3, 2, 3, 2)); // d1 d2 of both rows
+    const __m128 lo = _mm_shuffle_ps(u0, u1, _MM_SHUFFLE(1, 0, 1, 0)); // dm d0 of both rows
+    _mm_storeu_ps(&out.Row[0][q1][0][0], _mm_mul_ps(_mm_sub_ps(hi, lo), half));
+  }
+  // Along y: Row[1][q1 (z)][q2 (x)], from the x-pairs at y-1 .. y+2.
+  for (int q1 = 0; q1 < 2; ++q1)
+  {
+    const long at = c.Base + (q1 ? sz : 0);
+    const __m128 hi = _mm_unpacklo_ps(pair(at + sy), pair(at + 2 * sy)); // d1 d2 at x, then x+1
+    const __m128 lo = _mm_unpacklo_ps(pair(at - sy), pair(at));          // dm d0 at x, then x+1
+    _mm_storeu_ps(&out.Row[1][q1][0][0], _mm_mul_ps(_mm_sub_ps(hi, lo), half));
+  }
+  // Along z: Row[2][q1 (x)][q2 (y)], from the x-pairs at z-1 .. z+2 of rows y and y+1.
+  __m128 g[2];
+  for (int q2 = 0; q2 < 2; ++q2)
+  {
+    const long at = c.Base + (q2 ? sy : 0);
+    const __m128 hi = _mm_unpacklo_ps(pair(at + sz), pair(at + 2 * sz));
+    const __m128 lo = _mm_unpacklo_ps(pair(at - sz), pair(at));
+    g[q2] = _mm_mul_ps(_mm_sub_ps(hi, lo), half); // at x: k0 k1, at x+1: k0 k1
+  }
+  _mm_storeu_ps(&out.Row[2][0][0][0], _mm_movelh_ps(g[0], g[1]));
+  _mm_storeu_ps(&out.Row[2][1][0][0], _mm_movehl_ps(g[1], g[0]));
+}
+
 inline void
 ComputeCellGradients(const VolumeView & v, const Cell & c, CellGradients & out)
 {
@@ -274,6 +316,12 @@ ComputeCellGradients(const VolumeView & v, const Cell & c, CellGradients & out)
     {
       out.M[i][j] = static_cast<float>(v.M[i][j]);
     }
+  }
+  if (c.I[0] >= 1 && c.I[0] + 3 <= v.Size[0] && c.I[1] >= 1 && c.I[1] + 3 <= v.Size[1] && c.I[2] >= 1 &&
+      c.I[2] + 3 <= v.Size[2] && v.Stride[0] == 1)
+  {
+    ComputeInteriorCellGradients(d, c, out);
+    return;
   }
   for (int a = 0; a < 3; ++a)
   {

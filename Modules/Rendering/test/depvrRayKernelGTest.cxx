@@ -1,0 +1,94 @@
+#include "depvrRayKernel.h"
+#include "gtest/gtest.h"
+#include <random>
+#include <vector>
+
+using namespace depvr::detail;
+
+namespace
+{
+/** The derivative along axis a at voxel (x, y, z), written out independently of the kernel:
+ * central inside, one-sided on the faces, 0 along an axis of one voxel. */
+float
+Difference(const std::vector<float> & d, const long n[3], int a, long p[3])
+{
+  if (n[a] < 2)
+  {
+    return 0.0f;
+  }
+  auto at = [&](long q) {
+    long r[3] = { p[0], p[1], p[2] };
+    r[a] = q;
+    return d[static_cast<std::size_t>(r[0] + n[0] * (r[1] + n[1] * r[2]))];
+  };
+  const long i = p[a];
+  if (i == 0)
+  {
+    return (at(1) - at(0)) * 1.0f;
+  }
+  if (i == n[a] - 1)
+  {
+    return (at(i) - at(i - 1)) * 1.0f;
+  }
+  return (at(i + 1) - at(i - 1)) * 0.5f;
+}
+} // namespace
+
+// Every cell's differences (the vector path inside, the scalar one on the faces) equal, bit for
+// bit, the central differences at its eight corners; on volumes with faces everywhere, thin
+// axes and an axis of one voxel.
+TEST(RayKernel, CellDifferencesAreTheCentralDifferencesAtTheCellsCorners)
+{
+  const long sizes[4][3] = { { 9, 8, 7 }, { 4, 5, 6 }, { 2, 7, 5 }, { 6, 1, 5 } };
+  for (const auto & n : sizes)
+  {
+    std::vector<float> d(static_cast<std::size_t>(n[0] * n[1] * n[2]));
+    std::mt19937 rng(static_cast<unsigned>(n[0] + 10 * n[1] + 100 * n[2]));
+    std::uniform_real_distribution<float> u(-3.0f, 5.0f);
+    for (float & v : d)
+    {
+      v = u(rng);
+    }
+    VolumeView view;
+    view.Data = d.data();
+    for (int a = 0; a < 3; ++a)
+    {
+      view.Size[a] = n[a];
+    }
+    view.Stride[0] = 1;
+    view.Stride[1] = n[0];
+    view.Stride[2] = n[0] * n[1];
+    view.Finish();
+    long interior = 0;
+    for (long z = 0; z <= view.Hi[2]; ++z)
+      for (long y = 0; y <= view.Hi[1]; ++y)
+        for (long x = 0; x <= view.Hi[0]; ++x)
+        {
+          const double idx[3] = { x + 0.25, y + 0.5, z + 0.75 };
+          Cell c;
+          LocateCell(view, idx, c);
+          CellGradients g;
+          ComputeCellGradients(view, c, g);
+          interior += (x >= 1 && y >= 1 && z >= 1 && x + 3 <= n[0] && y + 3 <= n[1] && z + 3 <= n[2]) ? 1 : 0;
+          for (int a = 0; a < 3; ++a)
+          {
+            const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
+            for (int q1 = 0; q1 < 2; ++q1)
+              for (int q2 = 0; q2 < 2; ++q2)
+                for (int k = 0; k < 2; ++k)
+                {
+                  long p[3];
+                  p[a] = c.I[a] + (n[a] > 1 ? k : 0);
+                  p[b1] = c.I[b1] + (n[b1] > 1 ? q1 : 0);
+                  p[b2] = c.I[b2] + (n[b2] > 1 ? q2 : 0);
+                  ASSERT_EQ(g.Row[a][q1][q2][k], Difference(d, n, a, p))
+                    << n[0] << "x" << n[1] << "x" << n[2] << " cell " << x << "," << y << "," << z << " axis " << a;
+                }
+          }
+        }
+    if (n[0] == 9)
+    {
+      EXPECT_GT(interior, 10); // the vector path ran
+    }
+  }
+}
