@@ -486,6 +486,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   const auto startFirst = Clock::now();
   renderer->Update();
   const double firstMs = Since(startFirst);
+  const double firstPrecomputeMs = renderer->GetPrecomputeMilliseconds(); // with the grids' build
 
   std::vector<double> frameMs, refMs, depMs, cpuMs, preMs;
   uint64_t refSamples = 0, depSamples = 0;
@@ -534,6 +535,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   j["dependent_pass_median_ms"] = Median(depMs);
   j["precompute_median_ms"] = Median(preMs); // tables, block flags, footprints: before the rays
   j["first_frame_ms"] = firstMs;
+  j["first_frame_precompute_ms"] = firstPrecomputeMs; // block grids built and classified, cell flags
   j["read_ms"] = c.ReadMilliseconds;
   j["samples"] = samplesPerFrame;
   j["reference_samples"] = static_cast<double>(refSamples) / options.Frames;
@@ -549,7 +551,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
             << "\n  frame ms: median " << std::fixed << std::setprecision(2) << Median(frameMs) << "  min "
             << j["min_ms"].get<double>() << "  max " << j["max_ms"].get<double>() << "  (reference pass "
             << Median(refMs) << ", dependent pass " << Median(depMs) << ", set-up " << Median(preMs) << ")\n  first frame " << firstMs
-            << " ms; CPU per frame (all threads) " << Median(cpuMs) << " ms; samples/frame " << std::setprecision(0) << samplesPerFrame << " (" << std::setprecision(1)
+            << " ms (set-up " << firstPrecomputeMs << "); CPU per frame (all threads) " << Median(cpuMs) << " ms; samples/frame " << std::setprecision(0) << samplesPerFrame << " (" << std::setprecision(1)
             << j["samples_per_second"].get<double>() / 1e6 << " M/s)" << std::endl;
 #ifdef DEPVR_WITH_VTK
   if (options.Vtk)
