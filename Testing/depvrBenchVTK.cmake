@@ -7,8 +7,8 @@ execute_process(COMMAND ${DEPVR} phantom pots --output-dir ${dir} --size 16 --to
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "phantom failed: ${status}")
 endif()
-# Xvfb under heavy load sometimes refuses the first connection ("bad X server connection"): up
-# to three attempts, each from a random first display number (concurrent xvfb-run -a calls all
+# Xvfb under heavy load sometimes refuses the first connection ("bad X server connection") or
+# fails to start: up to three attempts, each from a random first display number (concurrent xvfb-run -a calls all
 # start probing at :99).
 foreach(attempt 1 2 3)
   string(RANDOM LENGTH 3 ALPHABET 0123456789 display)
@@ -19,7 +19,7 @@ foreach(attempt 1 2 3)
     --accuracy-plot ${dir}/plot.png --vtk-picture ${dir}/vtk.png
     RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
 
-  if(status EQUAL 0 OR NOT err MATCHES "bad X server connection")
+  if(status EQUAL 0 OR NOT err MATCHES "X server|Xvfb|xvfb-run|display")
     break()
   endif()
 endforeach()

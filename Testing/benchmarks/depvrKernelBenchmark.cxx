@@ -40,7 +40,7 @@ struct Scene
     f->SetColorPoints({ { 0.0, { { 0, 0, 0 } } }, { 1.0, { { 1, 1, 1 } } } });
     Table.Build(*f, PhongParameters(), 0.5);
     Grid.Build(View);
-    Grid.Classify(Table);
+    Grid.Classify(Table, View);
   }
 };
 
@@ -153,7 +153,7 @@ ClassifyAfterTransferFunctionChange(benchmark::State & state)
   for (auto _ : state)
   {
     which = 1 - which;
-    scene.Grid.Classify(tables[which]);
+    scene.Grid.Classify(tables[which], scene.View);
     benchmark::DoNotOptimize(scene.Grid.EmptyFraction());
   }
 }

@@ -24,7 +24,8 @@ namespace detail
  * cube at once ("proximity clouds", Cohen and Sheffer 1994) instead of block by block; across the
  * empty space around a head that is a few leaps per ray instead of twenty or thirty.
  *
- * Inside visible blocks, Classify also keeps one bit per cell (a few MB for a 512^3 volume): clear
+ * Inside visible blocks, Classify also keeps one bit per cell (0.9 MB for 181 x 217 x 181 voxels,
+ * 16 MB for 512^3): clear
  * where the cell's eight corners lie in one run of zero-opacity table entries. Near a brain's
  * surface two thirds of the samples in visible blocks are transparent (sulci, the CSF band); the
  * renderer skips each of them with one bit test instead of interpolating and classifying it.
@@ -34,13 +35,15 @@ class EmptySpaceGrid
 public:
   static constexpr long kBlock = 4; // cells per block and axis
 
+  /** The min/max of each block of `volume`, whose voxels run x fastest (Stride[0] == 1). */
   void
   Build(const VolumeView & volume);
 
-  /** Marks the blocks whose value range the table maps to opacity 0 everywhere; returns at once
-   * when the table's zero-opacity entries are those of the previous call. */
+  /** Marks the blocks whose value range the table maps to opacity 0 everywhere, and the cells
+   * of the other blocks whose corners it does (read from `volume`, the volume given to Build);
+   * returns at once when the table's zero-opacity entries are those of the previous call. */
   void
-  Classify(const ClassificationTable & table);
+  Classify(const ClassificationTable & table, const VolumeView & volume);
 
   /** The grid of a pair of volumes on one voxel grid: a block is empty where it is empty in both
    * classified grids a and b (which must have the same size). Recomputed only when either of
@@ -141,6 +144,13 @@ public:
 
   static constexpr unsigned int kMaxDistance = 255;
 
+  /** Whether the last Classify cleared any cell of a visible block. */
+  bool
+  HasTransparentCells() const
+  {
+    return m_AnyTransparentCell;
+  }
+
   /** Fraction of blocks marked empty by the last Classify or Combine. */
   double
   EmptyFraction() const
@@ -155,8 +165,8 @@ private:
   std::vector<float> m_Max;
   std::vector<uint8_t> m_HasNaN;
   std::vector<uint8_t> m_Empty; // 0: visible; else the chessboard distance to a visible block
-  VolumeView m_View;             // the volume of the last Build, for the cell flags
   std::vector<uint64_t> m_CellVisible; // one bit per cell, at the index of its first voxel
+  bool m_AnyTransparentCell{ false };
 
   // What the last Classify saw: the same table again changes nothing.
   bool m_Classified{ false };
@@ -171,7 +181,7 @@ private:
 
   /** The cell flags of the visible blocks; opaque[i] says whether table entry i is. */
   void
-  ClassifyCells(const ClassificationTable & table, const std::vector<uint8_t> & opaque);
+  ClassifyCells(const ClassificationTable & table, const VolumeView & volume, const std::vector<uint8_t> & opaque);
 
   /** The distances, and the empty fraction, from the empty flags. */
   void

@@ -1215,19 +1215,19 @@ DependentRenderingImageFilter::GenerateData()
   if (m_EmptySpaceSkipping)
   {
     detail::EmptySpaceGrid & grid = UpdateGrid(m_ReferenceGrid, reference);
-    grid.Classify(referenceTable);
+    grid.Classify(referenceTable, c.Reference);
     m_ReferenceEmptyFraction = grid.EmptyFraction();
-    // A grid without an empty block only costs lookups.
-    c.ReferenceGrid = m_ReferenceEmptyFraction > 0.0 ? &grid : nullptr;
+    // A grid without an empty block or a transparent cell only costs lookups.
+    c.ReferenceGrid = m_ReferenceEmptyFraction > 0.0 || grid.HasTransparentCells() ? &grid : nullptr;
   }
   if (dependent)
   {
     if (m_EmptySpaceSkipping && c.HasDependent && over)
     {
       detail::EmptySpaceGrid & grid = UpdateGrid(m_DependentGrid, dependent);
-      grid.Classify(dependentTable);
+      grid.Classify(dependentTable, c.Dependent);
       m_DependentEmptyFraction = grid.EmptyFraction();
-      c.DependentGrid = m_DependentEmptyFraction > 0.0 ? &grid : nullptr;
+      c.DependentGrid = m_DependentEmptyFraction > 0.0 || grid.HasTransparentCells() ? &grid : nullptr;
     }
     if (c.SameGrid && c.ReferenceGrid && c.DependentGrid)
     {

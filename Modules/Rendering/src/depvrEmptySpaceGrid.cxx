@@ -11,22 +11,29 @@ namespace detail
 {
 namespace
 {
-// The table entries a sample can read when it is interpolated from voxels in [low, high]: from
-// floor(position(low)) to ceil(position(high)), the values widened by a relative margin far
-// above float rounding (a trilinear sample may leave its corners' range by an ulp). Both keys
+// A sample interpolated from voxels in [low, high] lies in [low - m, high + m]: m covers float
+// rounding and the extrapolation by up to kFaceTolerance on the domain's faces, both far below
+// 1e-5 of the largest magnitude among the voxels (not of each end: near 0 the spread counts).
+void
+Widen(float low, float high, float & wideLow, float & wideHigh)
+{
+  const float m = 1e-5f * std::max({ std::abs(low), std::abs(high), 1e-30f });
+  wideLow = low - m;
+  wideHigh = high + m;
+}
+
+// The table entries such a sample reads run from LowKey(wideLow) to HighKey(wideHigh); both keys
 // are non-decreasing in the value.
 long
-LowKey(const ClassificationTable & table, float low)
+LowKey(const ClassificationTable & table, float value)
 {
-  const float lowValue = low - 1e-5f * std::max(std::abs(low), 1e-30f);
-  return static_cast<long>(std::floor(table.Position(lowValue)));
+  return static_cast<long>(std::floor(table.Position(value)));
 }
 
 long
-HighKey(const ClassificationTable & table, float high)
+HighKey(const ClassificationTable & table, float value)
 {
-  const float highValue = high + 1e-5f * std::max(std::abs(high), 1e-30f);
-  return static_cast<long>(std::ceil(table.Position(highValue)));
+  return static_cast<long>(std::ceil(table.Position(value)));
 }
 
 // Floats in the order of their values as unsigned integers (for bisection over floats).
@@ -48,9 +55,9 @@ FromOrderedKey(uint32_t k)
 }
 
 /** The value interval [Low, High] of one run of zero-opacity entries [r0, r1]: a sample
- * interpolated from finite voxels in [lo, hi] reads entries of that run alone exactly when
- * lo >= Low and hi <= High. Found by bisection on the very keys the block test uses, so cells
- * and blocks agree. */
+ * interpolated from finite voxels in [lo, hi], widened to [wlo, whi], reads entries of that run
+ * alone exactly when wlo >= Low and whi <= High. Found by bisection on the very keys the block
+ * test uses, so cells and blocks agree. */
 struct ZeroRun
 {
   float Low;
@@ -122,7 +129,6 @@ EmptySpaceGrid::Build(const VolumeView & v)
   m_EmptyFraction = 0.0;
   m_Classified = false;
   ++m_Version;
-  m_View = v;
   // A block of cells [b * kBlock, (b + 1) * kBlock) reads voxels b * kBlock .. (b + 1) * kBlock
   // (the far corners of its last cells), clamped to the volume: blocks share their faces.
   auto range = [&](int a, long b, long & lo, long & hi) {
@@ -160,7 +166,7 @@ EmptySpaceGrid::Build(const VolumeView & v)
 }
 
 void
-EmptySpaceGrid::Classify(const ClassificationTable & table)
+EmptySpaceGrid::Classify(const ClassificationTable & table, const VolumeView & volume)
 {
   // Emptiness depends on where the table's step opacity is zero, nothing else: a turntable
   // with one transfer function classifies (and computes distances) once.
@@ -203,11 +209,13 @@ EmptySpaceGrid::Classify(const ClassificationTable & table)
     }
     if (!opaque && m_Min[b] <= m_Max[b])
     {
-      opaque = anyOpaque(LowKey(table, m_Min[b]), HighKey(table, m_Max[b]));
+      float low, high;
+      Widen(m_Min[b], m_Max[b], low, high);
+      opaque = anyOpaque(LowKey(table, low), HighKey(table, high));
     }
     m_Empty[b] = opaque ? 0 : 1;
   }
-  ClassifyCells(table, opaque);
+  ClassifyCells(table, volume, opaque);
   ComputeDistances();
 }
 
@@ -227,6 +235,8 @@ EmptySpaceGrid::Combine(const EmptySpaceGrid & a, const EmptySpaceGrid & b)
   m_Min.clear();
   m_Max.clear();
   m_HasNaN.clear();
+  m_CellVisible.clear(); // only the leaps use a pair grid
+  m_AnyTransparentCell = false;
   m_Empty.resize(a.m_Empty.size());
   for (std::size_t i = 0; i < m_Empty.size(); ++i)
   {
@@ -242,7 +252,8 @@ EmptySpaceGrid::Combine(const EmptySpaceGrid & a, const EmptySpaceGrid & b)
 }
 
 void
-EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const std::vector<uint8_t> & opaque)
+EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const VolumeView & volume,
+                              const std::vector<uint8_t> & opaque)
 {
   // The runs of zero-opacity entries, as value intervals; beyond kMaxRuns of them the cells of
   // the others stay visible (only a cost, never a changed picture).
@@ -269,9 +280,11 @@ EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const std::vect
     i = j + 1;
   }
   auto transparent = [&](float lo, float hi) {
+    float low, high;
+    Widen(lo, hi, low, high);
     for (std::size_t r = 0; r < count; ++r)
     {
-      if (lo >= runs[r].Low && hi <= runs[r].High)
+      if (low >= runs[r].Low && high <= runs[r].High)
       {
         return true;
       }
@@ -279,9 +292,10 @@ EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const std::vect
     return false;
   };
 
-  const VolumeView & v = m_View;
+  const VolumeView & v = volume;
   const std::size_t voxels = static_cast<std::size_t>(v.Size[0] * v.Size[1] * v.Size[2]);
   m_CellVisible.assign((voxels + 63) / 64, 0);
+  m_AnyTransparentCell = false;
   auto mark = [&](long base) {
     const std::size_t at = static_cast<std::size_t>(base);
     m_CellVisible[at >> 6] |= uint64_t{ 1 } << (at & 63);
@@ -325,6 +339,10 @@ EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const std::vect
                 {
                   mark(base);
                 }
+                else
+                {
+                  m_AnyTransparentCell = true;
+                }
               }
           continue;
         }
@@ -361,17 +379,8 @@ EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const std::vect
               const float hi = std::max(mx[z][y][x], mx[z + 1][y][x]);
               row |= transparent(lo, hi) ? 0u : uint64_t{ 1 } << x;
             }
-            if (row && v.Stride[0] != 1)
-            {
-              for (long x = 0; x < cells[0]; ++x)
-              {
-                if ((row >> x) & 1u)
-                {
-                  mark((c0[0] + x) * v.Stride[0] + (c0[1] + y) * v.Stride[1] + (c0[2] + z) * v.Stride[2]);
-                }
-              }
-            }
-            else if (row)
+            m_AnyTransparentCell = m_AnyTransparentCell || row != (uint64_t{ 1 } << cells[0]) - 1;
+            if (row)
             {
               const std::size_t at = static_cast<std::size_t>(c0[0] + (c0[1] + y) * v.Stride[1] + (c0[2] + z) * v.Stride[2]);
               const unsigned int shift = static_cast<unsigned int>(at & 63);

@@ -13,6 +13,22 @@ using namespace depvr::detail;
 
 namespace
 {
+/** The view of nx x ny x nz voxels stored x fastest, identity index map. */
+VolumeView
+ContiguousView(const std::vector<float> & voxels, long nx, long ny, long nz)
+{
+  VolumeView view;
+  view.Data = voxels.data();
+  view.Size[0] = nx;
+  view.Size[1] = ny;
+  view.Size[2] = nz;
+  view.Stride[0] = 1;
+  view.Stride[1] = nx;
+  view.Stride[2] = nx * ny;
+  view.Finish();
+  return view;
+}
+
 /** A volume of zeros with a few random voxels set to 1. */
 struct SparseVolume
 {
@@ -30,14 +46,7 @@ struct SparseVolume
       const long z = std::uniform_int_distribution<long>(0, nz - 1)(rng);
       Voxels[static_cast<std::size_t>(x + nx * (y + ny * z))] = 1.0f;
     }
-    View.Data = Voxels.data();
-    View.Size[0] = nx;
-    View.Size[1] = ny;
-    View.Size[2] = nz;
-    View.Stride[0] = 1;
-    View.Stride[1] = nx;
-    View.Stride[2] = nx * ny;
-    View.Finish();
+    View = ContiguousView(Voxels, nx, ny, nz);
   }
 };
 
@@ -68,7 +77,7 @@ TEST(EmptySpaceGrid, DistanceIsTheChessboardDistanceToTheNearestVisibleBlock)
   SparseVolume volume(61, 47, 53, 7, 3);
   EmptySpaceGrid grid;
   grid.Build(volume.View);
-  grid.Classify(OpaqueAboveHalf());
+  grid.Classify(OpaqueAboveHalf(), volume.View);
   const long k = EmptySpaceGrid::kBlock;
   long blocks[3];
   for (int a = 0; a < 3; ++a)
@@ -123,7 +132,7 @@ TEST(EmptySpaceGrid, LeapsSkipOnlySamplesInEmptyBlocks)
   SparseVolume volume(70, 66, 58, 5, 8);
   EmptySpaceGrid grid;
   grid.Build(volume.View);
-  grid.Classify(OpaqueAboveHalf());
+  grid.Classify(OpaqueAboveHalf(), volume.View);
   std::mt19937 rng(5);
   std::normal_distribution<double> n(0.0, 1.0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -222,18 +231,10 @@ TEST(EmptySpaceGrid, CellsFlaggedTransparentHaveOnlyTransparentSamples)
     voxels[5] = std::numeric_limits<float>::quiet_NaN();
     voxels[voxels.size() / 2] = std::numeric_limits<float>::infinity();
     voxels[voxels.size() - 3] = -std::numeric_limits<float>::infinity();
-    VolumeView view;
-    view.Data = voxels.data();
-    view.Size[0] = nx;
-    view.Size[1] = ny;
-    view.Size[2] = nz;
-    view.Stride[0] = 1;
-    view.Stride[1] = nx;
-    view.Stride[2] = nx * ny;
-    view.Finish();
+    const VolumeView view = ContiguousView(voxels, nx, ny, nz);
     EmptySpaceGrid grid;
     grid.Build(view);
-    grid.Classify(table);
+    grid.Classify(table, view);
 
     std::uniform_real_distribution<double> u(0.0, 1.0);
     long caught[3] = { 0, 0, 0 };
@@ -297,6 +298,38 @@ TEST(EmptySpaceGrid, CellsFlaggedTransparentHaveOnlyTransparentSamples)
   }
 }
 
+// On a face of the domain a sample may lie up to kFaceTolerance outside it, so trilinear
+// interpolation extrapolates by up to 1e-9 of the cell's spread. Here the spread is 1000 and the
+// cell's largest value sits 1e-30 below the end of the zero run: the face sample reads the first
+// opaque entry, so neither the cell nor its block may be marked transparent (margins relative to
+// each end alone, 1e-35 here, missed it).
+TEST(EmptySpaceGrid, CellsWhoseFaceSamplesReachPastAZeroRunStayVisible)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { 0.0, 0.0 }, { 1.0, 1.0 } }); // a zero run of one entry, at value 0
+  f->SetColorPoints({ { 0.0, { { 1, 1, 1 } } }, { 1.0, { { 1, 1, 1 } } } });
+  ClassificationTable table;
+  table.Build(*f, PhongParameters(), 0.5);
+  std::vector<float> voxels(2 * 2 * 2);
+  for (std::size_t i = 0; i < voxels.size(); ++i)
+  {
+    voxels[i] = (i % 2 == 0) ? -1e-30f : -1000.0f; // x = 0: just below 0; x = 1: far below
+  }
+  const VolumeView view = ContiguousView(voxels, 2, 2, 2);
+  const double face[3] = { -kFaceTolerance, 0.5, 0.5 };
+  Cell c;
+  LocateCell(view, face, c);
+  unsigned int index;
+  float fraction;
+  ASSERT_GT(SampleAlpha(table, Trilinear(view.Data, c), true, 0.5, index, fraction), 0.0f)
+    << "the construction no longer reaches the opaque entry";
+  EmptySpaceGrid grid;
+  grid.Build(view);
+  grid.Classify(table, view);
+  EXPECT_FALSE(grid.IsEmpty(c));
+  EXPECT_TRUE(grid.IsCellVisible(c));
+}
+
 // The footprint must never be later than the first sample, along any pixel's ray, whose cell is
 // in a visible block; here with an oblique, anisotropic index map and an oblique camera.
 TEST(EmptySpaceFootprint, NoPixelsRayMeetsAVisibleBlockBeforeItsDepth)
@@ -316,7 +349,7 @@ TEST(EmptySpaceFootprint, NoPixelsRayMeetsAVisibleBlockBeforeItsDepth)
   }
   EmptySpaceGrid grid;
   grid.Build(volume.View);
-  grid.Classify(OpaqueAboveHalf());
+  grid.Classify(OpaqueAboveHalf(), volume.View);
   // An orthonormal frame looking along (1, 2, -1) / |.|.
   CameraFrame frame;
   const double n = std::sqrt(6.0);
