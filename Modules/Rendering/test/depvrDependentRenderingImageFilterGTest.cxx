@@ -636,6 +636,54 @@ TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFe
     }
 }
 
+// A lattice of bright voxels, one in every block: no block is empty, but most cells are, so the
+// cell flags alone skip; the same bits as without skipping, single- and two-pass, for a dependent
+// on the reference's grid and on its own.
+TEST(DependentRenderingImageFilter, TransparentCellsInBlocksWithoutEmptyOnesAreSkippedWithTheSameBits)
+{
+  const std::array<unsigned, 3> n{ { 30, 27, 25 } };
+  // Voxels whose indices are all multiples of 4 (every block of 4^3 cells has one), at value v.
+  auto lattice = [](const std::array<unsigned, 3> & size, const std::array<double, 3> & spacing, float v) {
+    return MakeVolume(size, spacing, [size, spacing, v](const VolumeType::PointType & p) {
+      bool on = true;
+      for (int a = 0; a < 3; ++a)
+      {
+        const long i = std::lround(p[a] / spacing[a] + 0.5 * (size[a] - 1)); // centred grid
+        on = on && i % 4 == 0;
+      }
+      return on ? v : 0.0f;
+    });
+  };
+  auto ref = lattice(n, { 1, 1, 1 }, 1.0f);
+  auto depSame = lattice(n, { 1, 1, 1 }, 0.8f);
+  auto depOwn = lattice({ 26, 29, 23 }, { 1.1, 0.9, 1.05 }, 0.9f);
+  auto rtf = Ramp(0.3, 0.0, 1.0, 0.9);
+  auto dtf = Ramp(0.2, 0.0, 1.0, 0.7);
+  for (const auto & dep : { depSame, depOwn })
+    for (DepthLimit limit : { DepthLimit::SinglePass, DepthLimit::TwoPass })
+    {
+      Filter::Pointer out[2];
+      for (int i = 0; i < 2; ++i)
+      {
+        out[i] = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 41, 39, 0.29);
+        out[i]->GetCamera()->SetAzimuth(23);
+        out[i]->GetCamera()->SetElevation(-9);
+        out[i]->SetShading(true);
+        out[i]->SetMode(Mode::Fused);
+        out[i]->SetDepthLimit(limit);
+        out[i]->SetEmptySpaceSkipping(i == 1);
+        out[i]->Update();
+      }
+      EXPECT_EQ(out[1]->GetReferenceEmptyFraction(), 0.0); // no block to leap over
+      EXPECT_EQ(out[1]->GetDependentEmptyFraction(), 0.0);
+      EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << limit;
+      EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << limit;
+      EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+      EXPECT_LT(out[1]->GetReferenceSampleCount(), out[0]->GetReferenceSampleCount() / 2);
+      EXPECT_LT(out[1]->GetDependentSampleCount(), out[0]->GetDependentSampleCount() / 2);
+    }
+}
+
 // The filter keeps its tables and block flags across updates: a changed transfer function, step
 // or Phong setting must still give what a fresh filter gives.
 TEST(DependentRenderingImageFilter, ChangedTransferFunctionStepOrPhongRenderLikeAFreshFilter)
