@@ -8,6 +8,7 @@
 #include "depvrDependentRenderingImageFilter.h"
 #include "depvrPiecewiseLinearTransferFunction.h"
 #include "depvrReferenceRenderer.h"
+#include "depvrTestVolumes.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "gtest/gtest.h"
 #include <cmath>
@@ -26,27 +27,7 @@ inline VolumeType::Pointer
 MakeVolume(const std::array<unsigned, 3> & n, const std::array<double, 3> & spacing,
            const std::function<float(const VolumeType::IndexType &, const VolumeType::PointType &)> & f)
 {
-  auto v = VolumeType::New();
-  VolumeType::RegionType region;
-  VolumeType::SizeType size{ { n[0], n[1], n[2] } };
-  region.SetSize(size);
-  v->SetRegions(region);
-  v->SetSpacing(spacing.data());
-  VolumeType::PointType o;
-  for (int a = 0; a < 3; ++a)
-  {
-    o[a] = -0.5 * (n[a] - 1.0) * spacing[a];
-  }
-  v->SetOrigin(o);
-  v->Allocate();
-  itk::ImageRegionIteratorWithIndex<VolumeType> it(v, region);
-  for (; !it.IsAtEnd(); ++it)
-  {
-    VolumeType::PointType p;
-    v->TransformIndexToPhysicalPoint(it.GetIndex(), p);
-    it.Set(f(it.GetIndex(), p));
-  }
-  return v;
+  return testing::MakeVolumeAt(n, spacing, f);
 }
 
 inline VolumeType::Pointer

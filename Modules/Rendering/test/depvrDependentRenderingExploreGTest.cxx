@@ -3,6 +3,7 @@
 #include "depvrCursorOverlay.h"
 #include "depvrDependentRenderingImageFilter.h"
 #include "depvrPiecewiseLinearTransferFunction.h"
+#include "depvrTestVolumes.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "gtest/gtest.h"
 #include <cmath>
@@ -14,82 +15,11 @@ using Filter = DependentRenderingImageFilter;
 using Mode = DependentRenderingEnums::Mode;
 using DepthLimit = DependentRenderingEnums::DepthLimit;
 using Compositing = DependentRenderingEnums::DependentCompositing;
+using namespace depvr::testing;
 
 namespace
 {
 constexpr double kInf = HUGE_VAL;
-
-/** A volume centred on the world origin, voxel values f(world point). */
-VolumeType::Pointer
-MakeVolume(const std::array<unsigned, 3> & n, const std::array<double, 3> & spacing,
-           const std::function<float(const VolumeType::PointType &)> & f)
-{
-  auto v = VolumeType::New();
-  VolumeType::RegionType region;
-  VolumeType::SizeType size{ { n[0], n[1], n[2] } };
-  region.SetSize(size);
-  v->SetRegions(region);
-  v->SetSpacing(spacing.data());
-  VolumeType::PointType o;
-  for (int a = 0; a < 3; ++a)
-    o[a] = -0.5 * (n[a] - 1) * spacing[a];
-  v->SetOrigin(o);
-  v->Allocate();
-  itk::ImageRegionIteratorWithIndex<VolumeType> it(v, region);
-  for (; !it.IsAtEnd(); ++it)
-  {
-    VolumeType::PointType p;
-    v->TransformIndexToPhysicalPoint(it.GetIndex(), p);
-    it.Set(f(p));
-  }
-  return v;
-}
-
-/** Opacity a0 -> a1 per mm and grey g0 -> g1 over values v0 -> v1. */
-PiecewiseLinearTransferFunction::Pointer
-Ramp(double v0, double a0, double v1, double a1, double g0 = 1.0, double g1 = 1.0)
-{
-  auto f = PiecewiseLinearTransferFunction::New();
-  f->SetOpacityPoints({ { v0, a0 }, { v1, a1 } });
-  f->SetColorPoints({ { v0, { { g0, g0, g0 } } }, { v1, { { g1, g1, g1 } } } });
-  return f;
-}
-
-Filter::Pointer
-MakeFilter(const VolumeType * ref, const VolumeType * dep, TransferFunction * rtf, TransferFunction * dtf,
-           unsigned width, unsigned height, double step)
-{
-  auto camera = Camera::New();
-  camera->SetView(CameraEnums::View::Anterior); // rays along +y, screen right +x, up +z
-  auto f = Filter::New();
-  f->SetReferenceImage(ref);
-  if (dep)
-    f->SetDependentImage(dep);
-  else
-    f->SetMode(Mode::Reference);
-  f->SetCamera(camera);
-  f->SetReferenceTransferFunction(rtf);
-  f->SetDependentTransferFunction(dtf);
-  Filter::SizeType size{ { width, height } };
-  f->SetSize(size);
-  f->SetStep(step);
-  f->SetShading(false);
-  return f;
-}
-
-itk::RGBAPixel<float>
-Pixel(RGBAImageType * image, unsigned i, unsigned j)
-{
-  RGBAImageType::IndexType idx{ { i, j } };
-  return image->GetPixel(idx);
-}
-
-bool
-SameBits(const RGBAImageType * a, const RGBAImageType * b)
-{
-  const std::size_t n = a->GetBufferedRegion().GetNumberOfPixels();
-  return std::memcmp(a->GetBufferPointer(), b->GetBufferPointer(), n * sizeof(itk::RGBAPixel<float>)) == 0;
-}
 
 /** Uniform slab filling a 4 x 20 x 4 mm domain, y from -10 to 10 mm. */
 VolumeType::Pointer

@@ -2,6 +2,7 @@
 #include "depvrPiecewiseLinearTransferFunction.h"
 #include "depvrPotsPhantom.h"
 #include "depvrReferenceRenderer.h"
+#include "depvrTestVolumes.h"
 #include "itkEuler3DTransform.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkMultiThreaderBase.h"
@@ -15,81 +16,10 @@ using namespace depvr;
 using Filter = DependentRenderingImageFilter;
 using Mode = DependentRenderingEnums::Mode;
 using DepthLimit = DependentRenderingEnums::DepthLimit;
+using namespace depvr::testing;
 
 namespace
 {
-VolumeType::Pointer
-MakeVolume(const std::array<unsigned, 3> & n, const std::array<double, 3> & spacing,
-           const std::function<float(const VolumeType::PointType &)> & f,
-           const VolumeType::DirectionType * direction = nullptr, const VolumeType::PointType * origin = nullptr)
-{
-  auto v = VolumeType::New();
-  VolumeType::RegionType region;
-  VolumeType::SizeType size{ { n[0], n[1], n[2] } };
-  region.SetSize(size);
-  v->SetRegions(region);
-  v->SetSpacing(spacing.data());
-  if (direction)
-    v->SetDirection(*direction);
-  if (origin)
-    v->SetOrigin(*origin);
-  else
-  {
-    // Centre the domain on the world origin.
-    VolumeType::PointType o;
-    for (int a = 0; a < 3; ++a)
-      o[a] = -0.5 * (n[a] - 1) * spacing[a];
-    v->SetOrigin(o);
-  }
-  v->Allocate();
-  itk::ImageRegionIteratorWithIndex<VolumeType> it(v, region);
-  for (; !it.IsAtEnd(); ++it)
-  {
-    VolumeType::PointType p;
-    v->TransformIndexToPhysicalPoint(it.GetIndex(), p);
-    it.Set(f(p));
-  }
-  return v;
-}
-
-PiecewiseLinearTransferFunction::Pointer
-Ramp(double v0, double a0, double v1, double a1)
-{
-  auto f = PiecewiseLinearTransferFunction::New();
-  f->SetOpacityPoints({ { v0, a0 }, { v1, a1 } });
-  f->SetColorPoints({ { v0, { { 1, 1, 1 } } }, { v1, { { 1, 1, 1 } } } });
-  return f;
-}
-
-Filter::Pointer
-MakeFilter(const VolumeType * ref, const VolumeType * dep, TransferFunction * rtf, TransferFunction * dtf,
-           CameraEnums::View view, unsigned width, unsigned height, double step)
-{
-  auto camera = Camera::New();
-  camera->SetView(view);
-  auto f = Filter::New();
-  f->SetReferenceImage(ref);
-  if (dep)
-    f->SetDependentImage(dep);
-  f->SetCamera(camera);
-  f->SetReferenceTransferFunction(rtf);
-  f->SetDependentTransferFunction(dtf);
-  Filter::SizeType size{ { width, height } };
-  f->SetSize(size);
-  f->SetStep(step);
-  f->SetShading(false);
-  if (!dep)
-    f->SetMode(Mode::Reference);
-  return f;
-}
-
-itk::RGBAPixel<float>
-Pixel(RGBAImageType * image, unsigned i, unsigned j)
-{
-  RGBAImageType::IndexType idx{ { i, j } };
-  return image->GetPixel(idx);
-}
-
 /** Optical depth of one ramp of width w mm rising from 0 to 1 with opacity a * v per mm,
  * integral of -ln(1 - a v(x)) dx, by composite Simpson with many panels (independent of the
  * renderer's quadrature). */
@@ -107,19 +37,6 @@ RampOpticalDepth(double a, double w)
   return s / (3.0 * n) * w;
 }
 
-bool
-SameBits(const itk::Image<itk::RGBAPixel<float>, 2> * a, const itk::Image<itk::RGBAPixel<float>, 2> * b)
-{
-  const std::size_t n = a->GetBufferedRegion().GetNumberOfPixels();
-  return std::memcmp(a->GetBufferPointer(), b->GetBufferPointer(), n * sizeof(itk::RGBAPixel<float>)) == 0;
-}
-
-bool
-SameBits(const FloatImageType * a, const FloatImageType * b)
-{
-  const std::size_t n = a->GetBufferedRegion().GetNumberOfPixels();
-  return std::memcmp(a->GetBufferPointer(), b->GetBufferPointer(), n * sizeof(float)) == 0;
-}
 } // namespace
 
 // A slab seen head-on: voxel values 1 on z-indices [4, 16] and 0 elsewhere, z spacing 2 mm, so
