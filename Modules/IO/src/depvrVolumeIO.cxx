@@ -20,7 +20,9 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <future>
 #include <sstream>
+#include <system_error>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -567,9 +569,10 @@ private:
 
 /** ITK's NIfTI reader repairs what it should refuse: zero or NaN pixdim become 1, and data
  * shorter than the header claims (a cut file, a truncated gzip stream) is read as zeros. The
- * raw header and the (decompressed) length are checked here. */
-void
-CheckNiftiFile(const std::string & path)
+ * raw header is checked here; returns the length in bytes the (decompressed) file must reach,
+ * for CheckNiftiLength, or -1 when ITK's own checks apply. */
+double
+CheckNiftiHeader(const std::string & path)
 {
   gzFile f = ::gzopen(path.c_str(), "rb"); // reads plain files as they are
   if (!f)
@@ -605,7 +608,7 @@ CheckNiftiFile(const std::string & path)
   if (swap && __builtin_bswap32(static_cast<uint32_t>(sizeofHdr)) != 348)
   {
     ::gzclose(f);
-    return; // not NIfTI-1 (e.g. NIfTI-2): ITK's own checks apply
+    return -1.0; // not NIfTI-1 (e.g. NIfTI-2): ITK's own checks apply
   }
   const int ndim = i16(40);
   const int bitpix = i16(72);
@@ -626,13 +629,24 @@ CheckNiftiFile(const std::string & path)
       throw UserError(path, msg.str());
     }
   }
+  ::gzclose(f);
   if (ndim < 1 || ndim > 7 || bitpix <= 0 || !(expected >= 0.0))
   {
-    ::gzclose(f);
-    return; // ITK refuses these with its own message
+    return -1.0; // ITK refuses these with its own message
   }
-  expected += voxels * bitpix / 8.0;
-  double length = static_cast<double>(sizeof h);
+  return expected + voxels * bitpix / 8.0;
+}
+
+/** The (decompressed) file reaches `expected` bytes: a .nii.gz decompressed in full. */
+void
+CheckNiftiLength(const std::string & path, double expected)
+{
+  gzFile f = ::gzopen(path.c_str(), "rb");
+  if (!f)
+  {
+    throw UserError(path, "cannot be opened");
+  }
+  double length = 0.0;
   std::vector<char> buffer(1 << 20);
   while (length < expected)
   {
@@ -860,29 +874,64 @@ ReadVolume(const std::string & path, const ReadOptions & options)
   // After the memory check: a header claiming too much is refused for that, not for its data.
   CheckDataLength(path);
   const std::string lower = Lower(path);
+  // Truncated .nii.gz streams, which ITK accepts: the check decompresses the whole file, as
+  // ITK's read does, so it runs beside the read (a float PET of ch2bet's size: 0.2 s each).
+  std::future<void> lengthCheck;
   if (EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz"))
   {
-    CheckNiftiFile(path); // pixdim 0 or NaN, and truncated .nii.gz streams, which ITK accepts
+    const double expected = CheckNiftiHeader(path); // pixdim 0 or NaN
+    if (expected >= 0.0)
+    {
+      try
+      {
+        lengthCheck = std::async(std::launch::async, [path, expected] { CheckNiftiLength(path, expected); });
+      }
+      catch (const std::system_error &) // no thread to spare: check first, as before
+      {
+        CheckNiftiLength(path, expected);
+      }
+    }
   }
+  // The check's verdict comes first, read or not: a short file is reported as short.
+  auto checked = [&lengthCheck] {
+    if (lengthCheck.valid())
+    {
+      lengthCheck.get();
+    }
+  };
+  VolumeType::Pointer image;
   try
   {
     if (h.Dimensions == 4)
     {
-      return ReadFrameOf4D(path, options.Frame);
+      image = ReadFrameOf4D(path, options.Frame);
     }
-    // ITK's readers apply the file's scaling (NIfTI scl_slope/scl_inter) when the output is float.
-    auto reader = itk::ImageFileReader<VolumeType>::New();
-    reader->SetFileName(path);
-    QuietStderr quiet;
-    reader->Update();
-    VolumeType::Pointer image = reader->GetOutput();
-    image->DisconnectPipeline();
-    return image;
+    else
+    {
+      // ITK's readers apply the file's scaling (NIfTI scl_slope/scl_inter) when the output is float.
+      auto reader = itk::ImageFileReader<VolumeType>::New();
+      reader->SetFileName(path);
+      QuietStderr quiet;
+      reader->Update();
+      image = reader->GetOutput();
+      image->DisconnectPipeline();
+    }
   }
   catch (const itk::ExceptionObject & e)
   {
+    checked();
     throw UserError(path, "voxel data cannot be read, the file may be truncated or corrupt (" + Describe(e) + ")");
   }
+  catch (...)
+  {
+    if (lengthCheck.valid())
+    {
+      lengthCheck.wait();
+    }
+    throw;
+  }
+  checked();
+  return image;
 }
 
 AffineTransformType::ConstPointer
