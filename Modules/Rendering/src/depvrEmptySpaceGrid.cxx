@@ -1,5 +1,6 @@
 #include "depvrEmptySpaceGrid.h"
 
+#include "itkMultiThreaderBase.h"
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -135,7 +136,9 @@ EmptySpaceGrid::Build(const VolumeView & v)
     lo = b * kBlock;
     hi = std::min((b + 1) * kBlock, v.Size[a] - 1);
   };
-  for (long bz = 0; bz < m_Blocks[2]; ++bz)
+  // Layers of blocks in parallel: each writes its own blocks.
+  auto layer = [&](itk::SizeValueType layerIndex) {
+    const long bz = static_cast<long>(layerIndex);
     for (long by = 0; by < m_Blocks[1]; ++by)
       for (long bx = 0; bx < m_Blocks[0]; ++bx)
       {
@@ -153,7 +156,7 @@ EmptySpaceGrid::Build(const VolumeView & v)
             for (long x = x0; x <= x1; ++x)
             {
               const float value = row[x];
-              nan = nan || value != value;
+              nan |= value != value;
               lo = value < lo ? value : lo;
               hi = value > hi ? value : hi;
             }
@@ -163,6 +166,8 @@ EmptySpaceGrid::Build(const VolumeView & v)
         m_Max[b] = hi;
         m_HasNaN[b] = nan ? 1 : 0;
       }
+  };
+  itk::MultiThreaderBase::New()->ParallelizeArray(0, static_cast<itk::SizeValueType>(m_Blocks[2]), layer, nullptr);
 }
 
 void
@@ -295,12 +300,14 @@ EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const VolumeVie
   const VolumeView & v = volume;
   const std::size_t voxels = static_cast<std::size_t>(v.Size[0] * v.Size[1] * v.Size[2]);
   m_CellVisible.assign((voxels + 63) / 64, 0);
-  m_AnyTransparentCell = false;
   auto mark = [&](long base) {
     const std::size_t at = static_cast<std::size_t>(base);
     m_CellVisible[at >> 6] |= uint64_t{ 1 } << (at & 63);
   };
   constexpr long K = kBlock;
+  // One thread: in parallel it gained 8% (the pass is bound by memory), not worth the care
+  // that blocks of neighbouring layers share 64-bit words.
+  bool anyTransparent = false;
   for (long bz = 0; bz < m_Blocks[2]; ++bz)
     for (long by = 0; by < m_Blocks[1]; ++by)
       for (long bx = 0; bx < m_Blocks[0]; ++bx)
@@ -341,7 +348,7 @@ EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const VolumeVie
                 }
                 else
                 {
-                  m_AnyTransparentCell = true;
+                  anyTransparent = true;
                 }
               }
           continue;
@@ -379,7 +386,7 @@ EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const VolumeVie
               const float hi = std::max(mx[z][y][x], mx[z + 1][y][x]);
               row |= transparent(lo, hi) ? 0u : uint64_t{ 1 } << x;
             }
-            m_AnyTransparentCell = m_AnyTransparentCell || row != (uint64_t{ 1 } << cells[0]) - 1;
+            anyTransparent = anyTransparent || row != (uint64_t{ 1 } << cells[0]) - 1;
             if (row)
             {
               const std::size_t at = static_cast<std::size_t>(c0[0] + (c0[1] + y) * v.Stride[1] + (c0[2] + z) * v.Stride[2]);
@@ -392,6 +399,7 @@ EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const VolumeVie
             }
           }
       }
+  m_AnyTransparentCell = anyTransparent;
 }
 
 void
