@@ -1,8 +1,8 @@
 // Issue 6 through the command line: pick, cutting and comparison options, the cursor, slices.
 #include "depvrCommands.h"
+#include "depvrTestVolumes.h"
 #include "depvrVolumeIO.h"
 #include "itkImageFileReader.h"
-#include "itkImageRegionIteratorWithIndex.h"
 #include "nlohmann/json.hpp"
 #include "gtest/gtest.h"
 #include <cmath>
@@ -56,23 +56,8 @@ PictureSize(const std::string & path)
 void
 WriteVolume(const std::string & path, const std::function<float(const VolumeType::PointType &)> & f)
 {
-  // 4 x 20 x 4 mm, y from -10 to 10 (spacing 1, 0.5, 1).
-  auto v = VolumeType::New();
-  VolumeType::RegionType region;
-  region.SetSize({ { 5, 41, 5 } });
-  v->SetRegions(region);
-  const double spacing[3] = { 1, 0.5, 1 };
-  v->SetSpacing(spacing);
-  const double origin[3] = { -2, -10, -2 };
-  v->SetOrigin(origin);
-  v->Allocate();
-  itk::ImageRegionIteratorWithIndex<VolumeType> it(v, region);
-  for (; !it.IsAtEnd(); ++it)
-  {
-    VolumeType::PointType p;
-    v->TransformIndexToPhysicalPoint(it.GetIndex(), p);
-    it.Set(f(p));
-  }
+  // 4 x 20 x 4 mm, y from -10 to 10 (spacing 1, 0.5, 1), centred on the origin.
+  auto v = depvr::testing::MakeVolume({ 5, 41, 5 }, { 1, 0.5, 1 }, f);
   AtomicOutputs files;
   files.Write(v.GetPointer(), path);
   files.Commit();
