@@ -468,6 +468,31 @@ TEST(DependentRenderingImageFilter, ModesNeedWhatTheyUse)
   EXPECT_THROW(f->Update(), itk::ExceptionObject);
 }
 
+namespace
+{
+/** One shaded scene, seen obliquely from the anterior side, rendered without (first) and with
+ * (second) empty-space skipping. */
+std::array<Filter::Pointer, 2>
+RenderWithoutAndWithSkipping(const VolumeType * ref, const VolumeType * dep, TransferFunction * rtf,
+                             TransferFunction * dtf, unsigned width, unsigned height, double step, double azimuth,
+                             double elevation, Mode mode, DepthLimit limit)
+{
+  std::array<Filter::Pointer, 2> out;
+  for (int i = 0; i < 2; ++i)
+  {
+    out[i] = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, width, height, step);
+    out[i]->GetCamera()->SetAzimuth(azimuth);
+    out[i]->GetCamera()->SetElevation(elevation);
+    out[i]->SetShading(true);
+    out[i]->SetMode(mode);
+    out[i]->SetDepthLimit(limit);
+    out[i]->SetEmptySpaceSkipping(i == 1);
+    out[i]->Update();
+  }
+  return out;
+}
+} // namespace
+
 // Empty-space skipping leaps only over samples of opacity exactly 0: same bits, fewer samples.
 TEST(DependentRenderingImageFilter, EmptySpaceSkippingChangesNoBitAndTakesFewerSamples)
 {
@@ -487,18 +512,7 @@ TEST(DependentRenderingImageFilter, EmptySpaceSkippingChangesNoBitAndTakesFewerS
   for (DepthLimit limit : { DepthLimit::SinglePass, DepthLimit::TwoPass })
     for (Mode mode : { Mode::Fused, Mode::Dependent, Mode::Independent })
     {
-      Filter::Pointer out[2];
-      for (int i = 0; i < 2; ++i)
-      {
-        out[i] = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 45, 41, 0.37);
-        out[i]->GetCamera()->SetAzimuth(31);
-        out[i]->GetCamera()->SetElevation(-12);
-        out[i]->SetShading(true);
-        out[i]->SetMode(mode);
-        out[i]->SetDepthLimit(limit);
-        out[i]->SetEmptySpaceSkipping(i == 1);
-        out[i]->Update();
-      }
+      const auto out = RenderWithoutAndWithSkipping(ref, dep, rtf, dtf, 45, 41, 0.37, 31, -12, mode, limit);
       EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << mode << limit;
       EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << mode << limit;
       EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
@@ -579,18 +593,7 @@ TEST(DependentRenderingImageFilter, TransparentCellsInBlocksWithoutEmptyOnesAreS
   for (const auto & dep : { depSame, depOwn })
     for (DepthLimit limit : { DepthLimit::SinglePass, DepthLimit::TwoPass })
     {
-      Filter::Pointer out[2];
-      for (int i = 0; i < 2; ++i)
-      {
-        out[i] = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 41, 39, 0.29);
-        out[i]->GetCamera()->SetAzimuth(23);
-        out[i]->GetCamera()->SetElevation(-9);
-        out[i]->SetShading(true);
-        out[i]->SetMode(Mode::Fused);
-        out[i]->SetDepthLimit(limit);
-        out[i]->SetEmptySpaceSkipping(i == 1);
-        out[i]->Update();
-      }
+      const auto out = RenderWithoutAndWithSkipping(ref, dep, rtf, dtf, 41, 39, 0.29, 23, -9, Mode::Fused, limit);
       EXPECT_EQ(out[1]->GetReferenceEmptyFraction(), 0.0); // no block to leap over
       EXPECT_EQ(out[1]->GetDependentEmptyFraction(), 0.0);
       EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << limit;
