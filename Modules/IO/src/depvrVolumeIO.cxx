@@ -676,7 +676,10 @@ OpenFile(const std::string & path, VolumeHeader & h)
   CheckReadableFile(path);
   itk::ImageIOBase::Pointer io =
     itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
-  if (!io)
+  // Only the formats depvr documents: ITK's factory also offers its PNG, JPEG, BMP and TIFF
+  // readers (linked for writing pictures), and libpng aborts the process on a corrupt header.
+  const std::string format = io ? FormatName(io) : std::string();
+  if (format != "NIfTI" && format != "NRRD" && format != "MetaImage" && format != "DICOM")
   {
     throw UserError(path, "not an image format depvr reads (NIfTI, NRRD, MetaImage, or a DICOM directory)");
   }
@@ -699,7 +702,7 @@ OpenFile(const std::string & path, VolumeHeader & h)
     throw UserError(path, "has an unknown or unsupported voxel type");
   }
   h.Path = path;
-  h.Format = FormatName(io);
+  h.Format = format;
   h.Dimensions = io->GetNumberOfDimensions();
   h.Components = io->GetNumberOfComponents();
   h.PixelType = itk::ImageIOBase::GetComponentTypeAsString(io->GetComponentType());

@@ -95,6 +95,22 @@ TEST(VolumeIO, RefusesMissingEmptyGarbageAndDirectories)
   EXPECT_THROW(ReadVolume(dir + "/garbage.nrrd"), UserError);
 }
 
+// ITK's factory would hand a PNG signature to libpng, which aborts the process on a corrupt
+// header (found by the ReadVolume fuzzer): formats depvr does not read are refused by name,
+// whatever the extension says.
+TEST(VolumeIO, RefusesPicturesAndCorruptPngHeadersWithoutReadingThem)
+{
+  const std::string dir = TempDir();
+  std::string png("\x89PNG\r\n\x1a\n", 8);
+  png += std::string(120, '\0');
+  for (const char * name : { "/png.nii", "/png.png", "/png.nrrd" })
+  {
+    std::ofstream(dir + name, std::ios::binary) << png;
+    EXPECT_THROW(ReadVolume(dir + name), UserError) << name;
+    EXPECT_THROW(ReadVolumeHeader(dir + name), UserError) << name;
+  }
+}
+
 TEST(VolumeIO, RefusesVolumesAboveTheMemoryLimitBeforeReading)
 {
   const std::string dir = TempDir();
