@@ -637,6 +637,21 @@ CheckNiftiHeader(const std::string & path)
   return expected + voxels * bitpix / 8.0;
 }
 
+/** Whether the file starts with the gzip magic bytes. */
+bool
+IsGzip(const std::string & path)
+{
+  unsigned char magic[2] = { 0, 0 };
+  FILE * f = std::fopen(path.c_str(), "rb");
+  if (!f)
+  {
+    return false;
+  }
+  const std::size_t got = std::fread(magic, 1, 2, f);
+  std::fclose(f);
+  return got == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
+}
+
 /** The (decompressed) file reaches `expected` bytes: a .nii.gz decompressed in full. */
 void
 CheckNiftiLength(const std::string & path, double expected)
@@ -883,13 +898,17 @@ ReadVolume(const std::string & path, const ReadOptions & options)
   if (EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz"))
   {
     const double expected = CheckNiftiHeader(path); // pixdim 0 or NaN
-    if (expected >= 0.0)
+    if (expected >= 0.0 && !IsGzip(path))
+    {
+      CheckNiftiLength(path, expected); // a plain file: no decompression, and ITK never sees it short
+    }
+    else if (expected >= 0.0)
     {
       try
       {
         lengthCheck = std::async(std::launch::async, [path, expected] { CheckNiftiLength(path, expected); });
       }
-      catch (const std::system_error &) // no thread to spare: check first, as before
+      catch (const std::system_error &) // no thread to spare: check first
       {
         CheckNiftiLength(path, expected);
       }
