@@ -273,6 +273,41 @@ NiftiExpectedBytes(const std::string & path, uint64_t & expected, bool & pair)
   return false;
 }
 
+/** A MetaImage header is ASCII text up to its ElementDataFile line: ITK's MetaIO overruns a heap
+ * buffer on header lines with NUL or other bytes outside it (found by the ReadVolume fuzzer), so
+ * such a header is refused before ITK parses it. */
+void
+CheckMetaImageHeaderText(const std::string & path)
+{
+  const std::string p = Lower(path);
+  if (!EndsWith(p, ".mha") && !EndsWith(p, ".mhd"))
+  {
+    return;
+  }
+  std::ifstream f(path, std::ios::binary);
+  std::string line;
+  for (int number = 1; std::getline(f, line); ++number)
+  {
+    for (const char ch : line)
+    {
+      const unsigned char c = static_cast<unsigned char>(ch);
+      if ((c < 0x20 && c != '\t' && c != '\r') || c >= 0x7f)
+      {
+        throw UserError(path, "MetaImage header line " + std::to_string(number) +
+                                " is not text (byte " + std::to_string(c) + ")");
+      }
+    }
+    const auto eq = line.find('=');
+    std::string key = eq == std::string::npos ? line : line.substr(0, eq);
+    key.erase(0, key.find_first_not_of(" \t"));
+    key.erase(key.find_last_not_of(" \t\r") + 1);
+    if (key == "ElementDataFile")
+    {
+      return; // the data follow
+    }
+  }
+}
+
 /** MetaImage (.mha/.mhd) with uncompressed data, LOCAL or in one raw file: the bytes expected and
  * the bytes present. */
 bool
@@ -689,6 +724,7 @@ itk::ImageIOBase::Pointer
 OpenFile(const std::string & path, VolumeHeader & h)
 {
   CheckReadableFile(path);
+  CheckMetaImageHeaderText(path);
   itk::ImageIOBase::Pointer io =
     itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
   // Only the formats depvr documents: ITK's factory also offers its PNG, JPEG, BMP and TIFF

@@ -111,6 +111,40 @@ TEST(VolumeIO, RefusesPicturesAndCorruptPngHeadersWithoutReadingThem)
   }
 }
 
+// ITK's MetaIO overruns a heap buffer on a header line with NUL or non-ASCII bytes (found by the
+// ReadVolume fuzzer; AddressSanitizer sees it): such headers are refused before ITK parses them,
+// while a text header with binary data after ElementDataFile still reads.
+TEST(VolumeIO, RefusesMetaImageHeadersThatAreNotText)
+{
+  const std::string dir = TempDir();
+  std::string bad = "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementSpacing = 1 1 1\n"
+                    "ElementType = MET_FLOAT";
+  bad += std::string(20, '\xff') + std::string("\x0b\x00\x00\x00", 4) + std::string(12, '\xff');
+  std::ofstream(dir + "/bad.mha", std::ios::binary) << bad;
+  for (int header = 0; header < 2; ++header)
+  {
+    try
+    {
+      header ? static_cast<void>(ReadVolumeHeader(dir + "/bad.mha")) : static_cast<void>(ReadVolume(dir + "/bad.mha"));
+      ADD_FAILURE() << "read a MetaImage header that is not text";
+    }
+    catch (const UserError & e)
+    {
+      // Refused by the text check, before ITK's parser saw it.
+      EXPECT_NE(std::string(e.what()).find("is not text"), std::string::npos) << e.what();
+    }
+  }
+
+  std::string good = "ObjectType = Image\nNDims = 3\nDimSize = 2 1 1\nElementSpacing = 1 1 1\n"
+                     "ElementType = MET_FLOAT\nElementDataFile = LOCAL\n";
+  const float voxels[2] = { 1.5f, -2.0f };
+  good.append(reinterpret_cast<const char *>(voxels), sizeof voxels); // binary after the header
+  std::ofstream(dir + "/good.mha", std::ios::binary) << good;
+  const auto image = ReadVolume(dir + "/good.mha");
+  EXPECT_EQ(image->GetBufferPointer()[0], 1.5f);
+  EXPECT_EQ(image->GetBufferPointer()[1], -2.0f);
+}
+
 TEST(VolumeIO, RefusesVolumesAboveTheMemoryLimitBeforeReading)
 {
   const std::string dir = TempDir();
