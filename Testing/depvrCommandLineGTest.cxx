@@ -113,6 +113,31 @@ TEST_F(CommandLine, SceneFileSetsOptionsAndTheCommandLineOverridesIt)
   EXPECT_EQ(j["parameters"]["transfer_functions"]["reference_opacity"], "0:0,1:0.5");
 }
 
+// --clip-plane may be repeated: a scene's list is one plane per element, as on the command line.
+TEST_F(CommandLine, SceneListOfClipPlanesNarrowsTheClipBoxByEachPlane)
+{
+  std::ofstream(m_Out + "/planes.json") << R"({"size": "12x8", "mode": "reference",
+      "clip-plane": ["x>-5", "y<7.5", "z>2"]})";
+  const Result r = RunCommand(
+    { "render", "--reference", s_Data + "/reference.nii.gz", "--scene", m_Out + "/planes.json", "-o", m_Out + "/p.png" });
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  std::ifstream in(m_Out + "/p.json");
+  const auto box = nlohmann::json::parse(in)["parameters"]["clip_box_lps_mm"];
+  ASSERT_TRUE(box.is_array()) << box;
+  ASSERT_EQ(box.size(), 6u);
+  EXPECT_EQ(box[0], -5.0);
+  EXPECT_EQ(box[3], 7.5);
+  EXPECT_EQ(box[4], 2.0);
+  EXPECT_TRUE(box[1].is_null()) << box;
+
+  std::ofstream(m_Out + "/badplane.json") << R"({"clip-plane": ["x>1", "w<2"]})";
+  const Result bad = RunCommand(
+    { "render", "--reference", s_Data + "/reference.nii.gz", "--scene", m_Out + "/badplane.json", "-o", m_Out + "/q.png" });
+  EXPECT_EQ(bad.Status, 2);
+  EXPECT_NE(bad.Err.find("'w<2'"), std::string::npos) << bad.Err;
+  EXPECT_FALSE(std::ifstream(m_Out + "/q.png").good());
+}
+
 TEST_F(CommandLine, HelpListsOptionsAndExitsZero)
 {
   ::testing::internal::CaptureStdout();

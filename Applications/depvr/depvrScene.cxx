@@ -135,6 +135,21 @@ ExpandScene(const CLI::App & app, const std::vector<std::string> & args)
       }
       continue;
     }
+    if (v.is_array() && option->get_items_expected_max() > 1)
+    {
+      // A repeatable option (--clip-plane): one occurrence per element, as on the command line;
+      // joined with commas they would read as one malformed value.
+      if (v.empty())
+      {
+        throw UserError(scenePath, "option '" + key + "' has an empty list");
+      }
+      for (std::size_t i = 0; i < v.size(); ++i)
+      {
+        expanded.push_back("--" + key);
+        expanded.push_back(ScalarText(v[i], key));
+      }
+      continue;
+    }
     std::string text;
     if (v.is_array())
     {
