@@ -67,7 +67,9 @@ fuzz: build-sanitize
 	done
 
 # CI's fuzzing: each target for a fixed number of inputs from seed 1 (about 30 s each here), so a
-# CI run repeats exactly what passed before landing; `make fuzz` explores for FUZZ_SECONDS.
+# CI run explores about what passed before landing, not exactly: coverage that depends on
+# threads (the .nii.gz check runs beside the read) and on timing steers the mutations
+# (new units 579 and 610 in two Scene runs). `make fuzz` explores for FUZZ_SECONDS.
 FUZZ_CI_RUNS_Options = 100000
 FUZZ_CI_RUNS_TransferFunction = 300000
 FUZZ_CI_RUNS_Scene = 8000

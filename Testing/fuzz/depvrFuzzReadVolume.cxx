@@ -1,5 +1,6 @@
 // libFuzzer target: ReadVolume (the header checks, the memory limit and ITK's readers) on
 // fuzzed bytes written to a temporary file; the first byte picks the extension.
+#include "depvrFuzzPath.h"
 #include "depvrVolumeIO.h"
 #include <cstdio>
 #include <string>
@@ -11,7 +12,7 @@ LLVMFuzzerTestOneInput(const uint8_t * data, size_t size)
   if (size < 1)
     return 0;
   static const char * extensions[] = { ".nii", ".nrrd", ".mha", ".nii.gz", ".nhdr", ".mhd" };
-  const std::string path = "/tmp/depvr-fuzz-volume-" + std::to_string(::getpid()) + extensions[data[0] % 6];
+  const std::string path = depvr::testing::TemporaryPath("/tmp/depvr-fuzz-volume-") + extensions[data[0] % 6];
   FILE * f = std::fopen(path.c_str(), "wb");
   if (!f)
     return 0;

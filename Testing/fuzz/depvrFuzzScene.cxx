@@ -2,6 +2,7 @@
 // line names a missing reference and an output in a missing directory, which override the
 // scene, so a run never reads a volume or writes a file.
 #include "depvrCommands.h"
+#include "depvrFuzzPath.h"
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -17,7 +18,7 @@ LLVMFuzzerInitialize(int *, char ***)
 {
   std::cerr.rdbuf(nullptr);
   std::cout.rdbuf(nullptr); // --help in a scene
-  g_Path = "/tmp/depvr-fuzz-scene-" + std::to_string(::getpid()) + ".json";
+  g_Path = depvr::testing::TemporaryPath("/tmp/depvr-fuzz-scene-") + ".json";
   return 0;
 }
 
