@@ -92,3 +92,61 @@ TEST(RayKernel, CellDifferencesAreTheCentralDifferencesAtTheCellsCorners)
     }
   }
 }
+
+// The gradient at a sample is the corner differences blended trilinearly (along the axis, then
+// b1 = a+1, then b2 = a+2) and mapped to world by the transpose of the world -> index matrix:
+// bit for bit the scalar float arithmetic written out here, and within float rounding of the
+// same blend in double.
+TEST(RayKernel, SampleGradientIsTheTrilinearBlendOfTheCornerDifferencesMappedToWorld)
+{
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<float> value(-4.0f, 4.0f);
+  std::uniform_real_distribution<float> fraction(0.0f, 1.0f);
+  for (int trial = 0; trial < 2000; ++trial)
+  {
+    CellGradients cg;
+    for (int a = 0; a < 3; ++a)
+      for (int q1 = 0; q1 < 2; ++q1)
+        for (int q2 = 0; q2 < 2; ++q2)
+          for (int k = 0; k < 2; ++k)
+            cg.Row[a][q1][q2][k] = value(rng);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        cg.M[i][j] = value(rng);
+    Cell c{};
+    for (int a = 0; a < 3; ++a)
+    {
+      c.F[a] = trial == 0 ? 0.0f : (trial == 1 ? 1.0f : fraction(rng));
+    }
+    float g[3];
+    InterpolateGradient(c, cg, g);
+    float gi[3];
+    double gd[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
+      float row[2][2];
+      double rowd[2][2];
+      for (int q1 = 0; q1 < 2; ++q1)
+        for (int q2 = 0; q2 < 2; ++q2)
+        {
+          const float g0 = cg.Row[a][q1][q2][0], g1 = cg.Row[a][q1][q2][1];
+          row[q1][q2] = g0 + c.F[a] * (g1 - g0);
+          rowd[q1][q2] = (1.0 - c.F[a]) * g0 + static_cast<double>(c.F[a]) * g1;
+        }
+      const float r0 = row[0][0] + c.F[b1] * (row[1][0] - row[0][0]);
+      const float r1 = row[0][1] + c.F[b1] * (row[1][1] - row[0][1]);
+      gi[a] = r0 + c.F[b2] * (r1 - r0);
+      const double d0 = (1.0 - c.F[b1]) * rowd[0][0] + c.F[b1] * rowd[1][0];
+      const double d1 = (1.0 - c.F[b1]) * rowd[0][1] + c.F[b1] * rowd[1][1];
+      gd[a] = (1.0 - c.F[b2]) * d0 + c.F[b2] * d1;
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      const float expected = cg.M[0][i] * gi[0] + cg.M[1][i] * gi[1] + cg.M[2][i] * gi[2];
+      ASSERT_EQ(g[i], expected) << "trial " << trial << " component " << i;
+      const double world = cg.M[0][i] * gd[0] + cg.M[1][i] * gd[1] + cg.M[2][i] * gd[2];
+      ASSERT_NEAR(g[i], world, 1e-5 * 64.0) << "trial " << trial << " component " << i;
+    }
+  }
+}
