@@ -15,6 +15,7 @@ namespace
 {
 using depvr::testing::CountFiles;
 using depvr::testing::Exists;
+using depvr::testing::ReadAll;
 using depvr::testing::Result;
 using depvr::testing::RunCommand;
 using depvr::testing::TempDir;
@@ -219,6 +220,53 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
     EXPECT_EQ(std::count(r.Err.begin(), r.Err.end(), '\n'), 1) << joined << "\n" << r.Err;
     EXPECT_EQ(CountFiles(m_Out), before) << joined;
     EXPECT_FALSE(Exists(o));
+  }
+}
+
+// No command writes over a file it reads, writes one file twice, or leaves files behind because a
+// later output (a sidecar) is a directory; also when paths are spelled through "./".
+TEST_F(CommandLine, OutputsOnAnInputOnEachOtherOrOnADirectoryAreRefusedBeforeAnythingIsWritten)
+{
+  const std::string ref = m_Out + "/ref.nii.gz", dep = m_Out + "/dep.nii.gz", tfm = m_Out + "/true.tfm";
+  std::ofstream(ref, std::ios::binary) << ReadAll(s_Data + "/reference.nii.gz");
+  std::ofstream(dep, std::ios::binary) << ReadAll(s_Data + "/dependent.nii.gz");
+  std::ofstream(tfm) << "#Insight Transform File V1.0\n#Transform 0\nTransform: AffineTransform_double_3_3\n"
+                        "Parameters: 1 0 0 0 1 0 0 0 1 0 0 0\nFixedParameters: 0 0 0\n";
+  ::mkdir((m_Out + "/e.json").c_str(), 0777);
+  ::mkdir((m_Out + "/T.json").c_str(), 0777);
+  ::mkdir((m_Out + "/ph").c_str(), 0777);
+  ::mkdir((m_Out + "/ph/phantom.json").c_str(), 0777);
+  const std::string refBytes = ReadAll(ref), depBytes = ReadAll(dep), tfmBytes = ReadAll(tfm);
+  const std::vector<std::vector<std::string>> cases = {
+    { "bench", "--reference", ref, "--dependent", dep, "--size", "8x8", "--frames", "1", "--json", ref },
+    { "bench", "--reference", ref, "--dependent", dep, "--size", "8x8", "--frames", "1", "--json", m_Out + "/./dep.nii.gz" },
+    { "register", "--fixed", ref, "--moving", dep, "-o", m_Out + "/t.tfm", "--resampled", dep },
+    { "register", "--fixed", ref, "--moving", dep, "-o", m_Out + "/t.tfm", "--resampled", m_Out + "//ref.nii.gz" },
+    { "register", "--fixed", ref, "--moving", dep, "-o", tfm, "--true-transform", tfm },
+    { "register", "--fixed", ref, "--moving", dep, "-o", m_Out + "/T.tfm" },
+    { "render", "--reference", ref, "--dependent", dep, "--size", "8x8", "-o", m_Out + "/a.png", "--output-depth",
+      m_Out + "/x.nrrd", "--output-termination", m_Out + "/./x.nrrd" },
+    { "render", "--reference", ref, "--dependent", dep, "--size", "8x8", "-o", m_Out + "/a.png", "--output-reference",
+      m_Out + "/y.png", "--output-dependent", m_Out + "/../" + m_Out.substr(m_Out.find_last_of('/') + 1) + "/y.png" },
+    { "render", "--reference", ref, "--dependent", dep, "--size", "8x8", "-o", m_Out + "/e.png", "--output-depth",
+      m_Out + "/d.nrrd" },
+    { "phantom", "pots", "--output-dir", m_Out + "/ph", "--size", "16" },
+  };
+  for (const auto & args : cases)
+  {
+    std::string joined;
+    for (const auto & a : args)
+      joined += a + " ";
+    const int before = CountFiles(m_Out), beforePhantom = CountFiles(m_Out + "/ph");
+    const Result r = RunCommand(args);
+    EXPECT_EQ(r.Status, 2) << joined << "\n" << r.Err;
+    EXPECT_EQ(r.Err.rfind("depvr: error: ", 0), 0u) << joined << "\n" << r.Err;
+    EXPECT_EQ(std::count(r.Err.begin(), r.Err.end(), '\n'), 1) << joined << "\n" << r.Err;
+    EXPECT_EQ(CountFiles(m_Out), before) << joined;
+    EXPECT_EQ(CountFiles(m_Out + "/ph"), beforePhantom) << joined;
+    EXPECT_EQ(ReadAll(ref), refBytes) << joined;
+    EXPECT_EQ(ReadAll(dep), depBytes) << joined;
+    EXPECT_EQ(ReadAll(tfm), tfmBytes) << joined;
   }
 }
 

@@ -58,6 +58,9 @@ RunPhantom(const std::vector<std::string> & args)
   const std::string reference = directory + "/reference.nii.gz";
   const std::string dependent = directory + "/dependent.nii.gz";
   CheckOutputPath(reference, "--output-dir", false, true);
+  CheckDistinctOutputs({ { "--output-dir", reference }, { "--output-dir", dependent },
+                         { "--output-dir", directory + "/phantom.json" } },
+                       {});
   if (threads > 0)
   {
     itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);

@@ -135,6 +135,12 @@ RunRegister(const std::vector<std::string> & args)
   const std::string sidecar = SidecarOf(output);
   if (!resampled.empty())
     CheckOutputPath(resampled, "--resampled", false, true);
+  {
+    std::vector<NamedOutput> files{ { "--output", output }, { "--output sidecar", sidecar } };
+    if (!resampled.empty())
+      files.push_back({ "--resampled", resampled });
+    CheckDistinctOutputs(files, { fixedPath, movingPath, truePath });
+  }
 
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(
     threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()));
@@ -187,6 +193,9 @@ RunRegister(const std::vector<std::string> & args)
   j["translation_mm"] = { rigid->GetTranslation()[0], rigid->GetTranslation()[1], rigid->GetTranslation()[2] };
   j["versor_parameters"] = std::vector<double>(rigid->GetParameters().begin(), rigid->GetParameters().end());
   j["initialization"] = registration->GetInitialization();
+  j["non_finite_voxels"] = { { "fixed", registration->GetFixedNonFiniteVoxels() },
+                             { "moving", registration->GetMovingNonFiniteVoxels() },
+                             { "read_as", "the image's smallest finite value" } };
   j["metric"] = "Mattes mutual information (negated: lower is better)";
   j["final_metric"] = registration->GetFinalMetricValue();
   nlohmann::json levels = nlohmann::json::array();

@@ -305,17 +305,6 @@ ParseSize(const std::string & text)
   return s;
 }
 
-std::string
-RealPath(const std::string & path)
-{
-  char buffer[PATH_MAX];
-  if (::realpath(path.c_str(), buffer))
-  {
-    return buffer;
-  }
-  return path;
-}
-
 Json
 GeometryJson(const VolumeType * image, const std::string & path)
 {
@@ -859,6 +848,13 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   if (bench)
   {
     CheckBenchOptions(*bench);
+    for (const auto & out : { std::make_pair("--json", &bench->Json), std::make_pair("--accuracy-csv", &bench->AccuracyCsv),
+                              std::make_pair("--accuracy-plot", &bench->AccuracyPlot),
+                              std::make_pair("--vtk-picture", &bench->VtkPicture) })
+    {
+      if (!out.second->empty())
+        outputs.emplace_back(out.first, *out.second);
+    }
   }
   else if (!pick)
   {
@@ -886,34 +882,15 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
     outputs.emplace_back("--output-termination", o.OutTermination);
   }
   {
-    std::vector<std::string> inputs{ RealPath(o.Reference) };
-    if (!o.Dependent.empty())
-      inputs.push_back(RealPath(o.Dependent));
-    if (!o.Transform.empty())
-      inputs.push_back(RealPath(o.Transform));
-    if (!o.Scene.empty())
-      inputs.push_back(RealPath(o.Scene));
-    std::vector<std::string> seen;
+    std::vector<NamedOutput> files;
     for (const auto & out : outputs)
     {
-      std::vector<std::string> files{ RealPath(out.second) };
-      if (IsPicturePath(out.second))
-        files.push_back(RealPath(SidecarPath(out.second)));
-      for (const std::string & f : files)
-      {
-        for (const std::string & in : inputs)
-        {
-          if (f == in)
-            throw UserError(out.first, "'" + out.second + "' would overwrite an input");
-        }
-        for (const std::string & s : seen)
-        {
-          if (f == s)
-            throw UserError(out.first, "'" + out.second + "' is written twice (its picture or sidecar)");
-        }
-        seen.push_back(f);
-      }
+      files.push_back({ out.first, out.second });
+      const bool benchFile = out.first.rfind("--output", 0) != 0; // the bench's files have no sidecar
+      if (IsPicturePath(out.second) && !benchFile)
+        files.push_back({ out.first + " sidecar", SidecarPath(out.second) });
     }
+    CheckDistinctOutputs(files, { o.Reference, o.Dependent, o.Transform, o.Scene });
   }
 
   const unsigned int threads = o.Threads > 0 ? o.Threads : std::max(1u, std::thread::hardware_concurrency());

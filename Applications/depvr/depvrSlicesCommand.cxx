@@ -14,13 +14,6 @@ namespace depvr
 namespace
 {
 std::string
-Canonical(const std::string & path)
-{
-  char buffer[PATH_MAX];
-  return ::realpath(path.c_str(), buffer) ? std::string(buffer) : path;
-}
-
-std::string
 SlicesSidecarPath(const std::string & picture)
 {
   const auto slash = picture.find_last_of('/');
@@ -105,10 +98,8 @@ RunSlices(const std::vector<std::string> & args)
     cursor = ParseNumberList(cursorText, 3, "--cursor");
   const uint64_t limit = ParseMemorySize(memory, "--memory-limit");
   CheckOutputPath(output, "--output", true, false);
-  for (const std::string & f : { Canonical(output), Canonical(SlicesSidecarPath(output)) })
-    for (const std::string & in : { referencePath, dependentPath, transformPath })
-      if (!in.empty() && f == Canonical(in))
-        throw UserError("--output", "'" + output + "' would overwrite an input");
+  CheckDistinctOutputs({ { "--output", output }, { "--output sidecar", SlicesSidecarPath(output) } },
+                       { referencePath, dependentPath, transformPath });
 
   const VolumeType::Pointer reference = ReadVolume(referencePath, limit);
   const VolumeType::Pointer dependent = ReadVolume(dependentPath, limit);

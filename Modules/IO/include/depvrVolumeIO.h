@@ -87,6 +87,24 @@ CheckTransformOutputPath(const std::string & path, const std::string & option);
 void
 CheckJsonOutputPath(const std::string & path, const std::string & option);
 
+/** The absolute, symlink-free path of a file that need not exist yet: realpath of the file when
+ * it exists, else realpath of its directory plus its name; the path itself when neither resolves. */
+std::string
+ResolvedPath(const std::string & path);
+
+/** A file a command will write, and the option that names it (for the error). */
+struct NamedOutput
+{
+  std::string Option;
+  std::string Path;
+};
+
+/** Refuses, before any work is done, an output that is a directory, that would overwrite one of
+ * `inputs` (the files the command reads), or that names the same file as another output, also
+ * when spelled through ., .., // or a symbolic link. Throws UserError. */
+void
+CheckDistinctOutputs(const std::vector<NamedOutput> & outputs, const std::vector<std::string> & inputs);
+
 /** True when path ends (case-insensitively) with one of the map extensions. */
 bool
 IsMapPath(const std::string & path);

@@ -16,9 +16,11 @@
 #include <zlib.h>
 #include <atomic>
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <cstdlib>
 #include <fstream>
 #include <future>
 #include <sstream>
@@ -1078,6 +1080,56 @@ CheckOutputPath(const std::string & path, const std::string & option, bool allow
   if (::access(dir.c_str(), W_OK) != 0)
   {
     throw UserError(option, "directory '" + dir + "' is not writable");
+  }
+}
+
+std::string
+ResolvedPath(const std::string & path)
+{
+  char buffer[PATH_MAX];
+  if (::realpath(path.c_str(), buffer))
+  {
+    return buffer;
+  }
+  const auto slash = path.find_last_of('/');
+  const std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  if (!name.empty() && name != "." && name != ".." && ::realpath(DirectoryOf(path).c_str(), buffer))
+  {
+    const std::string dir = buffer;
+    return dir == "/" ? "/" + name : dir + "/" + name;
+  }
+  return path;
+}
+
+void
+CheckDistinctOutputs(const std::vector<NamedOutput> & outputs, const std::vector<std::string> & inputs)
+{
+  std::vector<std::string> in;
+  for (const std::string & path : inputs)
+  {
+    if (!path.empty())
+    {
+      in.push_back(ResolvedPath(path));
+    }
+  }
+  std::vector<std::string> seen;
+  for (const NamedOutput & out : outputs)
+  {
+    struct stat st;
+    if (::stat(out.Path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    {
+      throw UserError(out.Option, "'" + out.Path + "' is a directory");
+    }
+    const std::string f = ResolvedPath(out.Path);
+    if (std::find(in.begin(), in.end(), f) != in.end())
+    {
+      throw UserError(out.Option, "'" + out.Path + "' would overwrite an input");
+    }
+    if (std::find(seen.begin(), seen.end(), f) != seen.end())
+    {
+      throw UserError(out.Option, "'" + out.Path + "' is written twice (as another output or its sidecar)");
+    }
+    seen.push_back(f);
   }
 }
 

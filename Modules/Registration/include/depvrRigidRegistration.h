@@ -131,6 +131,10 @@ public:
   itkGetStringMacro(Initialization);
   /** Mattes mutual information (negated, lower is better) at the end of the finest level. */
   itkGetConstMacro(FinalMetricValue, double);
+  /** NaN and +-Inf voxels of the last Update's inputs: they read as the image's smallest finite
+   * value (its background, usually), since the metric and the moments cannot take them. */
+  itkGetConstMacro(FixedNonFiniteVoxels, std::size_t);
+  itkGetConstMacro(MovingNonFiniteVoxels, std::size_t);
   const std::vector<LevelReport> &
   GetLevelReports() const
   {
@@ -167,6 +171,8 @@ private:
   TransformType::Pointer m_InitialTransform;
   std::string m_Initialization;
   double m_FinalMetricValue{ 0.0 };
+  std::size_t m_FixedNonFiniteVoxels{ 0 };
+  std::size_t m_MovingNonFiniteVoxels{ 0 };
   std::vector<LevelReport> m_LevelReports;
 };
 

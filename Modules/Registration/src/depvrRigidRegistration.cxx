@@ -8,6 +8,8 @@
 #include "itkRegistrationParameterScalesFromPhysicalShift.h"
 #include "itkRegularStepGradientDescentOptimizerv4.h"
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <chrono>
 #include <iomanip>
 #include <sstream>
@@ -95,6 +97,42 @@ protected:
 
 RigidRegistration::RigidRegistration() = default;
 
+namespace
+{
+/** image itself when all its voxels are finite; else a copy in which NaN and +-Inf read as the
+ * smallest finite value (0 when there is none). count: the voxels replaced. */
+VolumeType::ConstPointer
+FiniteImage(const VolumeType * image, std::size_t & count)
+{
+  const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
+  const float * in = image->GetBufferPointer();
+  count = 0;
+  float lowest = std::numeric_limits<float>::infinity();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    if (std::isfinite(in[i]))
+      lowest = std::min(lowest, in[i]);
+    else
+      ++count;
+  }
+  if (count == 0)
+  {
+    return image;
+  }
+  const float fill = std::isfinite(lowest) ? lowest : 0.0f;
+  auto copy = VolumeType::New();
+  copy->CopyInformation(image);
+  copy->SetRegions(image->GetBufferedRegion());
+  copy->Allocate();
+  float * out = copy->GetBufferPointer();
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    out[i] = std::isfinite(in[i]) ? in[i] : fill;
+  }
+  return copy;
+}
+} // namespace
+
 void
 RigidRegistration::Update()
 {
@@ -107,6 +145,17 @@ RigidRegistration::Update()
     itkExceptionMacro("RigidRegistration needs as many smoothing sigmas as shrink factors");
   }
   m_LevelReports.clear();
+  // VNL aborts the process on a non-finite moment, and the metric's histogram has no bin for NaN.
+  const VolumeType::ConstPointer fixedImage = FiniteImage(m_FixedImage, m_FixedNonFiniteVoxels);
+  const VolumeType::ConstPointer movingImage = FiniteImage(m_MovingImage, m_MovingNonFiniteVoxels);
+  for (const auto & c : { std::make_pair("fixed", m_FixedNonFiniteVoxels), std::make_pair("moving", m_MovingNonFiniteVoxels) })
+  {
+    if (c.second > 0)
+    {
+      this->Log("register: " + std::to_string(c.second) + " NaN or infinite voxels of the " + c.first +
+                " image read as its smallest finite value");
+    }
+  }
 
   // Initialisation: the centres of the two domains, then the centres of mass.
   using InitializerType = itk::CenteredTransformInitializer<TransformType, VolumeType, VolumeType>;
@@ -114,8 +163,8 @@ RigidRegistration::Update()
   {
     auto initializer = InitializerType::New();
     initializer->SetTransform(m_InitialTransform);
-    initializer->SetFixedImage(m_FixedImage);
-    initializer->SetMovingImage(m_MovingImage);
+    initializer->SetFixedImage(fixedImage);
+    initializer->SetMovingImage(movingImage);
     initializer->GeometryOn();
     initializer->InitializeTransform();
     m_Initialization = "geometry";
@@ -126,8 +175,8 @@ RigidRegistration::Update()
     auto moments = TransformType::New();
     auto initializer = InitializerType::New();
     initializer->SetTransform(moments);
-    initializer->SetFixedImage(m_FixedImage);
-    initializer->SetMovingImage(m_MovingImage);
+    initializer->SetFixedImage(fixedImage);
+    initializer->SetMovingImage(movingImage);
     initializer->MomentsOn();
     try
     {
@@ -166,8 +215,8 @@ RigidRegistration::Update()
   optimizer->SetReturnBestParametersAndValue(true);
 
   auto registration = RegistrationType::New();
-  registration->SetFixedImage(m_FixedImage);
-  registration->SetMovingImage(m_MovingImage);
+  registration->SetFixedImage(fixedImage);
+  registration->SetMovingImage(movingImage);
   registration->SetMetric(metric);
   registration->SetOptimizer(optimizer);
   registration->SetInitialTransform(transform);

@@ -12,6 +12,7 @@
 #include "itkImageRegionIteratorWithIndex.h"
 #include "gtest/gtest.h"
 #include <cmath>
+#include <limits>
 
 using namespace depvr;
 
@@ -146,6 +147,48 @@ TEST(RigidRegistration, RecoversAKnownTransformOfAMultiModalPairWithinHalfAMilli
   EXPECT_LE(tre.Mean, 0.5) << "max " << tre.Maximum << ", before " << before.Mean;
   ASSERT_EQ(registration->GetLevelReports().size(), 3u);
   EXPECT_LT(registration->GetFinalMetricValue(), 0.0); // negated mutual information
+}
+
+// NaN and infinite voxels (a PET masked with NaN outside the head, a broken voxel) made VNL
+// abort the process in the moments initialisation; they now read as the background and the
+// registration lands as without them.
+TEST(RigidRegistration, NaNAndInfiniteVoxelsReadAsBackgroundAndTheTransformIsStillRecovered)
+{
+  const Pair p = MultiModalPair();
+  // NaN over the first two slices (background) and +-Inf at a few voxels anywhere.
+  auto withHoles = [](const VolumeType * image, std::size_t every) {
+    auto copy = VolumeType::New();
+    copy->CopyInformation(image);
+    copy->SetRegions(image->GetBufferedRegion());
+    copy->Allocate();
+    const auto size = image->GetBufferedRegion().GetSize();
+    const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
+    const std::size_t slices = 2 * size[0] * size[1];
+    std::size_t holes = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      float v = image->GetBufferPointer()[i];
+      if (i < slices)
+        v = std::numeric_limits<float>::quiet_NaN();
+      else if (i % every == 0)
+        v = (i / every) % 2 ? HUGE_VALF : -HUGE_VALF;
+      holes += std::isfinite(v) ? 0 : 1;
+      copy->GetBufferPointer()[i] = v;
+    }
+    return std::make_pair(copy, holes);
+  };
+  const auto fixed = withHoles(p.Fixed, 40009);
+  const auto moving = withHoles(p.Moving, 20011);
+  auto registration = RigidRegistration::New();
+  registration->SetFixedImage(fixed.first);
+  registration->SetMovingImage(moving.first);
+  ASSERT_NO_THROW(registration->Update());
+  EXPECT_EQ(registration->GetFixedNonFiniteVoxels(), fixed.second);
+  EXPECT_EQ(registration->GetMovingNonFiniteVoxels(), moving.second);
+  const auto tre = ComputeTargetRegistrationError(registration->GetTransform(), p.Truth, p.Fixed, 2);
+  EXPECT_LE(tre.Mean, 0.5) << "max " << tre.Maximum; // as without the holes
+  for (double q : registration->GetTransform()->GetParameters())
+    EXPECT_TRUE(std::isfinite(q));
 }
 
 TEST(RigidRegistration, SameInputsGiveTheSameTransform)
