@@ -7,7 +7,9 @@
 #include "itkImageSeriesReader.h"
 #include "itkImageFileWriter.h"
 #include "itkImageIOFactory.h"
+#include "itkAffineTransform.h"
 #include "itkTransformFactoryBase.h"
+#include "itkTranslationTransform.h"
 #include "itkTransformFileReader.h"
 #include "itkTransformFileWriter.h"
 #include <algorithm>
@@ -994,6 +996,67 @@ ReadVolume(const std::string & path, const ReadOptions & options)
   return image;
 }
 
+namespace
+{
+/** ITK's text transform reader fills missing parameters with 0, ignores extra ones and stops at
+ * the first token it cannot read (nan, inf, junk), so a damaged file moved the dependent without
+ * a word. In a text file, the Parameters and FixedParameters lines must hold exactly the
+ * transform's number of finite numbers. */
+void
+CheckTransformParameterText(const std::string & path, const itk::TransformBaseTemplate<double> & t)
+{
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("#Insight Transform File", 0) != 0)
+  {
+    return; // HDF5 or MATLAB: ITK's binary readers check their own counts
+  }
+  // The counts of a new transform of the class: the one read has the file's.
+  const itk::LightObject::Pointer fresh = t.CreateAnother();
+  const auto * blank = dynamic_cast<const itk::TransformBaseTemplate<double> *>(fresh.GetPointer());
+  if (!blank)
+  {
+    return;
+  }
+  const std::pair<const char *, std::size_t> keys[] = {
+    { "Parameters:", blank->GetNumberOfParameters() },
+    { "FixedParameters:", blank->GetFixedParameters().Size() },
+  };
+  bool seen[2] = { false, false };
+  while (std::getline(in, line))
+  {
+    for (int k = 0; k < 2; ++k)
+    {
+      if (seen[k] || line.rfind(keys[k].first, 0) != 0)
+      {
+        continue;
+      }
+      seen[k] = true;
+      std::istringstream tokens(line.substr(std::strlen(keys[k].first)));
+      std::string token;
+      std::size_t count = 0;
+      while (tokens >> token)
+      {
+        char * end = nullptr;
+        const double v = std::strtod(token.c_str(), &end);
+        if (end != token.c_str() + token.size() || !std::isfinite(v))
+        {
+          throw UserError(path, std::string(keys[k].first) + " '" + token + "' is not a finite number");
+        }
+        ++count;
+      }
+      // Files of ITK before 4.x have no ComputeZYX flag after an Euler3DTransform's centre.
+      const bool oldEuler = k == 1 && count == 3 && std::string(t.GetNameOfClass()) == "Euler3DTransform";
+      if (count != keys[k].second && !oldEuler)
+      {
+        throw UserError(path, std::string(keys[k].first) + " holds " + std::to_string(count) + " numbers, " +
+                                t.GetNameOfClass() + " has " + std::to_string(keys[k].second));
+      }
+    }
+  }
+}
+} // namespace
+
 AffineTransformType::ConstPointer
 ReadAffineTransform(const std::string & path)
 {
@@ -1023,7 +1086,16 @@ ReadAffineTransform(const std::string & path)
   {
     throw UserError(path, "holds " + std::to_string(list->size()) + " transforms, expected one linear transform");
   }
-  const auto * t = dynamic_cast<const AffineTransformType *>(list->front().GetPointer());
+  const itk::TransformBaseTemplate<double> * read = list->front().GetPointer();
+  CheckTransformParameterText(path, *read);
+  const auto * t = dynamic_cast<const AffineTransformType *>(read);
+  if (const auto * shift = dynamic_cast<const itk::TranslationTransform<double, 3> *>(read))
+  {
+    // A translation is rigid: the same map as an affine transform with the identity matrix.
+    auto affine = itk::AffineTransform<double, 3>::New();
+    affine->SetOffset(shift->GetOffset());
+    return AffineTransformType::ConstPointer(affine.GetPointer());
+  }
   if (!t)
   {
     throw UserError(path, std::string("transform ") + list->front()->GetNameOfClass() +

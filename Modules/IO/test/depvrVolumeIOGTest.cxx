@@ -198,3 +198,38 @@ TEST(VolumeIO, TransformFilesMustHoldOneLinearTransform)
   EXPECT_THROW(ReadAffineTransform(dir + "/bad.tfm"), UserError);
   EXPECT_THROW(ReadAffineTransform(dir + "/missing.tfm"), UserError);
 }
+
+// ITK's text reader fills missing parameters with 0, drops extra ones and stops at nan or junk:
+// each of these moved the dependent silently. A translation, which is rigid, is read.
+TEST(VolumeIO, TransformFilesWithTheWrongNumberOfParametersOrNonNumbersAreRefused)
+{
+  const std::string dir = TempDir();
+  auto euler = [&](const std::string & name, const std::string & parameters, const std::string & fixed) {
+    std::ofstream(dir + "/" + name) << "#Insight Transform File V1.0\n#Transform 0\n"
+                                       "Transform: Euler3DTransform_double_3_3\nParameters: "
+                                    << parameters << "\nFixedParameters: " << fixed << "\n";
+    return dir + "/" + name;
+  };
+  for (const char * parameters : { "0 0 0 1 2", "0 0 0 1 2 3 4", "0 0 nan 1 2 3", "0 0 0 1 2 inf",
+                                          "0 0 0 1 2 3x", "0 0 0 1 2 junk" })
+  {
+    EXPECT_THROW(ReadAffineTransform(euler("p.tfm", parameters, "0 0 0 0")), UserError) << parameters;
+  }
+  EXPECT_THROW(ReadAffineTransform(euler("f.tfm", "0 0 0 1 2 3", "0 0 nan 0")), UserError);
+  EXPECT_THROW(ReadAffineTransform(euler("g.tfm", "0 0 0 1 2 3", "0 0 0 0 0")), UserError);
+  // The centre alone, as ITK 3 wrote it, is still read.
+  EXPECT_DOUBLE_EQ(ReadAffineTransform(euler("old.tfm", "0 0 0 1 2 3", "0 0 0"))->GetOffset()[2], 3.0);
+
+  std::ofstream(dir + "/shift.tfm") << "#Insight Transform File V1.0\n#Transform 0\n"
+                                       "Transform: TranslationTransform_double_3_3\nParameters: 1 -2 3.5\n"
+                                       "FixedParameters:\n";
+  const auto shift = ReadAffineTransform(dir + "/shift.tfm");
+  itk::Point<double, 3> p;
+  p[0] = 10.0;
+  p[1] = 20.0;
+  p[2] = 30.0;
+  const auto q = shift->TransformPoint(p);
+  EXPECT_DOUBLE_EQ(q[0], 11.0);
+  EXPECT_DOUBLE_EQ(q[1], 18.0);
+  EXPECT_DOUBLE_EQ(q[2], 33.5);
+}
