@@ -175,6 +175,12 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
     Render({ "-o", o, "--weights", "1,-1" }),
     Render({ "-o", o, "--saturation", "2" }),
     Render({ "-o", o, "--zoom", "0" }),
+    Render({ "-o", o, "--zoom", "1e200" }), // was an internal error (ITK: singular matrix)
+    Render({ "-o", o, "--saturation", "" }), // "" read as 0: a grey picture
+    Render({ "-o", o, "--azimuth=" }),
+    Render({ "-o", o, "--transform", "" }), // "" read as no transform
+    Render({ "-o", o, "--output-depth", "" }),
+    {},
     Render({ "-o", o, "--shading", "maybe" }),
     Render({ "-o", o, "--ref-opacity", "0:0,1" }),
     Render({ "-o", o, "--dep-color", "0:0:0:7" }),

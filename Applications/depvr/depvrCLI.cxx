@@ -53,6 +53,23 @@ Fail(int status, const std::string & message)
 bool
 ParseArguments(CLI::App & app, const std::vector<std::string> & args)
 {
+  // CLI11 reads "" as 0 for numbers and as "not given" for texts: --saturation "" became a grey
+  // picture and --transform "" no registration. An empty value is always a mistake.
+  for (std::size_t i = 0; i < args.size(); ++i)
+  {
+    const std::string & a = args[i];
+    const bool option = a.rfind("--", 0) == 0;
+    if (option && a.size() > 2 && a.back() == '=' && a.find('=') == a.size() - 1)
+    {
+      throw UserError(a.substr(0, a.size() - 1), "empty value");
+    }
+    if (a.empty())
+    {
+      const bool afterOption = i > 0 && args[i - 1].size() > 1 && args[i - 1][0] == '-' &&
+                               args[i - 1].find('=') == std::string::npos;
+      throw UserError(afterOption ? args[i - 1] : "arguments", "empty value");
+    }
+  }
   std::vector<std::string> reversed(args.rbegin(), args.rend());
   try
   {
@@ -108,8 +125,14 @@ RunMain(const std::vector<std::string> & args)
 {
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help")
   {
+    if (args.empty())
+    {
+      // Bad usage: the one error line on stderr, the usage on stdout as for --help.
+      std::cout << kUsage;
+      return Fail(kExitUsage, "no command given (depvr --help lists them)");
+    }
     std::cout << kUsage;
-    return args.empty() ? kExitUsage : kExitSuccess;
+    return kExitSuccess;
   }
   if (args[0] == "--version")
   {

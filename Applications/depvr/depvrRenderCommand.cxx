@@ -499,7 +499,7 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   app.add_option("--azimuth", o.Azimuth, "degrees about the superior axis, after the view")->capture_default_str();
   app.add_option("--elevation", o.Elevation, "degrees about the screen's horizontal axis, after the azimuth")
     ->capture_default_str();
-  app.add_option("--zoom", o.Zoom, "magnification of the fitted frame (> 0)")->capture_default_str();
+  app.add_option("--zoom", o.Zoom, "magnification of the fitted frame (1e-6 to 1e6)")->capture_default_str();
   app.add_option("--size", o.Size, "picture size WxH in pixels")->capture_default_str();
   app.add_option("--step", o.Step, "sample distance along rays, mm (> 0)")->capture_default_str();
   app.add_option("--threshold", o.Threshold, "accumulated opacity at which a reference ray is opaque, (0,1]")
@@ -720,9 +720,10 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   {
     throw UserError("--saturation", "must be in [0, 1]");
   }
-  if (!(o.Zoom > 0.0) || !std::isfinite(o.Zoom))
+  if (!(o.Zoom >= 1e-6 && o.Zoom <= 1e6))
   {
-    throw UserError("--zoom", "must be a positive number");
+    // Beyond these the pixel spacing underflows the image's direction matrix (ITK: singular).
+    throw UserError("--zoom", "must be a number from 1e-6 to 1e6");
   }
   if (!std::isfinite(o.Azimuth) || !std::isfinite(o.Elevation))
   {
