@@ -131,6 +131,16 @@ TEST_F(CommandLine, SceneListOfClipPlanesNarrowsTheClipBoxByEachPlane)
   EXPECT_EQ(box[4], 2.0);
   EXPECT_TRUE(box[1].is_null()) << box;
 
+  // Flags: true gives the flag, false leaves it out (CLI11 flags take no value).
+  for (const char * flag : { "true", "false" })
+  {
+    std::ofstream(m_Out + "/flag.json") << R"({"size": "12x8", "mode": "reference", "progress": )" << flag << "}";
+    const Result f = RunCommand(
+      { "render", "--reference", s_Data + "/reference.nii.gz", "--scene", m_Out + "/flag.json", "-o", m_Out + "/f.png" });
+    EXPECT_EQ(f.Status, 0) << flag << ": " << f.Err;
+    EXPECT_EQ(f.Err.find("rendering 100%") != std::string::npos, std::string(flag) == "true") << f.Err;
+  }
+
   std::ofstream(m_Out + "/badplane.json") << R"({"clip-plane": ["x>1", "w<2"]})";
   const Result bad = RunCommand(
     { "render", "--reference", s_Data + "/reference.nii.gz", "--scene", m_Out + "/badplane.json", "-o", m_Out + "/q.png" });

@@ -116,14 +116,14 @@ ExpandScene(const CLI::App & app, const std::vector<std::string> & args)
     if (given.count(key))
     {
       // The command line overrides the scene, but a malformed value is still an error.
-      if (option->get_type_size() != 0 && v.is_array())
+      if (option->get_items_expected_max() != 0 && v.is_array())
         for (std::size_t i = 0; i < v.size(); ++i)
           ScalarText(v[i], key);
-      else if (option->get_type_size() != 0)
+      else if (option->get_items_expected_max() != 0)
         ScalarText(v, key);
       continue;
     }
-    if (option->get_type_size() == 0)
+    if (option->get_items_expected_max() == 0)
     {
       if (!v.is_boolean())
       {
