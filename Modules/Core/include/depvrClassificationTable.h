@@ -64,7 +64,7 @@ public:
     {
       m_Upper = m_Lower + 1.0;
     }
-    entries = std::max(entries, 2u);
+    entries = AlignedEntries(m_Lower, m_Upper, function.GetBreakpoints(), std::max(entries, 2u));
     m_Entries.resize(entries);
     m_Alpha.resize(entries);
     m_Unshaded.resize(4 * entries);
@@ -115,6 +115,37 @@ public:
                                                           static_cast<double>(m_Entries[0].Exponent)));
       }
     }
+  }
+
+  /** The least number of entries, from `entries`, whose spacing puts an entry on every breakpoint
+   * that lies at a fraction of the range with a denominator up to 64 (the ends always have one).
+   * A value at such a point (0:0,1:1 with colours up to 2, at v = 1) then reads the function
+   * there, not a blend with the entry across the kink: that blend read opacity 0.9999 for 1,
+   * which a quarter-millimetre end sample turns into 0.9, so an opaque wall needed a second
+   * sample to terminate. */
+  static unsigned int
+  AlignedEntries(double lower, double upper, const std::vector<double> & breakpoints, unsigned int entries)
+  {
+    const double span = upper - lower;
+    if (breakpoints.empty() || !(span > 0.0) || !std::isfinite(span))
+    {
+      return entries;
+    }
+    for (unsigned int q = 1; q <= 64; ++q)
+    {
+      bool fits = true;
+      for (double b : breakpoints)
+      {
+        const double r = std::min(1.0, std::max(0.0, (b - lower) / span)) * q;
+        fits = fits && std::abs(r - std::round(r)) <= 1e-9 * q;
+      }
+      if (fits)
+      {
+        const unsigned int cells = entries - 1;
+        return q * ((cells + q - 1) / q) + 1;
+      }
+    }
+    return entries;
   }
 
   /** n . l raised to the specular exponent: from the table when the exponent is uniform. */

@@ -64,6 +64,9 @@ public:
   Evaluate(double value, const PhongParameters & phong) const override;
   void
   GetValueRange(double & lower, double & upper) const override;
+  /** The values of the opacity and colour points. */
+  std::vector<double>
+  GetBreakpoints() const override;
 
 protected:
   PiecewiseLinearTransferFunction() = default;

@@ -4,6 +4,7 @@
 #include "itkObject.h"
 #include "itkObjectFactory.h"
 #include <array>
+#include <vector>
 
 namespace depvr
 {
@@ -54,6 +55,15 @@ public:
   /** The interval outside which the function is constant. */
   virtual void
   GetValueRange(double & lower, double & upper) const = 0;
+
+  /** Values where the function's slope may jump (its control points). The ClassificationTable
+   * puts an entry on each where it can, so that a value there reads the function exactly
+   * instead of a blend across the kink; none by default. */
+  virtual std::vector<double>
+  GetBreakpoints() const
+  {
+    return {};
+  }
 
 protected:
   TransferFunction() = default;

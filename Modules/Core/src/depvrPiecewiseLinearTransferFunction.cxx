@@ -204,6 +204,21 @@ PiecewiseLinearTransferFunction::GetValueRange(double & lower, double & upper) c
   }
 }
 
+std::vector<double>
+PiecewiseLinearTransferFunction::GetBreakpoints() const
+{
+  std::vector<double> values;
+  for (const OpacityPoint & p : m_OpacityPoints)
+  {
+    values.push_back(p.Value);
+  }
+  for (const ColorPoint & p : m_ColorPoints)
+  {
+    values.push_back(p.Value);
+  }
+  return values;
+}
+
 void
 PiecewiseLinearTransferFunction::PrintSelf(std::ostream & os, itk::Indent indent) const
 {

@@ -159,6 +159,49 @@ TEST(ClassificationTable, StepOpacityIsCorrectedForTheStepLength)
   EXPECT_EQ(ClassificationTable::CorrectOpacity(1.0, 0.0), 0.0);
 }
 
+// At a transfer function's points the table reads the function, not a blend across the kink:
+// points at simple fractions of the table's range get an entry each.
+TEST(ClassificationTable, ValuesAtTheFunctionsPointsReadTheFunctionExactly)
+{
+  struct Case
+  {
+    std::vector<PiecewiseLinearTransferFunction::OpacityPoint> Opacity;
+    std::vector<PiecewiseLinearTransferFunction::ColorPoint> Color;
+    std::vector<std::pair<double, double>> Expected; // value, opacity per mm
+    double Tolerance;
+  };
+  const std::vector<Case> cases = {
+    // Opacity 1 from v = 1, colours up to 2 (the render command's default colours on a volume of 1).
+    { { { 0.0, 0.0 }, { 1.0, 1.0 } }, { { 1.0, { { 0.3, 0.3, 0.3 } } }, { 2.0, { { 1, 1, 1 } } } },
+      { { 1.0, 1.0 }, { 2.0, 1.0 }, { 0.5, 0.5 } }, 0.0 },
+    { { { 0.0, 0.0 }, { 1.0, 1.0 }, { 3.0, 1.0 } }, {}, { { 1.0, 1.0 }, { 3.0, 1.0 } }, 0.0 },
+    { { { 0.0, 0.0 }, { 0.5, 1.0 }, { 1.0, 0.0 } }, {}, { { 0.5, 1.0 } }, 0.0 },
+    // A CT-like range whose spacing is not a power of two: within float rounding of the position.
+    { { { -1000.0, 0.0 }, { 0.0, 0.2 }, { 500.0, 0.8 }, { 3000.0, 0.8 } }, {}, { { 0.0, 0.2 }, { 500.0, 0.8 } }, 1e-6 },
+  };
+  for (const Case & k : cases)
+  {
+    auto f = PiecewiseLinearTransferFunction::New();
+    f->SetOpacityPoints(k.Opacity);
+    if (!k.Color.empty())
+      f->SetColorPoints(k.Color);
+    ClassificationTable t;
+    t.Build(*f, PhongParameters(), 0.25);
+    for (const auto & e : k.Expected)
+    {
+      unsigned int i;
+      float fr;
+      t.AlphaStepAt(t.Position(static_cast<float>(e.first)), i, fr);
+      ClassificationTable::Entry entry;
+      t.EntryAt(i, fr, entry);
+      EXPECT_NEAR(entry.AlphaPerMm, e.second, k.Tolerance) << "at " << e.first;
+      EXPECT_NEAR(t.AlphaStepAt(t.Position(static_cast<float>(e.first)), i, fr),
+                  ClassificationTable::CorrectOpacity(e.second, 0.25), k.Tolerance + 1e-7)
+        << "at " << e.first;
+    }
+  }
+}
+
 TEST(ClassificationTable, NaNAndInfinitiesReadTheEnds)
 {
   auto f = PiecewiseLinearTransferFunction::New();

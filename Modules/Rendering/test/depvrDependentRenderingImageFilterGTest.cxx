@@ -96,6 +96,25 @@ TEST(DependentRenderingImageFilter, TerminationPointIsWhereTheSlabBecomesOpaque)
   }
 }
 
+// A wall of opacity 1 terminates at its first sample (depth 0), also when the opacity reaches 1
+// exactly at the wall's value and the colours extend beyond it: the table read 0.9999 there,
+// and the quarter-step end sample came out at 0.9, so the wall took a second sample.
+TEST(DependentRenderingImageFilter, AnOpaqueWallTerminatesAtItsFirstSample)
+{
+  auto ref = MakeVolume({ 5, 41, 5 }, { 1, 0.5, 1 }, [](const VolumeType::PointType &) { return 1.0f; });
+  auto tf = PiecewiseLinearTransferFunction::New();
+  tf->SetOpacityPoints({ { 0.0, 0.0 }, { 1.0, 1.0 } });
+  tf->SetColorPoints({ { 1.0, { { 0.3, 0.3, 0.3 } } }, { 2.0, { { 1, 1, 1 } } } });
+  for (double step : { 0.25, 0.5, 1.0 })
+  {
+    auto f = MakeFilter(ref, nullptr, tf, nullptr, CameraEnums::View::Anterior, 3, 3, step);
+    f->Update();
+    FloatImageType::IndexType c{ { 1, 1 } };
+    EXPECT_EQ(f->GetTerminationDepthOutput()->GetPixel(c), 0.0f) << step;
+    EXPECT_EQ(f->GetReferenceOutput()->GetPixel(c)[3], 1.0f) << step;
+  }
+}
+
 TEST(DependentRenderingImageFilter, RaysThatMissTheDomainAreEmptyWithoutTermination)
 {
   auto ref = MakeVolume({ 8, 8, 8 }, { 1, 1, 1 }, [](const VolumeType::PointType &) { return 1.0f; });
