@@ -190,6 +190,8 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
     Render({ "-o", o, "--azimuth=" }),
     Render({ "-o", o, "--transform", "" }), // "" read as no transform
     Render({ "-o", o, "--output-depth", "" }),
+    Render({ "-o", o, "--output-reference", m_Out + "/r.nii.gz" }), // RGBA float has no NIfTI type
+    Render({ "-o", o, "--output-dependent", m_Out + "/d.NII" }),
     {},
     Render({ "-o", o, "--shading", "maybe" }),
     Render({ "-o", o, "--ref-opacity", "0:0,1" }),

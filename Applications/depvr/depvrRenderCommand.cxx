@@ -19,6 +19,8 @@
 #include "itkCommand.h"
 #include "itkMultiThreaderBase.h"
 #include "nlohmann/json.hpp"
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -115,6 +117,20 @@ BoxOption(const std::string & text, const char * option)
     }
   }
   return { { v[0], v[1], v[2], v[3], v[4], v[5] } };
+}
+
+/** The intermediate images are float RGBA, which NIfTI has no type for: ITK wrote them as
+ * RGBA32 (four bytes) with float data, a file other readers misread. */
+void
+CheckNotNifti(const std::string & path, const char * option)
+{
+  std::string lower = path;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  auto ends = [&](const std::string & e) { return lower.size() >= e.size() && lower.compare(lower.size() - e.size(), e.size(), e) == 0; };
+  if (ends(".nii") || ends(".nii.gz"))
+  {
+    throw UserError(option, "'" + path + "': float RGBA is written as .png, .nrrd or .mha (NIfTI has no such type)");
+  }
 }
 
 /** "x>MM", "y<MM", ... (LPS, mm; "cursor" for the cursor's coordinate): keeps the side where the
@@ -865,11 +881,13 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   if (!o.OutReference.empty())
   {
     CheckOutputPath(o.OutReference, "--output-reference", true, true);
+    CheckNotNifti(o.OutReference, "--output-reference");
     outputs.emplace_back("--output-reference", o.OutReference);
   }
   if (!o.OutDependent.empty())
   {
     CheckOutputPath(o.OutDependent, "--output-dependent", true, true);
+    CheckNotNifti(o.OutDependent, "--output-dependent");
     outputs.emplace_back("--output-dependent", o.OutDependent);
   }
   if (!o.OutDepth.empty())
