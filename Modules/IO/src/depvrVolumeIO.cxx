@@ -9,6 +9,7 @@
 #include "itkImageIOFactory.h"
 #include "itkAffineTransform.h"
 #include "itkTransformFactoryBase.h"
+#include "itkEuler3DTransform.h"
 #include "itkTranslationTransform.h"
 #include "itkTransformFileReader.h"
 #include "itkTransformFileWriter.h"
@@ -1000,14 +1001,15 @@ namespace
 {
 /** ITK's text transform reader fills missing parameters with 0, ignores extra ones and stops at
  * the first token it cannot read (nan, inf, junk), so a damaged file moved the dependent without
- * a word. In a text file, the Parameters and FixedParameters lines must hold exactly the
- * transform's number of finite numbers. */
+ * a word. A text file (.tfm, .txt: the extensions ITK reads as text) must have a Parameters line
+ * with exactly the transform's number of finite numbers and, where the class has fixed
+ * parameters, a FixedParameters line with as many; keys are read as ITK reads them (trimmed,
+ * up to the first ':'), and every such line is checked. */
 void
 CheckTransformParameterText(const std::string & path, const itk::TransformBaseTemplate<double> & t)
 {
-  std::ifstream in(path);
-  std::string line;
-  if (!std::getline(in, line) || line.rfind("#Insight Transform File", 0) != 0)
+  const std::string lower = Lower(path);
+  if (!EndsWith(lower, ".tfm") && !EndsWith(lower, ".txt"))
   {
     return; // HDF5 or MATLAB: ITK's binary readers check their own counts
   }
@@ -1018,21 +1020,34 @@ CheckTransformParameterText(const std::string & path, const itk::TransformBaseTe
   {
     return;
   }
-  const std::pair<const char *, std::size_t> keys[] = {
-    { "Parameters:", blank->GetNumberOfParameters() },
-    { "FixedParameters:", blank->GetFixedParameters().Size() },
+  const std::size_t expected[2] = { blank->GetNumberOfParameters(), blank->GetFixedParameters().Size() };
+  const char * names[2] = { "Parameters", "FixedParameters" };
+  // Files of ITK before 4.x have no ComputeZYX flag after an Euler3DTransform's centre.
+  const bool euler = dynamic_cast<const itk::Euler3DTransform<double> *>(&t) != nullptr;
+  auto trim = [](const std::string & x) {
+    const auto first = x.find_first_not_of(" \t\r");
+    const auto last = x.find_last_not_of(" \t\r");
+    return first == std::string::npos ? std::string() : x.substr(first, last - first + 1);
   };
+  std::ifstream in(path);
+  std::string line;
   bool seen[2] = { false, false };
   while (std::getline(in, line))
   {
+    const auto colon = line.find(':');
+    if (colon == std::string::npos)
+    {
+      continue;
+    }
+    const std::string key = trim(line.substr(0, colon));
     for (int k = 0; k < 2; ++k)
     {
-      if (seen[k] || line.rfind(keys[k].first, 0) != 0)
+      if (key != names[k])
       {
         continue;
       }
       seen[k] = true;
-      std::istringstream tokens(line.substr(std::strlen(keys[k].first)));
+      std::istringstream tokens(line.substr(colon + 1));
       std::string token;
       std::size_t count = 0;
       while (tokens >> token)
@@ -1041,17 +1056,24 @@ CheckTransformParameterText(const std::string & path, const itk::TransformBaseTe
         const double v = std::strtod(token.c_str(), &end);
         if (end != token.c_str() + token.size() || !std::isfinite(v))
         {
-          throw UserError(path, std::string(keys[k].first) + " '" + token + "' is not a finite number");
+          throw UserError(path, std::string(names[k]) + ": '" + token + "' is not a finite number");
         }
         ++count;
       }
-      // Files of ITK before 4.x have no ComputeZYX flag after an Euler3DTransform's centre.
-      const bool oldEuler = k == 1 && count == 3 && std::string(t.GetNameOfClass()) == "Euler3DTransform";
-      if (count != keys[k].second && !oldEuler)
+      const bool ignored = k == 1 && expected[1] == 0; // ITK ignores them (a translation's)
+      const bool oldEuler = k == 1 && euler && count == 3;
+      if (count != expected[k] && !ignored && !oldEuler)
       {
-        throw UserError(path, std::string(keys[k].first) + " holds " + std::to_string(count) + " numbers, " +
-                                t.GetNameOfClass() + " has " + std::to_string(keys[k].second));
+        throw UserError(path, std::string(names[k]) + ": " + std::to_string(count) + " numbers, " +
+                                t.GetNameOfClass() + " has " + std::to_string(expected[k]));
       }
+    }
+  }
+  for (int k = 0; k < 2; ++k)
+  {
+    if (!seen[k] && expected[k] > 0)
+    {
+      throw UserError(path, std::string("no ") + names[k] + " line for " + t.GetNameOfClass());
     }
   }
 }
@@ -1087,10 +1109,10 @@ ReadAffineTransform(const std::string & path)
     throw UserError(path, "holds " + std::to_string(list->size()) + " transforms, expected one linear transform");
   }
   const itk::TransformBaseTemplate<double> * read = list->front().GetPointer();
-  CheckTransformParameterText(path, *read);
   const auto * t = dynamic_cast<const AffineTransformType *>(read);
   if (const auto * shift = dynamic_cast<const itk::TranslationTransform<double, 3> *>(read))
   {
+    CheckTransformParameterText(path, *read);
     // A translation is rigid: the same map as an affine transform with the identity matrix.
     auto affine = itk::AffineTransform<double, 3>::New();
     affine->SetOffset(shift->GetOffset());
@@ -1101,6 +1123,7 @@ ReadAffineTransform(const std::string & path)
     throw UserError(path, std::string("transform ") + list->front()->GetNameOfClass() +
                             " is not linear (rigid, similarity or affine)");
   }
+  CheckTransformParameterText(path, *read);
   const auto m = t->GetMatrix().GetVnlMatrix();
   double det = vnl_determinant(m);
   if (!std::isfinite(det) || std::abs(det) < 1e-9)

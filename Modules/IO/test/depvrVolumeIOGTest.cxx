@@ -219,10 +219,38 @@ TEST(VolumeIO, TransformFilesWithTheWrongNumberOfParametersOrNonNumbersAreRefuse
   EXPECT_THROW(ReadAffineTransform(euler("g.tfm", "0 0 0 1 2 3", "0 0 0 0 0")), UserError);
   // The centre alone, as ITK 3 wrote it, is still read.
   EXPECT_DOUBLE_EQ(ReadAffineTransform(euler("old.tfm", "0 0 0 1 2 3", "0 0 0"))->GetOffset()[2], 3.0);
+  // Keys as ITK reads them (indented, a space before the colon), every line, and no line at all.
+  auto text = [&](const std::string & name, const std::string & body) {
+    std::ofstream(dir + "/" + name) << "#Insight Transform File V1.0\n#Transform 0\n"
+                                       "Transform: Euler3DTransform_double_3_3\n"
+                                    << body;
+    return dir + "/" + name;
+  };
+  EXPECT_THROW(ReadAffineTransform(text("i.tfm", "  Parameters: 0 0 0 1 2 3 4\nFixedParameters: 0 0 0 0\n")), UserError);
+  EXPECT_THROW(ReadAffineTransform(text("s.tfm", "Parameters : 0 0 0 1 2\nFixedParameters: 0 0 0 0\n")), UserError);
+  EXPECT_THROW(ReadAffineTransform(text("n.tfm", "FixedParameters: 0 0 0 0\n")), UserError);
+  EXPECT_THROW(ReadAffineTransform(text("r.tfm", "Parameters: 0 0 0 1 2 3\nFixedParameters: 0 0 0 0\nParameters: 0 0 0 1\n")),
+               UserError);
+  EXPECT_DOUBLE_EQ(
+    ReadAffineTransform(text("crlf.tfm", "Parameters: 0 0 0 1 2 3e0 \r\nFixedParameters: 0 0 0 0\r\n"))->GetOffset()[2], 3.0);
+  // Non-linear transforms are refused as such, not for their parameter counts.
+  std::ofstream(dir + "/composite.tfm") << "#Insight Transform File V1.0\n#Transform 0\n"
+                                           "Transform: CompositeTransform_double_3_3\n#Transform 1\n"
+                                           "Transform: AffineTransform_double_3_3\n"
+                                           "Parameters: 1 0 0 0 1 0 0 0 1 0 0 0\nFixedParameters: 0 0 0\n";
+  try
+  {
+    ReadAffineTransform(dir + "/composite.tfm");
+    ADD_FAILURE() << "a composite transform was read";
+  }
+  catch (const UserError & e)
+  {
+    EXPECT_EQ(std::string(e.what()).find("numbers"), std::string::npos) << e.what();
+  }
 
   std::ofstream(dir + "/shift.tfm") << "#Insight Transform File V1.0\n#Transform 0\n"
                                        "Transform: TranslationTransform_double_3_3\nParameters: 1 -2 3.5\n"
-                                       "FixedParameters:\n";
+                                       "FixedParameters: 0 0 0\n"; // ignored by ITK for this class
   const auto shift = ReadAffineTransform(dir + "/shift.tfm");
   itk::Point<double, 3> p;
   p[0] = 10.0;
