@@ -3,7 +3,7 @@
 // hang, and agree with the double-precision reference renderer within stated tolerances.
 //
 // Tolerances (absolute, on premultiplied RGBA in [0,1]):
-//   kColorTolerance 2e-3: the classification table (4096 entries over the function's range)
+//   kColorTolerance 2e-3: the classification table (4096 to 4159 entries over the range)
 //     and float accumulation; observed errors are below 1e-3.
 //   kLongRayTolerance 5e-3: rays of 1e4..1e5 samples accumulate float rounding.
 //   Termination depths: within one step (a ray whose opacity lands within float rounding of

@@ -117,12 +117,14 @@ public:
     }
   }
 
-  /** The least number of entries, from `entries`, whose spacing puts an entry on every breakpoint
-   * that lies at a fraction of the range with a denominator up to 64 (the ends always have one).
-   * A value at such a point (0:0,1:1 with colours up to 2, at v = 1) then reads the function
-   * there, not a blend with the entry across the kink: that blend read opacity 0.9999 for 1,
-   * which a quarter-millimetre end sample turns into 0.9, so an opaque wall needed a second
-   * sample to terminate. */
+  /** The least number of entries, from `entries` up to `entries` + 63, whose spacing puts an
+   * entry on as many breakpoints as one spacing can: those at fractions k / q of the range, for
+   * the q up to 64 that catches most (the ends always have one). A value at such a point
+   * (0:0,1:1 with colours up to 2, at v = 1) then reads the function there, not a blend with the
+   * entry across the kink: that blend read opacity 0.9999 for 1, which a quarter-millimetre end
+   * sample turns into 0.9, so an opaque wall needed a second sample to terminate. Points at
+   * other fractions are still blended (an error below the slope change times 1/4096 of the
+   * range). */
   static unsigned int
   AlignedEntries(double lower, double upper, const std::vector<double> & breakpoints, unsigned int entries)
   {
@@ -131,21 +133,24 @@ public:
     {
       return entries;
     }
+    unsigned int best = 1;
+    std::size_t bestCount = 0;
     for (unsigned int q = 1; q <= 64; ++q)
     {
-      bool fits = true;
+      std::size_t count = 0;
       for (double b : breakpoints)
       {
         const double r = std::min(1.0, std::max(0.0, (b - lower) / span)) * q;
-        fits = fits && std::abs(r - std::round(r)) <= 1e-9 * q;
+        count += std::abs(r - std::round(r)) <= 1e-9 * q ? 1 : 0;
       }
-      if (fits)
+      if (count > bestCount)
       {
-        const unsigned int cells = entries - 1;
-        return q * ((cells + q - 1) / q) + 1;
+        best = q;
+        bestCount = count;
       }
     }
-    return entries;
+    const unsigned int cells = entries - 1;
+    return best * ((cells + best - 1) / best) + 1;
   }
 
   /** n . l raised to the specular exponent: from the table when the exponent is uniform. */

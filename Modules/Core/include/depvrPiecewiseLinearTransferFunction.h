@@ -64,7 +64,7 @@ public:
   Evaluate(double value, const PhongParameters & phong) const override;
   void
   GetValueRange(double & lower, double & upper) const override;
-  /** The values of the opacity and colour points. */
+  /** The values of the opacity points. */
   std::vector<double>
   GetBreakpoints() const override;
 

@@ -45,9 +45,6 @@ public:
   Evaluate(double value, const PhongParameters & phong) const override;
   void
   GetValueRange(double & lower, double & upper) const override;
-  /** The colour points' values (the sigmoid itself is smooth). */
-  std::vector<double>
-  GetBreakpoints() const override;
 
 protected:
   SigmoidTransferFunction();

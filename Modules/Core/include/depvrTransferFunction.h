@@ -56,9 +56,10 @@ public:
   virtual void
   GetValueRange(double & lower, double & upper) const = 0;
 
-  /** Values where the function's slope may jump (its control points). The ClassificationTable
-   * puts an entry on each where it can, so that a value there reads the function exactly
-   * instead of a blend across the kink; none by default. */
+  /** Values where the opacity's slope may jump (its control points). The ClassificationTable
+   * puts an entry on as many as it can, so that a value there reads the opacity exactly instead
+   * of a blend across the kink, which matters most where the opacity reaches 1; none by default.
+   * (Colour kinks are left out: their blend is invisible.) */
   virtual std::vector<double>
   GetBreakpoints() const
   {

@@ -212,10 +212,6 @@ PiecewiseLinearTransferFunction::GetBreakpoints() const
   {
     values.push_back(p.Value);
   }
-  for (const ColorPoint & p : m_ColorPoints)
-  {
-    values.push_back(p.Value);
-  }
   return values;
 }
 

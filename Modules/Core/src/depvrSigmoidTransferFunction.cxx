@@ -37,17 +37,6 @@ SigmoidTransferFunction::Evaluate(double value, const PhongParameters & phong) c
   return c;
 }
 
-std::vector<double>
-SigmoidTransferFunction::GetBreakpoints() const
-{
-  std::vector<double> values;
-  for (const auto & p : m_Color->GetColorPoints())
-  {
-    values.push_back(p.Value);
-  }
-  return values;
-}
-
 void
 SigmoidTransferFunction::GetValueRange(double & lower, double & upper) const
 {

@@ -176,6 +176,8 @@ TEST(ClassificationTable, ValuesAtTheFunctionsPointsReadTheFunctionExactly)
       { { 1.0, 1.0 }, { 2.0, 1.0 }, { 0.5, 0.5 } }, 0.0 },
     { { { 0.0, 0.0 }, { 1.0, 1.0 }, { 3.0, 1.0 } }, {}, { { 1.0, 1.0 }, { 3.0, 1.0 } }, 0.0 },
     { { { 0.0, 0.0 }, { 0.5, 1.0 }, { 1.0, 0.0 } }, {}, { { 0.5, 1.0 } }, 0.0 },
+    // A point at no simple fraction does not undo the others.
+    { { { 0.0, 0.0 }, { 0.123456, 0.1 }, { 0.5, 1.0 }, { 1.0, 1.0 } }, {}, { { 0.5, 1.0 } }, 0.0 },
     // A CT-like range whose spacing is not a power of two: within float rounding of the position.
     { { { -1000.0, 0.0 }, { 0.0, 0.2 }, { 500.0, 0.8 }, { 3000.0, 0.8 } }, {}, { { 0.0, 0.2 }, { 500.0, 0.8 } }, 1e-6 },
   };
