@@ -269,6 +269,8 @@ TEST_F(CommandLine, OutputsOnAnInputOnEachOtherOrOnADirectoryAreRefusedBeforeAny
     { "render", "--reference", ref, "--dependent", dep, "--size", "8x8", "-o", m_Out + "/e.png", "--output-depth",
       m_Out + "/d.nrrd" },
     { "phantom", "pots", "--output-dir", m_Out + "/ph", "--size", "16" },
+    { "simulate-pet", "--mri", ref, "--atlas", dep, "-o", m_Out + "/./ref.nii.gz", "--true-transform", m_Out + "/st.tfm" },
+    { "simulate-pet", "--mri", ref, "--atlas", dep, "-o", m_Out + "/pet.nii.gz", "--true-transform", ref },
   };
   for (const auto & args : cases)
   {

@@ -4,6 +4,7 @@
 #include "depvrError.h"
 #include "itkMacro.h"
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -65,9 +66,11 @@ ParseArguments(CLI::App & app, const std::vector<std::string> & args)
     }
     if (a.empty())
     {
-      const bool afterOption = i > 0 && args[i - 1].size() > 1 && args[i - 1][0] == '-' &&
-                               args[i - 1].find('=') == std::string::npos;
-      throw UserError(afterOption ? args[i - 1] : "arguments", "empty value");
+      // After an option name (not a negative number such as -30, not --name=value).
+      const std::string & p = i > 0 ? args[i - 1] : std::string();
+      const bool afterOption = p.size() > 1 && p[0] == '-' && !std::isdigit(static_cast<unsigned char>(p[1])) &&
+                               p[1] != '.' && p.find('=') == std::string::npos;
+      throw UserError("arguments", afterOption ? "empty value after " + p : "an empty argument");
     }
   }
   std::vector<std::string> reversed(args.rbegin(), args.rend());

@@ -8,7 +8,9 @@
 #include "itkAffineTransform.h"
 #include "itkMultiThreaderBase.h"
 #include "nlohmann/json.hpp"
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -147,6 +149,13 @@ RunRegister(const std::vector<std::string> & args)
 
   const VolumeType::Pointer fixed = ReadVolume(fixedPath, fixedRead);
   const VolumeType::Pointer moving = ReadVolume(movingPath, movingRead);
+  for (const auto & in : { std::make_pair(&fixedPath, fixed.GetPointer()), std::make_pair(&movingPath, moving.GetPointer()) })
+  {
+    const float * v = in.second->GetBufferPointer();
+    const std::size_t n = in.second->GetBufferedRegion().GetNumberOfPixels();
+    if (std::none_of(v, v + n, [](float x) { return std::isfinite(x); }))
+      throw UserError(*in.first, "has no finite voxel to register");
+  }
   AffineTransformType::ConstPointer truth;
   if (!truePath.empty())
     truth = ReadAffineTransform(truePath);

@@ -27,6 +27,10 @@ ScalarText(const nlohmann::json & v, const std::string & key)
 {
   if (v.is_string())
   {
+    if (v.get<std::string>().empty())
+    {
+      throw UserError("--scene", "key '" + key + "' has an empty value");
+    }
     return v.get<std::string>();
   }
   if (v.is_number_integer())

@@ -60,6 +60,7 @@ RunSimulatePET(const std::vector<std::string> & args)
       throw UserError("--rotation", "angles must be within +-45 degrees");
   CheckOutputPath(output, "--output", false, true);
   CheckTransformOutputPath(truePath, "--true-transform");
+  CheckDistinctOutputs({ { "--output", output }, { "--true-transform", truePath } }, { mriPath, atlasPath });
 
   ReadOptions read;
   read.MemoryLimitBytes = ParseMemorySize(memory, "--memory-limit");
