@@ -172,6 +172,15 @@ protected:
       { "mha-unknown-type.mha", "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_FLmSize\n"
                                 "ElementDataFile = LOCAL\n" + std::string(256, '\0') },
       { "vector.nii", NiftiHeader({ 5, 4, 4, 4, 1, 3 }, { 1, 1, 1 }) + FloatData(192) },
+      // VNL aborted the process (exit 134, no message) on these orientations.
+      { "nifti-nan-sform.nii",
+        NiftiHeader({ 3, 4, 4, 4 }, { 1, 1, 1 }, 1, { 1, 0, 0, std::nanf(""), 0, 1, 0, 0, 0, 0, 1, 0 }) + FloatData(64) },
+      { "nifti-inf-sform.nii",
+        NiftiHeader({ 3, 4, 4, 4 }, { 1, 1, 1 }, 1, { 1, 0, 0, 0, 0, HUGE_VALF, 0, 0, 0, 0, 1, 0 }) + FloatData(64) },
+      // HeaderSize skips bytes of the data file: 100000 of a 256-byte file read as zeros.
+      { "mhd-header-beyond-data.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_FLOAT\n"
+                                      "HeaderSize = 100000\nElementDataFile = mhd-header-beyond-data.raw\n" },
+      { "mhd-header-beyond-data.raw", std::string(256, '\0') },
     };
     (void)raw;
     {

@@ -5,11 +5,13 @@
 #include "itkGDCMSeriesFileNames.h"
 #include "itkImageFileReader.h"
 #include "itkImageSeriesReader.h"
+#include "itkMetaDataObject.h"
 #include "itkImageFileWriter.h"
 #include "itkImageIOFactory.h"
 #include "itkAffineTransform.h"
 #include "itkTransformFactoryBase.h"
 #include "itkEuler3DTransform.h"
+#include "itkIdentityTransform.h"
 #include "itkTranslationTransform.h"
 #include "itkTransformFileReader.h"
 #include "itkTransformFileWriter.h"
@@ -323,7 +325,7 @@ MetaImageBytes(const std::string & path, uint64_t & expected, uint64_t & present
     return false;
   std::ifstream f(path, std::ios::binary);
   std::string line;
-  uint64_t voxels = 1, channels = 1, bytes = 0;
+  uint64_t voxels = 1, channels = 1, bytes = 0, skipped = 0; // skipped: HeaderSize, the data file's own header
   bool compressed = false;
   while (std::getline(f, line))
   {
@@ -346,6 +348,12 @@ MetaImageBytes(const std::string & path, uint64_t & expected, uint64_t & present
       channels = std::stoull(value);
     else if (key == "CompressedData")
       compressed = Lower(value) == "true";
+    else if (key == "HeaderSize")
+    {
+      // -1: the data are the file's last bytes, whatever precedes them.
+      const long long n = std::atoll(value.c_str());
+      skipped = n > 0 ? static_cast<uint64_t>(n) : 0;
+    }
     else if (key == "ElementType")
     {
       static const std::pair<const char *, uint64_t> sizes[] = {
@@ -360,7 +368,7 @@ MetaImageBytes(const std::string & path, uint64_t & expected, uint64_t & present
     {
       if (compressed || bytes == 0)
         return false;
-      expected = voxels * channels * bytes;
+      expected = skipped + voxels * channels * bytes;
       struct stat st;
       if (value == "LOCAL")
       {
@@ -373,7 +381,11 @@ MetaImageBytes(const std::string & path, uint64_t & expected, uint64_t & present
       if (value.find(' ') != std::string::npos || value.find('%') != std::string::npos || value == "LIST")
         return false; // several data files
       const std::string data = value[0] == '/' ? value : DirectoryOf(path) + "/" + value;
-      present = ::stat(data.c_str(), &st) == 0 ? static_cast<uint64_t>(st.st_size) : 0;
+      if (::stat(data.c_str(), &st) != 0 || !S_ISREG(st.st_mode))
+      {
+        throw UserError(path, "data file '" + value + "' does not exist");
+      }
+      present = static_cast<uint64_t>(st.st_size);
       return true;
     }
   }
@@ -669,6 +681,21 @@ CheckNiftiHeader(const std::string & path)
       throw UserError(path, msg.str());
     }
   }
+  // The orientation: VNL aborts the process (assert_finite) on a NaN or infinite entry.
+  // qfac (pixdim[0]), quatern_b..d and qoffset_x..z (256..276), srow_x..z (280..324).
+  std::vector<int> orientation{ 76 };
+  for (int at = 256; at <= 324; at += 4)
+  {
+    orientation.push_back(at);
+  }
+  for (int at : orientation)
+  {
+    if (!std::isfinite(f32(at)))
+    {
+      ::gzclose(f);
+      throw UserError(path, "NIfTI orientation (qform/sform) holds a NaN or infinite number");
+    }
+  }
   ::gzclose(f);
   if (ndim < 1 || ndim > 7 || bitpix <= 0 || !(expected >= 0.0))
   {
@@ -730,6 +757,13 @@ OpenFile(const std::string & path, VolumeHeader & h)
 {
   CheckReadableFile(path);
   CheckMetaImageHeaderText(path);
+  {
+    const std::string lower = Lower(path);
+    if (EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz"))
+    {
+      CheckNiftiHeader(path); // before ITK reads the header: its orientation can abort the process
+    }
+  }
   itk::ImageIOBase::Pointer io =
     itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
   // Only the formats depvr documents: ITK's factory also offers its PNG, JPEG, BMP and TIFF
@@ -914,6 +948,16 @@ ReadVolume(const std::string & path, const ReadOptions & options)
     }
     VolumeType::Pointer image = reader->GetOutput();
     image->DisconnectPipeline();
+    // ITK spaces the slices evenly whatever their positions, and only records the deviation.
+    double deviation = 0.0;
+    if (itk::ExposeMetaData<double>(image->GetMetaDataDictionary(), "ITK_non_uniform_sampling_deviation", deviation) &&
+        deviation > 1e-3 * image->GetSpacing()[2])
+    {
+      std::ostringstream msg;
+      msg << "DICOM series " << h.SeriesUID << ": slices are not evenly spaced (a missing slice?): positions deviate by up to "
+          << deviation << " mm";
+      throw UserError(path, msg.str());
+    }
     return image;
   }
 
@@ -1110,6 +1154,10 @@ ReadAffineTransform(const std::string & path)
   }
   const itk::TransformBaseTemplate<double> * read = list->front().GetPointer();
   const auto * t = dynamic_cast<const AffineTransformType *>(read);
+  if (dynamic_cast<const itk::IdentityTransform<double, 3> *>(read))
+  {
+    return AffineTransformType::ConstPointer(itk::AffineTransform<double, 3>::New().GetPointer());
+  }
   if (const auto * shift = dynamic_cast<const itk::TranslationTransform<double, 3> *>(read))
   {
     CheckTransformParameterText(path, *read);
@@ -1137,8 +1185,9 @@ bool
 IsMapPath(const std::string & path)
 {
   const std::string p = Lower(path);
-  return EndsWith(p, ".nrrd") || EndsWith(p, ".mha") || EndsWith(p, ".mhd") || EndsWith(p, ".nii") ||
-         EndsWith(p, ".nii.gz");
+  // Not .mhd: its data go to a second file, which the write-then-rename of the outputs left
+  // behind under its temporary name.
+  return EndsWith(p, ".nrrd") || EndsWith(p, ".mha") || EndsWith(p, ".nii") || EndsWith(p, ".nii.gz");
 }
 
 bool

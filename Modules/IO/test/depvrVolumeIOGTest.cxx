@@ -251,6 +251,11 @@ TEST(VolumeIO, TransformFilesWithTheWrongNumberOfParametersOrNonNumbersAreRefuse
   std::ofstream(dir + "/shift.tfm") << "#Insight Transform File V1.0\n#Transform 0\n"
                                        "Transform: TranslationTransform_double_3_3\nParameters: 1 -2 3.5\n"
                                        "FixedParameters: 0 0 0\n"; // ignored by ITK for this class
+  std::ofstream(dir + "/identity.tfm") << "#Insight Transform File V1.0\n#Transform 0\n"
+                                          "Transform: IdentityTransform_double_3_3\nParameters:\nFixedParameters:\n";
+  const auto same = ReadAffineTransform(dir + "/identity.tfm");
+  EXPECT_TRUE(same->GetMatrix().GetVnlMatrix().is_identity());
+  EXPECT_EQ(same->GetOffset().GetNorm(), 0.0);
   const auto shift = ReadAffineTransform(dir + "/shift.tfm");
   itk::Point<double, 3> p;
   p[0] = 10.0;
