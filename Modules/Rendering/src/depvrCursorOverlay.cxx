@@ -15,13 +15,24 @@ DrawCursor(RGBImageType * picture, const CameraFrame & frame, const PointImageTy
   std::vector<unsigned char> mask(static_cast<std::size_t>(width * height), 0);
   const double half = std::max(0.0, style.HalfLengthMm);
   const double ds = 0.5 * ps;
-  const long n = static_cast<long>(std::ceil(half / ds));
+  // Only the part of each line within the picture's diagonal of its centre can land in it (the
+  // projection does not lengthen distances): a line of 1e9 mm costs what one across the picture
+  // does, instead of 4e9 steps.
+  const double diagonal = ps * std::hypot(static_cast<double>(width), static_cast<double>(height));
   const itk::Vector<float, 3> * term = termination->GetBufferPointer();
   for (int axis = 0; axis < 3; ++axis)
   {
-    for (long i = -n; i <= n; ++i)
+    const double nearest = frame.Center[axis] - point[axis]; // s of the line's point nearest the centre
+    const double lo = std::max(-half, nearest - diagonal), hi = std::min(half, nearest + diagonal);
+    if (!(lo <= hi))
     {
-      const double s = std::max(-half, std::min(half, static_cast<double>(i) * ds));
+      continue;
+    }
+    const double first = std::floor(lo / ds);
+    const long steps = static_cast<long>(std::ceil((hi - lo) / ds)) + 2;
+    for (long j = 0; j < steps; ++j)
+    {
+      const double s = std::max(-half, std::min(half, (first + static_cast<double>(j)) * ds));
       double q[3] = { point[0], point[1], point[2] };
       q[axis] += s;
       double u = 0.0, v = 0.0, depth = 0.0;

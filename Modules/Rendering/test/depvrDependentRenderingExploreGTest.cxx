@@ -384,6 +384,26 @@ TEST(DependentRenderingCursor, CursorLinesAreSolidInFrontOfTheWallAndDimmedBehin
     EXPECT_EQ(at(picture, 8, 0)[0], 1.0f);
     EXPECT_FLOAT_EQ(at(picture, 9, 0)[0], 0.5f); // the x line runs inside the wall
   }
+  // Lines longer than the picture cross it from edge to edge, whatever their length: 1e9 and
+  // 1e30 mm draw what three picture diagonals do (1e9 took a minute, 1e15 did not end).
+  {
+    const double diagonal = frame.PixelSpacing * std::hypot(66.0, 18.0);
+    std::vector<std::pair<std::size_t, std::size_t>> counts;
+    for (double length : { 3.0 * diagonal, 1e9, 1e30 })
+    {
+      CursorStyle long_ = style;
+      long_.HalfLengthMm = length;
+      auto picture = blank();
+      const auto n = DrawCursor(picture, frame, f->GetTerminationPointOutput(), { { -8, -8, 0 } }, long_);
+      counts.emplace_back(n.Visible, n.Hidden);
+      for (double x : { frame.Center[0] - 32.5 * frame.PixelSpacing, frame.Center[0] + 32.5 * frame.PixelSpacing })
+      {
+        EXPECT_GT(at(picture, x, 0)[0], 0.0f) << length << " at x " << x; // both ends of the row
+      }
+    }
+    EXPECT_EQ(counts[1], counts[0]);
+    EXPECT_EQ(counts[2], counts[0]);
+  }
 }
 
 // Empty-space skipping leaps only over samples of opacity 0, with or without the new features.
