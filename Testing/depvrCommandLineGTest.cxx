@@ -192,6 +192,16 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
     Render({ "-o", o, "--output-depth", "" }),
     Render({ "-o", o, "--output-reference", m_Out + "/r.nii.gz" }), // RGBA float has no NIfTI type
     Render({ "-o", o, "--output-dependent", m_Out + "/d.NII" }),
+    Render({ "-o", o, "--output-depth", m_Out + "/d.mhd" }), // its .zraw stayed behind
+    Render({ "-o", o, "--cursor", "1e30,0,0" }),
+    Render({ "-o", o, "--clip-plane", "x>0x10" }), // hexadecimal
+    Render({ "-o", o, "--ref-materials", "0.5:0.2:0.1:1:1:1", "--ref-color", "0:0:0:0,1:1:1:1" }),
+    { "bench", "--reference", s_Data + "/reference.nii.gz", "--dependent", s_Data + "/dependent.nii.gz",
+      "--truth-min-step", "0" },
+    { "bench", "--reference", s_Data + "/reference.nii.gz", "--dependent", s_Data + "/dependent.nii.gz",
+      "--accuracy-repeats", "0" },
+    { "bench", "--reference", s_Data + "/reference.nii.gz", "--dependent", s_Data + "/dependent.nii.gz",
+      "--vtk-picture", m_Out + "/v.png" },
     {},
     Render({ "-o", o, "--shading", "maybe" }),
     Render({ "-o", o, "--ref-opacity", "0:0,1" }),

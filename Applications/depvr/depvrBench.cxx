@@ -454,6 +454,12 @@ CheckBenchOptions(const BenchOptions & o)
   std::istringstream s(o.AccuracySize);
   if (!(s >> w >> x >> h) || (x != 'x' && x != 'X') || w < 1 || h < 1 || w > 4096 || h > 4096 || !s.eof())
     throw UserError("--accuracy-size", "'" + o.AccuracySize + "' is not of the form WxH (1..4096)");
+  if (!(o.TruthMinimumStep > 0.0 && o.TruthMinimumStep <= 1.0 / 16.0))
+    throw UserError("--truth-min-step", "must be in (0, 1/16] mm (the ground truth starts at 1/16 mm and halves)");
+  if (o.AccuracyRepeats < 1)
+    throw UserError("--accuracy-repeats", "must be at least 1");
+  if (!o.VtkPicture.empty() && !o.Vtk)
+    throw UserError("--vtk-picture", "needs --vtk");
   if (!o.Json.empty())
     CheckOutputPath(o.Json + ".png", "--json", true, false); // the directory is what matters
   if (!o.AccuracyCsv.empty())
@@ -591,7 +597,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   }
   j["peak_rss_mb"] = PeakRssMegabytes();
   j["peak_rss_over_inputs"] = j["peak_rss_mb"].get<double>() / std::max(1e-9, j["input_float_mb"].get<double>());
-  std::cout << "  peak RSS " << std::setprecision(1) << j["peak_rss_mb"].get<double>() << " MB ("
+  std::cout << "  peak RSS " << std::fixed << std::setprecision(1) << j["peak_rss_mb"].get<double>() << " MB ("
             << std::setprecision(2) << j["peak_rss_over_inputs"].get<double>() << " x the float voxels of the inputs)"
             << std::endl;
   if (!options.Json.empty())

@@ -104,7 +104,9 @@ ParseNumberList(const std::string & text, std::size_t count, const std::string &
     {
       used = 0;
     }
-    if (used == 0 || used != item.size() || !std::isfinite(v))
+    // std::stod also reads hexadecimal ("0x10" as 16): not a number a user means here.
+    const bool hex = item.find_first_of("xXpP") != std::string::npos;
+    if (used == 0 || used != item.size() || !std::isfinite(v) || hex)
     {
       throw UserError(option, "'" + text + "' is not a list of " + std::to_string(count) + " numbers");
     }

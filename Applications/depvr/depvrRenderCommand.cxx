@@ -635,6 +635,9 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   if (!o.Cursor.empty())
   {
     cursor = ParseNumberList(o.Cursor, 3, "--cursor");
+    for (double c : cursor)
+      if (std::abs(c) > 1e6)
+        throw UserError("--cursor", "coordinates must be within 1e6 mm");
   }
   if (!(o.CursorLength >= 0.0) || !std::isfinite(o.CursorLength))
   {
@@ -779,6 +782,10 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
     }
   }
   const std::array<double, 3> bg{ { background[0], background[1], background[2] } };
+  if (!o.RefMaterials.empty() && !o.RefColor.empty())
+  {
+    throw UserError("--ref-materials", "cannot be combined with --ref-color (each material has its colour)");
+  }
   if (!o.RefMaterials.empty() && !o.RefOpacity.empty())
   {
     throw UserError("--ref-materials", "cannot be combined with --ref-opacity");
@@ -1168,6 +1175,14 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   p["background"] = background;
   p["threads"] = threads;
   p["depth_limit"] = o.DepthLimit;
+  {
+    // What ran: the search depth and the comparison compositings need the whole reference ray
+    // first, so they take two passes whatever --depth-limit says (as the filter decides).
+    const bool limited = mode == DependentRenderingEnums::Mode::Fused || mode == DependentRenderingEnums::Mode::Dependent;
+    const bool single = limited && o.DepthLimit == "single-pass" && searchDepth == HUGE_VAL &&
+                        compositing == DependentRenderingEnums::DependentCompositing::Over;
+    p["traversal"] = mode == DependentRenderingEnums::Mode::Reference ? "reference only" : (single ? "single-pass" : "two-pass");
+  }
   p["skipping"] = o.Skipping;
   p["transfer_functions"] = tfJson;
   {

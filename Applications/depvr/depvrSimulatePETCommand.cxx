@@ -58,6 +58,9 @@ RunSimulatePET(const std::vector<std::string> & args)
   for (double x : r)
     if (std::abs(x) > 45.0)
       throw UserError("--rotation", "angles must be within +-45 degrees");
+  for (double x : t)
+    if (std::abs(x) > 500.0)
+      throw UserError("--translation", "shifts must be within +-500 mm");
   CheckOutputPath(output, "--output", false, true);
   CheckTransformOutputPath(truePath, "--true-transform");
   CheckDistinctOutputs({ { "--output", output }, { "--true-transform", truePath } }, { mriPath, atlasPath });

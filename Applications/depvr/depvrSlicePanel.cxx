@@ -1,11 +1,13 @@
 #include "depvrSlicePanel.h"
 
 #include "depvrBitmapFont.h"
+#include "depvrError.h"
 #include "depvrHSVFusionImageFilter.h"
 #include "depvrPictures.h"
 #include "depvrVolumeStatistics.h"
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 
 namespace depvr
 {
@@ -123,6 +125,16 @@ SlicePanel(const VolumeType * reference, const VolumeType * dependent,
     spacing = std::min(s[0], std::min(s[1], s[2]));
   }
   const auto box = DomainBox(reference);
+  {
+    // The same bound as render's --size: beyond it the panel needs gigabytes.
+    const double extent = std::max(box[1] - box[0], std::max(box[3] - box[2], box[5] - box[4]));
+    if (!(extent / spacing <= 16384.0))
+    {
+      std::ostringstream msg;
+      msg << spacing << " mm gives slices of " << std::ceil(extent / spacing) << " pixels, above 16384";
+      throw UserError("--spacing", msg.str());
+    }
+  }
   std::vector<PictureType::Pointer> pictures;
   unsigned int width = 0, height = 0;
   info["ref_window"] = refWindow;

@@ -96,6 +96,9 @@ RunSlices(const std::vector<std::string> & args)
   std::vector<double> cursor;
   if (!cursorText.empty())
     cursor = ParseNumberList(cursorText, 3, "--cursor");
+  for (double c : cursor)
+    if (std::abs(c) > 1e6)
+      throw UserError("--cursor", "coordinates must be within 1e6 mm");
   const uint64_t limit = ParseMemorySize(memory, "--memory-limit");
   CheckOutputPath(output, "--output", true, false);
   CheckDistinctOutputs({ { "--output", output }, { "--output sidecar", SlicesSidecarPath(output) } },
