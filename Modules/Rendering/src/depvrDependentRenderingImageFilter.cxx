@@ -119,8 +119,10 @@ struct PixelRay
 inline void
 SampleIndices(const SampleRange & s, double ta, double tb, long & first, long & last)
 {
-  const double f = std::max(0.0, Ceil((ta - s.T0) / s.Step - 1e-9));
-  const double l = std::min(static_cast<double>(s.Last), Floor((tb - s.T0) / s.Step + 1e-9));
+  // 1e-6 of a step: t_0 lies kFaceTolerance (in index units, so up to 1e-9 of a voxel in mm)
+  // before the domain's face, and a box on that face must keep the sample there.
+  const double f = std::max(0.0, Ceil((ta - s.T0) / s.Step - 1e-6));
+  const double l = std::min(static_cast<double>(s.Last), Floor((tb - s.T0) / s.Step + 1e-6));
   first = f > static_cast<double>(s.Last) ? s.Last + 1 : static_cast<long>(f);
   last = l < 0.0 ? -1 : static_cast<long>(l);
 }

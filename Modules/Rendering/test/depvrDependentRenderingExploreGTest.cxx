@@ -93,6 +93,13 @@ TEST(DependentRenderingCutting, ClipBoxAroundTheDomainChangesNothingAndOneBeside
   around->Update();
   EXPECT_TRUE(SameBits(plain->GetReferenceOutput(), around->GetReferenceOutput()));
   EXPECT_TRUE(SameBits(plain->GetDependentOutput(), around->GetDependentOutput()));
+  // A box on the domain's faces keeps the samples on them: faces belong to the box. The entry
+  // sample lies kFaceTolerance before the face, which dropped it.
+  auto exact = MakeFilter(ref, dep, rtf, dtf, 4, 4, 0.5);
+  exact->SetClipBox({ { -2, 2, -10, 10, -2, 2 } });
+  exact->Update();
+  EXPECT_TRUE(SameBits(plain->GetReferenceOutput(), exact->GetReferenceOutput()));
+  EXPECT_TRUE(SameBits(plain->GetDependentOutput(), exact->GetDependentOutput()));
   auto beside = MakeFilter(ref, dep, rtf, dtf, 4, 4, 0.5);
   beside->SetClipBox({ { 50, 60, -kInf, kInf, -kInf, kInf } });
   beside->Update();
