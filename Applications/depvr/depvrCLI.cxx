@@ -141,7 +141,7 @@ RunMain(const std::vector<std::string> & args)
   }
   if (args[0] == "--version")
   {
-    std::cout << "depvr 0.1.0" << std::endl;
+    std::cout << "depvr 0.1.3" << std::endl;
     return kExitSuccess;
   }
   const std::string command = args[0];
