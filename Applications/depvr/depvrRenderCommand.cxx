@@ -19,8 +19,6 @@
 #include "itkCommand.h"
 #include "itkMultiThreaderBase.h"
 #include "nlohmann/json.hpp"
-#include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -117,20 +115,6 @@ BoxOption(const std::string & text, const char * option)
     }
   }
   return { { v[0], v[1], v[2], v[3], v[4], v[5] } };
-}
-
-/** The intermediate images are float RGBA, which NIfTI has no type for: ITK wrote them as
- * RGBA32 (four bytes) with float data, a file other readers misread. */
-void
-CheckNotNifti(const std::string & path, const char * option)
-{
-  std::string lower = path;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-  auto ends = [&](const std::string & e) { return lower.size() >= e.size() && lower.compare(lower.size() - e.size(), e.size(), e) == 0; };
-  if (ends(".nii") || ends(".nii.gz"))
-  {
-    throw UserError(option, "'" + path + "': float RGBA is written as .png, .nrrd or .mha (NIfTI has no such type)");
-  }
 }
 
 /** "x>MM", "y<MM", ... (LPS, mm; "cursor" for the cursor's coordinate): keeps the side where the
@@ -888,13 +872,17 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   if (!o.OutReference.empty())
   {
     CheckOutputPath(o.OutReference, "--output-reference", true, true);
-    CheckNotNifti(o.OutReference, "--output-reference");
+    if (IsNiftiPath(o.OutReference))
+      // Float RGBA has no NIfTI type: ITK wrote RGBA32 (four bytes) with float data.
+      throw UserError("--output-reference", "'" + o.OutReference + "': float RGBA is written as .png, .nrrd or .mha (NIfTI has no such type)");
     outputs.emplace_back("--output-reference", o.OutReference);
   }
   if (!o.OutDependent.empty())
   {
     CheckOutputPath(o.OutDependent, "--output-dependent", true, true);
-    CheckNotNifti(o.OutDependent, "--output-dependent");
+    if (IsNiftiPath(o.OutDependent))
+      // Float RGBA has no NIfTI type: ITK wrote RGBA32 (four bytes) with float data.
+      throw UserError("--output-dependent", "'" + o.OutDependent + "': float RGBA is written as .png, .nrrd or .mha (NIfTI has no such type)");
     outputs.emplace_back("--output-dependent", o.OutDependent);
   }
   if (!o.OutDepth.empty())
@@ -1175,14 +1163,10 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   p["background"] = background;
   p["threads"] = threads;
   p["depth_limit"] = o.DepthLimit;
-  {
-    // What ran: the search depth and the comparison compositings need the whole reference ray
-    // first, so they take two passes whatever --depth-limit says (as the filter decides).
-    const bool limited = mode == DependentRenderingEnums::Mode::Fused || mode == DependentRenderingEnums::Mode::Dependent;
-    const bool single = limited && o.DepthLimit == "single-pass" && searchDepth == HUGE_VAL &&
-                        compositing == DependentRenderingEnums::DependentCompositing::Over;
-    p["traversal"] = mode == DependentRenderingEnums::Mode::Reference ? "reference only" : (single ? "single-pass" : "two-pass");
-  }
+  // What ran (the filter decides): --depth-limit is a request.
+  p["traversal"] = mode == DependentRenderingEnums::Mode::Reference
+                     ? "reference only"
+                     : (renderer->GetUsedSinglePass() ? "single-pass" : "two-pass");
   p["skipping"] = o.Skipping;
   p["transfer_functions"] = tfJson;
   {

@@ -110,6 +110,9 @@ bool
 IsMapPath(const std::string & path);
 bool
 IsPicturePath(const std::string & path);
+/** True for .nii and .nii.gz (case-insensitively). */
+bool
+IsNiftiPath(const std::string & path);
 
 /** Writes images to temporary names beside their destinations and renames them all only when
  * every write succeeded, so a failure leaves no output behind (DESIGN.md 3). */

@@ -757,12 +757,9 @@ OpenFile(const std::string & path, VolumeHeader & h)
 {
   CheckReadableFile(path);
   CheckMetaImageHeaderText(path);
+  if (IsNiftiPath(path))
   {
-    const std::string lower = Lower(path);
-    if (EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz"))
-    {
-      CheckNiftiHeader(path); // before ITK reads the header: its orientation can abort the process
-    }
+    CheckNiftiHeader(path); // before ITK reads the header: its orientation can abort the process
   }
   itk::ImageIOBase::Pointer io =
     itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
@@ -976,11 +973,10 @@ ReadVolume(const std::string & path, const ReadOptions & options)
   CheckMemory(h, voxels, options.MemoryLimitBytes);
   // After the memory check: a header claiming too much is refused for that, not for its data.
   CheckDataLength(path);
-  const std::string lower = Lower(path);
   // Truncated .nii.gz streams, which ITK accepts: the check decompresses the whole file, as
   // ITK's read does, so it runs beside the read (a float PET of ch2bet's size: 0.2 s each).
   std::future<void> lengthCheck;
-  if (EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz"))
+  if (IsNiftiPath(path))
   {
     const double expected = CheckNiftiHeader(path); // pixdim 0 or NaN
     if (expected >= 0.0 && !IsGzip(path))
@@ -1188,6 +1184,13 @@ IsMapPath(const std::string & path)
   // Not .mhd: its data go to a second file, which the write-then-rename of the outputs left
   // behind under its temporary name.
   return EndsWith(p, ".nrrd") || EndsWith(p, ".mha") || EndsWith(p, ".nii") || EndsWith(p, ".nii.gz");
+}
+
+bool
+IsNiftiPath(const std::string & path)
+{
+  const std::string p = Lower(path);
+  return EndsWith(p, ".nii") || EndsWith(p, ".nii.gz");
 }
 
 bool

@@ -250,6 +250,10 @@ public:
    * dependent pass (0 in single-pass mode). */
   itkGetConstMacro(ReferencePassMilliseconds, double);
   itkGetConstMacro(DependentPassMilliseconds, double);
+  /** Whether the last update traversed both volumes in one pass (false: a reference pass, then a
+   * dependent pass when there is a dependent). The search depth and the comparison compositings
+   * need the whole reference ray first, whatever the depth limit asks. */
+  itkGetConstMacro(UsedSinglePass, bool);
   /** Fractions of blocks found empty by the last update (0 without skipping). */
   itkGetConstMacro(ReferenceEmptyFraction, double);
   itkGetConstMacro(DependentEmptyFraction, double);
@@ -330,6 +334,7 @@ private:
   bool m_EmptySpaceSkipping{ true };
   double m_ReferencePassMilliseconds{ 0.0 };
   double m_DependentPassMilliseconds{ 0.0 };
+  bool m_UsedSinglePass{ false };
   double m_ReferenceEmptyFraction{ 0.0 };
   double m_DependentEmptyFraction{ 0.0 };
   /** A table is rebuilt only when its function (pointer or MTime), the step or Phong change. */

@@ -1246,6 +1246,7 @@ DependentRenderingImageFilter::GenerateData()
   // The search depth and the comparison compositings need the whole reference ray first.
   const bool singlePass =
     limited && c.HasDependent && m_DepthLimit == DepthLimitEnum::SinglePass && over && !searchDepth;
+  m_UsedSinglePass = singlePass;
 
   // Where each pixel's ray may first meet something: the view changes every frame, so these do.
   if (singlePass && c.PairGrid)
