@@ -7,6 +7,13 @@ execute_process(COMMAND ${DEPVR} phantom pots --output-dir ${dir} --size 16 --to
 if(NOT status EQUAL 0)
   message(FATAL_ERROR "phantom failed: ${status}")
 endif()
+# Without a display, --vtk is refused before the turntable runs (it used to fail after it).
+execute_process(COMMAND env -u DISPLAY ${DEPVR} bench --reference ${dir}/reference.nii.gz
+  --dependent ${dir}/dependent.nii.gz --ref-opacity 0.3:0,1:0.8 --size 24x24 --frames 3 --vtk
+  RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT status EQUAL 2 OR NOT err MATCHES "^depvr: error: --vtk: .*X display" OR out MATCHES "frame ms")
+  message(FATAL_ERROR "bench --vtk without a display: status ${status}, stderr '${err}', stdout '${out}'")
+endif()
 # Xvfb under heavy load sometimes refuses the first connection ("bad X server connection") or
 # fails to start: up to three attempts, each from a random first display number (concurrent xvfb-run -a calls all
 # start probing at :99).

@@ -73,6 +73,11 @@ TEST_F(CommandLine, RenderWritesThePictureAndASidecarWithTheEffectiveParameters)
   EXPECT_TRUE(j["timings_ms"].contains("render"));
   EXPECT_TRUE(j["inputs"]["reference"].contains("spacing"));
   EXPECT_EQ(CountFiles(m_Out), 2); // no temporaries left
+  // The sidecar names the version that --version prints (they once disagreed: 0.1.0 and 0.1.3).
+  ::testing::internal::CaptureStdout();
+  EXPECT_EQ(RunMain({ "--version" }), 0);
+  const std::string version = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ("depvr " + j["depvr_version"].get<std::string>() + "\n", version);
 }
 
 TEST_F(CommandLine, EveryModeFusionAndOutputWorks)

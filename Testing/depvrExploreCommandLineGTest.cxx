@@ -3,6 +3,7 @@
 #include "depvrTestVolumes.h"
 #include "depvrVolumeIO.h"
 #include "itkImageFileReader.h"
+#include "itkImageFileWriter.h"
 #include "nlohmann/json.hpp"
 #include "gtest/gtest.h"
 #include <cmath>
@@ -206,6 +207,69 @@ TEST_F(ExploreCommandLine, SlicesWriteThePanelAndItsGeometry)
   EXPECT_EQ(size[1], 41u);
   EXPECT_GT(size[0], 9u + 9u + 41u);
   EXPECT_EQ(CountFiles(m_Out), 2);
+}
+
+// slices selects frames as render does: frame 1 of a 4D dependent gives the panel of a 3D file
+// holding that frame, pixel for pixel.
+TEST_F(ExploreCommandLine, SlicesShowTheSelectedFrameOfA4DVolume)
+{
+  using Volume4 = itk::Image<float, 4>;
+  auto v4 = Volume4::New();
+  Volume4::RegionType region;
+  region.SetSize({ { 5, 41, 5, 2 } });
+  v4->SetRegions(region);
+  const double spacing[4] = { 1, 0.5, 1, 1 };
+  v4->SetSpacing(spacing);
+  const double origin[4] = { -2, -10, -2, 0 };
+  v4->SetOrigin(origin);
+  v4->Allocate();
+  for (itk::IndexValueType z = 0; z < 5; ++z)
+    for (itk::IndexValueType y = 0; y < 41; ++y)
+      for (itk::IndexValueType x = 0; x < 5; ++x)
+      {
+        const float py = static_cast<float>(-10 + 0.5 * y);
+        v4->SetPixel({ { x, y, z, 0 } }, py + 20);
+        v4->SetPixel({ { x, y, z, 1 } }, 40 - (py + 20)); // the ramp reversed
+      }
+  auto writer = itk::ImageFileWriter<Volume4>::New();
+  writer->SetInput(v4);
+  writer->SetFileName(m_Out + "/dyn.nii");
+  writer->Update();
+  WriteVolume(m_Out + "/reversed.nrrd", [](const VolumeType::PointType & p) { return static_cast<float>(20 - p[1]); });
+
+  const auto panel = [&](const std::string & dependent, std::initializer_list<std::string> extra) {
+    std::vector<std::string> a{ "slices", "-r", s_Data + "/ramp.nrrd", "-d", dependent, "--dep-window", "0,40",
+                                "-o", m_Out + "/" + std::to_string(CountFiles(m_Out)) + ".png" };
+    a.insert(a.end(), extra.begin(), extra.end());
+    const Result r = RunDepvr(a);
+    EXPECT_EQ(r.Status, 0) << r.Err;
+    auto reader = itk::ImageFileReader<PictureType>::New();
+    reader->SetFileName(a[8]);
+    reader->Update();
+    return PictureType::Pointer(reader->GetOutput());
+  };
+  const auto expected = panel(m_Out + "/reversed.nrrd", {});
+  const auto frame1 = panel(m_Out + "/dyn.nii", { "--dependent-frame", "1" });
+  const auto frame0 = panel(m_Out + "/dyn.nii", {});
+  ASSERT_EQ(expected->GetLargestPossibleRegion(), frame1->GetLargestPossibleRegion());
+  const std::size_t n = expected->GetLargestPossibleRegion().GetNumberOfPixels();
+  std::size_t differFromFrame0 = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    ASSERT_EQ(expected->GetBufferPointer()[i], frame1->GetBufferPointer()[i]) << i;
+    differFromFrame0 += !(frame0->GetBufferPointer()[i] == frame1->GetBufferPointer()[i]);
+  }
+  EXPECT_GT(differFromFrame0, 100u); // frame 0 is the other ramp: the option changes the slices
+  const std::size_t files = CountFiles(m_Out);
+  for (const std::string bad : { "2", "-1" })
+  {
+    const Result r = RunDepvr({ "slices", "-r", s_Data + "/slab.nrrd", "-d", m_Out + "/dyn.nii", "--dependent-frame",
+                                bad, "-o", m_Out + "/bad.png" });
+    EXPECT_EQ(r.Status, 2) << bad;
+    EXPECT_EQ(r.Err.rfind("depvr: error: ", 0), 0u) << r.Err;
+    EXPECT_EQ(r.Err.find("18446744073709551615"), std::string::npos) << r.Err;
+  }
+  EXPECT_EQ(CountFiles(m_Out), static_cast<int>(files));
 }
 
 TEST_F(ExploreCommandLine, RenderWithSlicesPutsThePanelBesideThePicture)

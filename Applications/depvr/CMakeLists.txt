@@ -15,6 +15,8 @@ add_library(depvrApp STATIC
   depvrFiguresCommand.cxx
   )
 target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# One version, the project's, for --version and every sidecar (they drifted apart when spelled out).
+target_compile_definitions(depvrApp PUBLIC DEPVR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(depvrApp PUBLIC depvrRendering depvrFusion depvrIO depvrPhantom
   CLI11::CLI11 nlohmann_json::nlohmann_json)
 

@@ -488,6 +488,16 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   const CameraFrame first = renderer->GetCameraFrame();
   camera->SetFixedFraming(first.Center, first.PixelSpacing * camera->GetZoom());
 
+#ifdef DEPVR_WITH_VTK
+  if (options.Vtk)
+  {
+    // Before the turntable: a missing display or an unusable transfer function is bad input,
+    // and its message should not wait for a minute of rendering.
+    if (!AsPiecewise(c.ReferenceFunction))
+      throw UserError("--vtk", "VTK's comparison needs a piecewise-linear reference transfer function");
+    CheckVTKComparison(c.Reference);
+  }
+#endif
   // The first frame builds the block grids; it is reported apart from the turntable.
   const auto startFirst = Clock::now();
   renderer->Update();

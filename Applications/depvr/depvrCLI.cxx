@@ -86,6 +86,19 @@ ParseArguments(CLI::App & app, const std::vector<std::string> & args)
   return true;
 }
 
+CLI::Validator
+FrameIndex()
+{
+  return CLI::Validator(
+    [](std::string & text) -> std::string {
+      const auto first = text.find_first_not_of(" \t");
+      if (first != std::string::npos && text[first] == '-')
+        return "must be a frame index, 0 or more (got " + text + ")";
+      return std::string();
+    },
+    "FRAME");
+}
+
 std::vector<double>
 ParseNumberList(const std::string & text, std::size_t count, const std::string & option)
 {
@@ -141,7 +154,7 @@ RunMain(const std::vector<std::string> & args)
   }
   if (args[0] == "--version")
   {
-    std::cout << "depvr 0.1.3" << std::endl;
+    std::cout << "depvr " DEPVR_VERSION << std::endl;
     return kExitSuccess;
   }
   const std::string command = args[0];

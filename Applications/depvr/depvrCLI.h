@@ -17,6 +17,11 @@ ParseArguments(CLI::App & app, const std::vector<std::string> & args);
 std::vector<double>
 ParseNumberList(const std::string & text, std::size_t count, const std::string & option);
 
+/** Check of a frame index option: CLI11 reads "-1" into an unsigned 64-bit number as
+ * 18446744073709551615, and its range check prints the largest double in full. */
+CLI::Validator
+FrameIndex();
+
 /** True when progress should be printed: stderr is a terminal, or forced. */
 bool
 ProgressWanted(bool forced);

@@ -192,6 +192,7 @@ RunRegister(const std::vector<std::string> & args)
 
   nlohmann::json j;
   j["command"] = "register";
+  j["depvr_version"] = DEPVR_VERSION;
   j["fixed"] = fixedPath;
   j["moving"] = movingPath;
   j["transform"] = output;

@@ -534,8 +534,11 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
     ->capture_default_str();
   app.add_option("--scene", o.Scene, "JSON file of option names and values; the command line overrides it");
   app.add_flag("--progress", o.Progress, "report progress on stderr even when it is not a terminal");
-  app.add_option("--reference-frame", o.ReferenceFrame, "frame of a 4D reference")->capture_default_str();
+  app.add_option("--reference-frame", o.ReferenceFrame, "frame of a 4D reference")
+    ->check(FrameIndex())
+    ->capture_default_str();
   app.add_option("--dependent-frame", o.DependentFrame, "frame of a 4D dependent (e.g. a dynamic PET)")
+    ->check(FrameIndex())
     ->capture_default_str();
   app.add_option("--reference-series", o.ReferenceSeries, "DICOM series of a reference directory with several");
   app.add_option("--dependent-series", o.DependentSeries, "DICOM series of a dependent directory with several");
@@ -1142,7 +1145,7 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   // The sidecar: everything needed to reproduce and interpret the picture.
   const CameraFrame & frame = renderer->GetCameraFrame();
   Json sidecar;
-  sidecar["depvr_version"] = "0.1.0";
+  sidecar["depvr_version"] = DEPVR_VERSION;
   sidecar["command"] = "render";
   sidecar["inputs"]["reference"] = GeometryJson(reference, o.Reference);
   if (dependent)

@@ -28,6 +28,12 @@ RenderReferenceWithVTK(const VolumeType * image, const PiecewiseLinearTransferFu
                        const CameraFrame & frame, double sampleDistance, bool shading, const PhongParameters & phong,
                        unsigned int threads, unsigned int repeats);
 
+/** The checks of RenderReferenceWithVTK that need no rendering (an X display, a diagonal
+ * direction), so that `bench --vtk` refuses before its turntable rather than after it. Throws
+ * UserError. */
+void
+CheckVTKComparison(const VolumeType * image);
+
 /** True when this build links VTK. */
 bool
 VTKComparisonAvailable();

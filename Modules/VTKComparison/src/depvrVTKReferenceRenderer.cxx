@@ -28,18 +28,14 @@ VTKComparisonAvailable()
   return true;
 }
 
-VTKRenderResult
-RenderReferenceWithVTK(const VolumeType * image, const PiecewiseLinearTransferFunction & function,
-                       const CameraFrame & frame, double sampleDistance, bool shading, const PhongParameters & phong,
-                       unsigned int threads, unsigned int repeats)
+void
+CheckVTKComparison(const VolumeType * image)
 {
   if (!std::getenv("DISPLAY"))
   {
     throw UserError("--vtk", "VTK's ray caster needs an X display: run under xvfb-run");
   }
-  const auto size = image->GetLargestPossibleRegion().GetSize();
   const auto & d = image->GetDirection();
-  int sign[3];
   for (int a = 0; a < 3; ++a)
   {
     for (int b = 0; b < 3; ++b)
@@ -49,6 +45,20 @@ RenderReferenceWithVTK(const VolumeType * image, const PiecewiseLinearTransferFu
         throw UserError("--vtk", "the reference's direction is not diagonal; VTK's ray caster ignores directions");
       }
     }
+  }
+}
+
+VTKRenderResult
+RenderReferenceWithVTK(const VolumeType * image, const PiecewiseLinearTransferFunction & function,
+                       const CameraFrame & frame, double sampleDistance, bool shading, const PhongParameters & phong,
+                       unsigned int threads, unsigned int repeats)
+{
+  CheckVTKComparison(image);
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  const auto & d = image->GetDirection();
+  int sign[3];
+  for (int a = 0; a < 3; ++a)
+  {
     sign[a] = d(a, a) < 0 ? -1 : 1;
   }
   // VTK image data in world (LPS) axes: flipped axes are reordered.
