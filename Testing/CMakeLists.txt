@@ -12,6 +12,7 @@ depvr_add_gtest(depvrCoreGTest
   SOURCES
     ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrTransferFunctionGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrCameraGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrVolumeStatisticsGTest.cxx
   LIBRARIES depvrCore)
 
 depvr_add_gtest(depvrRenderingGTest

@@ -272,6 +272,33 @@ TEST_F(ExploreCommandLine, SlicesShowTheSelectedFrameOfA4DVolume)
   EXPECT_EQ(CountFiles(m_Out), static_cast<int>(files));
 }
 
+// A 0/1 mask (all non-zero voxels 1: P1 = P10 = P50 = P99) with the default transfer function
+// and window: the mask is opaque and white in 3D and bright in the slices. The ramps started at
+// 1 and ended above it, so the mask was transparent and black.
+TEST_F(ExploreCommandLine, DefaultsShowAMaskWhoseVoxelsAllHaveOneValue)
+{
+  WriteVolume(m_Out + "/mask.nrrd", [](const VolumeType::PointType & p) { return std::abs(p[1]) < 3 ? 1.0f : 0.0f; });
+  const Result r = RunDepvr({ "render", "-r", m_Out + "/mask.nrrd", "--mode", "reference", "--shading", "off",
+                              "--size", "9x9", "--output-reference", m_Out + "/ref.nrrd", "-o", m_Out + "/m.png" });
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  std::ifstream in(m_Out + "/m.json");
+  const Json j = Json::parse(in);
+  EXPECT_EQ(j["parameters"]["transfer_functions"]["reference_opacity"], "0:0,1:0.6");
+  auto reader = itk::ImageFileReader<itk::Image<itk::RGBAPixel<float>, 2>>::New();
+  reader->SetFileName(m_Out + "/ref.nrrd");
+  reader->Update();
+  const auto centre = reader->GetOutput()->GetPixel({ { 4, 4 } });
+  // The anterior ray crosses the 5 mm of voxels at 1 (and the ramps on either side): opaque.
+  EXPECT_GT(centre[3], 0.97f);
+  EXPECT_NEAR(centre[0] / centre[3], 1.0f, 0.05f); // the default grey ramp puts white at 1
+  const Result s = RunDepvr({ "slices", "-r", m_Out + "/mask.nrrd", "-d", m_Out + "/mask.nrrd", "-o", m_Out + "/s.png" });
+  ASSERT_EQ(s.Status, 0) << s.Err;
+  std::ifstream sin(m_Out + "/s.json");
+  const Json k = Json::parse(sin);
+  EXPECT_EQ(k["parameters"]["ref_window"][0].get<double>(), 0.0);
+  EXPECT_EQ(k["parameters"]["ref_window"][1].get<double>(), 1.0);
+}
+
 TEST_F(ExploreCommandLine, RenderWithSlicesPutsThePanelBesideThePicture)
 {
   const Result r = RunDepvr(Command("render", { "--size", "40x30", "-o", m_Out + "/w.png", "--with-slices" }));

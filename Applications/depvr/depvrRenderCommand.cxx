@@ -62,6 +62,8 @@ Default transfer functions, from percentiles P of the volume's finite non-zero v
   reference opacity  P10:0, P50:0.6 per mm          reference colour  P1:0.3 grey -> P99:white
   dependent opacity  sigmoid, offset P75, slope 4/(P95-P50), maximum 0.3 per mm
   dependent colour   P1:black -> P99:white (the grey level that HSV fusion turns into hue)
+Where the two percentiles of a ramp coincide at v (a 0/1 mask), the ramp runs from the volume's
+minimum (0 for a mask) up to v, so that v is opaque and white.
 Opacity is per mm of ray path (DESIGN.md); v in the volume's own units.
 With --ref-window/--dep-window or --gradient-weight, the volume is first mapped onto [0,1]
 (window/level: clamp = thesis fig. 5.12, zero = fig. 5.13; gradient weighting: thesis 5.2.4,
@@ -210,13 +212,9 @@ ColorOption(const std::string & text, const char * option)
 }
 
 std::vector<PiecewiseLinearTransferFunction::ColorPoint>
-GreyRamp(double low, double high, double lowGrey)
+GreyRamp(const std::array<double, 2> & range, double lowGrey)
 {
-  if (!(high > low))
-  {
-    high = low + 1.0;
-  }
-  return { { low, { { lowGrey, lowGrey, lowGrey } } }, { high, { { 1.0, 1.0, 1.0 } } } };
+  return { { range[0], { { lowGrey, lowGrey, lowGrey } } }, { range[1], { { 1.0, 1.0, 1.0 } } } };
 }
 
 /** "c:w:a:r:g:b,..." materials (centre, width, opacity per mm, diffuse colour). */
@@ -980,12 +978,11 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
       auto f = PiecewiseLinearTransferFunction::New();
       if (refOpacity.empty())
       {
-        const double lo = p[1];
-        const double hi = p[2] > p[1] ? p[2] : p[1] + 1e-6 * std::max(1.0, std::abs(p[1]));
-        refOpacity = { { lo, 0.0 }, { hi, kRefOpacityDefault } };
+        const auto range = DefaultRampRange(reference, p[1], p[2], 1e-6 * std::max(1.0, std::abs(p[1])));
+        refOpacity = { { range[0], 0.0 }, { range[1], kRefOpacityDefault } };
       }
       f->SetOpacityPoints(refOpacity);
-      f->SetColorPoints(refColor.empty() ? GreyRamp(p[0], p[3], 0.3) : refColor);
+      f->SetColorPoints(refColor.empty() ? GreyRamp(DefaultRampRange(reference, p[0], p[3], 1.0), 0.3) : refColor);
       refFunction = f;
       tfJson["reference_opacity"] = Describe(*f, true);
       tfJson["reference_color"] = Describe(*f, false);
@@ -996,7 +993,7 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   {
     const auto p = NonZeroPercentiles(dependent, { kColorLowPercentile, 50.0, kDepSigmoidOffsetPercentile, 95.0,
                                                    kColorHighPercentile });
-    const auto colors = depColor.empty() ? GreyRamp(p[0], p[4], 0.0) : depColor;
+    const auto colors = depColor.empty() ? GreyRamp(DefaultRampRange(dependent, p[0], p[4], 1.0), 0.0) : depColor;
     if (!depOpacity.empty())
     {
       auto f = PiecewiseLinearTransferFunction::New();

@@ -26,7 +26,8 @@ DefaultWindow(const VolumeType * image, const std::vector<double> & given)
   if (!given.empty())
     return given;
   const auto p = NonZeroPercentiles(image, { 1.0, 99.0 });
-  return { p[0], p[1] > p[0] ? p[1] : p[0] + 1.0 };
+  const auto range = DefaultRampRange(image, p[0], p[1], 1.0);
+  return { range[0], range[1] };
 }
 
 std::string

@@ -2,6 +2,7 @@
 #define depvrVolumeStatistics_h
 
 #include "depvrImageTypes.h"
+#include <array>
 #include <vector>
 
 namespace depvr
@@ -17,6 +18,14 @@ FiniteRange(const VolumeType * image, double & minimum, double & maximum);
  * when none is non-zero; returns zeros for a volume without finite voxels. */
 std::vector<double>
 NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q);
+
+/** The value range [low, high] of a default ramp (opacity, grey, window) between two
+ * percentiles. When they coincide at a non-zero value v (a mask, a label map, a constant
+ * volume), the range ends at v, so that v gets the ramp's high end, and starts at the volume's
+ * finite minimum when that lies below v (0 for a mask), else `width` below v. Both 0 (no
+ * non-zero voxel): [0, width], where nothing stands out. */
+std::array<double, 2>
+DefaultRampRange(const VolumeType * image, double low, double high, double width);
 
 } // namespace depvr
 

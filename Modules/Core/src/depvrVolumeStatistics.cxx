@@ -35,19 +35,30 @@ NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q)
 {
   const float * d = image->GetBufferPointer();
   const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
-  const std::size_t stride = std::max<std::size_t>(1, n >> 18);
+  std::size_t stride = std::max<std::size_t>(1, n >> 18);
   std::vector<float> values;
   std::vector<float> all;
-  for (std::size_t i = 0; i < n; i += stride)
+  for (;;)
   {
-    if (std::isfinite(d[i]))
+    for (std::size_t i = 0; i < n; i += stride)
     {
-      all.push_back(d[i]);
-      if (d[i] != 0.0f)
+      if (std::isfinite(d[i]))
       {
-        values.push_back(d[i]);
+        all.push_back(d[i]);
+        if (d[i] != 0.0f)
+        {
+          values.push_back(d[i]);
+        }
       }
     }
+    if (!values.empty() || stride == 1)
+    {
+      break;
+    }
+    // The subsample met no non-zero voxel, but a small object (a mask of a few voxels) can lie
+    // between its samples: every voxel is looked at before the volume is called empty.
+    stride = 1;
+    all.clear();
   }
   if (values.empty())
   {
@@ -75,6 +86,26 @@ NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q)
     out.push_back(vi + f * (vj - vi));
   }
   return out;
+}
+
+std::array<double, 2>
+DefaultRampRange(const VolumeType * image, double low, double high, double width)
+{
+  if (high > low)
+  {
+    return { { low, high } };
+  }
+  if (low == 0.0)
+  {
+    return { { 0.0, width } };
+  }
+  double minimum, maximum;
+  FiniteRange(image, minimum, maximum);
+  if (minimum < low)
+  {
+    return { { minimum, low } };
+  }
+  return { { low - width, low } };
 }
 
 } // namespace depvr

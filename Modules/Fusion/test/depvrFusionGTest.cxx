@@ -76,20 +76,35 @@ TEST(HSVFusionImageFilter, UsesReferenceLuminanceOverBackgroundAndDependentOpaci
   EXPECT_NEAR(q[2], 0.5, 1e-6);
 }
 
-TEST(WeightedFusionImageFilter, BlendsBothPicturesOverTheBackground)
+TEST(WeightedFusionImageFilter, BlendsBothImagesAndCompositesTheBlendOverTheBackground)
 {
   auto fusion = WeightedFusionImageFilter::New();
-  fusion->SetReferenceImage(Constant(0.2f, 0.4f, 0.0f, 1.0f));
+  fusion->SetReferenceImage(Constant(0.2f, 0.1f, 0.0f, 0.5f));
   fusion->SetDependentImage(Constant(0.5f, 0.0f, 0.0f, 0.5f));
-  fusion->SetBackground({ { 0.0, 0.0, 0.2 } });
+  fusion->SetBackground({ { 0.0, 0.4, 0.2 } });
   fusion->SetReferenceWeight(0.25);
   fusion->SetDependentWeight(1.0);
   fusion->Update();
   RGBImageType::IndexType idx{ { 0, 0 } };
   const auto p = fusion->GetOutput()->GetPixel(idx);
+  // Blend alpha 0.25 * 0.5 + 1 * 0.5 = 0.625: the background shows through 0.375 of it.
   EXPECT_NEAR(p[0], 0.25 * 0.2 + 0.5, 1e-6);
-  EXPECT_NEAR(p[1], 0.25 * 0.4, 1e-6);
-  EXPECT_NEAR(p[2], 1.0 * (0.5 * 0.2), 1e-6);
+  EXPECT_NEAR(p[1], 0.25 * 0.1 + 0.375 * 0.4, 1e-6);
+  EXPECT_NEAR(p[2], 0.375 * 0.2, 1e-6);
+  // Nothing in either image: the background itself, for any weights (it was scaled by WR + WD).
+  fusion->SetReferenceImage(Constant(0, 0, 0, 0));
+  fusion->SetDependentImage(Constant(0, 0, 0, 0));
+  fusion->Update();
+  const auto q = fusion->GetOutput()->GetPixel(idx);
+  EXPECT_NEAR(q[1], 0.4, 1e-6);
+  EXPECT_NEAR(q[2], 0.2, 1e-6);
+  // Blend alpha above 1: no negative background.
+  fusion->SetReferenceImage(Constant(0.2f, 0.0f, 0.0f, 1.0f));
+  fusion->SetDependentImage(Constant(0.1f, 0.0f, 0.0f, 1.0f));
+  fusion->Update();
+  const auto o = fusion->GetOutput()->GetPixel(idx);
+  EXPECT_NEAR(o[0], 0.25 * 0.2 + 0.1, 1e-6);
+  EXPECT_NEAR(o[1], 0.0, 1e-6);
 }
 
 TEST(Pictures, MapLinearToBytesByRoundingWithoutGamma)
