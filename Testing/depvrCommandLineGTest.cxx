@@ -87,14 +87,16 @@ TEST_F(CommandLine, EveryModeFusionAndOutputWorks)
     for (const std::string fusion : { "hsv", "weighted" })
     {
       const std::string stem = m_Out + "/" + mode + "_" + fusion;
-      const Result r = RunCommand(Render({ "-o", stem + ".png", "--mode", mode, "--fusion", fusion, "--output-depth",
-                                    stem + "_depth.nrrd", "--output-termination", stem + "_term.mha",
-                                    "--output-reference", stem + "_ref.png", "--output-dependent",
-                                    stem + "_dep.nrrd", "--threads", "1" }));
+      auto args = Render({ "-o", stem + ".png", "--mode", mode, "--fusion", fusion, "--output-depth",
+                           stem + "_depth.nrrd", "--output-termination", stem + "_term.mha", "--output-reference",
+                           stem + "_ref.png", "--threads", "1" });
+      if (mode != "reference") // no dependent image there (refused below)
+        args.insert(args.end(), { "--output-dependent", stem + "_dep.nrrd" });
+      const Result r = RunCommand(args);
       ASSERT_EQ(r.Status, 0) << mode << " " << r.Err;
-      for (const std::string suffix : { ".png", ".json", "_depth.nrrd", "_term.mha", "_ref.png", "_ref.json",
-                                        "_dep.nrrd" })
+      for (const std::string suffix : { ".png", ".json", "_depth.nrrd", "_term.mha", "_ref.png", "_ref.json" })
         EXPECT_TRUE(Exists(stem + suffix)) << stem + suffix;
+      EXPECT_EQ(Exists(stem + "_dep.nrrd"), mode != "reference") << stem;
     }
   }
   const VolumeHeader h = ReadVolumeHeader(m_Out + "/fused_hsv_term.mha");
@@ -197,6 +199,7 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
     Render({ "-o", o, "--output-depth", "" }),
     Render({ "-o", o, "--output-reference", m_Out + "/r.nii.gz" }), // RGBA float has no NIfTI type
     Render({ "-o", o, "--output-dependent", m_Out + "/d.NII" }),
+    Render({ "-o", o, "--mode", "reference", "--output-dependent", m_Out + "/d.png" }), // was written blank
     Render({ "-o", o, "--output-depth", m_Out + "/d.mhd" }), // its .zraw stayed behind
     Render({ "-o", o, "--cursor", "1e30,0,0" }),
     Render({ "-o", o, "--clip-plane", "x>0x10" }), // hexadecimal
@@ -309,7 +312,9 @@ TEST_F(CommandLine, InfoPrintsGeometryAndValueRange)
 {
   ::testing::internal::CaptureStdout();
   ASSERT_EQ(RunMain({ "info", s_Data + "/dependent.nii.gz" }), 0);
-  const auto j = nlohmann::json::parse(::testing::internal::GetCapturedStdout());
+  const std::string text = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(text.find("-0.0"), std::string::npos) << text; // NIfTI's negated axes printed -0.0
+  const auto j = nlohmann::json::parse(text);
   EXPECT_EQ(j["size"][0], 16);
   EXPECT_EQ(j["frames"], 1);
   EXPECT_EQ(j["orientation"], "LPS");

@@ -59,8 +59,17 @@ RunInfo(const std::vector<std::string> & args)
   j["dimensions"] = h.Dimensions;
   j["size"] = h.Size;
   j["spacing"] = h.Spacing;
-  j["origin"] = h.Origin;
-  j["direction"] = h.Direction;
+  // x + 0.0 turns -0.0 (NIfTI's negated axes) into 0.0: "-0.0" in JSON only puzzles readers.
+  auto positiveZero = [](std::vector<double> v) {
+    for (double & x : v)
+      x += 0.0;
+    return v;
+  };
+  j["origin"] = positiveZero(h.Origin);
+  nlohmann::json direction = nlohmann::json::array();
+  for (const auto & row : h.Direction)
+    direction.push_back(positiveZero(row));
+  j["direction"] = direction;
   j["pixel_type"] = h.PixelType;
   j["components"] = h.Components;
   j["frames"] = h.Frames;

@@ -880,6 +880,9 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   }
   if (!o.OutDependent.empty())
   {
+    if (mode == DependentRenderingEnums::Mode::Reference)
+      // It would be written blank and labelled as a dependent image.
+      throw UserError("--output-dependent", "--mode reference makes no dependent image");
     CheckOutputPath(o.OutDependent, "--output-dependent", true, true);
     if (IsNiftiPath(o.OutDependent))
       // Float RGBA has no NIfTI type: ITK wrote RGBA32 (four bytes) with float data.
