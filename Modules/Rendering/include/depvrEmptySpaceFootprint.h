@@ -18,6 +18,11 @@ namespace detail {
  * its rectangle and not before its nearest corner, so every sample in front of the pixel's depth
  * lies in an empty block and the ray starts there: rays pay no leaps for the space in front of
  * the object, and rays beside it none at all. Nothing that is composited changes.
+ *
+ * The same holds at the far end: the last visible block on a ray has an empty or missing
+ * neighbour after it, and the ray leaves it before its farthest corner. So each pixel also keeps
+ * the largest far-corner depth of the blocks splatted on it, and rays stop there instead of
+ * leaping through the empty space behind the object to the domain's far face.
  */
 class EmptySpaceFootprint
 {
@@ -30,6 +35,25 @@ public:
   double Depth(unsigned int column, unsigned int row) const
   {
     return static_cast<double>(m_Depth[static_cast<std::size_t>(row) * m_Width + column]);
+  }
+
+  /** Upper bound of the ray parameter t after which the pixel's ray meets no visible block;
+   * -inf when it meets none. */
+  double Exit(unsigned int column, unsigned int row) const
+  {
+    return static_cast<double>(m_Exit[static_cast<std::size_t>(row) * m_Width + column]);
+  }
+
+  /** Last sample index k that may lie in a visible block (-1: none), at most `last`. */
+  long LastSample(unsigned int column, unsigned int row, double t0, double inverseStep, long last) const
+  {
+    const double exit = Exit(column, row);
+    if (!(exit > -HUGE_VAL)) {
+      return -1;
+    }
+    // One sample later than the bound, as FirstSample is one earlier.
+    const double k = Ceil((exit - t0) * inverseStep) + 1.0;
+    return k < 0.0 ? -1 : (k >= static_cast<double>(last) ? last : static_cast<long>(k));
   }
 
   /** First sample index k (of t_k = t0 + k step) that may lie in a visible block. */
@@ -48,6 +72,7 @@ private:
   unsigned int m_Width{ 0 };
   unsigned int m_Height{ 0 };
   std::vector<float> m_Depth; // rounded down from double: half the memory, never later
+  std::vector<float> m_Exit;  // rounded up: never earlier
   // The surface blocks (x, y, z) of the grid last seen: they change with the classification,
   // not with the view.
   const EmptySpaceGrid * m_SurfaceOf{ nullptr };

@@ -108,6 +108,9 @@ struct PixelRay
   // Samples before these lie in empty blocks of the reference / the dependent (footprints).
   long ReferenceEntry{ 0 };
   long DependentEntry{ 0 };
+  // Samples after these lie in empty blocks of the reference / the dependent (footprints).
+  long ReferenceExit{ 0 };
+  long DependentExit{ 0 };
   // The samples that cutting keeps: up to two runs [SegmentFirst[g], SegmentLast[g]].
   int Segments{ 0 };
   long SegmentFirst[2]{ 0, 0 };
@@ -186,13 +189,17 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
   }
   r.Hit = true;
   r.Samples = MakeSampleRange(t0, t1, c.Step);
+  r.ReferenceExit = r.Samples.Last;
+  r.DependentExit = r.Samples.Last;
   if (c.ReferenceFootprint)
   {
     r.ReferenceEntry = c.ReferenceFootprint->FirstSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
+    r.ReferenceExit = c.ReferenceFootprint->LastSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
   }
   if (c.DependentFootprint)
   {
     r.DependentEntry = c.DependentFootprint->FirstSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
+    r.DependentExit = c.DependentFootprint->LastSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
   }
   r.ReferenceSamples = MakeSampleRay(r.Reference, r.Samples);
   if (!c.Cutting)
@@ -314,7 +321,8 @@ TraceReference(const RenderContext & c, const PixelRay & r, Accumulator & acc, u
   CellGradients gradients;
   for (int g = 0; g < r.Segments; ++g)
   {
-    for (long k = std::max(r.SegmentFirst[g], r.ReferenceEntry); k <= r.SegmentLast[g];)
+    const long end = std::min(r.SegmentLast[g], r.ReferenceExit);
+    for (long k = std::max(r.SegmentFirst[g], r.ReferenceEntry); k <= end;)
     {
       LocateSample(c.Reference, r.ReferenceSamples, k, cell);
       if (grid && grid->IsEmpty(cell))
@@ -344,7 +352,8 @@ TraceDependent(const RenderContext & c, const PixelRay & r, long first, long las
   const SampleRange & s = r.Samples;
   const EmptySpaceGrid * grid = c.DependentGrid;
   Cell cell;
-  for (long k = std::max(first, r.DependentEntry); k <= last;)
+  const long end = std::min(last, r.DependentExit);
+  for (long k = std::max(first, r.DependentEntry); k <= end;)
   {
     LocateSample(c.Dependent, r.DependentSamples, k, cell);
     if (grid && grid->IsEmpty(cell))
@@ -507,9 +516,11 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
   Cell refCell{}, depCell{};
   CellGradients gradients;
   const long entry = std::min(r.ReferenceEntry, r.DependentEntry);
+  const long exit = std::max(r.ReferenceExit, r.DependentExit);
   for (int g = 0; g < r.Segments; ++g)
   {
-    for (long k = std::max(r.SegmentFirst[g], entry); k <= r.SegmentLast[g];)
+    const long end = std::min(r.SegmentLast[g], exit);
+    for (long k = std::max(r.SegmentFirst[g], entry); k <= end;)
     {
       const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
       bool refEmpty = k < refEmptyUntil;
@@ -594,9 +605,11 @@ TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref
   Cell cell{};
   CellGradients gradients;
   const long entry = std::min(r.ReferenceEntry, r.DependentEntry);
+  const long exit = std::max(r.ReferenceExit, r.DependentExit);
   for (int g = 0; g < r.Segments; ++g)
   {
-    for (long k = std::max(r.SegmentFirst[g], entry); k <= r.SegmentLast[g];)
+    const long end = std::min(r.SegmentLast[g], exit);
+    for (long k = std::max(r.SegmentFirst[g], entry); k <= end;)
     {
       const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
       LocateSample(c.Reference, r.ReferenceSamples, k, cell);

@@ -30,6 +30,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
   m_Width = frame.Width;
   m_Height = frame.Height;
   m_Depth.assign(static_cast<std::size_t>(m_Width) * m_Height, std::numeric_limits<float>::infinity());
+  m_Exit.assign(m_Depth.size(), -std::numeric_limits<float>::infinity());
   double inv[3][3];
   Invert(v.M, inv);
   const long n[3] = { grid.GetNumberOfBlocks(0), grid.GetNumberOfBlocks(1), grid.GetNumberOfBlocks(2) };
@@ -68,7 +69,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
       lo[a] = static_cast<double>(b[a] * k);
       hi[a] = static_cast<double>(std::min((b[a] + 1) * k, std::max<long>(v.Size[a] - 1, 0)));
     }
-    double umin = HUGE_VAL, umax = -HUGE_VAL, vmin = HUGE_VAL, vmax = -HUGE_VAL, tmin = HUGE_VAL;
+    double umin = HUGE_VAL, umax = -HUGE_VAL, vmin = HUGE_VAL, vmax = -HUGE_VAL, tmin = HUGE_VAL, tmax = -HUGE_VAL;
     for (int corner = 0; corner < 8; ++corner) {
       const double idx[3] = { (corner & 1) ? hi[0] : lo[0],
                               (corner & 2) ? hi[1] : lo[1],
@@ -86,6 +87,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
       vmin = std::min(vmin, w);
       vmax = std::max(vmax, w);
       tmin = std::min(tmin, t);
+      tmax = std::max(tmax, t);
     }
     // Pixel (c, r) has its ray at u = (c + 0.5 - W/2) s, v = (H/2 - r - 0.5) s; one pixel
     // of margin on each side.
@@ -107,10 +109,17 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     if (static_cast<double>(depth) > exact) {
       depth = std::nextafter(depth, -std::numeric_limits<float>::infinity());
     }
+    const double exactExit = tmax + 1e-6 * (1.0 + std::abs(tmax));
+    float exit = static_cast<float>(exactExit);
+    if (static_cast<double>(exit) < exactExit) {
+      exit = std::nextafter(exit, std::numeric_limits<float>::infinity());
+    }
     for (long r = rLo; r <= rHi; ++r) {
       float * row = m_Depth.data() + static_cast<std::size_t>(r) * m_Width;
+      float * rowExit = m_Exit.data() + static_cast<std::size_t>(r) * m_Width;
       for (long c = cLo; c <= cHi; ++c) {
         row[c] = std::min(row[c], depth);
+        rowExit[c] = std::max(rowExit[c], exit);
       }
     }
   }

@@ -332,7 +332,7 @@ TEST(EmptySpaceGrid, CellsWhoseFaceSamplesReachPastAZeroRunStayVisible)
 
 // The footprint must never be later than the first sample, along any pixel's ray, whose cell is
 // in a visible block; here with an oblique, anisotropic index map and an oblique camera.
-TEST(EmptySpaceFootprint, NoPixelsRayMeetsAVisibleBlockBeforeItsDepth)
+TEST(EmptySpaceFootprint, NoPixelsRayMeetsAVisibleBlockBeforeItsDepthOrAfterItsExit)
 {
   SparseVolume volume(37, 29, 33, 6, 17);
   // idx = M p + O: a rotation about z by 30 degrees with spacings 1.5, 0.8 and 1.1 mm.
@@ -370,8 +370,8 @@ TEST(EmptySpaceFootprint, NoPixelsRayMeetsAVisibleBlockBeforeItsDepth)
     for (unsigned int column = 0; column < frame.Width; ++column)
     {
       const Vector3d o = frame.RayOrigin(column, row);
-      double first = HUGE_VAL;
-      for (double t = -80.0; t < 80.0 && first == HUGE_VAL; t += 0.05)
+      double first = HUGE_VAL, last = -HUGE_VAL;
+      for (double t = -80.0; t < 80.0; t += 0.05)
       {
         double idx[3];
         bool inside = true;
@@ -393,14 +393,25 @@ TEST(EmptySpaceFootprint, NoPixelsRayMeetsAVisibleBlockBeforeItsDepth)
         LocateCell(volume.View, idx, c);
         if (!grid.IsEmpty(c))
         {
-          first = t;
+          first = std::min(first, t);
+          last = t;
         }
       }
       const double depth = footprint.Depth(column, row);
+      const double exit = footprint.Exit(column, row);
       if (first < HUGE_VAL)
       {
         ++hits;
         ASSERT_LE(depth, first) << column << "," << row;
+        ASSERT_GE(exit, last) << column << "," << row; // rays stop at the exit, never before a visible block
+        // The sample bounds keep the visible samples (t0 = -80, step 0.05 here).
+        const long k = static_cast<long>(std::lround((last + 80.0) / 0.05));
+        ASSERT_GE(footprint.LastSample(column, row, -80.0, 20.0, 4000), k) << column << "," << row;
+      }
+      else if (!(depth < HUGE_VAL))
+      {
+        // No block splatted here (the rectangles are conservative, so only some misses).
+        ASSERT_EQ(footprint.LastSample(column, row, -80.0, 20.0, 4000), -1) << column << "," << row;
       }
       misses += depth < HUGE_VAL ? 0 : 1;
     }
