@@ -176,7 +176,23 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
   std::ofstream(m_Out + "/bad.json") << "{ \"size\": ";
   std::ofstream(m_Out + "/unknown.json") << R"({"colour-scheme": "x"})";
   std::ofstream(m_Out + "/bad.tfm") << "#Insight Transform File V1.0\nnonsense\n";
+  // Volumes that cannot be registered (beside the outputs, so they count as inputs).
+  const std::string inputs = TempDir();
+  auto writeNrrd = [&](const std::string & name, unsigned nz, float inside, float outside) {
+    std::ofstream f(inputs + "/" + name, std::ios::binary);
+    f << "NRRD0004\ntype: float\ndimension: 3\nsizes: 8 8 " << nz << "\nspacings: 2 2 2\nencoding: raw\nendian: little\n\n";
+    for (unsigned i = 0; i < 64 * nz; ++i)
+    {
+      const float v = i % 64 == 27 ? inside : outside;
+      f.write(reinterpret_cast<const char *>(&v), sizeof v);
+    }
+  };
+  writeNrrd("two_slices.nrrd", 2, 5.0f, 1.0f); // "less than 4 pixels along dimension 2" from ITK
+  writeNrrd("constant.nrrd", 8, 100.0f, 100.0f); // "A spacing of 0 is not allowed" from ITK
+  writeNrrd("spot.nrrd", 8, 100.0f, 0.0f);
   const std::vector<std::vector<std::string>> cases = {
+    { "register", "--fixed", inputs + "/two_slices.nrrd", "--moving", inputs + "/spot.nrrd", "-o", m_Out + "/t.tfm" },
+    { "register", "--fixed", inputs + "/constant.nrrd", "--moving", inputs + "/spot.nrrd", "-o", m_Out + "/t.tfm" },
     { "render", "-o", o },
     Render({ "-o", o, "--mode", "sideways" }),
     Render({ "-o", o, "--fusion", "average" }),
@@ -257,6 +273,10 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
     EXPECT_EQ(CountFiles(m_Out), before) << joined;
     EXPECT_FALSE(Exists(o));
   }
+  // The register refusals say what is wrong with the input (ITK's messages spoke of overlap and
+  // of a zero spacing).
+  EXPECT_NE(RunCommand(cases[0]).Err.find("needs at least 4 along each axis"), std::string::npos);
+  EXPECT_NE(RunCommand(cases[1]).Err.find("is constant"), std::string::npos);
 }
 
 // No command writes over a file it reads, writes one file twice, or leaves files behind because a

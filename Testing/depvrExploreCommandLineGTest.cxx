@@ -299,6 +299,43 @@ TEST_F(ExploreCommandLine, DefaultsShowAMaskWhoseVoxelsAllHaveOneValue)
   EXPECT_EQ(k["parameters"]["ref_window"][1].get<double>(), 1.0);
 }
 
+// A piecewise-constant dependent (body 2000, lesion 20000: P50 = P75 = P95) in Bq/ml and in
+// MBq/ml: the default sigmoid scales with the unit, so both give the same dependent image. The
+// tie fell back to a slope of 1 in absolute units: MBq data became a uniform fog.
+TEST_F(ExploreCommandLine, DefaultDependentSigmoidFollowsTheVolumesUnit)
+{
+  for (double scale : { 1.0, 1e-6 })
+  {
+    WriteVolume(m_Out + "/pet.nrrd", [scale](const VolumeType::PointType & p) {
+      // One row of lesion in 31 non-zero rows: 3% of the voxels, so P50 = P75 = P95 = 2000.
+      const double v = std::abs(p[1]) < 0.5 ? 20000.0 : (std::abs(p[1]) < 8 ? 2000.0 : 0.0);
+      return static_cast<float>(scale * v);
+    });
+    const std::string tag = scale == 1.0 ? "bq" : "mbq";
+    const Result r = RunDepvr({ "render", "-r", s_Data + "/slab.nrrd", "-d", m_Out + "/pet.nrrd", "--mode",
+                                "independent", "--size", "9x9", "--view", "right", "--output-dependent",
+                                m_Out + "/" + tag + ".nrrd", "-o", m_Out + "/" + tag + ".png" });
+    ASSERT_EQ(r.Status, 0) << r.Err;
+    std::ifstream in(m_Out + "/" + tag + ".json");
+    const Json j = Json::parse(in);
+    const double slope = j["parameters"]["transfer_functions"]["dependent_sigmoid"]["slope"].get<double>();
+    EXPECT_NEAR(slope * scale, 4.0 / 18000.0, 1e-6 * 4.0 / 18000.0) << tag; // 4 / (P99 - P1)
+  }
+  auto read = [&](const std::string & tag) {
+    auto reader = itk::ImageFileReader<itk::Image<itk::RGBAPixel<float>, 2>>::New();
+    reader->SetFileName(m_Out + "/" + tag + ".nrrd");
+    reader->Update();
+    return itk::Image<itk::RGBAPixel<float>, 2>::Pointer(reader->GetOutput());
+  };
+  const auto bq = read("bq"), mbq = read("mbq");
+  double largest = 0.0;
+  for (std::size_t i = 0; i < 81; ++i)
+    for (int k = 0; k < 4; ++k)
+      largest = std::max(largest, static_cast<double>(std::abs(bq->GetBufferPointer()[i][k] - mbq->GetBufferPointer()[i][k])));
+  EXPECT_LE(largest, 1e-3);
+  EXPECT_GT(bq->GetBufferPointer()[40][3], 0.1f); // the centre ray crosses the lesion
+}
+
 TEST_F(ExploreCommandLine, RenderWithSlicesPutsThePanelBesideThePicture)
 {
   const Result r = RunDepvr(Command("render", { "--size", "40x30", "-o", m_Out + "/w.png", "--with-slices" }));

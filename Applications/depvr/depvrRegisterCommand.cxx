@@ -5,6 +5,7 @@
 #include "depvrRigidRegistration.h"
 #include "depvrTargetRegistrationError.h"
 #include "depvrVolumeIO.h"
+#include "depvrVolumeStatistics.h"
 #include "itkAffineTransform.h"
 #include "itkMultiThreaderBase.h"
 #include "nlohmann/json.hpp"
@@ -155,6 +156,23 @@ RunRegister(const std::vector<std::string> & args)
     const std::size_t n = in.second->GetBufferedRegion().GetNumberOfPixels();
     if (std::none_of(v, v + n, [](float x) { return std::isfinite(x); }))
       throw UserError(*in.first, "has no finite voxel to register");
+    double lo, hi;
+    FiniteRange(in.second, lo, hi);
+    if (!(hi > lo))
+    {
+      // Mutual information of a constant image is undefined; ITK failed with "A spacing of 0
+      // is not allowed" from its joint histogram.
+      std::ostringstream msg;
+      msg << "is constant (every finite voxel is " << lo << "): registration needs contrast";
+      throw UserError(*in.first, msg.str());
+    }
+    // ITK's pyramid and B-spline sampling need 4 voxels per axis; its own message ("less than 4
+    // pixels along dimension 2") came out as a question about overlap.
+    const auto size = in.second->GetLargestPossibleRegion().GetSize();
+    for (unsigned a = 0; a < 3; ++a)
+      if (size[a] < 4)
+        throw UserError(*in.first, "has " + std::to_string(size[a]) + " voxel(s) along axis " + std::to_string(a) +
+                                     "; registration needs at least 4 along each axis");
   }
   AffineTransformType::ConstPointer truth;
   if (!truePath.empty())
@@ -180,6 +198,15 @@ RunRegister(const std::vector<std::string> & args)
     // The metric fails when the images do not overlap at all (no valid samples).
     std::string d = e.GetDescription();
     throw UserError("register", "registration failed, do the volumes overlap? (" + d.substr(0, d.find('\n')) + ")");
+  }
+  // ITK reports a metric it could not evaluate (no valid sample pairs, a volume without
+  // contrast) as the largest double and stops after one iteration: that is no registration.
+  if (!(std::abs(registration->GetFinalMetricValue()) < 1e300))
+  {
+    std::ostringstream msg;
+    msg << "registration failed: the metric could not be evaluated (final value "
+        << registration->GetFinalMetricValue() << "; do the volumes overlap, and do both have contrast?)";
+    throw UserError("register", msg.str());
   }
   const auto * rigid = registration->GetTransform();
   // Written as an affine transform (same matrix, centre and translation): the linear type that

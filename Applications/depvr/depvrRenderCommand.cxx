@@ -60,7 +60,7 @@ constexpr double kCursorLengthFraction = 0.08;
 const char * kDefaultsHelp = R"(
 Default transfer functions, from percentiles P of the volume's finite non-zero voxels:
   reference opacity  P10:0, P50:0.6 per mm          reference colour  P1:0.3 grey -> P99:white
-  dependent opacity  sigmoid, offset P75, slope 4/(P95-P50), maximum 0.3 per mm
+  dependent opacity  sigmoid, offset P75, slope 4/(P95-P50) (4/(P99-P1) if tied), maximum 0.3 per mm
   dependent colour   P1:black -> P99:white (the grey level that HSV fusion turns into hue)
 Where the two percentiles of a ramp coincide at v (a 0/1 mask), the ramp runs from the volume's
 minimum (0 for a mask) up to v, so that v is opaque and white.
@@ -921,6 +921,24 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   {
     dependent = ReadVolume(o.Dependent, dependentRead);
   }
+  // A volume one voxel thick has a domain of no thickness (DESIGN.md: the box of voxel centres):
+  // rays cross it over no path, so it renders as nothing. Not an error (the filter is defined
+  // there), but a user with a single slice should hear why the picture is empty.
+  for (const auto & in : { std::make_pair(&o.Reference, reference.GetPointer()),
+                           std::make_pair(&o.Dependent, dependent.GetPointer()) })
+  {
+    if (!in.second)
+      continue;
+    const auto size = in.second->GetLargestPossibleRegion().GetSize();
+    for (unsigned a = 0; a < 3; ++a)
+      if (size[a] < 2)
+      {
+        std::cerr << "depvr: warning: " << *in.first << " has one voxel along axis " << a
+                  << ": its domain has no thickness there, so the 3D picture shows nothing of it"
+                  << " (depvr slices shows a single slice)" << std::endl;
+        break;
+      }
+  }
   // Preprocessing: the gradient is taken on the reference before its window (thesis 5.2.4).
   {
     VolumeType::Pointer windowed;
@@ -1016,7 +1034,14 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
       }
       else
       {
-        const double spread = p[3] - p[1];
+        // P95 - P50, or when those tie (piecewise-constant data) the P1..P99 range, or the
+        // offset's magnitude: a slope in the volume's own unit, so that the same PET in Bq/ml
+        // and in MBq/ml gives the same picture (a fixed slope of 1 made MBq data a uniform fog).
+        double spread = p[3] - p[1];
+        if (!(spread > 0.0))
+          spread = p[4] - p[0];
+        if (!(spread > 0.0))
+          spread = std::abs(offset);
         slope = spread > 0.0 ? 4.0 / spread : 1.0;
       }
       f->SetOffset(offset);

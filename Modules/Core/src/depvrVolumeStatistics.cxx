@@ -35,30 +35,40 @@ NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q)
 {
   const float * d = image->GetBufferPointer();
   const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
-  std::size_t stride = std::max<std::size_t>(1, n >> 18);
+  const std::size_t stride = std::max<std::size_t>(1, n >> 18);
   std::vector<float> values;
   std::vector<float> all;
-  for (;;)
+  for (std::size_t i = 0; i < n; i += stride)
   {
-    for (std::size_t i = 0; i < n; i += stride)
+    if (std::isfinite(d[i]))
     {
-      if (std::isfinite(d[i]))
+      all.push_back(d[i]);
+      if (d[i] != 0.0f)
       {
-        all.push_back(d[i]);
-        if (d[i] != 0.0f)
-        {
-          values.push_back(d[i]);
-        }
+        values.push_back(d[i]);
       }
     }
-    if (!values.empty() || stride == 1)
-    {
-      break;
-    }
+  }
+  if (values.empty() && stride > 1)
+  {
     // The subsample met no non-zero voxel, but a small object (a mask of a few voxels) can lie
-    // between its samples: every voxel is looked at before the volume is called empty.
-    stride = 1;
-    all.clear();
+    // between its samples: every voxel is looked at before the volume is called empty. The
+    // non-zero ones are counted first and then subsampled like the voxels, so no copy of the
+    // volume is made whatever it holds.
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      count += d[i] != 0.0f && std::isfinite(d[i]);
+    }
+    const std::size_t every = std::max<std::size_t>(1, count >> 18);
+    std::size_t seen = 0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      if (d[i] != 0.0f && std::isfinite(d[i]) && seen++ % every == 0)
+      {
+        values.push_back(d[i]);
+      }
+    }
   }
   if (values.empty())
   {
