@@ -308,6 +308,43 @@ TEST(Stress, HugeValuesAndGradients)
   }
 }
 
+// The same scene in units 1e-12 and 1e-30 times smaller (diffusivities in m^2/s, say) gives the
+// same picture: the flat-gradient threshold is relative to the volume's range. An absolute one
+// (gradients below 1e-10 per mm had no normal) left such volumes unlit.
+TEST(Stress, TinyValuesShadeAsTheirUnitScaledVolume)
+{
+  const auto volume = [](double scale) {
+    return MakeVolume({ 9, 9, 9 }, { 1, 1, 1 }, [scale](const VolumeType::IndexType & i, const VolumeType::PointType &) {
+      return static_cast<float>(scale * (1.0 + std::sin(0.7 * i[0] + 0.3 * i[1] - 0.5 * i[2])));
+    });
+  };
+  RenderSetup s;
+  s.Shading = true;
+  s.Step = 0.3;
+  s.Width = s.Height = 9;
+  s.Azimuth = 30.0;
+  auto unit = volume(1.0);
+  auto unitTf = Ramp(0.0, 0.0, 2.0, 0.9, 0.2, 1.0);
+  auto g = Render(unit, unit, unitTf, unitTf, s);
+  for (double scale : { 1e-12, 1e-30 })
+  {
+    auto v = volume(scale);
+    auto tf = Ramp(0.0, 0.0, 2.0 * scale, 0.9, 0.2, 1.0);
+    ExpectAgrees(v, v, tf, tf, s, kColorTolerance, "scale " + std::to_string(scale));
+    auto f = Render(v, v, tf, tf, s);
+    double largest = 0.0;
+    for (unsigned j = 0; j < s.Height; ++j)
+      for (unsigned i = 0; i < s.Width; ++i)
+      {
+        const itk::Index<2> idx{ { i, j } };
+        for (int k = 0; k < 4; ++k)
+          largest = std::max(largest, static_cast<double>(std::abs(f->GetReferenceOutput()->GetPixel(idx)[k] -
+                                                                  g->GetReferenceOutput()->GetPixel(idx)[k])));
+      }
+    EXPECT_LE(largest, 1e-3) << "scale " << scale;
+  }
+}
+
 TEST(Stress, OnePixelAndHugePictures)
 {
   auto v = Ball({ 2, 3, 2 }, { 1, 1, 1 });

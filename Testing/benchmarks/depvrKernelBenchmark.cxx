@@ -94,7 +94,7 @@ SampleShadeComposite(benchmark::State & state)
       scene.Table.EntryAt(i, f, e);
       float g[3], rgb[3];
       GradientAt(scene.View, cell, g);
-      ShadeSample(scene.Table, e, g, dir, rgb);
+      ShadeSample(scene.Table, e, g, dir, FlatGradient(), rgb);
       acc.Add(alpha, rgb[0], rgb[1], rgb[2]);
     }
     benchmark::DoNotOptimize(acc);

@@ -24,6 +24,14 @@ NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q);
  * volume), the range ends at v, so that v gets the ramp's high end, and starts at the volume's
  * finite minimum when that lies below v (0 for a mask), else `width` below v. Both 0 (no
  * non-zero voxel): [0, width], where nothing stands out. */
+/** Gradient magnitude (value units per mm) below which shading treats a gradient as zero:
+ * 1e-6 of the volume's finite value range per smallest voxel spacing. Relative, so that a volume
+ * in other units (1e-12 m^2/s instead of mm^2/s) is shaded alike; above the float rounding of
+ * interpolated differences (about 1e-7 of them), so rounding in a flat region gives no normal.
+ * 0 for a constant volume. */
+double
+FlatGradientThreshold(const VolumeType * image);
+
 std::array<double, 2>
 DefaultRampRange(const VolumeType * image, double low, double high, double width);
 

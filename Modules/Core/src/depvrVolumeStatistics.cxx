@@ -98,6 +98,17 @@ NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q)
   return out;
 }
 
+double
+FlatGradientThreshold(const VolumeType * image)
+{
+  double minimum, maximum;
+  FiniteRange(image, minimum, maximum);
+  const auto spacing = image->GetSpacing();
+  const double finest = std::min(spacing[0], std::min(spacing[1], spacing[2]));
+  const double range = maximum - minimum; // NaN without finite voxels
+  return range > 0.0 && finest > 0.0 ? 1e-6 * range / finest : 0.0;
+}
+
 std::array<double, 2>
 DefaultRampRange(const VolumeType * image, double low, double high, double width)
 {

@@ -351,6 +351,14 @@ private:
   TableCache m_ReferenceTable;
   TableCache m_DependentTable;
 
+  /** FlatGradientThreshold of the reference, kept until the image changes (a scan of it). */
+  struct FlatCache
+  {
+    const VolumeType * Source{ nullptr };
+    itk::ModifiedTimeType Time{ 0 };
+    double Threshold{ 0.0 };
+  };
+  FlatCache m_ReferenceFlat;
   GridCache m_ReferenceGrid;
   GridCache m_DependentGrid;
   detail::EmptySpaceGrid m_PairGrid; // empty where both are, when they share one voxel grid

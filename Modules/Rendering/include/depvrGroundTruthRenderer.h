@@ -71,6 +71,7 @@ private:
   Settings m_Settings;
   const TransformType * m_Transform;
   std::vector<double> m_Gradient;
+  double m_Flat{ 0.0 }; // gradients up to this have no normal (FlatGradientThreshold), as in depvr
 };
 
 } // namespace depvr

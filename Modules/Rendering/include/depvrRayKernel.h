@@ -407,36 +407,53 @@ GradientAt(const VolumeView & v, const Cell & c, float g[3])
   GradientAt(v, c, cache, g);
 }
 
-/** Phong with the light and the eye at the camera (direction of view `dir`). */
+/** The squared flat-gradient threshold (FlatGradientThreshold) in both precisions. */
+struct FlatGradient
+{
+  double Squared{ 0.0 };
+  float SquaredF{ 0.0f };
+
+  explicit FlatGradient(double threshold = 0.0)
+    : Squared(threshold * threshold)
+    , SquaredF(static_cast<float>(threshold * threshold))
+  {}
+};
+
+/** Phong with the light and the eye at the camera (direction of view `dir`). Gradients up to
+ * `flat` have no normal. */
 inline void
 ShadeSample(const ClassificationTable & table, const ClassificationTable::Entry & e, const float g[3],
-            const float dir[3], float rgb[3])
+            const float dir[3], const FlatGradient & flat, float rgb[3])
 {
+  // Normal n = -g / |g|; light vector l = -dir: n . l = g . dir / |g|.
   const float m = std::max(std::abs(g[0]), std::max(std::abs(g[1]), std::abs(g[2])));
   float ndotl;
+  bool lit;
   if (m >= 1e-9f && m <= 1e15f)
   {
-    // |g|^2 between 1e-18 and 3e30: float holds it, and it is lit (above 1e-20).
+    // |g|^2 between 1e-18 and 3e30: float holds it.
     const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-    ndotl = (g[0] * dir[0] + g[1] * dir[1] + g[2] * dir[2]) / std::sqrt(len2);
+    lit = len2 > flat.SquaredF;
+    ndotl = lit ? (g[0] * dir[0] + g[1] * dir[1] + g[2] * dir[2]) / std::sqrt(len2) : 0.0f;
   }
   else
   {
     // In double: |g|^2 overflows float for gradients above ~1.8e19 per mm (large values or
-    // fine spacing), which made every such sample unlit.
+    // fine spacing), which made every such sample unlit, and underflows it below ~1e-19 per
+    // mm (values of 1e-12). Double holds the square of every float.
     const double gx = g[0], gy = g[1], gz = g[2];
     const double len2 = gx * gx + gy * gy + gz * gz;
-    if (!(len2 > 1e-20))
+    lit = len2 > flat.Squared && len2 > 0.0;
+    ndotl = lit ? static_cast<float>((gx * dir[0] + gy * dir[1] + gz * dir[2]) / std::sqrt(len2)) : 0.0f;
+  }
+  if (!lit)
+  {
+    // No gradient, no normal: ambient plus the unlit diffuse colour, no highlight.
+    for (int k = 0; k < 3; ++k)
     {
-      // No gradient, no normal: ambient plus the unlit diffuse colour, no highlight.
-      for (int k = 0; k < 3; ++k)
-      {
-        rgb[k] = std::min(1.0f, e.Ambient[k] + e.Diffuse[k]);
-      }
-      return;
+      rgb[k] = std::min(1.0f, e.Ambient[k] + e.Diffuse[k]);
     }
-    // Normal n = -g / |g|; light vector l = -dir: n . l = g . dir / |g|.
-    ndotl = static_cast<float>((gx * dir[0] + gy * dir[1] + gz * dir[2]) / std::sqrt(len2));
+    return;
   }
   const float diffuse = ndotl > 0.0f ? ndotl : 0.0f;
   // The half vector equals l when light and eye coincide.

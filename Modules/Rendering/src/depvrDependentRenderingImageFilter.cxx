@@ -3,6 +3,7 @@
 #include "depvrEmptySpaceFootprint.h"
 #include "depvrEmptySpaceGrid.h"
 #include "depvrRayKernel.h"
+#include "depvrVolumeStatistics.h"
 #include "itkMultiThreaderBase.h"
 #include <chrono>
 #include <limits>
@@ -34,6 +35,7 @@ struct RenderContext
   IndexRay DependentDirection{};
   double Direction[3]{ 0, 0, 1 };
   float DirectionF[3]{ 0, 0, 1 };
+  FlatGradient ReferenceFlat; // gradients with no normal (FlatGradientThreshold of the reference)
   double Step{ 0.5 };
   float Threshold{ 0.97f };
   bool HasDependent{ false };
@@ -274,7 +276,7 @@ ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell 
     {
       float g[3];
       GradientAt(c.Reference, cell, gradients, g);
-      ShadeSample(*c.ReferenceTable, e, g, c.DirectionF, rgb);
+      ShadeSample(*c.ReferenceTable, e, g, c.DirectionF, c.ReferenceFlat, rgb);
     }
     acc.Add(alpha, rgb[0], rgb[1], rgb[2]);
   }
@@ -1224,6 +1226,16 @@ DependentRenderingImageFilter::GenerateData()
     dependent ? UpdateTable(m_DependentTable, *m_DependentTransferFunction) : m_DependentTable.Table;
   RenderContext c;
   FillContext(c, *this, reference, &referenceTable, dependent, &dependentTable);
+  if (shade)
+  {
+    if (m_ReferenceFlat.Source != reference || m_ReferenceFlat.Time != reference->GetMTime())
+    {
+      m_ReferenceFlat.Threshold = FlatGradientThreshold(reference);
+      m_ReferenceFlat.Source = reference;
+      m_ReferenceFlat.Time = reference->GetMTime();
+    }
+    c.ReferenceFlat = FlatGradient(m_ReferenceFlat.Threshold);
+  }
   const bool over = m_DependentCompositing == DependentCompositingEnum::Over;
   m_ReferenceEmptyFraction = 0.0;
   m_DependentEmptyFraction = 0.0;

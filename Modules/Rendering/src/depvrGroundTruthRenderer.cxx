@@ -1,4 +1,5 @@
 #include "depvrGroundTruthRenderer.h"
+#include "depvrVolumeStatistics.h"
 
 #include "depvrClassificationTable.h"
 #include "itkMultiThreaderBase.h"
@@ -117,11 +118,11 @@ Clip(const VolumeType * image, const Vector3d & o, const Vector3d & d, double & 
 }
 
 std::array<double, 3>
-Shade(const Classification & c, const std::array<double, 3> & g, const Vector3d & d)
+Shade(const Classification & c, const std::array<double, 3> & g, const Vector3d & d, double flat)
 {
   const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
   std::array<double, 3> rgb;
-  if (!(len > 1e-10))
+  if (!(len > flat) || !(len > 0.0))
   {
     for (int k = 0; k < 3; ++k)
       rgb[k] = std::min(1.0, c.Ambient[k] + c.Diffuse[k]);
@@ -151,6 +152,7 @@ GroundTruthRenderer::GroundTruthRenderer(const VolumeType * reference, const Vol
   if (settings.Shading)
   {
     ComputeGradients();
+    m_Flat = FlatGradientThreshold(reference);
   }
 }
 
@@ -236,7 +238,7 @@ GroundTruthRenderer::Render(unsigned int column, unsigned int row) const
     const double alpha = std::isfinite(value) ? Correct(c.Opacity, Weight(k, last, length, step)) : 0.0;
     if (alpha > 0)
     {
-      const std::array<double, 3> rgb = m_Settings.Shading ? Shade(c, GradientAt(p), d) : c.Color;
+      const std::array<double, 3> rgb = m_Settings.Shading ? Shade(c, GradientAt(p), d, m_Flat) : c.Color;
       const double tr = (1 - A) * alpha;
       R += tr * rgb[0];
       G += tr * rgb[1];
