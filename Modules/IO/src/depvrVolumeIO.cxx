@@ -1034,6 +1034,21 @@ ReadVolume(const std::string & path, const ReadOptions & options)
     throw;
   }
   checked();
+  if (io->GetComponentType() != itk::IOComponentEnum::FLOAT)
+  {
+    // Double (or scaled) values beyond float's range became +-Inf in the float volume, and
+    // infinite voxels are empty: a float64 volume of 1e300s rendered black without a word. A
+    // float file keeps its infinities (they are the file's, and documented as empty).
+    const float * d = image->GetBufferPointer();
+    const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
+    const std::size_t beyond =
+      static_cast<std::size_t>(std::count_if(d, d + n, [](float v) { return std::isinf(v); }));
+    if (beyond > 0)
+    {
+      throw UserError(path, "holds " + std::to_string(beyond) + " " + h.PixelType +
+                              " voxel(s) beyond the range of float (|v| > 3.4e38); depvr computes in float");
+    }
+  }
   return image;
 }
 

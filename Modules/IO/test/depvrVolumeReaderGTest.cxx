@@ -11,6 +11,7 @@
 #include <cstring>
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <sys/stat.h>
@@ -208,6 +209,37 @@ TEST(VolumeReader, NiftiShorterThanItsHeaderIsRefused)
   catch (const UserError & e)
   {
     EXPECT_NE(std::string(e.what()).find("shorter than the header"), std::string::npos) << e.what();
+  }
+}
+
+// A float64 volume is read as float: values within float's range are read, values beyond it are
+// refused (they became Inf, which renders as empty: a black picture without a word). A float
+// file keeps its infinities, which are documented as empty voxels.
+TEST(VolumeReader, DoubleValuesBeyondFloatAreRefusedAndWithinItRead)
+{
+  const std::string dir = TempDir();
+  auto write = [&](const std::string & name, const char * type, auto value) {
+    std::ofstream f(dir + "/" + name, std::ios::binary);
+    f << "NRRD0004\ntype: " << type << "\ndimension: 3\nsizes: 2 2 2\nspacings: 1 1 1\nencoding: raw\nendian: little\n\n";
+    for (int i = 0; i < 8; ++i)
+    {
+      const auto v = i == 5 ? value : decltype(value)(1);
+      f.write(reinterpret_cast<const char *>(&v), sizeof v);
+    }
+  };
+  write("small.nrrd", "double", 1e30);
+  write("huge.nrrd", "double", 1e300);
+  write("inf.nrrd", "float", std::numeric_limits<float>::infinity());
+  EXPECT_FLOAT_EQ(ReadVolume(dir + "/small.nrrd", ReadOptions())->GetBufferPointer()[5], 1e30f);
+  EXPECT_TRUE(std::isinf(ReadVolume(dir + "/inf.nrrd", ReadOptions())->GetBufferPointer()[5]));
+  try
+  {
+    ReadVolume(dir + "/huge.nrrd", ReadOptions());
+    FAIL() << "expected a UserError";
+  }
+  catch (const UserError & e)
+  {
+    EXPECT_NE(std::string(e.what()).find("1 double voxel(s) beyond the range of float"), std::string::npos) << e.what();
   }
 }
 
