@@ -188,11 +188,13 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
     }
   };
   writeNrrd("two_slices.nrrd", 2, 5.0f, 1.0f); // "less than 4 pixels along dimension 2" from ITK
+  writeNrrd("six_slices.nrrd", 6, 5.0f, 1.0f); // 6 / shrink 4 = one voxel: "A spacing of 0" from ITK
   writeNrrd("constant.nrrd", 8, 100.0f, 100.0f); // "A spacing of 0 is not allowed" from ITK
   writeNrrd("spot.nrrd", 8, 100.0f, 0.0f);
   const std::vector<std::vector<std::string>> cases = {
     { "register", "--fixed", inputs + "/two_slices.nrrd", "--moving", inputs + "/spot.nrrd", "-o", m_Out + "/t.tfm" },
     { "register", "--fixed", inputs + "/constant.nrrd", "--moving", inputs + "/spot.nrrd", "-o", m_Out + "/t.tfm" },
+    { "register", "--fixed", inputs + "/six_slices.nrrd", "--moving", inputs + "/spot.nrrd", "-o", m_Out + "/t.tfm" },
     { "render", "-o", o },
     Render({ "-o", o, "--mode", "sideways" }),
     Render({ "-o", o, "--fusion", "average" }),
@@ -275,8 +277,9 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
   }
   // The register refusals say what is wrong with the input (ITK's messages spoke of overlap and
   // of a zero spacing).
-  EXPECT_NE(RunCommand(cases[0]).Err.find("needs at least 4 along each axis"), std::string::npos);
+  EXPECT_NE(RunCommand(cases[0]).Err.find("needs at least 8 along each axis"), std::string::npos);
   EXPECT_NE(RunCommand(cases[1]).Err.find("is constant"), std::string::npos);
+  EXPECT_NE(RunCommand(cases[2]).Err.find("with --shrink up to 4 needs at least 8"), std::string::npos);
 }
 
 // No command writes over a file it reads, writes one file twice, or leaves files behind because a

@@ -269,6 +269,16 @@ TEST_F(ExploreCommandLine, SlicesShowTheSelectedFrameOfA4DVolume)
     EXPECT_EQ(r.Err.rfind("depvr: error: ", 0), 0u) << r.Err;
     EXPECT_EQ(r.Err.find("18446744073709551615"), std::string::npos) << r.Err;
   }
+  // info and register read frames too.
+  for (const std::vector<std::string> & args :
+       { std::vector<std::string>{ "info", m_Out + "/dyn.nii", "--frame", "-1" },
+         std::vector<std::string>{ "register", "--fixed", m_Out + "/dyn.nii", "--moving", m_Out + "/dyn.nii",
+                                   "--moving-frame", "-1", "-o", m_Out + "/never.tfm" } })
+  {
+    const Result r = RunDepvr(args);
+    EXPECT_EQ(r.Status, 2) << args[0];
+    EXPECT_NE(r.Err.find("must be a frame index"), std::string::npos) << r.Err;
+  }
   EXPECT_EQ(CountFiles(m_Out), static_cast<int>(files));
 }
 

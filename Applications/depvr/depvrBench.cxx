@@ -165,10 +165,14 @@ ReferencePictureError(const float * rgba, const std::vector<GroundTruthRenderer:
   return acc.Result();
 }
 
-const PiecewiseLinearTransferFunction *
-AsPiecewise(const TransferFunction * f)
+/** The reference transfer function as VTK's comparison needs it: piecewise linear. */
+const PiecewiseLinearTransferFunction &
+PiecewiseForVTK(const TransferFunction * f)
 {
-  return dynamic_cast<const PiecewiseLinearTransferFunction *>(f);
+  const auto * piecewise = dynamic_cast<const PiecewiseLinearTransferFunction *>(f);
+  if (!piecewise)
+    throw UserError("--vtk", "VTK's comparison needs a piecewise-linear reference transfer function");
+  return *piecewise;
 }
 
 /** The time-vs-error table: steps x thresholds x skipping against a converged ground truth. */
@@ -313,9 +317,7 @@ RunAccuracy(BenchContext & c, const BenchOptions & options)
 #ifdef DEPVR_WITH_VTK
   if (options.Vtk)
   {
-    const auto * piecewise = AsPiecewise(c.ReferenceFunction);
-    if (!piecewise)
-      throw UserError("--vtk", "VTK's comparison needs a piecewise-linear reference transfer function");
+    const auto * piecewise = &PiecewiseForVTK(c.ReferenceFunction);
     for (double step : steps)
     {
       const VTKRenderResult v =
@@ -493,8 +495,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   {
     // Before the turntable: a missing display or an unusable transfer function is bad input,
     // and its message should not wait for a minute of rendering.
-    if (!AsPiecewise(c.ReferenceFunction))
-      throw UserError("--vtk", "VTK's comparison needs a piecewise-linear reference transfer function");
+    PiecewiseForVTK(c.ReferenceFunction);
     CheckVTKComparison(c.Reference);
   }
 #endif
@@ -572,9 +573,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
 #ifdef DEPVR_WITH_VTK
   if (options.Vtk)
   {
-    const auto * piecewise = AsPiecewise(c.ReferenceFunction);
-    if (!piecewise)
-      throw UserError("--vtk", "VTK's comparison needs a piecewise-linear reference transfer function");
+    const auto * piecewise = &PiecewiseForVTK(c.ReferenceFunction);
     const VTKRenderResult v = RenderReferenceWithVTK(c.Reference, *piecewise, first, renderer->GetStep(),
                                                      renderer->GetShading(), renderer->GetPhong(), c.Threads,
                                                      options.Frames);

@@ -21,6 +21,12 @@ namespace depvr
 {
 namespace
 {
+constexpr std::size_t kMinimumRegistrationVoxels = 4; // per axis: ITK's B-spline sampling
+constexpr double kUnevaluatedMetric = 1e300;          // ITK reports an unevaluated metric as DBL_MAX
+} // namespace
+
+namespace
+{
 std::string
 SidecarOf(const std::string & path)
 {
@@ -91,8 +97,12 @@ RunRegister(const std::vector<std::string> & args)
   app.add_option("--true-transform", truePath,
                  "known fixed -> moving transform: report the target registration error over the fixed volume's "
                  "non-zero voxels");
-  app.add_option("--fixed-frame", fixedRead.Frame, "frame of a 4D fixed image")->capture_default_str();
-  app.add_option("--moving-frame", movingRead.Frame, "frame of a 4D moving image")->capture_default_str();
+  app.add_option("--fixed-frame", fixedRead.Frame, "frame of a 4D fixed image")
+    ->check(FrameIndex())
+    ->capture_default_str();
+  app.add_option("--moving-frame", movingRead.Frame, "frame of a 4D moving image")
+    ->check(FrameIndex())
+    ->capture_default_str();
   app.add_option("--fixed-series", fixedRead.Series, "DICOM series of the fixed directory");
   app.add_option("--moving-series", movingRead.Series, "DICOM series of the moving directory");
   app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();
@@ -152,12 +162,10 @@ RunRegister(const std::vector<std::string> & args)
   const VolumeType::Pointer moving = ReadVolume(movingPath, movingRead);
   for (const auto & in : { std::make_pair(&fixedPath, fixed.GetPointer()), std::make_pair(&movingPath, moving.GetPointer()) })
   {
-    const float * v = in.second->GetBufferPointer();
-    const std::size_t n = in.second->GetBufferedRegion().GetNumberOfPixels();
-    if (std::none_of(v, v + n, [](float x) { return std::isfinite(x); }))
-      throw UserError(*in.first, "has no finite voxel to register");
     double lo, hi;
-    FiniteRange(in.second, lo, hi);
+    FiniteRange(in.second, lo, hi); // NaN when no voxel is finite
+    if (std::isnan(lo))
+      throw UserError(*in.first, "has no finite voxel to register");
     if (!(hi > lo))
     {
       // Mutual information of a constant image is undefined; ITK failed with "A spacing of 0
@@ -166,13 +174,17 @@ RunRegister(const std::vector<std::string> & args)
       msg << "is constant (every finite voxel is " << lo << "): registration needs contrast";
       throw UserError(*in.first, msg.str());
     }
-    // ITK's pyramid and B-spline sampling need 4 voxels per axis; its own message ("less than 4
-    // pixels along dimension 2") came out as a question about overlap.
+    // ITK needs 4 voxels per axis for its B-spline sampling, and 2 per axis at the coarsest level
+    // (a 6-voxel axis shrunk 4 times is one voxel: "A spacing of 0 is not allowed"); its own
+    // messages came out as a question about overlap.
+    const unsigned coarsest = *std::max_element(shrink.begin(), shrink.end());
+    const std::size_t needed = std::max<std::size_t>(kMinimumRegistrationVoxels, 2 * coarsest);
     const auto size = in.second->GetLargestPossibleRegion().GetSize();
     for (unsigned a = 0; a < 3; ++a)
-      if (size[a] < 4)
+      if (size[a] < needed)
         throw UserError(*in.first, "has " + std::to_string(size[a]) + " voxel(s) along axis " + std::to_string(a) +
-                                     "; registration needs at least 4 along each axis");
+                                     "; registration with --shrink up to " + std::to_string(coarsest) +
+                                     " needs at least " + std::to_string(needed) + " along each axis");
   }
   AffineTransformType::ConstPointer truth;
   if (!truePath.empty())
@@ -201,7 +213,7 @@ RunRegister(const std::vector<std::string> & args)
   }
   // ITK reports a metric it could not evaluate (no valid sample pairs, a volume without
   // contrast) as the largest double and stops after one iteration: that is no registration.
-  if (!(std::abs(registration->GetFinalMetricValue()) < 1e300))
+  if (!(std::abs(registration->GetFinalMetricValue()) < kUnevaluatedMetric))
   {
     std::ostringstream msg;
     msg << "registration failed: the metric could not be evaluated (final value "

@@ -6,6 +6,12 @@
 
 namespace depvr
 {
+namespace
+{
+constexpr unsigned kSubsampleBits = 18;        // percentiles from at most 2^18 voxels
+constexpr double kFlatGradientFraction = 1e-6; // of the value range per finest spacing
+} // namespace
+
 void
 FiniteRange(const VolumeType * image, double & minimum, double & maximum)
 {
@@ -35,7 +41,7 @@ NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q)
 {
   const float * d = image->GetBufferPointer();
   const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
-  const std::size_t stride = std::max<std::size_t>(1, n >> 18);
+  const std::size_t stride = std::max<std::size_t>(1, n >> kSubsampleBits);
   std::vector<float> values;
   std::vector<float> all;
   for (std::size_t i = 0; i < n; i += stride)
@@ -60,7 +66,7 @@ NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q)
     {
       count += d[i] != 0.0f && std::isfinite(d[i]);
     }
-    const std::size_t every = std::max<std::size_t>(1, count >> 18);
+    const std::size_t every = std::max<std::size_t>(1, count >> kSubsampleBits);
     std::size_t seen = 0;
     for (std::size_t i = 0; i < n; ++i)
     {
@@ -101,12 +107,17 @@ NonZeroPercentiles(const VolumeType * image, const std::vector<double> & q)
 double
 FlatGradientThreshold(const VolumeType * image)
 {
-  double minimum, maximum;
-  FiniteRange(image, minimum, maximum);
+  const auto p = NonZeroPercentiles(image, { 1.0, 99.0 });
+  double range = p[1] - p[0];
+  if (!(range > 0.0))
+  {
+    double minimum, maximum;
+    FiniteRange(image, minimum, maximum);
+    range = maximum - minimum; // NaN without finite voxels
+  }
   const auto spacing = image->GetSpacing();
   const double finest = std::min(spacing[0], std::min(spacing[1], spacing[2]));
-  const double range = maximum - minimum; // NaN without finite voxels
-  return range > 0.0 && finest > 0.0 ? 1e-6 * range / finest : 0.0;
+  return range > 0.0 && finest > 0.0 ? kFlatGradientFraction * range / finest : 0.0;
 }
 
 std::array<double, 2>
@@ -122,6 +133,11 @@ DefaultRampRange(const VolumeType * image, double low, double high, double width
   }
   double minimum, maximum;
   FiniteRange(image, minimum, maximum);
+  if (low > 0.0 && minimum < low)
+  {
+    // A mask with a stray negative voxel still ramps from its zero background.
+    return { { std::max(minimum, 0.0), low } };
+  }
   if (minimum < low)
   {
     return { { minimum, low } };

@@ -38,6 +38,27 @@ TEST(DefaultRampRange, OfAMaskRunsFromItsBackgroundToItsValue)
   const auto r = DefaultRampRange(mask, p[0], p[1], 1e-6);
   EXPECT_EQ(r[0], 0.0);
   EXPECT_EQ(r[1], 1.0);
+  // A stray negative voxel does not move the start below the zero background (it made the
+  // background a grey fog at 0.3 per mm).
+  mask->GetBufferPointer()[0] = -1.0f;
+  const auto q = DefaultRampRange(mask, p[0], p[1], 1e-6);
+  EXPECT_EQ(q[0], 0.0);
+  EXPECT_EQ(q[1], 1.0);
+}
+
+// The flat-gradient threshold follows the bulk of the values (P1..P99 of the non-zero voxels),
+// not an outlier: one voxel of 1e12 among values 10 and 20 leaves it at 1e-6 * 10 per mm. With
+// the full range it was 1e6 per mm, and every gradient of the volume counted as flat.
+TEST(FlatGradientThreshold, FollowsTheBulkOfTheValuesAndTheFinestSpacing)
+{
+  auto v = Volume(20, [](unsigned x, unsigned, unsigned) { return x < 10 ? 10.0f : 20.0f; });
+  v->GetBufferPointer()[777] = 1e12f;
+  EXPECT_NEAR(FlatGradientThreshold(v), 1e-5, 1e-12);
+  const double spacing[3] = { 2.0, 0.5, 1.0 };
+  v->SetSpacing(spacing);
+  EXPECT_NEAR(FlatGradientThreshold(v), 2e-5, 1e-12); // per mm: the finest spacing, 0.5 mm
+  const auto constant = Volume(4, [](unsigned, unsigned, unsigned) { return 3.0f; });
+  EXPECT_EQ(FlatGradientThreshold(constant), 0.0);
 }
 
 TEST(DefaultRampRange, OfAConstantVolumeEndsAtItsValueAndOfZerosStaysAtZero)

@@ -7,8 +7,12 @@
 namespace depvr
 {
 /** \class WeightedFusionImageFilter
- * \brief Blends the two intermediate images with user weights (thesis 4.3):
- * out = clamp(wr * (reference over background) + wd * (dependent over background), 0, 1).
+ * \brief Blends the two intermediate images with user weights (thesis 4.3), premultiplied,
+ * and composites the blend over the background once:
+ * out = clamp(wr * reference + wd * dependent + max(0, 1 - wr * A_ref - wd * A_dep) * background, 0, 1).
+ * For wr + wd = 1 this is wr * (reference over background) + wd * (dependent over background);
+ * where neither image shows anything it is the background for any weights, and weights summing
+ * below 1 make the blend translucent over the background.
  *
  * \sa HSVFusionImageFilter, DependentRenderingImageFilter
  */

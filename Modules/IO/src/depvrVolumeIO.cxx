@@ -1034,19 +1034,35 @@ ReadVolume(const std::string & path, const ReadOptions & options)
     throw;
   }
   checked();
-  if (io->GetComponentType() != itk::IOComponentEnum::FLOAT)
+  if (io->GetComponentType() == itk::IOComponentEnum::DOUBLE)
   {
-    // Double (or scaled) values beyond float's range became +-Inf in the float volume, and
-    // infinite voxels are empty: a float64 volume of 1e300s rendered black without a word. A
-    // float file keeps its infinities (they are the file's, and documented as empty).
+    // Doubles beyond float's range became +-Inf in the float volume, and infinite voxels are
+    // empty: a float64 volume of 1e300s rendered black without a word. The file's own
+    // infinities stay (documented as empty), so only when infinities appear is the file read
+    // again as double to tell the two apart (a 4D file cannot be, and says so).
     const float * d = image->GetBufferPointer();
     const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
-    const std::size_t beyond =
-      static_cast<std::size_t>(std::count_if(d, d + n, [](float v) { return std::isinf(v); }));
-    if (beyond > 0)
+    if (std::any_of(d, d + n, [](float v) { return std::isinf(v); }))
     {
-      throw UserError(path, "holds " + std::to_string(beyond) + " " + h.PixelType +
-                              " voxel(s) beyond the range of float (|v| > 3.4e38); depvr computes in float");
+      std::size_t beyond = 0;
+      std::string what = " float64 voxel(s) beyond the range of float (|v| > 3.4e38)";
+      if (h.Dimensions == 4)
+      {
+        beyond = static_cast<std::size_t>(std::count_if(d, d + n, [](float v) { return std::isinf(v); }));
+        what = " float64 voxel(s) that are infinite or beyond the range of float (|v| > 3.4e38)";
+      }
+      else
+      {
+        auto reader = itk::ImageFileReader<itk::Image<double, 3>>::New();
+        reader->SetFileName(path);
+        QuietStderr quiet;
+        reader->Update();
+        const double * v = reader->GetOutput()->GetBufferPointer();
+        for (std::size_t i = 0; i < n; ++i)
+          beyond += std::isfinite(v[i]) && std::isinf(d[i]);
+      }
+      if (beyond > 0)
+        throw UserError(path, "holds " + std::to_string(beyond) + what + "; depvr computes in float");
     }
   }
   return image;

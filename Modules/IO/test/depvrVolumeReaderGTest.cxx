@@ -230,8 +230,10 @@ TEST(VolumeReader, DoubleValuesBeyondFloatAreRefusedAndWithinItRead)
   write("small.nrrd", "double", 1e30);
   write("huge.nrrd", "double", 1e300);
   write("inf.nrrd", "float", std::numeric_limits<float>::infinity());
+  write("inf64.nrrd", "double", std::numeric_limits<double>::infinity()); // the file's own: kept
   EXPECT_FLOAT_EQ(ReadVolume(dir + "/small.nrrd", ReadOptions())->GetBufferPointer()[5], 1e30f);
   EXPECT_TRUE(std::isinf(ReadVolume(dir + "/inf.nrrd", ReadOptions())->GetBufferPointer()[5]));
+  EXPECT_TRUE(std::isinf(ReadVolume(dir + "/inf64.nrrd", ReadOptions())->GetBufferPointer()[5]));
   try
   {
     ReadVolume(dir + "/huge.nrrd", ReadOptions());
@@ -239,7 +241,7 @@ TEST(VolumeReader, DoubleValuesBeyondFloatAreRefusedAndWithinItRead)
   }
   catch (const UserError & e)
   {
-    EXPECT_NE(std::string(e.what()).find("1 double voxel(s) beyond the range of float"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("1 float64 voxel(s) beyond the range of float"), std::string::npos) << e.what();
   }
 }
 

@@ -443,7 +443,7 @@ ShadeSample(const ClassificationTable & table, const ClassificationTable::Entry 
     // mm (values of 1e-12). Double holds the square of every float.
     const double gx = g[0], gy = g[1], gz = g[2];
     const double len2 = gx * gx + gy * gy + gz * gz;
-    lit = len2 > flat.Squared && len2 > 0.0;
+    lit = len2 > flat.Squared && len2 > 0.0 && len2 < HUGE_VAL; // an overflowed gradient has no direction
     ndotl = lit ? static_cast<float>((gx * dir[0] + gy * dir[1] + gz * dir[2]) / std::sqrt(len2)) : 0.0f;
   }
   if (!lit)

@@ -122,7 +122,7 @@ Shade(const Classification & c, const std::array<double, 3> & g, const Vector3d 
 {
   const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
   std::array<double, 3> rgb;
-  if (!(len > flat) || !(len > 0.0))
+  if (!(len > flat) || !(len > 0.0) || !(len < HUGE_VAL))
   {
     for (int k = 0; k < 3; ++k)
       rgb[k] = std::min(1.0, c.Ambient[k] + c.Diffuse[k]);

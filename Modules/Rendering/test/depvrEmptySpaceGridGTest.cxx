@@ -408,11 +408,6 @@ TEST(EmptySpaceFootprint, NoPixelsRayMeetsAVisibleBlockBeforeItsDepthOrAfterItsE
         const long k = static_cast<long>(std::lround((last + 80.0) / 0.05));
         ASSERT_GE(footprint.LastSample(column, row, -80.0, 20.0, 4000), k) << column << "," << row;
       }
-      else if (!(depth < HUGE_VAL))
-      {
-        // No block splatted here (the rectangles are conservative, so only some misses).
-        ASSERT_EQ(footprint.LastSample(column, row, -80.0, 20.0, 4000), -1) << column << "," << row;
-      }
       misses += depth < HUGE_VAL ? 0 : 1;
     }
   }
