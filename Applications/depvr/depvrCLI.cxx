@@ -86,10 +86,10 @@ ParseArguments(CLI::App & app, const std::vector<std::string> & args)
   return true;
 }
 
-CLI::Validator
-FrameIndex()
+CLI::Option *
+AddFrameOption(CLI::App & app, const std::string & name, uint64_t & frame, const std::string & description)
 {
-  return CLI::Validator(
+  const CLI::Validator index(
     [](std::string & text) -> std::string {
       const auto first = text.find_first_not_of(" \t");
       if (first != std::string::npos && text[first] == '-')
@@ -97,6 +97,7 @@ FrameIndex()
       return std::string();
     },
     "FRAME");
+  return app.add_option(name, frame, description)->check(index)->capture_default_str();
 }
 
 std::vector<double>

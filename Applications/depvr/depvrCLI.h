@@ -3,6 +3,7 @@
 
 #include "CLI/CLI.hpp"
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -17,10 +18,11 @@ ParseArguments(CLI::App & app, const std::vector<std::string> & args);
 std::vector<double>
 ParseNumberList(const std::string & text, std::size_t count, const std::string & option);
 
-/** Check of a frame index option: CLI11 reads "-1" into an unsigned 64-bit number as
+/** Adds a frame index option (default 0) of every command that reads 4D files. It refuses
+ * negative values itself: CLI11 reads "-1" into an unsigned 64-bit number as
  * 18446744073709551615, and its range check prints the largest double in full. */
-CLI::Validator
-FrameIndex();
+CLI::Option *
+AddFrameOption(CLI::App & app, const std::string & name, uint64_t & frame, const std::string & description);
 
 /** True when progress should be printed: stderr is a terminal, or forced. */
 bool

@@ -42,9 +42,7 @@ RunInfo(const std::vector<std::string> & args)
   std::string memory = "8G";
   CLI::App app("Print a volume's geometry and value range as JSON on stdout.", "depvr info");
   app.add_option("file", path, "volume (NIfTI, NRRD, MetaImage) or a directory holding a DICOM series")->required();
-  app.add_option("--frame", read.Frame, "frame of a 4D image whose value range is reported")
-    ->check(FrameIndex())
-    ->capture_default_str();
+  AddFrameOption(app, "--frame", read.Frame, "frame of a 4D image whose value range is reported");
   app.add_option("--series", read.Series, "DICOM series of a directory with several (the error lists them)");
   app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();
   if (!ParseArguments(app, args))

@@ -97,12 +97,8 @@ RunRegister(const std::vector<std::string> & args)
   app.add_option("--true-transform", truePath,
                  "known fixed -> moving transform: report the target registration error over the fixed volume's "
                  "non-zero voxels");
-  app.add_option("--fixed-frame", fixedRead.Frame, "frame of a 4D fixed image")
-    ->check(FrameIndex())
-    ->capture_default_str();
-  app.add_option("--moving-frame", movingRead.Frame, "frame of a 4D moving image")
-    ->check(FrameIndex())
-    ->capture_default_str();
+  AddFrameOption(app, "--fixed-frame", fixedRead.Frame, "frame of a 4D fixed image");
+  AddFrameOption(app, "--moving-frame", movingRead.Frame, "frame of a 4D moving image");
   app.add_option("--fixed-series", fixedRead.Series, "DICOM series of the fixed directory");
   app.add_option("--moving-series", movingRead.Series, "DICOM series of the moving directory");
   app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();

@@ -532,12 +532,8 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
     ->capture_default_str();
   app.add_option("--scene", o.Scene, "JSON file of option names and values; the command line overrides it");
   app.add_flag("--progress", o.Progress, "report progress on stderr even when it is not a terminal");
-  app.add_option("--reference-frame", o.ReferenceFrame, "frame of a 4D reference")
-    ->check(FrameIndex())
-    ->capture_default_str();
-  app.add_option("--dependent-frame", o.DependentFrame, "frame of a 4D dependent (e.g. a dynamic PET)")
-    ->check(FrameIndex())
-    ->capture_default_str();
+  AddFrameOption(app, "--reference-frame", o.ReferenceFrame, "frame of a 4D reference");
+  AddFrameOption(app, "--dependent-frame", o.DependentFrame, "frame of a 4D dependent (e.g. a dynamic PET)");
   app.add_option("--reference-series", o.ReferenceSeries, "DICOM series of a reference directory with several");
   app.add_option("--dependent-series", o.DependentSeries, "DICOM series of a dependent directory with several");
   app.add_option("--memory-limit", o.MemoryLimit, "largest volume read, as float (e.g. 8G, 512M)")

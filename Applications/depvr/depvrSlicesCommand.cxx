@@ -42,8 +42,7 @@ RunSlices(const std::vector<std::string> & args)
 {
   std::string referencePath, dependentPath, transformPath, output, cursorText, display = "radiological";
   std::string refWindow, depWindow, refMode = "clamp", depMode = "clamp", memory = "8G";
-  std::string refSeries, depSeries;
-  uint64_t refFrame = 0, depFrame = 0;
+  ReadOptions referenceRead, dependentRead;
   double saturation = 1.0, spacing = 0.0;
   CLI::App app("The 2D fused viewer: axial, coronal and sagittal slices through a cursor, fused by the HSV colour\n"
                "table of the 3D picture (V: reference, H: dependent, S: where the dependent is above its window).",
@@ -65,14 +64,10 @@ RunSlices(const std::vector<std::string> & args)
     ->capture_default_str();
   app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();
   // The same volume selection as render, so that the slices can show what the 3D picture shows.
-  app.add_option("--reference-frame", refFrame, "frame of a 4D reference")
-    ->check(FrameIndex())
-    ->capture_default_str();
-  app.add_option("--dependent-frame", depFrame, "frame of a 4D dependent (e.g. a dynamic PET)")
-    ->check(FrameIndex())
-    ->capture_default_str();
-  app.add_option("--reference-series", refSeries, "DICOM series of a reference directory with several");
-  app.add_option("--dependent-series", depSeries, "DICOM series of a dependent directory with several");
+  AddFrameOption(app, "--reference-frame", referenceRead.Frame, "frame of a 4D reference");
+  AddFrameOption(app, "--dependent-frame", dependentRead.Frame, "frame of a 4D dependent (e.g. a dynamic PET)");
+  app.add_option("--reference-series", referenceRead.Series, "DICOM series of a reference directory with several");
+  app.add_option("--dependent-series", dependentRead.Series, "DICOM series of a dependent directory with several");
   if (!ParseArguments(app, args))
     return kExitSuccess;
 
@@ -115,12 +110,7 @@ RunSlices(const std::vector<std::string> & args)
   CheckDistinctOutputs({ { "--output", output }, { "--output sidecar", SlicesSidecarPath(output) } },
                        { referencePath, dependentPath, transformPath });
 
-  ReadOptions referenceRead, dependentRead;
-  referenceRead.Frame = refFrame;
-  referenceRead.Series = refSeries;
   referenceRead.MemoryLimitBytes = limit;
-  dependentRead.Frame = depFrame;
-  dependentRead.Series = depSeries;
   dependentRead.MemoryLimitBytes = limit;
   const VolumeType::Pointer reference = ReadVolume(referencePath, referenceRead);
   const VolumeType::Pointer dependent = ReadVolume(dependentPath, dependentRead);
@@ -140,8 +130,8 @@ RunSlices(const std::vector<std::string> & args)
   sidecar["command"] = "slices";
   sidecar["inputs"] = { { "reference", referencePath },
                         { "dependent", dependentPath },
-                        { "reference_frame", refFrame },
-                        { "dependent_frame", depFrame },
+                        { "reference_frame", referenceRead.Frame },
+                        { "dependent_frame", dependentRead.Frame },
                         { "transform", transformPath.empty() ? nlohmann::json(nullptr) : nlohmann::json(transformPath) } };
   sidecar["parameters"] = info;
   sidecar["parameters"]["saturation"] = saturation;
