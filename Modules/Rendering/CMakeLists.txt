@@ -2,6 +2,7 @@ add_library(depvrRendering STATIC
   src/depvrDependentRenderingImageFilter.cxx
   src/depvrEmptySpaceGrid.cxx
   src/depvrEmptySpaceFootprint.cxx
+  src/depvrRayKernel.cxx
   src/depvrGroundTruthRenderer.cxx
   src/depvrCursorOverlay.cxx
   )

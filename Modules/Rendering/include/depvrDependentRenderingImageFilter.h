@@ -254,6 +254,9 @@ public:
    * dependent pass when there is a dependent). The search depth and the comparison compositings
    * need the whole reference ray first, whatever the depth limit asks. */
   itkGetConstMacro(UsedSinglePass, bool);
+  /** Whether the last update located four samples at a time (Vectorized, AVX2, and a single pass
+   * over a pair on one voxel grid with skipping). */
+  itkGetConstMacro(UsedVectorized, bool);
   /** Fractions of blocks found empty by the last update (0 without skipping). */
   itkGetConstMacro(ReferenceEmptyFraction, double);
   itkGetConstMacro(DependentEmptyFraction, double);
@@ -263,6 +266,12 @@ public:
   itkSetMacro(EmptySpaceSkipping, bool);
   itkGetConstMacro(EmptySpaceSkipping, bool);
   itkBooleanMacro(EmptySpaceSkipping);
+
+  /** Locate and interpolate four samples of a ray at once where the CPU has AVX2 (default on);
+   * pictures are bit-identical either way. */
+  itkSetMacro(Vectorized, bool);
+  itkGetConstMacro(Vectorized, bool);
+  itkBooleanMacro(Vectorized);
 
   /** The world points whose projection frames the picture: the reference domain's corners. */
   static std::vector<Vector3d>
@@ -332,9 +341,11 @@ private:
   double m_PrecomputeMilliseconds{ 0.0 };
 
   bool m_EmptySpaceSkipping{ true };
+  bool m_Vectorized{ true };
   double m_ReferencePassMilliseconds{ 0.0 };
   double m_DependentPassMilliseconds{ 0.0 };
   bool m_UsedSinglePass{ false };
+  bool m_UsedVectorized{ false };
   double m_ReferenceEmptyFraction{ 0.0 };
   double m_DependentEmptyFraction{ 0.0 };
   /** A table is rebuilt only when its function (pointer or MTime), the step or Phong change. */

@@ -85,8 +85,21 @@ public:
   bool
   IsCellVisible(const Cell & c) const
   {
-    const unsigned long b = static_cast<unsigned long>(c.Base);
-    return (m_CellVisible[b >> 6] >> (b & 63)) & 1u;
+    return IsCellVisibleAt(static_cast<unsigned long>(c.Base));
+  }
+
+  /** IsCellVisible of the cell whose first voxel is at index `base`. */
+  bool
+  IsCellVisibleAt(unsigned long base) const
+  {
+    return (m_CellVisible[base >> 6] >> (base & 63)) & 1u;
+  }
+
+  /** Blocks along x and y, for LocateBatch. */
+  const unsigned long *
+  GetBlocksPerAxis() const
+  {
+    return m_BlocksU;
   }
 
   /** Changes whenever the empty flags may have changed (Build, Classify, Combine). */

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <xmmintrin.h>
+#include <immintrin.h>
 
 namespace depvr
 {
@@ -73,10 +73,12 @@ struct Cell
 /** Index-space tolerance for rays that lie on a face of the domain. */
 constexpr double kFaceTolerance = 1e-9;
 
-/** The cell of a continuous index. Positions lie inside the domain up to kFaceTolerance, so
- * the weight x - i stays in [0, 1] up to that tolerance and needs no clamp. */
+/** The cell of a continuous index, all but its offsets D, which depend on the volume only:
+ * loops that locate many samples set them once (SetCellOffsets) instead of per sample. Positions
+ * lie inside the domain up to kFaceTolerance, so the weight x - i stays in [0, 1] up to that
+ * tolerance and needs no clamp. */
 inline void
-LocateCell(const VolumeView & v, const double idx[3], Cell & c)
+LocateCellIndex(const VolumeView & v, const double idx[3], Cell & c)
 {
   long base = 0;
   for (int a = 0; a < 3; ++a)
@@ -86,11 +88,36 @@ LocateCell(const VolumeView & v, const double idx[3], Cell & c)
     i = i < 0 ? 0 : i;
     i = i > v.Hi[a] ? v.Hi[a] : i;
     c.F[a] = static_cast<float>(x - static_cast<double>(i));
-    c.D[a] = v.Next[a];
     c.I[a] = i;
     base += i * v.Stride[a];
   }
   c.Base = base;
+}
+
+inline void
+SetCellOffsets(const VolumeView & v, Cell & c)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    c.D[a] = v.Next[a];
+  }
+}
+
+/** A cell of volume v with its offsets set, for LocateCellIndex. */
+inline Cell
+CellOf(const VolumeView & v)
+{
+  Cell c{};
+  SetCellOffsets(v, c);
+  return c;
+}
+
+/** The cell of a continuous index. */
+inline void
+LocateCell(const VolumeView & v, const double idx[3], Cell & c)
+{
+  SetCellOffsets(v, c);
+  LocateCellIndex(v, idx, c);
 }
 
 inline float
@@ -106,6 +133,101 @@ Trilinear(const float * d, const Cell & c, int components = 1, int component = 0
   const float c0 = c00 + fy * (c10 - c00);
   const float c1 = c01 + fy * (c11 - c01);
   return c0 + fz * (c1 - c0);
+}
+
+/** Whether the CPU runs the AVX2 batches below (x86-64's baseline is SSE2). */
+inline bool
+HasAVX2()
+{
+  static const bool has = __builtin_cpu_supports("avx2") != 0;
+  return has;
+}
+
+/** Whether LocateBatch serves volume v: x runs fastest and every voxel index fits in 32 bits. */
+inline bool
+BatchLocatable(const VolumeView & v)
+{
+  const long limit = 1L << 30;
+  return v.Stride[0] == 1 && v.Size[0] < limit && v.Size[1] < limit && v.Size[2] < limit &&
+         v.Size[0] * v.Size[1] * v.Size[2] < limit;
+}
+
+/** The cells of four consecutive samples k .. k+3 of one ray, lane by lane, and their
+ * interpolated values in up to two volumes on one grid. */
+struct CellBatch
+{
+  alignas(16) int32_t I[3][4];
+  alignas(16) float F[3][4];
+  alignas(16) int32_t Base[4];
+  alignas(16) int32_t Block[4]; // EmptySpaceGrid::BlockOf of each lane's cell
+  alignas(16) float Value[2][4];
+
+  /** Lane l as a Cell (whose offsets D were set by CellOf). */
+  void
+  CellAt(int l, Cell & c) const
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      c.I[a] = I[a][l];
+      c.F[a] = F[a][l];
+    }
+    c.Base = Base[l];
+  }
+};
+
+/** LocateCellIndex of the index positions origin + (k + l) * delta, l = 0..3, four lanes wide:
+ * the same operations on the same numbers (a product, then a sum, truncation, clamp, and the
+ * weight rounded once to float), so the same cells and weights bit for bit. blocks[0..1] are the
+ * blocks per axis of the grid whose BlockOf is wanted (kBlock = 4 cells). Requires
+ * BatchLocatable(v). */
+__attribute__((target("avx2"))) inline void
+LocateBatch(const VolumeView & v, const double origin[3], const double delta[3], long k,
+            const unsigned long blocks[2], CellBatch & b)
+{
+  const __m256d kd = _mm256_add_pd(_mm256_set1_pd(static_cast<double>(k)), _mm256_setr_pd(0.0, 1.0, 2.0, 3.0));
+  __m128i i[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const __m256d x = _mm256_add_pd(_mm256_set1_pd(origin[a]), _mm256_mul_pd(kd, _mm256_set1_pd(delta[a])));
+    __m128i t = _mm256_cvttpd_epi32(x);
+    t = _mm_max_epi32(t, _mm_setzero_si128());
+    t = _mm_min_epi32(t, _mm_set1_epi32(static_cast<int>(v.Hi[a])));
+    const __m128 f = _mm256_cvtpd_ps(_mm256_sub_pd(x, _mm256_cvtepi32_pd(t)));
+    _mm_store_si128(reinterpret_cast<__m128i *>(b.I[a]), t);
+    _mm_store_ps(b.F[a], f);
+    i[a] = t;
+  }
+  const __m128i base = _mm_add_epi32(_mm_add_epi32(i[0], _mm_mullo_epi32(i[1], _mm_set1_epi32(static_cast<int>(v.Stride[1])))),
+                                     _mm_mullo_epi32(i[2], _mm_set1_epi32(static_cast<int>(v.Stride[2]))));
+  _mm_store_si128(reinterpret_cast<__m128i *>(b.Base), base);
+  const __m128i bz = _mm_srli_epi32(i[2], 2), by = _mm_srli_epi32(i[1], 2), bx = _mm_srli_epi32(i[0], 2);
+  const __m128i block = _mm_add_epi32(
+    bx, _mm_mullo_epi32(_mm_set1_epi32(static_cast<int>(blocks[0])),
+                        _mm_add_epi32(by, _mm_mullo_epi32(_mm_set1_epi32(static_cast<int>(blocks[1])), bz))));
+  _mm_store_si128(reinterpret_cast<__m128i *>(b.Block), block);
+}
+
+/** Trilinear of the four lanes' cells in `data` (a volume of the grid the batch was located in),
+ * into b.Value[slot]: Trilinear's operations lane by lane. */
+__attribute__((target("avx2"))) inline void
+TrilinearBatch(const float * data, const long next[3], CellBatch & b, int slot)
+{
+  const long dx = next[0], dy = next[1], dz = next[2];
+  const float * p0 = data + b.Base[0];
+  const float * p1 = data + b.Base[1];
+  const float * p2 = data + b.Base[2];
+  const float * p3 = data + b.Base[3];
+  auto at = [&](long o) { return _mm_setr_ps(p0[o], p1[o], p2[o], p3[o]); };
+  const __m128 fx = _mm_load_ps(b.F[0]), fy = _mm_load_ps(b.F[1]), fz = _mm_load_ps(b.F[2]);
+  auto lerp = [](__m128 a, __m128 c, __m128 f) { return _mm_add_ps(a, _mm_mul_ps(f, _mm_sub_ps(c, a))); };
+  const __m128 v000 = at(0), v010 = at(dy), v001 = at(dz), v011 = at(dz + dy);
+  const __m128 c00 = lerp(v000, at(dx), fx);
+  const __m128 c10 = lerp(v010, at(dy + dx), fx);
+  const __m128 c01 = lerp(v001, at(dz + dx), fx);
+  const __m128 c11 = lerp(v011, at(dz + dy + dx), fx);
+  const __m128 c0 = lerp(c00, c10, fy);
+  const __m128 c1 = lerp(c01, c11, fy);
+  _mm_store_ps(b.Value[slot], lerp(c0, c1, fz));
 }
 
 /** The ray p(t) = P + t * D in a volume's index space: idx(t) = A + t * B. */
@@ -262,13 +384,30 @@ struct CellGradients
   long Base{ -1 }; // the cell these belong to (-1: none yet)
   float Row[3][2][2][2];
   float M[3][3]; // the volume's world -> index matrix in float, for the per-sample product
+
+  CellGradients() = default;
+
+  /** A cache for the cells of volume v: its matrix is converted once, not per cell. */
+  explicit CellGradients(const VolumeView & v) { SetMatrix(v); }
+
+  void
+  SetMatrix(const VolumeView & v)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int j = 0; j < 3; ++j)
+      {
+        M[i][j] = static_cast<float>(v.M[i][j]);
+      }
+    }
+  }
 };
 
 /** The differences of a cell at least one voxel away from every face (all of them central):
  * the rows along x are four adjacent voxels and the rows along y and z pairs of adjacent
  * voxels, so it takes 20 vector loads instead of 48 scalar ones, and each subtraction and
  * halving runs four lanes wide. The same operations on the same numbers as the scalar loop. */
-inline void
+inline __attribute__((always_inline)) void
 ComputeInteriorCellGradients(const float * d, const Cell & c, CellGradients & out)
 {
   const long sy = c.D[1], sz = c.D[2];
@@ -305,56 +444,31 @@ ComputeInteriorCellGradients(const float * d, const Cell & c, CellGradients & ou
   _mm_storeu_ps(&out.Row[2][1][0][0], _mm_movehl_ps(g[1], g[0]));
 }
 
-inline void
-ComputeCellGradients(const VolumeView & v, const Cell & c, CellGradients & out)
+/** The differences of a cell on or next to a face of the domain (or of a volume whose x stride
+ * is not 1): rare, so kept out of line. */
+void
+ComputeFaceCellGradients(const VolumeView & v, const Cell & c, CellGradients & out);
+
+/** The differences of cell c (Row and Base; not the matrix). */
+inline __attribute__((always_inline)) void
+ComputeCellDifferences(const VolumeView & v, const Cell & c, CellGradients & out)
 {
-  const float * d = v.Data;
   out.Base = c.Base;
-  for (int i = 0; i < 3; ++i)
-  {
-    for (int j = 0; j < 3; ++j)
-    {
-      out.M[i][j] = static_cast<float>(v.M[i][j]);
-    }
-  }
   if (c.I[0] >= 1 && c.I[0] + 3 <= v.Size[0] && c.I[1] >= 1 && c.I[1] + 3 <= v.Size[1] && c.I[2] >= 1 &&
       c.I[2] + 3 <= v.Size[2] && v.Stride[0] == 1)
   {
-    ComputeInteriorCellGradients(d, c, out);
+    ComputeInteriorCellGradients(v.Data, c, out);
     return;
   }
-  for (int a = 0; a < 3; ++a)
-  {
-    const long n = v.Size[a];
-    if (n < 2)
-    {
-      for (int q = 0; q < 8; ++q)
-      {
-        (&out.Row[a][0][0][0])[q] = 0.0f;
-      }
-      continue;
-    }
-    const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
-    const long i0 = c.I[a];
-    const long i1 = i0 + 1;
-    const long im = i0 > 0 ? i0 - 1 : i0;
-    const long i2 = i1 < n - 1 ? i1 + 1 : i1;
-    // 1 / (i1 - im) and 1 / (i2 - i0): exactly 0.5 inside, 1 on a face.
-    const float inv0 = i0 > 0 ? 0.5f : 1.0f;
-    const float inv1 = i1 < n - 1 ? 0.5f : 1.0f;
-    const long s = v.Stride[a];
-    const long base = c.Base - i0 * s; // the row's voxel at index 0 along axis a
-    for (int q1 = 0; q1 < 2; ++q1)
-    {
-      for (int q2 = 0; q2 < 2; ++q2)
-      {
-        const long at = base + (q1 ? c.D[b1] : 0) + (q2 ? c.D[b2] : 0);
-        const float dm = d[at + im * s], d0 = d[at + i0 * s], d1 = d[at + i1 * s], d2 = d[at + i2 * s];
-        out.Row[a][q1][q2][0] = (d1 - dm) * inv0;
-        out.Row[a][q1][q2][1] = (d2 - d0) * inv1;
-      }
-    }
-  }
+  ComputeFaceCellGradients(v, c, out);
+}
+
+/** The differences of cell c and the matrix of v. */
+inline void
+ComputeCellGradients(const VolumeView & v, const Cell & c, CellGradients & out)
+{
+  out.SetMatrix(v);
+  ComputeCellDifferences(v, c, out);
 }
 
 /** Gradient (world units) at a sample of the cell whose differences are g: the differences
@@ -389,13 +503,13 @@ InterpolateGradient(const Cell & c, const CellGradients & cg, float g[3])
 }
 
 /** The gradient at a sample, reusing the cell's differences when the previous call was in the
- * same cell. */
-inline void
+ * same cell; `cache` holds v's matrix (CellGradients(v)). */
+inline __attribute__((always_inline)) void
 GradientAt(const VolumeView & v, const Cell & c, CellGradients & cache, float g[3])
 {
   if (cache.Base != c.Base)
   {
-    ComputeCellGradients(v, c, cache);
+    ComputeCellDifferences(v, c, cache);
   }
   InterpolateGradient(c, cache, g);
 }
@@ -403,7 +517,7 @@ GradientAt(const VolumeView & v, const Cell & c, CellGradients & cache, float g[
 inline void
 GradientAt(const VolumeView & v, const Cell & c, float g[3])
 {
-  CellGradients cache;
+  CellGradients cache(v);
   GradientAt(v, c, cache, g);
 }
 
@@ -421,7 +535,7 @@ struct FlatGradient
 
 /** Phong with the light and the eye at the camera (direction of view `dir`). Gradients up to
  * `flat` have no normal. */
-inline void
+inline __attribute__((always_inline)) void
 ShadeSample(const ClassificationTable & table, const ClassificationTable::Entry & e, const float g[3],
             const float dir[3], const FlatGradient & flat, float rgb[3])
 {

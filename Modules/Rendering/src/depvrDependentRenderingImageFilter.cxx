@@ -40,6 +40,7 @@ struct RenderContext
   float Threshold{ 0.97f };
   bool HasDependent{ false };
   bool SameGrid{ false }; // the dependent's index map equals the reference's: one cell serves both
+  bool Batched{ false };  // TraceBothSameGridBatched serves the single pass (AVX2, PairGrid set)
   // Cutting (off by default: then every ray has the one segment [0, Last]).
   bool Cutting{ false };
   double Clip[6]{ -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL };
@@ -198,7 +199,12 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
     r.ReferenceEntry = c.ReferenceFootprint->FirstSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
     r.ReferenceExit = c.ReferenceFootprint->LastSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
   }
-  if (c.DependentFootprint)
+  if (c.DependentFootprint == c.ReferenceFootprint)
+  {
+    r.DependentEntry = r.ReferenceEntry; // the pair's one footprint
+    r.DependentExit = r.ReferenceExit;
+  }
+  else if (c.DependentFootprint)
   {
     r.DependentEntry = c.DependentFootprint->FirstSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
     r.DependentExit = c.DependentFootprint->LastSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
@@ -244,17 +250,17 @@ LocateSample(const VolumeView & v, const SampleRay & ray, long k, Cell & cell)
   const double kd = static_cast<double>(k);
   const double idx[3] = { ray.Origin[0] + kd * ray.Delta[0], ray.Origin[1] + kd * ray.Delta[1],
                           ray.Origin[2] + kd * ray.Delta[2] };
-  LocateCell(v, idx, cell);
+  LocateCellIndex(v, idx, cell); // the cell's offsets are v's (CellOf)
 }
 
-/** Composites reference sample k (in cell); returns true when the ray has become opaque. */
+/** Composites reference sample k (in cell, of the given interpolated value); returns true when
+ * the ray has become opaque. */
 template <bool Color, bool Shade>
 DEPVR_INLINE bool
-ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, Accumulator & acc,
-                CellGradients & gradients)
+ReferenceSampleOf(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, float value,
+                  Accumulator & acc, CellGradients & gradients)
 {
   const SampleRange & s = r.Samples;
-  const float value = Trilinear(c.Reference.Data, cell);
   unsigned int ti;
   float tf;
   const bool interior = k != 0 && k != s.Last;
@@ -283,12 +289,21 @@ ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell 
   return acc.A >= c.Threshold;
 }
 
-/** Composites dependent sample k (in cell); returns true when the dependent ray is opaque. */
+/** Composites reference sample k (in cell); returns true when the ray has become opaque. */
+template <bool Color, bool Shade>
 DEPVR_INLINE bool
-DependentSample(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, Accumulator & acc)
+ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, Accumulator & acc,
+                CellGradients & gradients)
+{
+  return ReferenceSampleOf<Color, Shade>(c, r, k, cell, Trilinear(c.Reference.Data, cell), acc, gradients);
+}
+
+/** Composites dependent sample k of the given interpolated value; returns true when the
+ * dependent ray is opaque. */
+DEPVR_INLINE bool
+DependentSampleOf(const RenderContext & c, const PixelRay & r, long k, float value, Accumulator & acc)
 {
   const SampleRange & s = r.Samples;
-  const float value = Trilinear(c.Dependent.Data, cell);
   if (!std::isfinite(value))
   {
     return acc.A >= c.Threshold; // NaN and +-Inf voxels are empty, as in SampleAlpha
@@ -311,6 +326,13 @@ DependentSample(const RenderContext & c, const PixelRay & r, long k, const Cell 
   return acc.A >= c.Threshold;
 }
 
+/** Composites dependent sample k (in cell); returns true when the dependent ray is opaque. */
+DEPVR_INLINE bool
+DependentSample(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, Accumulator & acc)
+{
+  return DependentSampleOf(c, r, k, Trilinear(c.Dependent.Data, cell), acc);
+}
+
 /** Reference ray: returns the termination sample, or -1. Leaps over empty blocks when the
  * context has a grid: skipped samples have opacity 0, so the result is the same bit for bit. */
 template <bool Color, bool Shade>
@@ -319,8 +341,8 @@ TraceReference(const RenderContext & c, const PixelRay & r, Accumulator & acc, u
 {
   const SampleRange & s = r.Samples;
   const EmptySpaceGrid * grid = c.ReferenceGrid;
-  Cell cell;
-  CellGradients gradients;
+  Cell cell = CellOf(c.Reference);
+  CellGradients gradients(c.Reference);
   for (int g = 0; g < r.Segments; ++g)
   {
     const long end = std::min(r.SegmentLast[g], r.ReferenceExit);
@@ -353,7 +375,7 @@ TraceDependent(const RenderContext & c, const PixelRay & r, long first, long las
 {
   const SampleRange & s = r.Samples;
   const EmptySpaceGrid * grid = c.DependentGrid;
-  Cell cell;
+  Cell cell = CellOf(c.Dependent);
   const long end = std::min(last, r.DependentExit);
   for (long k = std::max(first, r.DependentEntry); k <= end;)
   {
@@ -397,7 +419,7 @@ inline long
 FindSurface(const RenderContext & c, const PixelRay & r, uint64_t & samples)
 {
   const SampleRange & s = r.Samples;
-  Cell cell;
+  Cell cell = CellOf(c.Reference);
   for (int g = 0; g < r.Segments; ++g)
   {
     for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g]; ++k)
@@ -428,7 +450,7 @@ inline DependentStatistics
 GatherDependent(const RenderContext & c, const PixelRay & r, long first, long last, uint64_t & samples)
 {
   DependentStatistics st;
-  Cell cell;
+  Cell cell = CellOf(c.Dependent);
   for (int g = 0; g < r.Segments; ++g)
   {
     const long a = std::max(first, r.SegmentFirst[g]);
@@ -457,7 +479,7 @@ TraceIntermix(const RenderContext & c, const PixelRay & r, Accumulator & acc, ui
 {
   const SampleRange & s = r.Samples;
   const EmptySpaceGrid * grid = c.ReferenceGrid;
-  Cell cell, depCell;
+  Cell cell = CellOf(c.Reference), depCell = CellOf(c.Dependent);
   for (int g = 0; g < r.Segments; ++g)
   {
     for (long k = r.SegmentFirst[g]; k <= r.SegmentLast[g];)
@@ -515,8 +537,8 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
   bool dependentDone = false;
   long refEmptyUntil = 0; // samples before this index are in an empty reference block
   long depEmptyUntil = 0;
-  Cell refCell{}, depCell{};
-  CellGradients gradients;
+  Cell refCell = CellOf(c.Reference), depCell = CellOf(c.Dependent);
+  CellGradients gradients(c.Reference);
   const long entry = std::min(r.ReferenceEntry, r.DependentEntry);
   const long exit = std::max(r.ReferenceExit, r.DependentExit);
   for (int g = 0; g < r.Segments; ++g)
@@ -596,16 +618,81 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
  * volume has opacity 0 there, whichever way it is skipped. */
 template <bool Color, bool Shade>
 inline long
-TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumulator & dep,
-                  uint64_t & refSamples, uint64_t & depSamples)
+TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & refOut, Accumulator & depOut,
+                  uint64_t & refSamplesOut, uint64_t & depSamplesOut)
+{
+  // Locals, written back once: through the references every sample stored them to memory.
+  Accumulator ref = refOut, dep = depOut;
+  uint64_t refSamples = 0, depSamples = 0;
+  const long term = [&]() -> long {
+    const SampleRange & s = r.Samples;
+    const EmptySpaceGrid * refGrid = c.ReferenceGrid;
+    const EmptySpaceGrid * depGrid = c.DependentGrid;
+    const EmptySpaceGrid * pairGrid = c.PairGrid;
+    bool dependentDone = false;
+    Cell cell = CellOf(c.Reference);
+    CellGradients gradients(c.Reference);
+    const long entry = std::min(r.ReferenceEntry, r.DependentEntry);
+    const long exit = std::max(r.ReferenceExit, r.DependentExit);
+    for (int g = 0; g < r.Segments; ++g)
+    {
+      const long end = std::min(r.SegmentLast[g], exit);
+      for (long k = std::max(r.SegmentFirst[g], entry); k <= end;)
+      {
+        const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
+        LocateSample(c.Reference, r.ReferenceSamples, k, cell);
+        const std::size_t block = pairGrid->BlockOf(cell); // the same block in all three grids
+        const EmptySpaceGrid * leap = dependentActive ? pairGrid : refGrid;
+        if (leap->IsEmptyAt(block))
+        {
+          long next = NextSampleAfterBlock(*leap, r.Reference, cell, s.T0, s.InvStep, k);
+          if (!dependentDone && k < r.DependentFirst)
+          {
+            next = std::min(next, r.DependentFirst);
+          }
+          k = std::max(next, k + 1);
+          continue;
+        }
+        if (!refGrid->IsEmptyAt(block) && refGrid->IsCellVisible(cell))
+        {
+          ++refSamples;
+          if (ReferenceSample<Color, Shade>(c, r, k, cell, ref, gradients))
+          {
+            return k;
+          }
+        }
+        if (dependentActive && !depGrid->IsEmptyAt(block) && depGrid->IsCellVisible(cell))
+        {
+          ++depSamples;
+          dependentDone = DependentSample(c, r, k, cell, dep);
+        }
+        ++k;
+      }
+    }
+    return -1;
+  }();
+  refOut = ref;
+  depOut = dep;
+  refSamplesOut += refSamples;
+  depSamplesOut += depSamples;
+  return term;
+}
+
+/** The loop of TraceBothSameGridBatched, on its caller's locals. */
+template <bool Color, bool Shade>
+__attribute__((target("avx2"))) DEPVR_INLINE long
+TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumulator & dep,
+                             uint64_t & refSamples, uint64_t & depSamples)
 {
   const SampleRange & s = r.Samples;
   const EmptySpaceGrid * refGrid = c.ReferenceGrid;
   const EmptySpaceGrid * depGrid = c.DependentGrid;
   const EmptySpaceGrid * pairGrid = c.PairGrid;
+  const unsigned long * blocks = pairGrid->GetBlocksPerAxis();
   bool dependentDone = false;
-  Cell cell{};
-  CellGradients gradients;
+  Cell cell = CellOf(c.Reference);
+  CellGradients gradients(c.Reference);
+  CellBatch b;
   const long entry = std::min(r.ReferenceEntry, r.DependentEntry);
   const long exit = std::max(r.ReferenceExit, r.DependentExit);
   for (int g = 0; g < r.Segments; ++g)
@@ -613,37 +700,100 @@ TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref
     const long end = std::min(r.SegmentLast[g], exit);
     for (long k = std::max(r.SegmentFirst[g], entry); k <= end;)
     {
-      const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
-      LocateSample(c.Reference, r.ReferenceSamples, k, cell);
-      const std::size_t block = pairGrid->BlockOf(cell); // the same block in all three grids
-      const EmptySpaceGrid * leap = dependentActive ? pairGrid : refGrid;
-      if (leap->IsEmptyAt(block))
+      // Samples k .. k+3 at once; lanes after a leap, the end or the termination are dropped
+      // (lanes past the ray's end are clamped into the domain, so their reads stay inside).
+      LocateBatch(c.Reference, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, blocks, b);
+      const long n = std::min(4L, end - k + 1);
+      // Which lanes sample which volume, up to the first lane in a block the ray leaps over.
+      long lanes = n;
+      unsigned int refLanes = 0, depLanes = 0;
+      for (long l = 0; l < n; ++l)
       {
-        long next = NextSampleAfterBlock(*leap, r.Reference, cell, s.T0, s.InvStep, k);
-        if (!dependentDone && k < r.DependentFirst)
+        const long kl = k + l;
+        const bool dependentActive = !dependentDone && kl >= r.DependentFirst && kl <= r.DependentLast;
+        const std::size_t block = static_cast<std::size_t>(b.Block[l]);
+        if ((dependentActive ? pairGrid : refGrid)->IsEmptyAt(block))
         {
-          next = std::min(next, r.DependentFirst);
+          lanes = l;
+          break;
         }
-        k = std::max(next, k + 1);
-        continue;
+        const unsigned long base = static_cast<unsigned long>(b.Base[l]);
+        refLanes |= (!refGrid->IsEmptyAt(block) && refGrid->IsCellVisibleAt(base) ? 1u : 0u) << l;
+        depLanes |= (dependentActive && !depGrid->IsEmptyAt(block) && depGrid->IsCellVisibleAt(base) ? 1u : 0u) << l;
       }
-      if (!refGrid->IsEmptyAt(block) && refGrid->IsCellVisible(cell))
+      // Four lanes wide where two or more lanes sample a volume, else lane by lane.
+      const bool refWide = __builtin_popcount(refLanes) >= 2;
+      const bool depWide = __builtin_popcount(depLanes) >= 2;
+      if (refWide)
       {
-        ++refSamples;
-        if (ReferenceSample<Color, Shade>(c, r, k, cell, ref, gradients))
+        TrilinearBatch(c.Reference.Data, c.Reference.Next, b, 0);
+      }
+      if (depWide)
+      {
+        TrilinearBatch(c.Dependent.Data, c.Reference.Next, b, 1);
+      }
+      for (long l = 0; l < lanes; ++l)
+      {
+        const long kl = k + l;
+        const bool refLane = (refLanes >> l) & 1u;
+        const bool depLane = !dependentDone && ((depLanes >> l) & 1u);
+        if (refLane || depLane)
         {
-          return k;
+          b.CellAt(static_cast<int>(l), cell);
+        }
+        if (refLane)
+        {
+          ++refSamples;
+          const float value = refWide ? b.Value[0][l] : Trilinear(c.Reference.Data, cell);
+          if (ReferenceSampleOf<Color, Shade>(c, r, kl, cell, value, ref, gradients))
+          {
+            return kl;
+          }
+        }
+        if (depLane)
+        {
+          ++depSamples;
+          const float value = depWide ? b.Value[1][l] : Trilinear(c.Dependent.Data, cell);
+          dependentDone = DependentSampleOf(c, r, kl, value, dep);
         }
       }
-      if (dependentActive && !depGrid->IsEmptyAt(block) && depGrid->IsCellVisible(cell))
+      long next = k + lanes;
+      if (lanes < n)
       {
-        ++depSamples;
-        dependentDone = DependentSample(c, r, k, cell, dep);
+        // Lane `lanes` lies in a block the ray leaps over. Its leap follows the dependent's state
+        // there, as the scalar loop's does; the pair's block being empty implies the reference's.
+        const long kl = k + lanes;
+        const bool dependentActive = !dependentDone && kl >= r.DependentFirst && kl <= r.DependentLast;
+        b.CellAt(static_cast<int>(lanes), cell);
+        long to = NextSampleAfterBlock(dependentActive ? *pairGrid : *refGrid, r.Reference, cell, s.T0, s.InvStep, kl);
+        if (!dependentDone && kl < r.DependentFirst)
+        {
+          to = std::min(to, r.DependentFirst);
+        }
+        next = std::max(to, kl + 1);
       }
-      ++k;
+      k = next;
     }
   }
   return -1;
+}
+
+/** TraceBothSameGrid four samples at a time (AVX2): the samples' cells and both volumes'
+ * values are computed four lanes wide, then composited in order exactly as TraceBothSameGrid
+ * does, so the picture is the same bit for bit. RenderContext::Batched says when it applies. */
+template <bool Color, bool Shade>
+__attribute__((target("avx2"))) long
+TraceBothSameGridBatched(const RenderContext & c, const PixelRay & r, Accumulator & refOut, Accumulator & depOut,
+                         uint64_t & refSamplesOut, uint64_t & depSamplesOut)
+{
+  Accumulator ref = refOut, dep = depOut;
+  uint64_t refSamples = 0, depSamples = 0;
+  const long term = TraceBothSameGridBatchedLoop<Color, Shade>(c, r, ref, dep, refSamples, depSamples);
+  refOut = ref;
+  depOut = dep;
+  refSamplesOut += refSamples;
+  depSamplesOut += depSamples;
+  return term;
 }
 
 void
@@ -1272,6 +1422,8 @@ DependentRenderingImageFilter::GenerateData()
   const bool singlePass =
     limited && c.HasDependent && m_DepthLimit == DepthLimitEnum::SinglePass && over && !searchDepth;
   m_UsedSinglePass = singlePass;
+  c.Batched = singlePass && c.PairGrid && m_Vectorized && HasAVX2() && BatchLocatable(c.Reference);
+  m_UsedVectorized = c.Batched;
 
   // Where each pixel's ray may first meet something: the view changes every frame, so these do.
   if (singlePass && c.PairGrid)
@@ -1354,7 +1506,13 @@ DependentRenderingImageFilter::GenerateData()
         {
           if (singlePass)
           {
-            if (c.PairGrid)
+            if (c.Batched)
+            {
+              term = shade ? TraceBothSameGridBatched<true, true>(c, r, ref, dep, samples, depSamples)
+                           : (color ? TraceBothSameGridBatched<true, false>(c, r, ref, dep, samples, depSamples)
+                                    : TraceBothSameGridBatched<false, false>(c, r, ref, dep, samples, depSamples));
+            }
+            else if (c.PairGrid)
             {
               term = shade ? TraceBothSameGrid<true, true>(c, r, ref, dep, samples, depSamples)
                            : (color ? TraceBothSameGrid<true, false>(c, r, ref, dep, samples, depSamples)
@@ -1520,6 +1678,7 @@ DependentRenderingImageFilter::PrintSelf(std::ostream & os, itk::Indent indent) 
      << indent << "Mode: " << m_Mode << '\n'
      << indent << "DepthLimit: " << m_DepthLimit << '\n'
      << indent << "EmptySpaceSkipping: " << (m_EmptySpaceSkipping ? "on" : "off") << '\n'
+     << indent << "Vectorized: " << (m_Vectorized ? "on" : "off") << '\n'
      << indent << "SearchDepth: " << m_SearchDepth << " mm\n"
      << indent << "DependentCompositing: " << m_DependentCompositing << '\n';
 }

@@ -1,6 +1,7 @@
 #include "depvrDependentRenderingImageFilter.h"
 #include "depvrPiecewiseLinearTransferFunction.h"
 #include "depvrPotsPhantom.h"
+#include "depvrRayKernel.h"
 #include "depvrReferenceRenderer.h"
 #include "depvrTestVolumes.h"
 #include "itkEuler3DTransform.h"
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <limits>
 #include <random>
 
 using namespace depvr;
@@ -584,6 +586,66 @@ TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFe
       EXPECT_LT(out[1]->GetReferenceSampleCount(), out[0]->GetReferenceSampleCount() / 2);
       EXPECT_LT(out[1]->GetDependentSampleCount(), out[0]->GetDependentSampleCount() / 2);
     }
+}
+
+// The four-lane batches (AVX2) against the scalar loop on a pair on one voxel grid: sparse
+// random boxes with a NaN voxel, anisotropic spacing, a flipped axis, steps that put the ray's
+// last lanes past its end, oblique views, shading on and off, and a clip box that splits rays
+// into segments. Every bit the same; and the batches did run where the CPU has AVX2.
+TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
+{
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  auto boxes = [&](double cx, double cy, double cz) {
+    return [&, cx, cy, cz](const VolumeType::PointType & p) {
+      const bool in = (std::abs(p[0] - cx) < 9 && std::abs(p[1] - cy) < 7 && std::abs(p[2] - cz) < 8) ||
+                      (std::abs(p[0] + cx) < 4 && std::abs(p[1] + cy) < 5 && std::abs(p[2]) < 4);
+      return in ? u(rng) : 0.0f;
+    };
+  };
+  auto ref = MakeVolume({ 47, 38, 43 }, { 0.9, 1.3, 0.7 }, boxes(-4, 3, 2));
+  auto dep = MakeVolume({ 47, 38, 43 }, { 0.9, 1.3, 0.7 }, boxes(5, -2, -3));
+  ref->SetPixel({ { 20, 20, 21 } }, std::numeric_limits<float>::quiet_NaN());
+  auto flipped = ref->GetDirection();
+  flipped[1][1] = -1.0;
+  auto refFlipped = MakeVolume({ 47, 38, 43 }, { 0.9, 1.3, 0.7 }, boxes(-4, 3, 2));
+  auto depFlipped = MakeVolume({ 47, 38, 43 }, { 0.9, 1.3, 0.7 }, boxes(5, -2, -3));
+  refFlipped->SetDirection(flipped);
+  depFlipped->SetDirection(flipped);
+  auto rtf = Ramp(0.3, 0.0, 1.0, 0.6, 0.2, 1.0);
+  auto dtf = Ramp(0.1, 0.0, 1.0, 0.3, 0.0, 1.0);
+  int batched = 0;
+  for (int pair = 0; pair < 2; ++pair)
+    for (double step : { 0.23, 0.5, 1.7 })
+      for (double azimuth : { 0.0, 41.0, 133.0 })
+        for (bool shading : { false, true })
+        {
+          Filter::Pointer out[2];
+          for (int i = 0; i < 2; ++i)
+          {
+            out[i] = MakeFilter(pair ? refFlipped.GetPointer() : ref.GetPointer(),
+                                pair ? depFlipped.GetPointer() : dep.GetPointer(), rtf, dtf,
+                                CameraEnums::View::Anterior, 37, 33, step);
+            out[i]->GetCamera()->SetAzimuth(azimuth);
+            out[i]->GetCamera()->SetElevation(-23);
+            out[i]->SetShading(shading);
+            out[i]->SetMode(Mode::Fused);
+            out[i]->SetVectorized(i == 1);
+            if (azimuth == 41.0)
+            {
+              out[i]->SetClipBox({ { -12.0, 9.0, -30.0, 30.0, -5.0, 11.0 } });
+            }
+            out[i]->Update();
+          }
+          ASSERT_FALSE(out[0]->GetUsedVectorized());
+          batched += out[1]->GetUsedVectorized() ? 1 : 0;
+          EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << step << " " << azimuth;
+          EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << step << " " << azimuth;
+          EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+          EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
+          EXPECT_EQ(out[0]->GetDependentSampleCount(), out[1]->GetDependentSampleCount());
+        }
+  EXPECT_EQ(batched, detail::HasAVX2() ? 36 : 0);
 }
 
 // A lattice of bright voxels, one in every block: no block is empty, but most cells are, so the

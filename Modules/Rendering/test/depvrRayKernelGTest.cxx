@@ -1,5 +1,6 @@
 #include "depvrRayKernel.h"
 #include "gtest/gtest.h"
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -147,6 +148,92 @@ TEST(RayKernel, SampleGradientIsTheTrilinearBlendOfTheCornerDifferencesMappedToW
       ASSERT_EQ(g[i], expected) << "trial " << trial << " component " << i;
       const double world = cg.M[0][i] * gd[0] + cg.M[1][i] * gd[1] + cg.M[2][i] * gd[2];
       ASSERT_NEAR(g[i], world, 1e-5 * 64.0) << "trial " << trial << " component " << i;
+    }
+  }
+}
+
+// Four samples located and interpolated at once (AVX2) are, lane by lane and bit for bit, the
+// scalar LocateCellIndex and Trilinear of the same positions origin + k * delta, the block index
+// that of the grid's 4^3 blocks: random rays through volumes with an axis of one voxel, rays on
+// a face, and lanes past the domain's end (clamped into it).
+TEST(RayKernel, FourLaneBatchesLocateAndInterpolateAsTheScalarKernel)
+{
+  if (!HasAVX2())
+  {
+    GTEST_SKIP() << "the CPU has no AVX2: the renderer runs the scalar kernel only";
+  }
+  const long sizes[3][3] = { { 23, 17, 19 }, { 9, 1, 12 }, { 2, 30, 5 } };
+  std::mt19937 rng(43);
+  for (const auto & n : sizes)
+  {
+    VolumeView view;
+    std::vector<float> d(static_cast<std::size_t>(n[0] * n[1] * n[2]));
+    std::uniform_real_distribution<float> value(-2.0f, 7.0f);
+    for (float & v : d)
+    {
+      v = value(rng);
+    }
+    view.Data = d.data();
+    for (int a = 0; a < 3; ++a)
+    {
+      view.Size[a] = n[a];
+    }
+    view.Stride[0] = 1;
+    view.Stride[1] = n[0];
+    view.Stride[2] = n[0] * n[1];
+    view.Finish();
+    ASSERT_TRUE(BatchLocatable(view));
+    const unsigned long blocks[2] = { static_cast<unsigned long>((std::max(n[0] - 1, 1L) + 3) / 4),
+                                      static_cast<unsigned long>((std::max(n[1] - 1, 1L) + 3) / 4) };
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int trial = 0; trial < 3000; ++trial)
+    {
+      double origin[3], delta[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        const double hi = static_cast<double>(n[a] - 1);
+        origin[a] = trial % 7 == 0 ? 0.0 : unit(rng) * hi; // some rays on a face
+        delta[a] = n[a] > 1 ? (unit(rng) - 0.5) * 0.9 : 0.0;
+      }
+      const long k = static_cast<long>(unit(rng) * 6.0);
+      CellBatch b;
+      LocateBatch(view, origin, delta, k, blocks, b);
+      TrilinearBatch(view.Data, view.Next, b, 0);
+      for (int l = 0; l < 4; ++l)
+      {
+        const double kd = static_cast<double>(k + l);
+        double idx[3];
+        for (int a = 0; a < 3; ++a)
+        {
+          // Past the domain's ends positions are clamped into it, as lanes past a ray's end are.
+          idx[a] = std::min(std::max(origin[a] + kd * delta[a], 0.0), static_cast<double>(n[a] - 1));
+        }
+        // Clamping moved the position only where the lane's own arithmetic left the domain.
+        bool inside = true;
+        for (int a = 0; a < 3; ++a)
+        {
+          inside = inside && idx[a] == origin[a] + kd * delta[a];
+        }
+        Cell c;
+        LocateCell(view, idx, c);
+        Cell lane = CellOf(view);
+        b.CellAt(l, lane);
+        for (int a = 0; a < 3; ++a)
+        {
+          ASSERT_EQ(lane.I[a], c.I[a]) << trial << " lane " << l << " axis " << a;
+          if (inside)
+          {
+            ASSERT_EQ(lane.F[a], c.F[a]) << trial << " lane " << l << " axis " << a;
+          }
+        }
+        ASSERT_EQ(lane.Base, c.Base);
+        const long block = c.I[0] / 4 + static_cast<long>(blocks[0]) * (c.I[1] / 4 + static_cast<long>(blocks[1]) * (c.I[2] / 4));
+        ASSERT_EQ(b.Block[l], block);
+        if (inside)
+        {
+          ASSERT_EQ(b.Value[0][l], Trilinear(view.Data, c)) << trial << " lane " << l;
+        }
+      }
     }
   }
 }
