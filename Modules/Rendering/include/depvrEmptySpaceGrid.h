@@ -95,6 +95,18 @@ public:
     return (m_CellVisible[base >> 6] >> (base & 63)) & 1u;
   }
 
+  /** The empty flags (IsEmptyAt) and the cell bits (IsCellVisibleAt) as arrays. */
+  const uint8_t *
+  GetEmptyFlags() const
+  {
+    return m_Empty.data();
+  }
+  const uint64_t *
+  GetCellFlags() const
+  {
+    return m_CellVisible.data();
+  }
+
   /** Blocks along x and y, for LocateBatch. */
   const unsigned long *
   GetBlocksPerAxis() const

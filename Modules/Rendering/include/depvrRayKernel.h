@@ -180,7 +180,7 @@ struct CellBatch
  * weight rounded once to float), so the same cells and weights bit for bit. blocks[0..1] are the
  * blocks per axis of the grid whose BlockOf is wanted (kBlock = 4 cells). Requires
  * BatchLocatable(v). */
-__attribute__((target("avx2"))) inline void
+__attribute__((target("avx2"), always_inline)) inline void
 LocateBatch(const VolumeView & v, const double origin[3], const double delta[3], long k,
             const unsigned long blocks[2], CellBatch & b)
 {
@@ -209,7 +209,7 @@ LocateBatch(const VolumeView & v, const double origin[3], const double delta[3],
 
 /** Trilinear of the four lanes' cells in `data` (a volume of the grid the batch was located in),
  * into b.Value[slot]: Trilinear's operations lane by lane. */
-__attribute__((target("avx2"))) inline void
+__attribute__((target("avx2"), always_inline)) inline void
 TrilinearBatch(const float * data, const long next[3], CellBatch & b, int slot)
 {
   const long dx = next[0], dy = next[1], dz = next[2];

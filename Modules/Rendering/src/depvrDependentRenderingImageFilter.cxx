@@ -253,11 +253,11 @@ LocateSample(const VolumeView & v, const SampleRay & ray, long k, Cell & cell)
   LocateCellIndex(v, idx, cell); // the cell's offsets are v's (CellOf)
 }
 
-/** Composites reference sample k (in cell, of the given interpolated value); returns true when
- * the ray has become opaque. */
-template <bool Color, bool Shade>
+/** Composites reference sample k of the given interpolated value; returns true when the ray
+ * has become opaque. getCell() gives the sample's cell, asked for only by shading. */
+template <bool Color, bool Shade, class GetCell>
 DEPVR_INLINE bool
-ReferenceSampleOf(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, float value,
+ReferenceSampleOf(const RenderContext & c, const PixelRay & r, long k, const GetCell & getCell, float value,
                   Accumulator & acc, CellGradients & gradients)
 {
   const SampleRange & s = r.Samples;
@@ -281,7 +281,7 @@ ReferenceSampleOf(const RenderContext & c, const PixelRay & r, long k, const Cel
     if (Shade)
     {
       float g[3];
-      GradientAt(c.Reference, cell, gradients, g);
+      GradientAt(c.Reference, getCell(), gradients, g);
       ShadeSample(*c.ReferenceTable, e, g, c.DirectionF, c.ReferenceFlat, rgb);
     }
     acc.Add(alpha, rgb[0], rgb[1], rgb[2]);
@@ -295,7 +295,8 @@ DEPVR_INLINE bool
 ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell & cell, Accumulator & acc,
                 CellGradients & gradients)
 {
-  return ReferenceSampleOf<Color, Shade>(c, r, k, cell, Trilinear(c.Reference.Data, cell), acc, gradients);
+  return ReferenceSampleOf<Color, Shade>(
+    c, r, k, [&cell]() -> const Cell & { return cell; }, Trilinear(c.Reference.Data, cell), acc, gradients);
 }
 
 /** Composites dependent sample k of the given interpolated value; returns true when the
@@ -686,9 +687,17 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
 {
   const SampleRange & s = r.Samples;
   const EmptySpaceGrid * refGrid = c.ReferenceGrid;
-  const EmptySpaceGrid * depGrid = c.DependentGrid;
   const EmptySpaceGrid * pairGrid = c.PairGrid;
   const unsigned long * blocks = pairGrid->GetBlocksPerAxis();
+  // The flags as raw arrays: through the grids they were loaded again for every lane.
+  const uint8_t * refEmpty = refGrid->GetEmptyFlags();
+  const uint8_t * depEmpty = c.DependentGrid->GetEmptyFlags();
+  const uint8_t * pairEmpty = pairGrid->GetEmptyFlags();
+  const uint64_t * refCells = refGrid->GetCellFlags();
+  const uint64_t * depCells = c.DependentGrid->GetCellFlags();
+  auto visible = [](const uint64_t * bits, unsigned long base) { return ((bits[base >> 6] >> (base & 63)) & 1u) != 0; };
+  // On one voxel grid the dependent's domain is the reference's (SetUpRay): it is active at
+  // every sample until it is opaque.
   bool dependentDone = false;
   Cell cell = CellOf(c.Reference);
   CellGradients gradients(c.Reference);
@@ -705,21 +714,20 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
       LocateBatch(c.Reference, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, blocks, b);
       const long n = std::min(4L, end - k + 1);
       // Which lanes sample which volume, up to the first lane in a block the ray leaps over.
+      const uint8_t * leapEmpty = dependentDone ? refEmpty : pairEmpty;
       long lanes = n;
       unsigned int refLanes = 0, depLanes = 0;
       for (long l = 0; l < n; ++l)
       {
-        const long kl = k + l;
-        const bool dependentActive = !dependentDone && kl >= r.DependentFirst && kl <= r.DependentLast;
         const std::size_t block = static_cast<std::size_t>(b.Block[l]);
-        if ((dependentActive ? pairGrid : refGrid)->IsEmptyAt(block))
+        if (leapEmpty[block])
         {
           lanes = l;
           break;
         }
         const unsigned long base = static_cast<unsigned long>(b.Base[l]);
-        refLanes |= (!refGrid->IsEmptyAt(block) && refGrid->IsCellVisibleAt(base) ? 1u : 0u) << l;
-        depLanes |= (dependentActive && !depGrid->IsEmptyAt(block) && depGrid->IsCellVisibleAt(base) ? 1u : 0u) << l;
+        refLanes |= (!refEmpty[block] && visible(refCells, base) ? 1u : 0u) << l;
+        depLanes |= (!dependentDone && !depEmpty[block] && visible(depCells, base) ? 1u : 0u) << l;
       }
       // Four lanes wide where two or more lanes sample a volume, else lane by lane.
       const bool refWide = __builtin_popcount(refLanes) >= 2;
@@ -735,25 +743,42 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
       for (long l = 0; l < lanes; ++l)
       {
         const long kl = k + l;
-        const bool refLane = (refLanes >> l) & 1u;
-        const bool depLane = !dependentDone && ((depLanes >> l) & 1u);
-        if (refLane || depLane)
-        {
-          b.CellAt(static_cast<int>(l), cell);
-        }
-        if (refLane)
+        const int lane = static_cast<int>(l);
+        if ((refLanes >> l) & 1u)
         {
           ++refSamples;
+          bool located = !refWide;
+          if (located)
+          {
+            b.CellAt(lane, cell);
+          }
           const float value = refWide ? b.Value[0][l] : Trilinear(c.Reference.Data, cell);
-          if (ReferenceSampleOf<Color, Shade>(c, r, kl, cell, value, ref, gradients))
+          auto getCell = [&]() -> const Cell & {
+            if (!located)
+            {
+              b.CellAt(lane, cell);
+              located = true;
+            }
+            return cell;
+          };
+          if (ReferenceSampleOf<Color, Shade>(c, r, kl, getCell, value, ref, gradients))
           {
             return kl;
           }
         }
-        if (depLane)
+        if (!dependentDone && ((depLanes >> l) & 1u))
         {
           ++depSamples;
-          const float value = depWide ? b.Value[1][l] : Trilinear(c.Dependent.Data, cell);
+          float value;
+          if (depWide)
+          {
+            value = b.Value[1][l];
+          }
+          else
+          {
+            b.CellAt(lane, cell);
+            value = Trilinear(c.Dependent.Data, cell);
+          }
           dependentDone = DependentSampleOf(c, r, kl, value, dep);
         }
       }
@@ -763,14 +788,10 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
         // Lane `lanes` lies in a block the ray leaps over. Its leap follows the dependent's state
         // there, as the scalar loop's does; the pair's block being empty implies the reference's.
         const long kl = k + lanes;
-        const bool dependentActive = !dependentDone && kl >= r.DependentFirst && kl <= r.DependentLast;
         b.CellAt(static_cast<int>(lanes), cell);
-        long to = NextSampleAfterBlock(dependentActive ? *pairGrid : *refGrid, r.Reference, cell, s.T0, s.InvStep, kl);
-        if (!dependentDone && kl < r.DependentFirst)
-        {
-          to = std::min(to, r.DependentFirst);
-        }
-        next = std::max(to, kl + 1);
+        next = std::max(NextSampleAfterBlock(dependentDone ? *refGrid : *pairGrid, r.Reference, cell, s.T0,
+                                             s.InvStep, kl),
+                        kl + 1);
       }
       k = next;
     }

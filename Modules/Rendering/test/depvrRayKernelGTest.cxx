@@ -152,6 +152,18 @@ TEST(RayKernel, SampleGradientIsTheTrilinearBlendOfTheCornerDifferencesMappedToW
   }
 }
 
+namespace
+{
+/** The batch kernels are inlined into AVX2 code only. */
+__attribute__((target("avx2"))) void
+LocateAndInterpolateBatch(const VolumeView & view, const double origin[3], const double delta[3], long k,
+                          const unsigned long blocks[2], CellBatch & b)
+{
+  LocateBatch(view, origin, delta, k, blocks, b);
+  TrilinearBatch(view.Data, view.Next, b, 0);
+}
+} // namespace
+
 // Four samples located and interpolated at once (AVX2) are, lane by lane and bit for bit, the
 // scalar LocateCellIndex and Trilinear of the same positions origin + k * delta, the block index
 // that of the grid's 4^3 blocks: random rays through volumes with an axis of one voxel, rays on
@@ -197,8 +209,7 @@ TEST(RayKernel, FourLaneBatchesLocateAndInterpolateAsTheScalarKernel)
       }
       const long k = static_cast<long>(unit(rng) * 6.0);
       CellBatch b;
-      LocateBatch(view, origin, delta, k, blocks, b);
-      TrilinearBatch(view.Data, view.Next, b, 0);
+      LocateAndInterpolateBatch(view, origin, delta, k, blocks, b);
       for (int l = 0; l < 4; ++l)
       {
         const double kd = static_cast<double>(k + l);
