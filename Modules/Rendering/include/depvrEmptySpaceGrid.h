@@ -215,7 +215,7 @@ private:
 
 /** First sample index after leaving the empty cube around the block of cell c, an empty block
  * (never <= k). Samples before the exit lie in empty blocks, so skipping them changes nothing. */
-inline long
+inline __attribute__((always_inline)) long
 NextSampleAfterBlock(const EmptySpaceGrid & grid, const IndexRay & r, const Cell & c, double t0, double inverseStep,
                      long k)
 {

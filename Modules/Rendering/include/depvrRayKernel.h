@@ -478,28 +478,34 @@ ComputeCellGradients(const VolumeView & v, const Cell & c, CellGradients & out)
 inline void
 InterpolateGradient(const Cell & c, const CellGradients & cg, float g[3])
 {
-  float gi[3];
+  // Four lanes wide per axis a: the four rows along a, then the two along b1 = a+1, then b2 =
+  // a+2; the same products and sums, in the same order, as the blend written out per value.
+  __m128 gi[3];
   for (int a = 0; a < 3; ++a)
   {
     const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
-    float row[2][2];
-    for (int q1 = 0; q1 < 2; ++q1)
-    {
-      for (int q2 = 0; q2 < 2; ++q2)
-      {
-        const float g0 = cg.Row[a][q1][q2][0];
-        const float g1 = cg.Row[a][q1][q2][1];
-        row[q1][q2] = g0 + c.F[a] * (g1 - g0);
-      }
-    }
-    const float r0 = row[0][0] + c.F[b1] * (row[1][0] - row[0][0]);
-    const float r1 = row[0][1] + c.F[b1] * (row[1][1] - row[0][1]);
-    gi[a] = r0 + c.F[b2] * (r1 - r0);
+    const __m128 v0 = _mm_loadu_ps(&cg.Row[a][0][0][0]); // q1 = 0: (q2 0: k0 k1) (q2 1: k0 k1)
+    const __m128 v1 = _mm_loadu_ps(&cg.Row[a][1][0][0]); // q1 = 1
+    const __m128 g0 = _mm_shuffle_ps(v0, v1, _MM_SHUFFLE(2, 0, 2, 0)); // k0 of rows 00 01 10 11
+    const __m128 g1 = _mm_shuffle_ps(v0, v1, _MM_SHUFFLE(3, 1, 3, 1)); // k1
+    const __m128 row = _mm_add_ps(g0, _mm_mul_ps(_mm_set1_ps(c.F[a]), _mm_sub_ps(g1, g0)));
+    const __m128 q1 = _mm_movehl_ps(row, row); // rows 10 11
+    const __m128 r = _mm_add_ps(row, _mm_mul_ps(_mm_set1_ps(c.F[b1]), _mm_sub_ps(q1, row))); // r0 r1
+    const __m128 r1 = _mm_shuffle_ps(r, r, _MM_SHUFFLE(1, 1, 1, 1));
+    gi[a] = _mm_add_ss(r, _mm_mul_ss(_mm_set_ss(c.F[b2]), _mm_sub_ss(r1, r)));
   }
-  for (int i = 0; i < 3; ++i)
-  {
-    g[i] = cg.M[0][i] * gi[0] + cg.M[1][i] * gi[1] + cg.M[2][i] * gi[2];
-  }
+  // g = M^T gi, column by column: (M[0][i] gi0 + M[1][i] gi1) + M[2][i] gi2.
+  const __m128 m0 = _mm_setr_ps(cg.M[0][0], cg.M[0][1], cg.M[0][2], 0.0f);
+  const __m128 m1 = _mm_setr_ps(cg.M[1][0], cg.M[1][1], cg.M[1][2], 0.0f);
+  const __m128 m2 = _mm_setr_ps(cg.M[2][0], cg.M[2][1], cg.M[2][2], 0.0f);
+  const __m128 s0 = _mm_shuffle_ps(gi[0], gi[0], 0), s1 = _mm_shuffle_ps(gi[1], gi[1], 0),
+               s2 = _mm_shuffle_ps(gi[2], gi[2], 0);
+  const __m128 out = _mm_add_ps(_mm_add_ps(_mm_mul_ps(m0, s0), _mm_mul_ps(m1, s1)), _mm_mul_ps(m2, s2));
+  alignas(16) float o[4];
+  _mm_store_ps(o, out);
+  g[0] = o[0];
+  g[1] = o[1];
+  g[2] = o[2];
 }
 
 /** The gradient at a sample, reusing the cell's differences when the previous call was in the

@@ -730,8 +730,8 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
         depLanes |= (!dependentDone && !depEmpty[block] && visible(depCells, base) ? 1u : 0u) << l;
       }
       // Four lanes wide where two or more lanes sample a volume, else lane by lane.
-      const bool refWide = __builtin_popcount(refLanes) >= 2;
-      const bool depWide = __builtin_popcount(depLanes) >= 2;
+      const bool refWide = (refLanes & (refLanes - 1)) != 0;
+      const bool depWide = (depLanes & (depLanes - 1)) != 0;
       if (refWide)
       {
         TrilinearBatch(c.Reference.Data, c.Reference.Next, b, 0);
