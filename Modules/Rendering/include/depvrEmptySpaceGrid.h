@@ -144,7 +144,7 @@ public:
 
   /** Ray parameter where the ray r leaves the cube of blocks within chessboard distance
    * d - 1 of the block containing cell c (d = 1: that block alone). */
-  double
+  __attribute__((always_inline)) double
   CubeExit(const IndexRay & r, const Cell & c, unsigned int d) const
   {
     const long reach = static_cast<long>(d);

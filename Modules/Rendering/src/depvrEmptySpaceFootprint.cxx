@@ -89,12 +89,19 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
       tmin = std::min(tmin, t);
       tmax = std::max(tmax, t);
     }
-    // Pixel (c, r) has its ray at u = (c + 0.5 - W/2) s, v = (H/2 - r - 0.5) s; one pixel
-    // of margin on each side.
-    const double c0 = std::floor(umin / s + 0.5 * m_Width - 0.5) - 1.0;
-    const double c1 = std::ceil(umax / s + 0.5 * m_Width - 0.5) + 1.0;
-    const double r0 = std::floor(0.5 * m_Height - 0.5 - vmax / s) - 1.0;
-    const double r1 = std::ceil(0.5 * m_Height - 0.5 - vmin / s) + 1.0;
+    // Pixel (c, r) has its ray at u = (c + 0.5 - W/2) s, v = (H/2 - r - 0.5) s: the pixels whose
+    // rays cross the corners' bounding rectangle, up to kPixelTolerance for rounding (the corners'
+    // projections are exact to ~1e-12 pixels). A pixel or two of margin on each side more than
+    // doubled the rectangles of blocks a few pixels wide, and each pixel too many starts its ray
+    // early or traces a ray that meets nothing.
+    constexpr double kPixelTolerance = 1e-6;
+    const double c0 = std::ceil(umin / s + 0.5 * m_Width - 0.5 - kPixelTolerance);
+    const double c1 = std::floor(umax / s + 0.5 * m_Width - 0.5 + kPixelTolerance);
+    const double r0 = std::ceil(0.5 * m_Height - 0.5 - vmax / s - kPixelTolerance);
+    const double r1 = std::floor(0.5 * m_Height - 0.5 - vmin / s + kPixelTolerance);
+    if (c0 > c1 || r0 > r1) {
+      continue; // between pixel centres
+    }
     if (c1 < 0.0 || r1 < 0.0 || c0 >= m_Width || r0 >= m_Height) {
       continue;
     }
