@@ -80,6 +80,33 @@ TEST_F(CommandLine, RenderWritesThePictureAndASidecarWithTheEffectiveParameters)
   EXPECT_EQ("depvr " + j["depvr_version"].get<std::string>() + "\n", version);
 }
 
+// A pair on one voxel grid with empty blocks takes the four-sample batches where the CPU has AVX2;
+// --vectorize off takes the scalar loop: the same bytes in every float map, and the sidecars say
+// which ran.
+TEST_F(CommandLine, VectorizeOffWritesTheSameBytesAndTheSidecarSaysWhichRan)
+{
+  const std::string ref = s_Data + "/reference.nii.gz";
+  for (const std::string v : { "on", "off" })
+  {
+    const std::string stem = m_Out + "/" + v;
+    const Result r = RunCommand({ "render", "--reference", ref, "--dependent", ref, "--size", "40x36", "--step", "0.7",
+                                  "--azimuth", "31", "--elevation", "12", "--vectorize", v, "-o", stem + ".png",
+                                  // ramps high in the phantom's range [0, 0.69]: empty blocks, so the pair grid
+                                  "--ref-opacity", "0.5:0,0.69:0.8", "--dep-opacity", "0.4:0,0.69:0.5",
+                                  "--output-reference", stem + "_ref.nrrd", "--output-dependent", stem + "_dep.nrrd",
+                                  "--output-depth", stem + "_depth.nrrd" });
+    ASSERT_EQ(r.Status, 0) << r.Err;
+    std::ifstream in(stem + ".json");
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["parameters"]["vectorize"], v);
+    EXPECT_EQ(j["parameters"]["vectorized"], v == "on" && __builtin_cpu_supports("avx2"));
+  }
+  for (const std::string f : { "_ref.nrrd", "_dep.nrrd", "_depth.nrrd" })
+  {
+    EXPECT_EQ(ReadAll(m_Out + "/on" + f), ReadAll(m_Out + "/off" + f)) << f;
+  }
+}
+
 TEST_F(CommandLine, EveryModeFusionAndOutputWorks)
 {
   for (const std::string mode : { "fused", "reference", "dependent", "independent" })
@@ -198,6 +225,7 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
     { "render", "-o", o },
     Render({ "-o", o, "--mode", "sideways" }),
     Render({ "-o", o, "--fusion", "average" }),
+    Render({ "-o", o, "--vectorize", "maybe" }),
     Render({ "-o", o, "--step", "0" }),
     Render({ "-o", o, "--step", "-1" }),
     Render({ "-o", o, "--step", "abc" }),

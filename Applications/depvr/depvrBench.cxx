@@ -543,6 +543,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   j["mode"] = ToString(renderer->GetMode());
   j["depth_limit"] = ToString(renderer->GetDepthLimit());
   j["skipping"] = renderer->GetEmptySpaceSkipping();
+  j["vectorized"] = renderer->GetUsedVectorized();
   j["shading"] = renderer->GetShading();
   j["median_ms"] = Median(frameMs);
   j["min_ms"] = *std::min_element(frameMs.begin(), frameMs.end());
@@ -565,6 +566,7 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   std::cout << "depvr bench: " << options.Frames << " frames " << size[0] << "x" << size[1] << ", step "
             << renderer->GetStep() << " mm, " << c.Threads << " threads, " << ToString(renderer->GetMode()) << ", "
             << ToString(renderer->GetDepthLimit()) << ", skipping " << (renderer->GetEmptySpaceSkipping() ? "on" : "off")
+            << (renderer->GetUsedVectorized() ? ", 4-sample batches (AVX2)" : "")
             << "\n  frame ms: median " << std::fixed << std::setprecision(2) << Median(frameMs) << "  min "
             << j["min_ms"].get<double>() << "  max " << j["max_ms"].get<double>() << "  (reference pass "
             << Median(refMs) << ", dependent pass " << Median(depMs) << ", set-up " << Median(preMs) << ")\n  first frame " << firstMs

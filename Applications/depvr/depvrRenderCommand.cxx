@@ -75,7 +75,8 @@ struct RenderOptions
 {
   std::string Reference, Dependent, Output, Transform;
   std::string Mode = "fused", Fusion = "hsv", View = "anterior", Size = "512x512", Shading = "on";
-  std::string Weights = "0.5,0.5", Background = "0,0,0", DepthLimit = "single-pass", Skipping = "on";
+  std::string Weights = "0.5,0.5", Background = "0,0,0", DepthLimit = "single-pass", Skipping = "on",
+              Vectorize = "on";
   double Saturation = 1.0, Azimuth = 0.0, Elevation = 0.0, Zoom = 1.0;
   double Step = DependentRenderingImageFilter::kStepDefaultMm;
   double Threshold = DependentRenderingImageFilter::kTerminationOpacityDefault;
@@ -530,6 +531,9 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   app.add_option("--depth-limit", o.DepthLimit, "single-pass | two-pass (identical pictures)")->capture_default_str();
   app.add_option("--skipping", o.Skipping, "on | off: leap over transparent blocks (identical pictures)")
     ->capture_default_str();
+  app.add_option("--vectorize", o.Vectorize,
+                 "on | off: four samples of a ray at a time where the CPU has AVX2 (identical pictures)")
+    ->capture_default_str();
   app.add_option("--scene", o.Scene, "JSON file of option names and values; the command line overrides it");
   app.add_flag("--progress", o.Progress, "report progress on stderr even when it is not a terminal");
   AddFrameOption(app, "--reference-frame", o.ReferenceFrame, "frame of a 4D reference");
@@ -701,6 +705,10 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   if (o.Skipping != "on" && o.Skipping != "off")
   {
     throw UserError("--skipping", "'" + o.Skipping + "' (expected on or off)");
+  }
+  if (o.Vectorize != "on" && o.Vectorize != "off")
+  {
+    throw UserError("--vectorize", "'" + o.Vectorize + "' (expected on or off)");
   }
   if (!(o.Step > 0.0) || !std::isfinite(o.Step))
   {
@@ -1076,6 +1084,7 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   renderer->SetMode(mode);
   renderer->SetDepthLimit(depthLimit);
   renderer->SetEmptySpaceSkipping(o.Skipping == "on");
+  renderer->SetVectorized(o.Vectorize == "on");
   renderer->SetReferenceColorRequired(!o.OutReference.empty());
   renderer->SetClipBox(clipBox);
   renderer->SetCutBox(cutBox);
@@ -1192,6 +1201,8 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
                      ? "reference only"
                      : (renderer->GetUsedSinglePass() ? "single-pass" : "two-pass");
   p["skipping"] = o.Skipping;
+  p["vectorize"] = o.Vectorize;
+  p["vectorized"] = renderer->GetUsedVectorized(); // what ran (AVX2, and a traversal that batches)
   p["transfer_functions"] = tfJson;
   {
     auto bound = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };

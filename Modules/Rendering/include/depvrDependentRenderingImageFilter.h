@@ -254,8 +254,9 @@ public:
    * dependent pass when there is a dependent). The search depth and the comparison compositings
    * need the whole reference ray first, whatever the depth limit asks. */
   itkGetConstMacro(UsedSinglePass, bool);
-  /** Whether the last update located four samples at a time (Vectorized, AVX2, and a single pass
-   * over a pair on one voxel grid with skipping). */
+  /** Whether the last update located four samples at a time: Vectorized, AVX2, skipping on, a
+   * reference of fewer than 2^30 voxels stored x fastest, and either a single pass over a pair on
+   * one voxel grid or a reference pass. */
   itkGetConstMacro(UsedVectorized, bool);
   /** Fractions of blocks found empty by the last update (0 without skipping). */
   itkGetConstMacro(ReferenceEmptyFraction, double);

@@ -34,6 +34,7 @@ class EmptySpaceGrid
 {
 public:
   static constexpr long kBlock = 4; // cells per block and axis
+  static_assert(kBlock == 4, "LocateBatch (depvrRayKernel.h) finds blocks by a shift of 2");
 
   /** The min/max of each block of `volume`, whose voxels run x fastest (Stride[0] == 1). */
   void
@@ -85,14 +86,14 @@ public:
   bool
   IsCellVisible(const Cell & c) const
   {
-    return IsCellVisibleAt(static_cast<unsigned long>(c.Base));
+    return IsCellBitSet(m_CellVisible.data(), static_cast<unsigned long>(c.Base));
   }
 
-  /** IsCellVisible of the cell whose first voxel is at index `base`. */
-  bool
-  IsCellVisibleAt(unsigned long base) const
+  /** The bit of the cell whose first voxel is at index `base` in cell flags (GetCellFlags). */
+  static bool
+  IsCellBitSet(const uint64_t * flags, unsigned long base)
   {
-    return (m_CellVisible[base >> 6] >> (base & 63)) & 1u;
+    return ((flags[base >> 6] >> (base & 63)) & 1u) != 0;
   }
 
   /** The empty flags (IsEmptyAt) and the cell bits (IsCellVisibleAt) as arrays. */

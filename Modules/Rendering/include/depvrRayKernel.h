@@ -143,13 +143,23 @@ HasAVX2()
   return has;
 }
 
-/** Whether LocateBatch serves volume v: x runs fastest and every voxel index fits in 32 bits. */
+/** Whether LocateBatch serves volume v: x runs fastest and every voxel index fits in 32 bits
+ * (with room for the offsets to a cell's far corner). */
 inline bool
 BatchLocatable(const VolumeView & v)
 {
-  const long limit = 1L << 30;
-  return v.Stride[0] == 1 && v.Size[0] < limit && v.Size[1] < limit && v.Size[2] < limit &&
-         v.Size[0] * v.Size[1] * v.Size[2] < limit;
+  // In double: the product of three sizes can overflow a long.
+  const double limit = 1073741824.0; // 2^30
+  double last = 0.0;                 // the largest voxel index
+  for (int a = 0; a < 3; ++a)
+  {
+    if (!(v.Size[a] >= 1 && static_cast<double>(v.Size[a]) < limit && static_cast<double>(v.Stride[a]) < limit))
+    {
+      return false;
+    }
+    last += static_cast<double>(v.Size[a] - 1) * static_cast<double>(v.Stride[a]);
+  }
+  return v.Stride[0] == 1 && last < limit;
 }
 
 /** The cells of four consecutive samples k .. k+3 of one ray, lane by lane, and their
@@ -200,6 +210,7 @@ LocateBatch(const VolumeView & v, const double origin[3], const double delta[3],
   const __m128i base = _mm_add_epi32(_mm_add_epi32(i[0], _mm_mullo_epi32(i[1], _mm_set1_epi32(static_cast<int>(v.Stride[1])))),
                                      _mm_mullo_epi32(i[2], _mm_set1_epi32(static_cast<int>(v.Stride[2]))));
   _mm_store_si128(reinterpret_cast<__m128i *>(b.Base), base);
+  // Blocks of 4 cells per axis (EmptySpaceGrid::kBlock, asserted there).
   const __m128i bz = _mm_srli_epi32(i[2], 2), by = _mm_srli_epi32(i[1], 2), bx = _mm_srli_epi32(i[0], 2);
   const __m128i block = _mm_add_epi32(
     bx, _mm_mullo_epi32(_mm_set1_epi32(static_cast<int>(blocks[0])),
@@ -383,7 +394,7 @@ struct CellGradients
 {
   long Base{ -1 }; // the cell these belong to (-1: none yet)
   float Row[3][2][2][2];
-  float M[3][3]; // the volume's world -> index matrix in float, for the per-sample product
+  float M[3][3]{}; // the volume's world -> index matrix in float, for the per-sample product
 
   CellGradients() = default;
 
@@ -447,7 +458,7 @@ ComputeInteriorCellGradients(const float * d, const Cell & c, CellGradients & ou
 /** The differences of a cell on or next to a face of the domain (or of a volume whose x stride
  * is not 1): rare, so kept out of line. */
 void
-ComputeFaceCellGradients(const VolumeView & v, const Cell & c, CellGradients & out);
+ComputeFaceCellDifferences(const VolumeView & v, const Cell & c, CellGradients & out);
 
 /** The differences of cell c (Row and Base; not the matrix). */
 inline __attribute__((always_inline)) void
@@ -460,7 +471,7 @@ ComputeCellDifferences(const VolumeView & v, const Cell & c, CellGradients & out
     ComputeInteriorCellGradients(v.Data, c, out);
     return;
   }
-  ComputeFaceCellGradients(v, c, out);
+  ComputeFaceCellDifferences(v, c, out);
 }
 
 /** The differences of cell c and the matrix of v. */

@@ -41,6 +41,7 @@ struct RenderContext
   bool HasDependent{ false };
   bool SameGrid{ false }; // the dependent's index map equals the reference's: one cell serves both
   bool Batched{ false };  // TraceBothSameGridBatched serves the single pass (AVX2, PairGrid set)
+  bool BatchedReference{ false }; // TraceReferenceBatched serves the reference pass (AVX2, ReferenceGrid set)
   // Cutting (off by default: then every ray has the one segment [0, Last]).
   bool Cutting{ false };
   double Clip[6]{ -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL };
@@ -199,7 +200,7 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
     r.ReferenceEntry = c.ReferenceFootprint->FirstSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
     r.ReferenceExit = c.ReferenceFootprint->LastSample(column, row, t0, r.Samples.InvStep, r.Samples.Last);
   }
-  if (c.DependentFootprint == c.ReferenceFootprint)
+  if (c.DependentFootprint && c.DependentFootprint == c.ReferenceFootprint)
   {
     r.DependentEntry = r.ReferenceEntry; // the pair's one footprint
     r.DependentExit = r.ReferenceExit;
@@ -616,7 +617,60 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
  * serves both volumes, and while the dependent is active the ray leaps only where both are
  * empty, over the pair's grid; inside it each volume's own block flags say which one samples.
  * Half the leaps of TraceBoth and the same picture bit for bit: a sample in an empty block of a
- * volume has opacity 0 there, whichever way it is skipped. */
+ * volume has opacity 0 there, whichever way it is skipped. This is the loop, on the caller's
+ * locals (TraceBothSameGrid). */
+template <bool Color, bool Shade>
+DEPVR_INLINE long
+TraceBothSameGridLoop(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumulator & dep,
+                      uint64_t & refSamples, uint64_t & depSamples)
+{
+  const SampleRange & s = r.Samples;
+  const EmptySpaceGrid * refGrid = c.ReferenceGrid;
+  const EmptySpaceGrid * depGrid = c.DependentGrid;
+  const EmptySpaceGrid * pairGrid = c.PairGrid;
+  bool dependentDone = false;
+  Cell cell = CellOf(c.Reference);
+  CellGradients gradients(c.Reference);
+  const long entry = std::min(r.ReferenceEntry, r.DependentEntry);
+  const long exit = std::max(r.ReferenceExit, r.DependentExit);
+  for (int g = 0; g < r.Segments; ++g)
+  {
+    const long end = std::min(r.SegmentLast[g], exit);
+    for (long k = std::max(r.SegmentFirst[g], entry); k <= end;)
+    {
+      const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
+      LocateSample(c.Reference, r.ReferenceSamples, k, cell);
+      const std::size_t block = pairGrid->BlockOf(cell); // the same block in all three grids
+      const EmptySpaceGrid * leap = dependentActive ? pairGrid : refGrid;
+      if (leap->IsEmptyAt(block))
+      {
+        long next = NextSampleAfterBlock(*leap, r.Reference, cell, s.T0, s.InvStep, k);
+        if (!dependentDone && k < r.DependentFirst)
+        {
+          next = std::min(next, r.DependentFirst);
+        }
+        k = std::max(next, k + 1);
+        continue;
+      }
+      if (!refGrid->IsEmptyAt(block) && refGrid->IsCellVisible(cell))
+      {
+        ++refSamples;
+        if (ReferenceSample<Color, Shade>(c, r, k, cell, ref, gradients))
+        {
+          return k;
+        }
+      }
+      if (dependentActive && !depGrid->IsEmptyAt(block) && depGrid->IsCellVisible(cell))
+      {
+        ++depSamples;
+        dependentDone = DependentSample(c, r, k, cell, dep);
+      }
+      ++k;
+    }
+  }
+  return -1;
+}
+
 template <bool Color, bool Shade>
 inline long
 TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & refOut, Accumulator & depOut,
@@ -625,57 +679,99 @@ TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref
   // Locals, written back once: through the references every sample stored them to memory.
   Accumulator ref = refOut, dep = depOut;
   uint64_t refSamples = 0, depSamples = 0;
-  const long term = [&]() -> long {
-    const SampleRange & s = r.Samples;
-    const EmptySpaceGrid * refGrid = c.ReferenceGrid;
-    const EmptySpaceGrid * depGrid = c.DependentGrid;
-    const EmptySpaceGrid * pairGrid = c.PairGrid;
-    bool dependentDone = false;
-    Cell cell = CellOf(c.Reference);
-    CellGradients gradients(c.Reference);
-    const long entry = std::min(r.ReferenceEntry, r.DependentEntry);
-    const long exit = std::max(r.ReferenceExit, r.DependentExit);
-    for (int g = 0; g < r.Segments; ++g)
-    {
-      const long end = std::min(r.SegmentLast[g], exit);
-      for (long k = std::max(r.SegmentFirst[g], entry); k <= end;)
-      {
-        const bool dependentActive = !dependentDone && k >= r.DependentFirst && k <= r.DependentLast;
-        LocateSample(c.Reference, r.ReferenceSamples, k, cell);
-        const std::size_t block = pairGrid->BlockOf(cell); // the same block in all three grids
-        const EmptySpaceGrid * leap = dependentActive ? pairGrid : refGrid;
-        if (leap->IsEmptyAt(block))
-        {
-          long next = NextSampleAfterBlock(*leap, r.Reference, cell, s.T0, s.InvStep, k);
-          if (!dependentDone && k < r.DependentFirst)
-          {
-            next = std::min(next, r.DependentFirst);
-          }
-          k = std::max(next, k + 1);
-          continue;
-        }
-        if (!refGrid->IsEmptyAt(block) && refGrid->IsCellVisible(cell))
-        {
-          ++refSamples;
-          if (ReferenceSample<Color, Shade>(c, r, k, cell, ref, gradients))
-          {
-            return k;
-          }
-        }
-        if (dependentActive && !depGrid->IsEmptyAt(block) && depGrid->IsCellVisible(cell))
-        {
-          ++depSamples;
-          dependentDone = DependentSample(c, r, k, cell, dep);
-        }
-        ++k;
-      }
-    }
-    return -1;
-  }();
+  const long term = TraceBothSameGridLoop<Color, Shade>(c, r, ref, dep, refSamples, depSamples);
   refOut = ref;
   depOut = dep;
   refSamplesOut += refSamples;
   depSamplesOut += depSamples;
+  return term;
+}
+
+/** The loop of TraceReferenceBatched, on its caller's locals. */
+template <bool Color, bool Shade>
+__attribute__((target("avx2"))) DEPVR_INLINE long
+TraceReferenceBatchedLoop(const RenderContext & c, const PixelRay & r, Accumulator & acc, uint64_t & samples)
+{
+  const SampleRange & s = r.Samples;
+  const EmptySpaceGrid * grid = c.ReferenceGrid;
+  const unsigned long * blocks = grid->GetBlocksPerAxis();
+  const uint8_t * empty = grid->GetEmptyFlags();
+  const uint64_t * cells = grid->GetCellFlags();
+  Cell cell = CellOf(c.Reference);
+  CellGradients gradients(c.Reference);
+  CellBatch b;
+  for (int g = 0; g < r.Segments; ++g)
+  {
+    const long end = std::min(r.SegmentLast[g], r.ReferenceExit);
+    for (long k = std::max(r.SegmentFirst[g], r.ReferenceEntry); k <= end;)
+    {
+      LocateBatch(c.Reference, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, blocks, b);
+      const long n = std::min(4L, end - k + 1);
+      long lanes = n;
+      unsigned int sampled = 0;
+      for (long l = 0; l < n; ++l)
+      {
+        const std::size_t block = static_cast<std::size_t>(b.Block[l]);
+        if (empty[block])
+        {
+          lanes = l;
+          break;
+        }
+        const unsigned long base = static_cast<unsigned long>(b.Base[l]);
+        sampled |= (EmptySpaceGrid::IsCellBitSet(cells, base) ? 1u : 0u) << l;
+      }
+      const bool wide = (sampled & (sampled - 1)) != 0;
+      if (wide)
+      {
+        TrilinearBatch(c.Reference.Data, c.Reference.Next, b, 0);
+      }
+      for (unsigned int todo = sampled; todo != 0; todo &= todo - 1)
+      {
+        const int lane = __builtin_ctz(todo);
+        const long kl = k + lane;
+        ++samples;
+        bool located = !wide;
+        if (located)
+        {
+          b.CellAt(lane, cell);
+        }
+        const float value = wide ? b.Value[0][lane] : Trilinear(c.Reference.Data, cell);
+        auto getCell = [&]() -> const Cell & {
+          if (!located)
+          {
+            b.CellAt(lane, cell);
+            located = true;
+          }
+          return cell;
+        };
+        if (ReferenceSampleOf<Color, Shade>(c, r, kl, getCell, value, acc, gradients))
+        {
+          return kl;
+        }
+      }
+      long next = k + lanes;
+      if (lanes < n)
+      {
+        const long kl = k + lanes;
+        b.CellAt(static_cast<int>(lanes), cell);
+        next = NextSampleAfterBlock(*grid, r.Reference, cell, s.T0, s.InvStep, kl);
+      }
+      k = next;
+    }
+  }
+  return -1;
+}
+
+/** TraceReference four samples at a time (AVX2), as TraceBothSameGridBatched: the same bits. */
+template <bool Color, bool Shade>
+__attribute__((target("avx2"))) long
+TraceReferenceBatched(const RenderContext & c, const PixelRay & r, Accumulator & accOut, uint64_t & samplesOut)
+{
+  Accumulator acc = accOut;
+  uint64_t samples = 0;
+  const long term = TraceReferenceBatchedLoop<Color, Shade>(c, r, acc, samples);
+  accOut = acc;
+  samplesOut += samples;
   return term;
 }
 
@@ -695,9 +791,8 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
   const uint8_t * pairEmpty = pairGrid->GetEmptyFlags();
   const uint64_t * refCells = refGrid->GetCellFlags();
   const uint64_t * depCells = c.DependentGrid->GetCellFlags();
-  auto visible = [](const uint64_t * bits, unsigned long base) { return ((bits[base >> 6] >> (base & 63)) & 1u) != 0; };
-  // On one voxel grid the dependent's domain is the reference's (SetUpRay): it is active at
-  // every sample until it is opaque.
+  // On one voxel grid the dependent's domain is the reference's (SetUpRay; the caller checks):
+  // it is active at every sample until it is opaque.
   bool dependentDone = false;
   Cell cell = CellOf(c.Reference);
   CellGradients gradients(c.Reference);
@@ -726,8 +821,9 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
           break;
         }
         const unsigned long base = static_cast<unsigned long>(b.Base[l]);
-        refLanes |= (!refEmpty[block] && visible(refCells, base) ? 1u : 0u) << l;
-        depLanes |= (!dependentDone && !depEmpty[block] && visible(depCells, base) ? 1u : 0u) << l;
+        refLanes |= (!refEmpty[block] && EmptySpaceGrid::IsCellBitSet(refCells, base) ? 1u : 0u) << l;
+        depLanes |=
+          (!dependentDone && !depEmpty[block] && EmptySpaceGrid::IsCellBitSet(depCells, base) ? 1u : 0u) << l;
       }
       // Four lanes wide where two or more lanes sample a volume, else lane by lane.
       const bool refWide = (refLanes & (refLanes - 1)) != 0;
@@ -738,7 +834,7 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
       }
       if (depWide)
       {
-        TrilinearBatch(c.Dependent.Data, c.Reference.Next, b, 1);
+        TrilinearBatch(c.Dependent.Data, c.Reference.Next, b, 1); // one grid: the reference's offsets
       }
       for (long l = 0; l < lanes; ++l)
       {
@@ -800,13 +896,21 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
 }
 
 /** TraceBothSameGrid four samples at a time (AVX2): the samples' cells and both volumes'
- * values are computed four lanes wide, then composited in order exactly as TraceBothSameGrid
- * does, so the picture is the same bit for bit. RenderContext::Batched says when it applies. */
+ * values are computed four lanes wide, then the same samples as TraceBothSameGrid's are
+ * composited in the same order with the same operations, so the picture is the same bit for bit
+ * (its leaps may differ where the dependent turns opaque inside a batch, over samples of opacity 0
+ * either way). RenderContext::Batched says when it applies. */
 template <bool Color, bool Shade>
 __attribute__((target("avx2"))) long
 TraceBothSameGridBatched(const RenderContext & c, const PixelRay & r, Accumulator & refOut, Accumulator & depOut,
                          uint64_t & refSamplesOut, uint64_t & depSamplesOut)
 {
+  if (r.DependentFirst != 0 || r.DependentLast != r.Samples.Last)
+  {
+    // The loop takes the dependent's domain to be the reference's, as SetUpRay makes it on one
+    // voxel grid; anything else gets the general loop.
+    return TraceBothSameGrid<Color, Shade>(c, r, refOut, depOut, refSamplesOut, depSamplesOut);
+  }
   Accumulator ref = refOut, dep = depOut;
   uint64_t refSamples = 0, depSamples = 0;
   const long term = TraceBothSameGridBatchedLoop<Color, Shade>(c, r, ref, dep, refSamples, depSamples);
@@ -1443,8 +1547,10 @@ DependentRenderingImageFilter::GenerateData()
   const bool singlePass =
     limited && c.HasDependent && m_DepthLimit == DepthLimitEnum::SinglePass && over && !searchDepth;
   m_UsedSinglePass = singlePass;
-  c.Batched = singlePass && c.PairGrid && m_Vectorized && HasAVX2() && BatchLocatable(c.Reference);
-  m_UsedVectorized = c.Batched;
+  const bool vectorized = m_Vectorized && HasAVX2() && BatchLocatable(c.Reference);
+  c.Batched = vectorized && singlePass && c.PairGrid;
+  c.BatchedReference = vectorized && !singlePass && c.ReferenceGrid;
+  m_UsedVectorized = c.Batched || c.BatchedReference;
 
   // Where each pixel's ray may first meet something: the view changes every frame, so these do.
   if (singlePass && c.PairGrid)
@@ -1548,9 +1654,18 @@ DependentRenderingImageFilter::GenerateData()
           }
           else
           {
-            term = shade ? TraceReference<true, true>(c, r, ref, samples)
-                         : (color ? TraceReference<true, false>(c, r, ref, samples)
-                                  : TraceReference<false, false>(c, r, ref, samples));
+            if (c.BatchedReference)
+            {
+              term = shade ? TraceReferenceBatched<true, true>(c, r, ref, samples)
+                           : (color ? TraceReferenceBatched<true, false>(c, r, ref, samples)
+                                    : TraceReferenceBatched<false, false>(c, r, ref, samples));
+            }
+            else
+            {
+              term = shade ? TraceReference<true, true>(c, r, ref, samples)
+                           : (color ? TraceReference<true, false>(c, r, ref, samples)
+                                    : TraceReference<false, false>(c, r, ref, samples));
+            }
           }
         }
         if (searchDepth && r.Hit)

@@ -65,9 +65,12 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     // The block's box of voxel positions, and its corners on screen.
     const long b[3] = { bx, by, bz };
     double lo[3], hi[3];
+    // Widened by a millionth of a voxel: samples up to kFaceTolerance outside the domain's faces
+    // still lie in its first and last cells, and a rectangle without margin must keep them at
+    // any zoom.
     for (int a = 0; a < 3; ++a) {
-      lo[a] = static_cast<double>(b[a] * k);
-      hi[a] = static_cast<double>(std::min((b[a] + 1) * k, std::max<long>(v.Size[a] - 1, 0)));
+      lo[a] = static_cast<double>(b[a] * k) - 1e-6;
+      hi[a] = static_cast<double>(std::min((b[a] + 1) * k, std::max<long>(v.Size[a] - 1, 0))) + 1e-6;
     }
     double umin = HUGE_VAL, umax = -HUGE_VAL, vmin = HUGE_VAL, vmax = -HUGE_VAL, tmin = HUGE_VAL, tmax = -HUGE_VAL;
     for (int corner = 0; corner < 8; ++corner) {

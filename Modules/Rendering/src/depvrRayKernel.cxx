@@ -5,7 +5,7 @@ namespace depvr
 namespace detail
 {
 void
-ComputeFaceCellGradients(const VolumeView & v, const Cell & c, CellGradients & out)
+ComputeFaceCellDifferences(const VolumeView & v, const Cell & c, CellGradients & out)
 {
   const float * d = v.Data;
   for (int a = 0; a < 3; ++a)

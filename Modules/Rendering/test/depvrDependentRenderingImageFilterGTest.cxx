@@ -588,10 +588,12 @@ TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFe
     }
 }
 
-// The four-lane batches (AVX2) against the scalar loop on a pair on one voxel grid: sparse
-// random boxes with a NaN voxel, anisotropic spacing, a flipped axis, steps that put the ray's
-// last lanes past its end, oblique views, shading on and off, and a clip box that splits rays
-// into segments. Every bit the same; and the batches did run where the CPU has AVX2.
+// The four-lane batches (AVX2) against the scalar loops, in the single pass over a pair on one
+// voxel grid (fused and dependent modes), the two-pass traversal's reference pass and reference
+// mode: sparse random boxes with a NaN voxel, anisotropic spacing, a flipped axis, steps that put
+// the ray's last lanes past its end, oblique views, shading on and off, a clip box, and a cut box
+// that splits rays in two. Every bit the same, with rays and dependents turning opaque inside
+// batches; and the batches did run where the CPU has AVX2.
 TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
 {
   std::mt19937 rng(31);
@@ -613,39 +615,56 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
   refFlipped->SetDirection(flipped);
   depFlipped->SetDirection(flipped);
   auto rtf = Ramp(0.3, 0.0, 1.0, 0.6, 0.2, 1.0);
-  auto dtf = Ramp(0.1, 0.0, 1.0, 0.3, 0.0, 1.0);
+  auto dtf = Ramp(0.1, 0.0, 1.0, 0.9, 0.0, 1.0);
   int batched = 0;
-  for (int pair = 0; pair < 2; ++pair)
-    for (double step : { 0.23, 0.5, 1.7 })
-      for (double azimuth : { 0.0, 41.0, 133.0 })
-        for (bool shading : { false, true })
-        {
-          Filter::Pointer out[2];
-          for (int i = 0; i < 2; ++i)
+  long terminated = 0, dependentOpaque = 0;
+  const Mode modes[4] = { Mode::Fused, Mode::Fused, Mode::Reference, Mode::Dependent };
+  for (int traversal = 0; traversal < 4; ++traversal)
+    for (int pair = 0; pair < 2; ++pair)
+      for (double step : { 0.23, 0.5, 1.7 })
+        for (double azimuth : { 0.0, 41.0, 133.0 })
+          for (bool shading : { false, true })
           {
-            out[i] = MakeFilter(pair ? refFlipped.GetPointer() : ref.GetPointer(),
-                                pair ? depFlipped.GetPointer() : dep.GetPointer(), rtf, dtf,
-                                CameraEnums::View::Anterior, 37, 33, step);
-            out[i]->GetCamera()->SetAzimuth(azimuth);
-            out[i]->GetCamera()->SetElevation(-23);
-            out[i]->SetShading(shading);
-            out[i]->SetMode(Mode::Fused);
-            out[i]->SetVectorized(i == 1);
-            if (azimuth == 41.0)
+            Filter::Pointer out[2];
+            for (int i = 0; i < 2; ++i)
             {
-              out[i]->SetClipBox({ { -12.0, 9.0, -30.0, 30.0, -5.0, 11.0 } });
+              out[i] = MakeFilter(pair ? refFlipped.GetPointer() : ref.GetPointer(),
+                                  pair ? depFlipped.GetPointer() : dep.GetPointer(), rtf, dtf,
+                                  CameraEnums::View::Anterior, 37, 33, step);
+              out[i]->GetCamera()->SetAzimuth(azimuth);
+              out[i]->GetCamera()->SetElevation(-23);
+              out[i]->SetShading(shading);
+              out[i]->SetMode(modes[traversal]);
+              out[i]->SetDepthLimit(traversal == 1 ? DepthLimit::TwoPass : DepthLimit::SinglePass);
+              out[i]->SetVectorized(i == 1);
+              if (azimuth == 41.0)
+              {
+                out[i]->SetClipBox({ { -12.0, 9.0, -30.0, 30.0, -5.0, 11.0 } });
+              }
+              if (azimuth == 133.0)
+              {
+                out[i]->SetCutBox({ { -3.0, 4.0, -4.0, 2.0, -30.0, 30.0 } }); // two runs per ray
+              }
+              out[i]->Update();
             }
-            out[i]->Update();
+            ASSERT_FALSE(out[0]->GetUsedVectorized());
+            batched += out[1]->GetUsedVectorized() ? 1 : 0;
+            EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << traversal << " " << step << " " << azimuth;
+            EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << traversal << " " << step << " " << azimuth;
+            EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+            EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
+            EXPECT_EQ(out[0]->GetDependentSampleCount(), out[1]->GetDependentSampleCount());
+            const FloatImageType * depth = out[1]->GetTerminationDepthOutput();
+            const RGBAImageType * d = out[1]->GetDependentOutput();
+            for (std::size_t p = 0; p < depth->GetBufferedRegion().GetNumberOfPixels(); ++p)
+            {
+              terminated += std::isfinite(depth->GetBufferPointer()[p]) ? 1 : 0;
+              dependentOpaque += d->GetBufferPointer()[p][3] >= 0.97f ? 1 : 0;
+            }
           }
-          ASSERT_FALSE(out[0]->GetUsedVectorized());
-          batched += out[1]->GetUsedVectorized() ? 1 : 0;
-          EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << step << " " << azimuth;
-          EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << step << " " << azimuth;
-          EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
-          EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
-          EXPECT_EQ(out[0]->GetDependentSampleCount(), out[1]->GetDependentSampleCount());
-        }
-  EXPECT_EQ(batched, detail::HasAVX2() ? 36 : 0);
+  EXPECT_EQ(batched, detail::HasAVX2() ? 144 : 0);
+  EXPECT_GT(terminated, 1000);     // rays that end inside a batch
+  EXPECT_GT(dependentOpaque, 100); // dependents that turn opaque inside a batch
 }
 
 // A lattice of bright voxels, one in every block: no block is empty, but most cells are, so the

@@ -1,3 +1,4 @@
+#include "depvrEmptySpaceGrid.h"
 #include "depvrRayKernel.h"
 #include "gtest/gtest.h"
 #include <algorithm>
@@ -165,9 +166,10 @@ LocateAndInterpolateBatch(const VolumeView & view, const double origin[3], const
 } // namespace
 
 // Four samples located and interpolated at once (AVX2) are, lane by lane and bit for bit, the
-// scalar LocateCellIndex and Trilinear of the same positions origin + k * delta, the block index
-// that of the grid's 4^3 blocks: random rays through volumes with an axis of one voxel, rays on
-// a face, and lanes past the domain's end (clamped into it).
+// scalar LocateCellIndex and Trilinear of the same positions origin + k * delta, and the block
+// index the grid's BlockOf: random rays through volumes with an axis of one voxel, rays on a face
+// and up to kFaceTolerance outside it, and lanes past the domain's ends (clamped cells,
+// extrapolated weights, as lanes past a ray's end get).
 TEST(RayKernel, FourLaneBatchesLocateAndInterpolateAsTheScalarKernel)
 {
   if (!HasAVX2())
@@ -176,6 +178,7 @@ TEST(RayKernel, FourLaneBatchesLocateAndInterpolateAsTheScalarKernel)
   }
   const long sizes[3][3] = { { 23, 17, 19 }, { 9, 1, 12 }, { 2, 30, 5 } };
   std::mt19937 rng(43);
+  long outside = 0;
   for (const auto & n : sizes)
   {
     VolumeView view;
@@ -195,8 +198,8 @@ TEST(RayKernel, FourLaneBatchesLocateAndInterpolateAsTheScalarKernel)
     view.Stride[2] = n[0] * n[1];
     view.Finish();
     ASSERT_TRUE(BatchLocatable(view));
-    const unsigned long blocks[2] = { static_cast<unsigned long>((std::max(n[0] - 1, 1L) + 3) / 4),
-                                      static_cast<unsigned long>((std::max(n[1] - 1, 1L) + 3) / 4) };
+    EmptySpaceGrid grid;
+    grid.Build(view);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     for (int trial = 0; trial < 3000; ++trial)
     {
@@ -204,47 +207,35 @@ TEST(RayKernel, FourLaneBatchesLocateAndInterpolateAsTheScalarKernel)
       for (int a = 0; a < 3; ++a)
       {
         const double hi = static_cast<double>(n[a] - 1);
-        origin[a] = trial % 7 == 0 ? 0.0 : unit(rng) * hi; // some rays on a face
+        // Some rays on a face, some a tolerance outside it.
+        origin[a] = trial % 7 == 0 ? 0.0 : (trial % 11 == 0 ? -kFaceTolerance : unit(rng) * hi);
         delta[a] = n[a] > 1 ? (unit(rng) - 0.5) * 0.9 : 0.0;
       }
       const long k = static_cast<long>(unit(rng) * 6.0);
       CellBatch b;
-      LocateAndInterpolateBatch(view, origin, delta, k, blocks, b);
+      LocateAndInterpolateBatch(view, origin, delta, k, grid.GetBlocksPerAxis(), b);
       for (int l = 0; l < 4; ++l)
       {
         const double kd = static_cast<double>(k + l);
-        double idx[3];
+        const double idx[3] = { origin[0] + kd * delta[0], origin[1] + kd * delta[1], origin[2] + kd * delta[2] };
         for (int a = 0; a < 3; ++a)
         {
-          // Past the domain's ends positions are clamped into it, as lanes past a ray's end are.
-          idx[a] = std::min(std::max(origin[a] + kd * delta[a], 0.0), static_cast<double>(n[a] - 1));
+          outside += idx[a] < 0.0 || idx[a] > static_cast<double>(n[a] - 1) ? 1 : 0;
         }
-        // Clamping moved the position only where the lane's own arithmetic left the domain.
-        bool inside = true;
-        for (int a = 0; a < 3; ++a)
-        {
-          inside = inside && idx[a] == origin[a] + kd * delta[a];
-        }
-        Cell c;
-        LocateCell(view, idx, c);
+        Cell c = CellOf(view);
+        LocateCellIndex(view, idx, c);
         Cell lane = CellOf(view);
         b.CellAt(l, lane);
         for (int a = 0; a < 3; ++a)
         {
           ASSERT_EQ(lane.I[a], c.I[a]) << trial << " lane " << l << " axis " << a;
-          if (inside)
-          {
-            ASSERT_EQ(lane.F[a], c.F[a]) << trial << " lane " << l << " axis " << a;
-          }
+          ASSERT_EQ(lane.F[a], c.F[a]) << trial << " lane " << l << " axis " << a;
         }
         ASSERT_EQ(lane.Base, c.Base);
-        const long block = c.I[0] / 4 + static_cast<long>(blocks[0]) * (c.I[1] / 4 + static_cast<long>(blocks[1]) * (c.I[2] / 4));
-        ASSERT_EQ(b.Block[l], block);
-        if (inside)
-        {
-          ASSERT_EQ(b.Value[0][l], Trilinear(view.Data, c)) << trial << " lane " << l;
-        }
+        ASSERT_EQ(static_cast<std::size_t>(b.Block[l]), grid.BlockOf(c));
+        ASSERT_EQ(b.Value[0][l], Trilinear(view.Data, c)) << trial << " lane " << l;
       }
     }
   }
+  EXPECT_GT(outside, 1000); // lanes past the ends were checked too
 }
