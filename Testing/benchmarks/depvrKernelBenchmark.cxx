@@ -132,6 +132,63 @@ CellTraversalWithLeaps(benchmark::State & state)
   state.SetItemsProcessed(state.iterations() * 250);
 }
 BENCHMARK(CellTraversalWithLeaps)->Arg(0)->Arg(50)->Arg(90);
+
+/** Locate and interpolate 200 samples of a diagonal ray one by one (the scalar kernel)... */
+void
+LocateAndInterpolateOneByOne(benchmark::State & state)
+{
+  Scene scene(128, 0.0);
+  const double origin[3] = { 1.0, 2.0, 0.5 }, delta[3] = { 0.2885, 0.2885, 0.2885 };
+  for (auto _ : state)
+  {
+    float sum = 0.0f;
+    Cell cell = CellOf(scene.View);
+    for (long k = 0; k < 200; ++k)
+    {
+      const double kd = static_cast<double>(k);
+      const double idx[3] = { origin[0] + kd * delta[0], origin[1] + kd * delta[1], origin[2] + kd * delta[2] };
+      LocateCellIndex(scene.View, idx, cell);
+      sum += Trilinear(scene.View.Data, cell);
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetItemsProcessed(state.iterations() * 200);
+}
+BENCHMARK(LocateAndInterpolateOneByOne);
+
+/** ... and four at a time (AVX2: LocateBatch, TrilinearBatch), as the renderer does where two or
+ * more samples of a batch are taken. */
+__attribute__((target("avx2"))) float
+FiftyBatches(const Scene & scene, const double origin[3], const double delta[3])
+{
+  CellBatch b;
+  float sum = 0.0f;
+  for (long k = 0; k < 200; k += 4)
+  {
+    LocateBatch(scene.View, origin, delta, k, scene.Grid.GetBlocksPerAxis(), b);
+    TrilinearBatch(scene.View.Data, scene.View.Next, b, 0);
+    sum += b.Value[0][0] + b.Value[0][1] + b.Value[0][2] + b.Value[0][3];
+  }
+  return sum;
+}
+
+void
+LocateAndInterpolateFourAtATime(benchmark::State & state)
+{
+  if (!HasAVX2())
+  {
+    state.SkipWithError("the CPU has no AVX2");
+    return;
+  }
+  Scene scene(128, 0.0);
+  const double origin[3] = { 1.0, 2.0, 0.5 }, delta[3] = { 0.2885, 0.2885, 0.2885 };
+  for (auto _ : state)
+  {
+    benchmark::DoNotOptimize(FiftyBatches(scene, origin, delta));
+  }
+  state.SetItemsProcessed(state.iterations() * 200);
+}
+BENCHMARK(LocateAndInterpolateFourAtATime);
 } // namespace
 
 /** Classify after a transfer-function change (block flags, distances, cell flags) on a volume of
