@@ -687,6 +687,31 @@ TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref
   return term;
 }
 
+/** ReferenceSampleOf for lane `lane` (sample k) of a batch: its value from the batch when the
+ * batch interpolated the reference four wide, else from its cell; the cell (in `cell`) is built
+ * only when the scalar interpolation or shading asks for it. */
+template <bool Color, bool Shade>
+DEPVR_INLINE bool
+BatchedReferenceSample(const RenderContext & c, const PixelRay & r, long k, const CellBatch & b, int lane, bool wide,
+                       Cell & cell, Accumulator & acc, CellGradients & gradients)
+{
+  bool located = !wide;
+  if (located)
+  {
+    b.CellAt(lane, cell);
+  }
+  const float value = wide ? b.Value[0][lane] : Trilinear(c.Reference.Data, cell);
+  auto getCell = [&]() -> const Cell & {
+    if (!located)
+    {
+      b.CellAt(lane, cell);
+      located = true;
+    }
+    return cell;
+  };
+  return ReferenceSampleOf<Color, Shade>(c, r, k, getCell, value, acc, gradients);
+}
+
 /** The loop of TraceReferenceBatched, on its caller's locals. */
 template <bool Color, bool Shade>
 __attribute__((target("avx2"))) DEPVR_INLINE long
@@ -730,21 +755,7 @@ TraceReferenceBatchedLoop(const RenderContext & c, const PixelRay & r, Accumulat
         const int lane = __builtin_ctz(todo);
         const long kl = k + lane;
         ++samples;
-        bool located = !wide;
-        if (located)
-        {
-          b.CellAt(lane, cell);
-        }
-        const float value = wide ? b.Value[0][lane] : Trilinear(c.Reference.Data, cell);
-        auto getCell = [&]() -> const Cell & {
-          if (!located)
-          {
-            b.CellAt(lane, cell);
-            located = true;
-          }
-          return cell;
-        };
-        if (ReferenceSampleOf<Color, Shade>(c, r, kl, getCell, value, acc, gradients))
+        if (BatchedReferenceSample<Color, Shade>(c, r, kl, b, lane, wide, cell, acc, gradients))
         {
           return kl;
         }
@@ -843,21 +854,7 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
         if ((refLanes >> l) & 1u)
         {
           ++refSamples;
-          bool located = !refWide;
-          if (located)
-          {
-            b.CellAt(lane, cell);
-          }
-          const float value = refWide ? b.Value[0][l] : Trilinear(c.Reference.Data, cell);
-          auto getCell = [&]() -> const Cell & {
-            if (!located)
-            {
-              b.CellAt(lane, cell);
-              located = true;
-            }
-            return cell;
-          };
-          if (ReferenceSampleOf<Color, Shade>(c, r, kl, getCell, value, ref, gradients))
+          if (BatchedReferenceSample<Color, Shade>(c, r, kl, b, lane, refWide, cell, ref, gradients))
           {
             return kl;
           }
