@@ -543,7 +543,8 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   j["mode"] = ToString(renderer->GetMode());
   j["depth_limit"] = ToString(renderer->GetDepthLimit());
   j["skipping"] = renderer->GetEmptySpaceSkipping();
-  j["vectorized"] = renderer->GetUsedVectorized();
+  j["vectorize"] = renderer->GetVectorized();      // asked for
+  j["vectorized"] = renderer->GetUsedVectorized(); // what ran
   j["shading"] = renderer->GetShading();
   j["median_ms"] = Median(frameMs);
   j["min_ms"] = *std::min_element(frameMs.begin(), frameMs.end());

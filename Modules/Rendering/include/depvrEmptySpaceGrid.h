@@ -96,7 +96,7 @@ public:
     return ((flags[base >> 6] >> (base & 63)) & 1u) != 0;
   }
 
-  /** The empty flags (IsEmptyAt) and the cell bits (IsCellVisibleAt) as arrays. */
+  /** The empty flags (IsEmptyAt) and the cell bits (IsCellBitSet) as arrays. */
   const uint8_t *
   GetEmptyFlags() const
   {

@@ -882,9 +882,7 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
         // there, as the scalar loop's does; the pair's block being empty implies the reference's.
         const long kl = k + lanes;
         b.CellAt(static_cast<int>(lanes), cell);
-        next = std::max(NextSampleAfterBlock(dependentDone ? *refGrid : *pairGrid, r.Reference, cell, s.T0,
-                                             s.InvStep, kl),
-                        kl + 1);
+        next = NextSampleAfterBlock(dependentDone ? *refGrid : *pairGrid, r.Reference, cell, s.T0, s.InvStep, kl);
       }
       k = next;
     }

@@ -592,8 +592,8 @@ TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFe
 // voxel grid (fused and dependent modes), the two-pass traversal's reference pass and reference
 // mode: sparse random boxes with a NaN voxel, anisotropic spacing, a flipped axis, steps that put
 // the ray's last lanes past its end, oblique views, shading on and off, a clip box, and a cut box
-// that splits rays in two. Every bit the same, with rays and dependents turning opaque inside
-// batches; and the batches did run where the CPU has AVX2.
+// that splits rays in two. Every bit the same, with rays and dependents turning opaque; and the
+// batches did run where the CPU has AVX2.
 TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
 {
   std::mt19937 rng(31);
@@ -663,8 +663,8 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
             }
           }
   EXPECT_EQ(batched, detail::HasAVX2() ? 144 : 0);
-  EXPECT_GT(terminated, 1000);     // rays that end inside a batch
-  EXPECT_GT(dependentOpaque, 100); // dependents that turn opaque inside a batch
+  EXPECT_GT(terminated, 1000);     // rays that end in the batched loops
+  EXPECT_GT(dependentOpaque, 100); // and dependents that turn opaque there
 }
 
 // A lattice of bright voxels, one in every block: no block is empty, but most cells are, so the
