@@ -34,6 +34,22 @@ Difference(const std::vector<float> & d, const long n[3], int a, long p[3])
   }
   return (at(i + 1) - at(i - 1)) * 0.5f;
 }
+/** A dense x-fastest view of the n[0] x n[1] x n[2] voxels d. */
+VolumeView
+DenseView(const std::vector<float> & d, const long n[3])
+{
+  VolumeView view;
+  view.Data = d.data();
+  for (int a = 0; a < 3; ++a)
+  {
+    view.Size[a] = n[a];
+  }
+  view.Stride[0] = 1;
+  view.Stride[1] = n[0];
+  view.Stride[2] = n[0] * n[1];
+  view.Finish();
+  return view;
+}
 } // namespace
 
 // Every cell's differences (the vector path inside, the scalar one on the faces) equal, bit for
@@ -51,16 +67,7 @@ TEST(RayKernel, CellDifferencesAreTheCentralDifferencesAtTheCellsCorners)
     {
       v = u(rng);
     }
-    VolumeView view;
-    view.Data = d.data();
-    for (int a = 0; a < 3; ++a)
-    {
-      view.Size[a] = n[a];
-    }
-    view.Stride[0] = 1;
-    view.Stride[1] = n[0];
-    view.Stride[2] = n[0] * n[1];
-    view.Finish();
+    const VolumeView view = DenseView(d, n);
     long interior = 0;
     for (long z = 0; z <= view.Hi[2]; ++z)
       for (long y = 0; y <= view.Hi[1]; ++y)
@@ -181,22 +188,13 @@ TEST(RayKernel, FourLaneBatchesLocateAndInterpolateAsTheScalarKernel)
   long outside = 0;
   for (const auto & n : sizes)
   {
-    VolumeView view;
     std::vector<float> d(static_cast<std::size_t>(n[0] * n[1] * n[2]));
     std::uniform_real_distribution<float> value(-2.0f, 7.0f);
     for (float & v : d)
     {
       v = value(rng);
     }
-    view.Data = d.data();
-    for (int a = 0; a < 3; ++a)
-    {
-      view.Size[a] = n[a];
-    }
-    view.Stride[0] = 1;
-    view.Stride[1] = n[0];
-    view.Stride[2] = n[0] * n[1];
-    view.Finish();
+    const VolumeView view = DenseView(d, n);
     ASSERT_TRUE(BatchLocatable(view));
     EmptySpaceGrid grid;
     grid.Build(view);
