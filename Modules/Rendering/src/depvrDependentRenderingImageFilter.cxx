@@ -687,6 +687,24 @@ TraceBothSameGrid(const RenderContext & c, const PixelRay & r, Accumulator & ref
   return term;
 }
 
+/** The lanes of a batch before the first (of n) whose block `leapEmpty` flags: the ray leaps
+ * from there. laneFlags(l, block, base) is called for each lane before it, in order. */
+template <class LaneFlags>
+DEPVR_INLINE long
+ScanLanes(const CellBatch & b, long n, const uint8_t * leapEmpty, const LaneFlags & laneFlags)
+{
+  for (long l = 0; l < n; ++l)
+  {
+    const std::size_t block = static_cast<std::size_t>(b.Block[l]);
+    if (leapEmpty[block])
+    {
+      return l;
+    }
+    laneFlags(l, block, static_cast<unsigned long>(b.Base[l]));
+  }
+  return n;
+}
+
 /** ReferenceSampleOf for lane `lane` (sample k) of a batch: its value from the batch when the
  * batch interpolated the reference four wide, else from its cell; the cell (in `cell`) is built
  * only when the scalar interpolation or shading asks for it. */
@@ -732,19 +750,10 @@ TraceReferenceBatchedLoop(const RenderContext & c, const PixelRay & r, Accumulat
     {
       LocateBatch(c.Reference, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, blocks, b);
       const long n = std::min(4L, end - k + 1);
-      long lanes = n;
       unsigned int sampled = 0;
-      for (long l = 0; l < n; ++l)
-      {
-        const std::size_t block = static_cast<std::size_t>(b.Block[l]);
-        if (empty[block])
-        {
-          lanes = l;
-          break;
-        }
-        const unsigned long base = static_cast<unsigned long>(b.Base[l]);
+      const long lanes = ScanLanes(b, n, empty, [&](long l, std::size_t, unsigned long base) {
         sampled |= (EmptySpaceGrid::IsCellBitSet(cells, base) ? 1u : 0u) << l;
-      }
+      });
       const bool wide = (sampled & (sampled - 1)) != 0;
       if (wide)
       {
@@ -820,22 +829,13 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
       LocateBatch(c.Reference, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, blocks, b);
       const long n = std::min(4L, end - k + 1);
       // Which lanes sample which volume, up to the first lane in a block the ray leaps over.
-      const uint8_t * leapEmpty = dependentDone ? refEmpty : pairEmpty;
-      long lanes = n;
       unsigned int refLanes = 0, depLanes = 0;
-      for (long l = 0; l < n; ++l)
-      {
-        const std::size_t block = static_cast<std::size_t>(b.Block[l]);
-        if (leapEmpty[block])
-        {
-          lanes = l;
-          break;
-        }
-        const unsigned long base = static_cast<unsigned long>(b.Base[l]);
-        refLanes |= (!refEmpty[block] && EmptySpaceGrid::IsCellBitSet(refCells, base) ? 1u : 0u) << l;
-        depLanes |=
-          (!dependentDone && !depEmpty[block] && EmptySpaceGrid::IsCellBitSet(depCells, base) ? 1u : 0u) << l;
-      }
+      const long lanes =
+        ScanLanes(b, n, dependentDone ? refEmpty : pairEmpty, [&](long l, std::size_t block, unsigned long base) {
+          refLanes |= (!refEmpty[block] && EmptySpaceGrid::IsCellBitSet(refCells, base) ? 1u : 0u) << l;
+          depLanes |=
+            (!dependentDone && !depEmpty[block] && EmptySpaceGrid::IsCellBitSet(depCells, base) ? 1u : 0u) << l;
+        });
       // Four lanes wide where two or more lanes sample a volume, else lane by lane.
       const bool refWide = (refLanes & (refLanes - 1)) != 0;
       const bool depWide = (depLanes & (depLanes - 1)) != 0;

@@ -8,6 +8,7 @@
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkMultiThreaderBase.h"
 #include "gtest/gtest.h"
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <functional>
@@ -543,19 +544,30 @@ TEST(DependentRenderingImageFilter, EmptySpaceSkippingChangesNoBitAndTakesFewerS
     }
 }
 
+namespace
+{
+/** Random values in [0, 1) in a box of half-extents `big` around c and one of half-extents
+ * `small` around (-c[0], -c[1], 0); 0 elsewhere. */
+std::function<float(const VolumeType::PointType &)>
+SparseBoxes(std::mt19937 & rng, std::array<double, 3> c, std::array<double, 3> big, std::array<double, 3> small)
+{
+  return [&rng, c, big, small](const VolumeType::PointType & p) {
+    const bool in =
+      (std::abs(p[0] - c[0]) < big[0] && std::abs(p[1] - c[1]) < big[1] && std::abs(p[2] - c[2]) < big[2]) ||
+      (std::abs(p[0] + c[0]) < small[0] && std::abs(p[1] + c[1]) < small[1] && std::abs(p[2]) < small[2]);
+    return in ? std::uniform_real_distribution<float>(0.0f, 1.0f)(rng) : 0.0f;
+  };
+}
+} // namespace
+
 // A PET resampled onto the MRI: both volumes on one voxel grid, so the single pass leaps over
 // the blocks empty in both and samples each volume only in its own visible blocks. Sparse boxes
 // that overlap in part, seen obliquely, so rays cross blocks empty in one volume only.
 TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFewerSamples)
 {
   std::mt19937 rng(23);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
   auto boxes = [&](double cx, double cy, double cz) {
-    return [&, cx, cy, cz](const VolumeType::PointType & p) {
-      const bool in = (std::abs(p[0] - cx) < 7 && std::abs(p[1] - cy) < 6 && std::abs(p[2] - cz) < 8) ||
-                      (std::abs(p[0] + cx) < 3 && std::abs(p[1] + cy) < 4 && std::abs(p[2]) < 3);
-      return in ? u(rng) : 0.0f;
-    };
+    return SparseBoxes(rng, { cx, cy, cz }, { 7, 6, 8 }, { 3, 4, 3 });
   };
   auto ref = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(-4, 3, 2));
   auto dep = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(5, -2, -3));
@@ -597,13 +609,8 @@ TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFe
 TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
 {
   std::mt19937 rng(31);
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
   auto boxes = [&](double cx, double cy, double cz) {
-    return [&, cx, cy, cz](const VolumeType::PointType & p) {
-      const bool in = (std::abs(p[0] - cx) < 9 && std::abs(p[1] - cy) < 7 && std::abs(p[2] - cz) < 8) ||
-                      (std::abs(p[0] + cx) < 4 && std::abs(p[1] + cy) < 5 && std::abs(p[2]) < 4);
-      return in ? u(rng) : 0.0f;
-    };
+    return SparseBoxes(rng, { cx, cy, cz }, { 9, 7, 8 }, { 4, 5, 4 });
   };
   auto ref = MakeVolume({ 47, 38, 43 }, { 0.9, 1.3, 0.7 }, boxes(-4, 3, 2));
   auto dep = MakeVolume({ 47, 38, 43 }, { 0.9, 1.3, 0.7 }, boxes(5, -2, -3));
