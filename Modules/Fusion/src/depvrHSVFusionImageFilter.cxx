@@ -17,14 +17,34 @@ Clamp01(double x)
 std::array<double, 3>
 HSVToRGB(double hue, double s, double v)
 {
-  double h = std::fmod(hue, 360.0);
+  // fmod is exact, and so are its shortcuts here: x itself below the modulus, and hp - 2 or
+  // hp - 4 on [2, 6) (Sterbenz). The fused hues (0 to 240) all take them: two fmod calls were a
+  // third of a fused pixel's cost.
+  double h = hue >= 0.0 && hue < 360.0 ? hue : std::fmod(hue, 360.0);
   if (h < 0.0)
   {
     h += 360.0;
   }
   const double c = v * s;
   const double hp = h / 60.0;
-  const double x = c * (1.0 - std::abs(std::fmod(hp, 2.0) - 1.0));
+  double wrapped;
+  if (hp >= 0.0 && hp < 2.0)
+  {
+    wrapped = hp;
+  }
+  else if (hp >= 2.0 && hp < 4.0)
+  {
+    wrapped = hp - 2.0;
+  }
+  else if (hp >= 4.0 && hp < 6.0)
+  {
+    wrapped = hp - 4.0;
+  }
+  else
+  {
+    wrapped = std::fmod(hp, 2.0);
+  }
+  const double x = c * (1.0 - std::abs(wrapped - 1.0));
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(hp) % 6)
   {

@@ -3,6 +3,11 @@
 #include "depvrWeightedFusionImageFilter.h"
 #include "gtest/gtest.h"
 
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
 using namespace depvr;
 
 namespace
@@ -40,6 +45,40 @@ TEST(HSVFusionColor, DependentGreyLevelRunsFromBlueThroughGreenToRed)
   ExpectColor(HSVFusionColor(1.0, 1.0, true, 1.0), 1, 0, 0);
   ExpectColor(HSVFusionColor(1.0, 0.25, true, 1.0), 0, 1, 1); // hue 180: cyan
   ExpectColor(HSVFusionColor(1.0, 0.75, true, 1.0), 1, 1, 0); // hue 60: yellow
+}
+
+// The textbook conversion with std::fmod, written out independently: HSVToRGB's shortcuts
+// around fmod must give the same bits at every hue, also outside [0, 360).
+TEST(HSVToRGB, EqualsTheConversionWithFmodBitForBit)
+{
+  auto reference = [](double hue, double s, double v) {
+    double h = std::fmod(hue, 360.0);
+    h = h < 0.0 ? h + 360.0 : h;
+    const double c = v * s, hp = h / 60.0;
+    const double x = c * (1.0 - std::abs(std::fmod(hp, 2.0) - 1.0));
+    const int sector = static_cast<int>(hp) % 6;
+    const double rgb[6][3] = { { c, x, 0 }, { x, c, 0 }, { 0, c, x }, { 0, x, c }, { x, 0, c }, { c, 0, x } };
+    const double m = v - c;
+    return std::array<double, 3>{ { rgb[sector][0] + m, rgb[sector][1] + m, rgb[sector][2] + m } };
+  };
+  std::vector<double> hues = { 0.0, -0.0, 120.0, 240.0, 359.99999999999994, 360.0, -1e-300, 720.5, -725.25, 1e10 };
+  for (int i = 0; i <= 100000; ++i)
+  {
+    hues.push_back(240.0 * (1.0 - i / 100000.0)); // the fused hues
+    hues.push_back(-400.0 + 1200.0 * i / 100000.0);
+  }
+  for (double hue : hues)
+  {
+    for (const double s : { 0.0, 0.37, 1.0 })
+    {
+      const auto got = HSVToRGB(hue, s, 0.83);
+      const auto want = reference(hue, s, 0.83);
+      for (int k = 0; k < 3; ++k)
+      {
+        ASSERT_EQ(std::memcmp(&got[k], &want[k], sizeof(double)), 0) << "hue " << hue << " channel " << k;
+      }
+    }
+  }
 }
 
 TEST(HSVFusionColor, ValueIsTheReferenceGreyAndSaturationIsTheUsers)
