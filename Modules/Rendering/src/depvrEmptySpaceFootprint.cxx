@@ -60,9 +60,24 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     m_SurfaceVersion = grid.GetVersion();
   }
   const double s = frame.PixelSpacing;
+  // Screen position (u, v) and depth t of an index point are affine in the index:
+  // L[j] . idx + L0[j] with L[j] = axis_j^T M^-1 and L0[j] = axis_j . (-M^-1 O - centre). So a box's
+  // extremes over its eight corners are each axis' smaller or larger product, summed.
+  const double * axes[3] = { frame.Right.data(), frame.Up.data(), frame.Direction.data() };
+  double L[3][3], L0[3];
+  for (int j = 0; j < 3; ++j) {
+    L0[j] = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      L[j][a] = axes[j][0] * inv[0][a] + axes[j][1] * inv[1][a] + axes[j][2] * inv[2][a];
+    }
+    for (int i = 0; i < 3; ++i) {
+      const double w = -(inv[i][0] * v.O[0] + inv[i][1] * v.O[1] + inv[i][2] * v.O[2]) - frame.Center[i];
+      L0[j] += axes[j][i] * w;
+    }
+  }
   for (std::size_t q = 0; q < m_Surface.size(); q += 3) {
     const long bx = m_Surface[q], by = m_Surface[q + 1], bz = m_Surface[q + 2];
-    // The block's box of voxel positions, and its corners on screen.
+    // The block's box of voxel positions, and its extent on screen and in depth.
     const long b[3] = { bx, by, bz };
     double lo[3], hi[3];
     // Widened by a millionth of a voxel: samples up to kFaceTolerance outside the domain's faces
@@ -72,26 +87,16 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
       lo[a] = static_cast<double>(b[a] * k) - 1e-6;
       hi[a] = static_cast<double>(std::min((b[a] + 1) * k, std::max<long>(v.Size[a] - 1, 0))) + 1e-6;
     }
-    double umin = HUGE_VAL, umax = -HUGE_VAL, vmin = HUGE_VAL, vmax = -HUGE_VAL, tmin = HUGE_VAL, tmax = -HUGE_VAL;
-    for (int corner = 0; corner < 8; ++corner) {
-      const double idx[3] = { (corner & 1) ? hi[0] : lo[0],
-                              (corner & 2) ? hi[1] : lo[1],
-                              (corner & 4) ? hi[2] : lo[2] };
-      double q[3]; // world position minus the frame's centre
-      for (int i = 0; i < 3; ++i) {
-        q[i] = inv[i][0] * (idx[0] - v.O[0]) + inv[i][1] * (idx[1] - v.O[1]) + inv[i][2] * (idx[2] - v.O[2]) -
-               frame.Center[i];
+    double low[3], high[3]; // umin vmin tmin, umax vmax tmax
+    for (int j = 0; j < 3; ++j) {
+      low[j] = high[j] = L0[j];
+      for (int a = 0; a < 3; ++a) {
+        const double p = L[j][a] * lo[a], r = L[j][a] * hi[a];
+        low[j] += std::min(p, r);
+        high[j] += std::max(p, r);
       }
-      const double u = q[0] * frame.Right[0] + q[1] * frame.Right[1] + q[2] * frame.Right[2];
-      const double w = q[0] * frame.Up[0] + q[1] * frame.Up[1] + q[2] * frame.Up[2];
-      const double t = q[0] * frame.Direction[0] + q[1] * frame.Direction[1] + q[2] * frame.Direction[2];
-      umin = std::min(umin, u);
-      umax = std::max(umax, u);
-      vmin = std::min(vmin, w);
-      vmax = std::max(vmax, w);
-      tmin = std::min(tmin, t);
-      tmax = std::max(tmax, t);
     }
+    const double umin = low[0], umax = high[0], vmin = low[1], vmax = high[1], tmin = low[2], tmax = high[2];
     // Pixel (c, r) has its ray at u = (c + 0.5 - W/2) s, v = (H/2 - r - 0.5) s: the pixels whose
     // rays cross the corners' bounding rectangle, up to kPixelTolerance for rounding (the corners'
     // projections are exact to ~1e-12 pixels). A pixel or two of margin on each side more than
