@@ -37,6 +37,13 @@ public:
     return static_cast<double>(m_Depth[static_cast<std::size_t>(row) * m_Width + column]);
   }
 
+  /** False when the pixel's ray meets no visible block: it has no sample to composite. */
+  bool
+  Meets(unsigned int column, unsigned int row) const
+  {
+    return m_Depth[static_cast<std::size_t>(row) * m_Width + column] < HUGE_VALF;
+  }
+
   /** Upper bound of the ray parameter t after which the pixel's ray meets no visible block;
    * -inf when it meets none. */
   double Exit(unsigned int column, unsigned int row) const

@@ -1610,6 +1610,16 @@ DependentRenderingImageFilter::GenerateData()
     p[3] = dep.A;
   };
 
+  // A pixel whose footprints say its ray meets no visible block gets what a ray missing the
+  // domain gets, without setting the ray up: in the preview that is about half of them. The
+  // search depth looks for a surface regardless of opacity, so it sets up every ray.
+  const bool footprintsCoverPass =
+    c.ReferenceFootprint && !searchDepth && (!singlePass || c.DependentFootprint);
+  auto meetsNothing = [&](unsigned int column, unsigned int row) {
+    return footprintsCoverPass && !c.ReferenceFootprint->Meets(column, row) &&
+           (!singlePass || !c.DependentFootprint->Meets(column, row));
+  };
+  const PixelRay missed{};
   auto referencePass = [&](const itk::ImageRegion<2> & region) {
     uint64_t samples = 0;
     uint64_t depSamples = 0;
@@ -1620,6 +1630,12 @@ DependentRenderingImageFilter::GenerateData()
       for (long i = i0; i < i1; ++i)
       {
         const long at = j * width + i;
+        if (meetsNothing(static_cast<unsigned int>(i), static_cast<unsigned int>(j)))
+        {
+          store(at, missed, -1, Accumulator());
+          storeDependent(at, Accumulator());
+          continue;
+        }
         const PixelRay r = SetUpRay(c, static_cast<unsigned int>(i), static_cast<unsigned int>(j));
         Accumulator ref;
         Accumulator dep;
@@ -1675,6 +1691,8 @@ DependentRenderingImageFilter::GenerateData()
     m_DependentSamples += depSamples;
   };
 
+  // As meetsNothing, for the dependent's own pass: "over" composites only visible blocks.
+  const bool dependentOver = c.DependentFootprint && m_DependentCompositing == DependentCompositingEnum::Over;
   auto dependentPass = [&](const itk::ImageRegion<2> & region) {
     uint64_t samples = 0;
     const long i0 = region.GetIndex(0), j0 = region.GetIndex(1);
@@ -1684,6 +1702,11 @@ DependentRenderingImageFilter::GenerateData()
       for (long i = i0; i < i1; ++i)
       {
         const long at = j * width + i;
+        if (dependentOver && !c.DependentFootprint->Meets(static_cast<unsigned int>(i), static_cast<unsigned int>(j)))
+        {
+          storeDependent(at, Accumulator());
+          continue;
+        }
         const PixelRay r = SetUpRay(c, static_cast<unsigned int>(i), static_cast<unsigned int>(j));
         Accumulator dep;
         if (r.Hit)
