@@ -96,7 +96,8 @@ public:
     return ((flags[base >> 6] >> (base & 63)) & 1u) != 0;
   }
 
-  /** The empty flags (IsEmptyAt) and the cell bits (IsCellBitSet) as arrays. */
+  /** The empty flags (IsEmptyAt) and the cell bits (IsCellBitSet) as arrays. The cells of an
+   * empty block have their bits clear, so a set bit also says the block is not empty. */
   const uint8_t *
   GetEmptyFlags() const
   {

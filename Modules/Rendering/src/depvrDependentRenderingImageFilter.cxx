@@ -807,7 +807,6 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
   const unsigned long * blocks = pairGrid->GetBlocksPerAxis();
   // The flags as raw arrays: through the grids they were loaded again for every lane.
   const uint8_t * refEmpty = refGrid->GetEmptyFlags();
-  const uint8_t * depEmpty = c.DependentGrid->GetEmptyFlags();
   const uint8_t * pairEmpty = pairGrid->GetEmptyFlags();
   const uint64_t * refCells = refGrid->GetCellFlags();
   const uint64_t * depCells = c.DependentGrid->GetCellFlags();
@@ -829,12 +828,12 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
       LocateBatch(c.Reference, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, blocks, b);
       const long n = std::min(4L, end - k + 1);
       // Which lanes sample which volume, up to the first lane in a block the ray leaps over.
+      // (A cell's bit is clear in an empty block: no block flag to test.)
       unsigned int refLanes = 0, depLanes = 0;
       const long lanes =
-        ScanLanes(b, n, dependentDone ? refEmpty : pairEmpty, [&](long l, std::size_t block, unsigned long base) {
-          refLanes |= (!refEmpty[block] && EmptySpaceGrid::IsCellBitSet(refCells, base) ? 1u : 0u) << l;
-          depLanes |=
-            (!dependentDone && !depEmpty[block] && EmptySpaceGrid::IsCellBitSet(depCells, base) ? 1u : 0u) << l;
+        ScanLanes(b, n, dependentDone ? refEmpty : pairEmpty, [&](long l, std::size_t, unsigned long base) {
+          refLanes |= (EmptySpaceGrid::IsCellBitSet(refCells, base) ? 1u : 0u) << l;
+          depLanes |= (!dependentDone && EmptySpaceGrid::IsCellBitSet(depCells, base) ? 1u : 0u) << l;
         });
       // Four lanes wide where two or more lanes sample a volume, else lane by lane.
       const bool refWide = (refLanes & (refLanes - 1)) != 0;
@@ -847,10 +846,12 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
       {
         TrilinearBatch(c.Dependent.Data, c.Reference.Next, b, 1); // one grid: the reference's offsets
       }
-      for (long l = 0; l < lanes; ++l)
+      // The lanes that sample something, in order.
+      for (unsigned int todo = refLanes | depLanes; todo != 0; todo &= todo - 1)
       {
+        const int lane = __builtin_ctz(todo);
+        const long l = lane;
         const long kl = k + l;
-        const int lane = static_cast<int>(l);
         if ((refLanes >> l) & 1u)
         {
           ++refSamples;
