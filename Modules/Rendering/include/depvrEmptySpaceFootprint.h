@@ -4,6 +4,7 @@
 #include "depvrCamera.h"
 #include "depvrEmptySpaceGrid.h"
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace depvr {
@@ -27,8 +28,15 @@ namespace detail {
 class EmptySpaceFootprint
 {
 public:
-  /** Splats the grid's visible surface blocks of volume v (index map idx = M p + O). */
-  void Compute(const EmptySpaceGrid & grid, const VolumeView & v, const CameraFrame & frame);
+  /** Splats the grid's visible surface blocks of volume v (index map idx = M p + O). With
+   * `cells` (and `moreCells`: grids of v's voxel grid whose cell bits, together, say which
+   * cells are visible), the depths come from the visible cells with an invisible or missing
+   * neighbour instead: a ray's first visible block often starts with transparent cells. */
+  void Compute(const EmptySpaceGrid & grid, const VolumeView & v, const CameraFrame & frame,
+               const EmptySpaceGrid * cells = nullptr, const EmptySpaceGrid * moreCells = nullptr);
+
+  /** The number of surface cells the depths come from (0 without cells). */
+  std::size_t GetNumberOfSurfaceCells() const { return m_CellsUsable ? m_SurfaceCells.size() : 0; }
 
   /** Lower bound of the ray parameter t (ray o + t d of RayOrigin) at which the pixel's ray
    * can meet a visible block; +inf when it meets none. */
@@ -85,6 +93,22 @@ private:
   const EmptySpaceGrid * m_SurfaceOf{ nullptr };
   unsigned long m_SurfaceVersion{ 0 };
   std::vector<long> m_Surface;
+  // The surface cells (x, y, z) of the cell grids last seen, and whether they could be found.
+  bool UpdateSurfaceCells(const VolumeView & v, const EmptySpaceGrid & cells, const EmptySpaceGrid * moreCells);
+  const EmptySpaceGrid * m_CellsOf[2]{ nullptr, nullptr };
+  unsigned long m_CellsVersion[2]{ 0, 0 };
+  bool m_CellsUsable{ false };
+  struct SurfaceCell
+  {
+    int32_t X, Y, Z;
+    uint32_t Hidden; // bit NeighbourBit(dx, dy, dz): that neighbour is invisible or missing
+  };
+  static constexpr int
+  NeighbourBit(long dx, long dy, long dz)
+  {
+    return static_cast<int>((dz + 1) * 9 + (dy + 1) * 3 + (dx + 1));
+  }
+  std::vector<SurfaceCell> m_SurfaceCells;
 };
 
 } // namespace detail

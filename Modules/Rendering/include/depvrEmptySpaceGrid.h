@@ -108,6 +108,12 @@ public:
   {
     return m_CellVisible.data();
   }
+  /** The 64-bit words of GetCellFlags: none in a grid that was not classified (Combine's). */
+  std::size_t
+  GetNumberOfCellFlagWords() const
+  {
+    return m_CellVisible.size();
+  }
 
   /** Blocks along x and y, for LocateBatch. */
   const unsigned long *

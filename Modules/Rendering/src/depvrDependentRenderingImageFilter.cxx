@@ -1552,7 +1552,7 @@ DependentRenderingImageFilter::GenerateData()
   if (singlePass && c.PairGrid)
   {
     // The single pass on one voxel grid starts at the nearer of the two: the pair's footprint.
-    m_ReferenceFootprint.Compute(*c.PairGrid, c.Reference, c.Frame);
+    m_ReferenceFootprint.Compute(*c.PairGrid, c.Reference, c.Frame, c.ReferenceGrid, c.DependentGrid);
     c.ReferenceFootprint = &m_ReferenceFootprint;
     c.DependentFootprint = &m_ReferenceFootprint;
   }
@@ -1560,12 +1560,12 @@ DependentRenderingImageFilter::GenerateData()
   {
     if (c.ReferenceGrid)
     {
-      m_ReferenceFootprint.Compute(*c.ReferenceGrid, c.Reference, c.Frame);
+      m_ReferenceFootprint.Compute(*c.ReferenceGrid, c.Reference, c.Frame, c.ReferenceGrid);
       c.ReferenceFootprint = &m_ReferenceFootprint;
     }
     if (c.DependentGrid && c.HasDependent)
     {
-      m_DependentFootprint.Compute(*c.DependentGrid, c.Dependent, c.Frame);
+      m_DependentFootprint.Compute(*c.DependentGrid, c.Dependent, c.Frame, c.DependentGrid);
       c.DependentFootprint = &m_DependentFootprint;
     }
   }

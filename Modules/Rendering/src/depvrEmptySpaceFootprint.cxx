@@ -23,9 +23,88 @@ void Invert(const double m[3][3], double inv[3][3])
 }
 } // namespace
 
+bool EmptySpaceFootprint::UpdateSurfaceCells(const VolumeView & v,
+                                             const EmptySpaceGrid & cells,
+                                             const EmptySpaceGrid * moreCells)
+{
+  const unsigned long versions[2] = { cells.GetVersion(), moreCells ? moreCells->GetVersion() : 0 };
+  if (m_CellsOf[0] == &cells && m_CellsOf[1] == moreCells && m_CellsVersion[0] == versions[0] &&
+      m_CellsVersion[1] == versions[1]) {
+    return m_CellsUsable;
+  }
+  m_CellsOf[0] = &cells;
+  m_CellsOf[1] = moreCells;
+  m_CellsVersion[0] = versions[0];
+  m_CellsVersion[1] = versions[1];
+  m_SurfaceCells.clear();
+  m_SurfaceCells.shrink_to_fit();
+  // The bits of a cell's 26 neighbours are the visible bits shifted by fixed offsets when the
+  // volume is stored x fastest without gaps, and every axis has a voxel after its last cell:
+  // those voxels (x = Size - 1, ...) start no cell, so their bits are clear and stand for the
+  // outside, also where an offset wraps into the next row.
+  const long sx = v.Size[0], sy = v.Size[1], sz = v.Size[2];
+  m_CellsUsable = sx >= 2 && sy >= 2 && sz >= 2 && v.Stride[0] == 1 && v.Stride[1] == sx && v.Stride[2] == sx * sy &&
+                  sx < (1L << 31) && sy < (1L << 31) && sz < (1L << 31);
+  const long words = static_cast<long>((static_cast<std::size_t>(sx * sy * sz) + 63) / 64);
+  m_CellsUsable = m_CellsUsable && cells.GetNumberOfCellFlagWords() == static_cast<std::size_t>(words) &&
+                  (!moreCells || moreCells->GetNumberOfCellFlagWords() == static_cast<std::size_t>(words));
+  if (!m_CellsUsable) {
+    return false;
+  }
+  const uint64_t * a = cells.GetCellFlags();
+  const uint64_t * b = moreCells ? moreCells->GetCellFlags() : nullptr;
+  std::vector<uint64_t> visible(a, a + words);
+  if (b) {
+    for (long w = 0; w < words; ++w) {
+      visible[w] |= b[w];
+    }
+  }
+  auto bitsFrom = [&](long start) -> uint64_t { // the 64 bits from bit `start` on; 0 outside
+    const long q = start >= 0 ? start / 64 : -((-start + 63) / 64);
+    const long r = start - 64 * q;
+    const uint64_t lo = q >= 0 && q < words ? visible[q] : 0;
+    if (r == 0) {
+      return lo;
+    }
+    const uint64_t hi = q + 1 >= 0 && q + 1 < words ? visible[q + 1] : 0;
+    return (lo >> r) | (hi << (64 - r));
+  };
+  // Neighbour (dx, dy, dz) is bit NeighbourBit(dx, dy, dz) of a cell's mask (13, itself, unused).
+  long offsets[27];
+  for (long dz = -1; dz <= 1; ++dz)
+    for (long dy = -1; dy <= 1; ++dy)
+      for (long dx = -1; dx <= 1; ++dx) {
+        offsets[NeighbourBit(dx, dy, dz)] = dx + sx * (dy + sy * dz);
+      }
+  for (long w = 0; w < words; ++w) {
+    if (!visible[w]) {
+      continue;
+    }
+    uint64_t neighbours[27];
+    uint64_t inside = ~uint64_t{ 0 }; // every neighbour visible
+    for (int o = 0; o < 27; ++o) {
+      neighbours[o] = o == 13 ? ~uint64_t{ 0 } : bitsFrom(64 * w + offsets[o]);
+      inside &= neighbours[o];
+    }
+    for (uint64_t surface = visible[w] & ~inside; surface; surface &= surface - 1) {
+      const int bit = __builtin_ctzll(surface);
+      const long at = 64 * w + bit;
+      const long z = at / (sx * sy), y = (at / sx) % sy, x = at % sx;
+      uint32_t hidden = 0; // the invisible neighbours
+      for (int o = 0; o < 27; ++o) {
+        hidden |= static_cast<uint32_t>(((~neighbours[o]) >> bit) & 1u) << o;
+      }
+      m_SurfaceCells.push_back({ static_cast<int32_t>(x), static_cast<int32_t>(y), static_cast<int32_t>(z), hidden });
+    }
+  }
+  return true;
+}
+
 void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
                                   const VolumeView & v,
-                                  const CameraFrame & frame)
+                                  const CameraFrame & frame,
+                                  const EmptySpaceGrid * cells,
+                                  const EmptySpaceGrid * moreCells)
 {
   m_Width = frame.Width;
   m_Height = frame.Height;
@@ -59,6 +138,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     m_SurfaceOf = &grid;
     m_SurfaceVersion = grid.GetVersion();
   }
+  const bool byCells = cells && UpdateSurfaceCells(v, *cells, moreCells);
   const double s = frame.PixelSpacing;
   // Screen position (u, v) and depth t of an index point are affine in the index:
   // L[j] . idx + L0[j] with L[j] = axis_j^T M^-1 and L0[j] = axis_j . (-M^-1 O - centre). So a box's
@@ -130,11 +210,99 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
       exit = std::nextafter(exit, std::numeric_limits<float>::infinity());
     }
     for (long r = rLo; r <= rHi; ++r) {
-      float * row = m_Depth.data() + static_cast<std::size_t>(r) * m_Width;
       float * rowExit = m_Exit.data() + static_cast<std::size_t>(r) * m_Width;
       for (long c = cLo; c <= cHi; ++c) {
-        row[c] = std::min(row[c], depth);
         rowExit[c] = std::max(rowExit[c], exit);
+      }
+      if (!byCells) {
+        float * row = m_Depth.data() + static_cast<std::size_t>(r) * m_Width;
+        for (long c = cLo; c <= cHi; ++c) {
+          row[c] = std::min(row[c], depth);
+        }
+      }
+    }
+  }
+  if (!byCells) {
+    return;
+  }
+  // The depths from the surface cells: the same splat with unit boxes, in pixel units, whose
+  // extremes are the corner's products plus fixed per-axis parts. A cell covers a few pixels,
+  // so its rectangle is found with integer truncation rather than floor and ceil.
+  const double inverse = 1.0 / s;
+  double P[3][3], P0[3], low[3], high[3];
+  for (int a = 0; a < 3; ++a) {
+    P[0][a] = L[0][a] * inverse;  // column
+    P[1][a] = -L[1][a] * inverse; // row
+    P[2][a] = L[2][a];            // depth
+  }
+  P0[0] = L0[0] * inverse + 0.5 * m_Width - 0.5;
+  P0[1] = 0.5 * m_Height - 0.5 - L0[1] * inverse;
+  P0[2] = L0[2];
+  for (int j = 0; j < 3; ++j) {
+    low[j] = high[j] = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      const double p = P[j][a] * -1e-6, q = P[j][a] * (1.0 + 1e-6);
+      low[j] += std::min(p, q);
+      high[j] += std::max(p, q);
+    }
+  }
+  // Up to kPixelTolerance for rounding, as the blocks' rectangles.
+  constexpr double kPixelTolerance = 1e-6;
+  low[0] -= kPixelTolerance;
+  low[1] -= kPixelTolerance;
+  high[0] += kPixelTolerance;
+  high[1] += kPixelTolerance;
+  // A ray's cells follow each other by steps of 0 or sign(d_a) along each index axis a (d: the
+  // rays' index direction), also for a ray moved sideways by the rounding of its samples. So the
+  // first visible cell on a ray has an invisible (or missing) neighbour among the steps back:
+  // only cells with one can start a ray in this view, about half of them.
+  uint32_t behind = 0;
+  {
+    int sign[3];
+    for (int a = 0; a < 3; ++a) {
+      const double d = v.M[a][0] * frame.Direction[0] + v.M[a][1] * frame.Direction[1] + v.M[a][2] * frame.Direction[2];
+      sign[a] = d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
+    }
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+          const long o[3] = { dx, dy, dz };
+          bool back = dx || dy || dz;
+          for (int a = 0; a < 3; ++a) {
+            back = back && (o[a] == 0 || o[a] == -sign[a]);
+          }
+          behind |= back ? uint32_t{ 1 } << NeighbourBit(dx, dy, dz) : 0u;
+        }
+  }
+  const double width = static_cast<double>(m_Width), height = static_cast<double>(m_Height);
+  for (const SurfaceCell & cell : m_SurfaceCells) {
+    if (!(cell.Hidden & behind)) {
+      continue;
+    }
+    const double x = cell.X, y = cell.Y, z = cell.Z;
+    const double col = P0[0] + P[0][0] * x + P[0][1] * y + P[0][2] * z;
+    const double row = P0[1] + P[1][0] * x + P[1][1] * y + P[1][2] * z;
+    const double c0 = col + low[0], c1 = col + high[0], r0 = row + low[1], r1 = row + high[1];
+    // Pixels c with c0 <= c <= c1 (and rows alike), inside the picture.
+    if (!(c1 >= 0.0 && r1 >= 0.0 && c0 <= width - 1.0 && r0 <= height - 1.0)) {
+      continue;
+    }
+    // Truncation is floor for the non-negative values here; c0 + 1 > 0 after the test above
+    // only when c0 > -1, so clamp first.
+    const long cLo = c0 <= 0.0 ? 0 : static_cast<long>(c0) + (static_cast<double>(static_cast<long>(c0)) < c0 ? 1 : 0);
+    const long rLo = r0 <= 0.0 ? 0 : static_cast<long>(r0) + (static_cast<double>(static_cast<long>(r0)) < r0 ? 1 : 0);
+    const long cHi = c1 >= width - 1.0 ? static_cast<long>(m_Width) - 1 : static_cast<long>(c1);
+    const long rHi = r1 >= height - 1.0 ? static_cast<long>(m_Height) - 1 : static_cast<long>(r1);
+    if (cLo > cHi || rLo > rHi) {
+      continue; // between pixel centres
+    }
+    const double tmin = P0[2] + P[2][0] * x + P[2][1] * y + P[2][2] * z + low[2];
+    // Twice the blocks' margin: the float's rounding (6e-8 relative) then keeps more than theirs.
+    const float depth = static_cast<float>(tmin - 2e-6 * (1.0 + std::abs(tmin)));
+    for (long r = rLo; r <= rHi; ++r) {
+      float * pixels = m_Depth.data() + static_cast<std::size_t>(r) * m_Width;
+      for (long c = cLo; c <= cHi; ++c) {
+        pixels[c] = std::min(pixels[c], depth);
       }
     }
   }

@@ -414,3 +414,145 @@ TEST(EmptySpaceFootprint, NoPixelsRayMeetsAVisibleBlockBeforeItsDepthOrAfterItsE
   EXPECT_GT(hits, 100);
   EXPECT_GT(misses, 100); // rays beside every visible block start nowhere
 }
+
+namespace
+{
+/** An orthonormal frame of w x h pixels looking along `direction` at `center`. */
+CameraFrame
+FrameAlong(const Vector3d & direction, const Vector3d & center, double spacing, unsigned int w, unsigned int h)
+{
+  CameraFrame frame;
+  const double n = std::sqrt(direction[0] * direction[0] + direction[1] * direction[1] + direction[2] * direction[2]);
+  frame.Direction = { { direction[0] / n, direction[1] / n, direction[2] / n } };
+  // Right: perpendicular to the direction, from whichever axis is least aligned with it.
+  int least = 0;
+  for (int a = 1; a < 3; ++a)
+  {
+    least = std::abs(frame.Direction[a]) < std::abs(frame.Direction[least]) ? a : least;
+  }
+  Vector3d e{ { 0, 0, 0 } };
+  e[least] = 1.0;
+  auto cross = [](const Vector3d & a, const Vector3d & b) {
+    return Vector3d{ { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] } };
+  };
+  Vector3d r = cross(frame.Direction, e);
+  const double rn = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+  frame.Right = { { r[0] / rn, r[1] / rn, r[2] / rn } };
+  frame.Up = cross(frame.Right, frame.Direction);
+  frame.Center = center;
+  frame.PixelSpacing = spacing;
+  frame.Width = w;
+  frame.Height = h;
+  return frame;
+}
+
+/** A ball of ones (radius r voxels, centre c) in a volume of zeros. */
+std::vector<float>
+Ball(long nx, long ny, long nz, const double c[3], double r)
+{
+  std::vector<float> voxels(static_cast<std::size_t>(nx * ny * nz), 0.0f);
+  for (long z = 0; z < nz; ++z)
+    for (long y = 0; y < ny; ++y)
+      for (long x = 0; x < nx; ++x)
+      {
+        const double dx = x - c[0], dy = y - c[1], dz = z - c[2];
+        voxels[static_cast<std::size_t>(x + nx * (y + ny * z))] = dx * dx + dy * dy + dz * dz <= r * r ? 1.0f : 0.0f;
+      }
+  return voxels;
+}
+} // namespace
+
+// With cell grids, the depth comes from the visible cells with an invisible neighbour behind
+// them: it must still never be later than a ray's first sample in a visible cell of either
+// grid, for views along, against and oblique to the index axes (where the steps between a ray's
+// cells have other signs or none). It must also be tighter than the blocks' depth: a visible
+// block often starts with transparent cells.
+TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndStartItCloser)
+{
+  const long nx = 31, ny = 27, nz = 29;
+  const double c1[3] = { 12.3, 13.1, 14.2 }, c2[3] = { 21.0, 11.5, 9.7 };
+  const std::vector<float> a = Ball(nx, ny, nz, c1, 7.6), b = Ball(nx, ny, nz, c2, 4.3);
+  VolumeView va = ContiguousView(a, nx, ny, nz), vb = ContiguousView(b, nx, ny, nz);
+  // idx = M p + O: a rotation about z by 20 degrees with spacings 1.2, 0.9 and 1.0 mm.
+  const double c20 = std::cos(M_PI / 9), s20 = std::sin(M_PI / 9);
+  const double spacing[3] = { 1.2, 0.9, 1.0 };
+  const double rot[3][3] = { { c20, s20, 0 }, { -s20, c20, 0 }, { 0, 0, 1 } };
+  for (VolumeView * v : { &va, &vb })
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int j = 0; j < 3; ++j)
+      {
+        v->M[i][j] = rot[i][j] / spacing[i];
+      }
+      v->O[i] = 0.5 * static_cast<double>(v->Size[i] - 1);
+    }
+  }
+  EmptySpaceGrid ga, gb, pair;
+  ga.Build(va);
+  gb.Build(vb);
+  ga.Classify(OpaqueAboveHalf(), va);
+  gb.Classify(OpaqueAboveHalf(), vb);
+  pair.Combine(ga, gb);
+  // World directions whose index directions have every sign pattern the test can reach, and
+  // one along the index z axis (no step along x or y... or along z only).
+  const std::vector<Vector3d> directions = { { { 0, 0, 1 } }, { { 0, 0, -1 } }, { { 1, 2, -1 } },
+                                             { { -0.3, 0.5, 0.8 } }, { { -1, -0.2, 0.1 } }, { { 0.5, -1, -0.7 } } };
+  double cellGap = 0.0, blockGap = 0.0;
+  long hits = 0;
+  for (const Vector3d & direction : directions)
+  {
+    const CameraFrame frame = FrameAlong(direction, { { 0.7, -0.4, 0.3 } }, 0.8, 52, 48);
+    EmptySpaceFootprint cells, blocks;
+    cells.Compute(pair, va, frame, &ga, &gb);
+    blocks.Compute(pair, va, frame);
+    ASSERT_GT(cells.GetNumberOfSurfaceCells(), 0u);
+    for (unsigned int row = 0; row < frame.Height; ++row)
+    {
+      for (unsigned int column = 0; column < frame.Width; ++column)
+      {
+        const Vector3d o = frame.RayOrigin(column, row);
+        double first = HUGE_VAL;
+        for (double t = -60.0; t < 60.0 && first == HUGE_VAL; t += 0.02)
+        {
+          double idx[3];
+          bool inside = true;
+          for (int i = 0; i < 3; ++i)
+          {
+            idx[i] = va.O[i];
+            for (int j = 0; j < 3; ++j)
+            {
+              idx[i] += va.M[i][j] * (o[j] + t * frame.Direction[j]);
+            }
+            inside = inside && idx[i] >= 0.0 && idx[i] <= static_cast<double>(va.Size[i] - 1);
+          }
+          if (!inside)
+          {
+            continue;
+          }
+          Cell c;
+          LocateCell(va, idx, c);
+          if ((!ga.IsEmpty(c) && ga.IsCellVisible(c)) || (!gb.IsEmpty(c) && gb.IsCellVisible(c)))
+          {
+            first = t;
+          }
+        }
+        const double depth = cells.Depth(column, row);
+        ASSERT_EQ(cells.Exit(column, row), blocks.Exit(column, row)); // exits stay the blocks'
+        if (first < HUGE_VAL)
+        {
+          ASSERT_LE(depth, first) << column << "," << row << " looking along " << direction[0] << ","
+                                  << direction[1] << "," << direction[2];
+          ASSERT_LE(blocks.Depth(column, row), first);
+          ++hits;
+          cellGap += first - depth;
+          blockGap += first - blocks.Depth(column, row);
+        }
+      }
+    }
+  }
+  ASSERT_GT(hits, 1000);
+  // A cell is about a millimetre across here, a block four.
+  EXPECT_LT(cellGap / hits, 1.5);
+  EXPECT_LT(cellGap, 0.5 * blockGap);
+}
