@@ -394,7 +394,9 @@ struct CellGradients
 {
   long Base{ -1 }; // the cell these belong to (-1: none yet)
   float Row[3][2][2][2];
-  float M[3][3]{}; // the volume's world -> index matrix in float, for the per-sample product
+  // The volume's world -> index matrix in float, for the per-sample product; rows padded with a
+  // zero to load as vectors.
+  alignas(16) float M[3][4]{};
 
   CellGradients() = default;
 
@@ -506,9 +508,7 @@ InterpolateGradient(const Cell & c, const CellGradients & cg, float g[3])
     gi[a] = _mm_add_ss(r, _mm_mul_ss(_mm_set_ss(c.F[b2]), _mm_sub_ss(r1, r)));
   }
   // g = M^T gi, column by column: (M[0][i] gi0 + M[1][i] gi1) + M[2][i] gi2.
-  const __m128 m0 = _mm_setr_ps(cg.M[0][0], cg.M[0][1], cg.M[0][2], 0.0f);
-  const __m128 m1 = _mm_setr_ps(cg.M[1][0], cg.M[1][1], cg.M[1][2], 0.0f);
-  const __m128 m2 = _mm_setr_ps(cg.M[2][0], cg.M[2][1], cg.M[2][2], 0.0f);
+  const __m128 m0 = _mm_load_ps(cg.M[0]), m1 = _mm_load_ps(cg.M[1]), m2 = _mm_load_ps(cg.M[2]);
   const __m128 s0 = _mm_shuffle_ps(gi[0], gi[0], 0), s1 = _mm_shuffle_ps(gi[1], gi[1], 0),
                s2 = _mm_shuffle_ps(gi[2], gi[2], 0);
   const __m128 out = _mm_add_ps(_mm_add_ps(_mm_mul_ps(m0, s0), _mm_mul_ps(m1, s1)), _mm_mul_ps(m2, s2));
