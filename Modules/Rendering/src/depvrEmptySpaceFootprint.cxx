@@ -76,9 +76,19 @@ bool EmptySpaceFootprint::UpdateSurfaceCells(const VolumeView & v,
       for (long dx = -1; dx <= 1; ++dx) {
         offsets[NeighbourBit(dx, dy, dz)] = dx + sx * (dy + sy * dz);
       }
+  // A noisy volume can make most visible cells surface cells: past one per 16 voxels (a byte
+  // per voxel, a quarter of the float volume; a brain MRI has one per 50) the blocks' depths are
+  // used instead, as the list would cost more memory and more splatting per frame than it saves.
+  const std::size_t cap = static_cast<std::size_t>(sx * sy * sz) / 16;
   for (long w = 0; w < words; ++w) {
     if (!visible[w]) {
       continue;
+    }
+    if (m_SurfaceCells.size() > cap) {
+      m_SurfaceCells.clear();
+      m_SurfaceCells.shrink_to_fit();
+      m_CellsUsable = false;
+      return false;
     }
     uint64_t neighbours[27];
     uint64_t inside = ~uint64_t{ 0 }; // every neighbour visible
@@ -97,6 +107,7 @@ bool EmptySpaceFootprint::UpdateSurfaceCells(const VolumeView & v,
       m_SurfaceCells.push_back({ static_cast<int32_t>(x), static_cast<int32_t>(y), static_cast<int32_t>(z), hidden });
     }
   }
+  m_SurfaceCells.shrink_to_fit();
   return true;
 }
 

@@ -556,3 +556,32 @@ TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndS
   EXPECT_LT(cellGap / hits, 1.5);
   EXPECT_LT(cellGap, 0.5 * blockGap);
 }
+
+// Noise makes nearly every visible cell a surface cell: past one per 16 voxels the list would
+// cost more than it saves, and the footprint keeps the blocks' depths.
+TEST(EmptySpaceFootprint, NoisyVolumesKeepTheBlocksDepths)
+{
+  const long n = 24;
+  std::vector<float> voxels(static_cast<std::size_t>(n * n * n));
+  std::mt19937 rng(5);
+  for (float & x : voxels)
+  {
+    x = std::uniform_real_distribution<float>(0.0f, 1.0f)(rng) < 0.3f ? 1.0f : 0.0f;
+  }
+  const VolumeView view = ContiguousView(voxels, n, n, n);
+  EmptySpaceGrid grid;
+  grid.Build(view);
+  grid.Classify(OpaqueAboveHalf(), view);
+  const CameraFrame frame = FrameAlong({ { 0.3, -1, 0.4 } }, { { 11.5, 11.5, 11.5 } }, 0.7, 40, 40);
+  EmptySpaceFootprint cells, blocks;
+  cells.Compute(grid, view, frame, &grid);
+  blocks.Compute(grid, view, frame);
+  EXPECT_EQ(cells.GetNumberOfSurfaceCells(), 0u);
+  for (unsigned int row = 0; row < frame.Height; ++row)
+  {
+    for (unsigned int column = 0; column < frame.Width; ++column)
+    {
+      ASSERT_EQ(cells.Depth(column, row), blocks.Depth(column, row));
+    }
+  }
+}
