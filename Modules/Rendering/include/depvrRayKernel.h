@@ -47,14 +47,22 @@ struct VolumeView
   long Hi[3]{ 0, 0, 0 };   // last cell index per axis: Size - 2, or 0 on axes of one voxel
   long Next[3]{ 0, 0, 0 }; // offset to the next voxel per axis: Stride, or 0 on axes of one voxel
 
-  /** Fills Hi and Next from Size and Stride. */
+  // Cells with I[a] - 1 in [0, InteriorSpan[a]] on every axis are a voxel away from every face
+  // (ComputeCellDifferences); HasInterior is false when no cell is, or x is not stored fastest.
+  unsigned long InteriorSpan[3]{ 0, 0, 0 };
+  bool HasInterior{ false };
+
+  /** Fills Hi, Next and the interior from Size and Stride. */
   void
   Finish()
   {
+    HasInterior = Stride[0] == 1;
     for (int a = 0; a < 3; ++a)
     {
       Hi[a] = Size[a] > 1 ? Size[a] - 2 : 0;
       Next[a] = Size[a] > 1 ? Stride[a] : 0;
+      HasInterior = HasInterior && Size[a] >= 4;
+      InteriorSpan[a] = Size[a] >= 4 ? static_cast<unsigned long>(Size[a] - 4) : 0;
     }
   }
   double M[3][3]{ { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
@@ -467,8 +475,10 @@ inline __attribute__((always_inline)) void
 ComputeCellDifferences(const VolumeView & v, const Cell & c, CellGradients & out)
 {
   out.Base = c.Base;
-  if (c.I[0] >= 1 && c.I[0] + 3 <= v.Size[0] && c.I[1] >= 1 && c.I[1] + 3 <= v.Size[1] && c.I[2] >= 1 &&
-      c.I[2] + 3 <= v.Size[2] && v.Stride[0] == 1)
+  // 1 <= I <= Size - 3 on each axis, as one unsigned comparison each.
+  if (v.HasInterior && static_cast<unsigned long>(c.I[0] - 1) <= v.InteriorSpan[0] &&
+      static_cast<unsigned long>(c.I[1] - 1) <= v.InteriorSpan[1] &&
+      static_cast<unsigned long>(c.I[2] - 1) <= v.InteriorSpan[2])
   {
     ComputeInteriorCellGradients(v.Data, c, out);
     return;
