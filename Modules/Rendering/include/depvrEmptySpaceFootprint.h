@@ -31,9 +31,11 @@ public:
   /** Splats the grid's visible surface blocks of volume v (index map idx = M p + O). With
    * `cells` (and `moreCells`: grids of v's voxel grid whose cell bits, together, say which
    * cells are visible), the depths come from the visible cells with an invisible or missing
-   * neighbour instead: a ray's first visible block often starts with transparent cells. */
+   * neighbour instead: a ray's first visible block often starts with transparent cells.
+   * `parallel` runs the cells' splat on a second thread. */
   void Compute(const EmptySpaceGrid & grid, const VolumeView & v, const CameraFrame & frame,
-               const EmptySpaceGrid * cells = nullptr, const EmptySpaceGrid * moreCells = nullptr);
+               const EmptySpaceGrid * cells = nullptr, const EmptySpaceGrid * moreCells = nullptr,
+               bool parallel = false);
 
   /** The number of surface cells the depths come from (0 without cells). */
   std::size_t GetNumberOfSurfaceCells() const { return m_CellsUsable ? m_SurfaceCells.size() : 0; }

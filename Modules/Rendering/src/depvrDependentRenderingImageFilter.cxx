@@ -1549,10 +1549,11 @@ DependentRenderingImageFilter::GenerateData()
   m_UsedVectorized = c.Batched || c.BatchedReference;
 
   // Where each pixel's ray may first meet something: the view changes every frame, so these do.
+  const bool parallel = this->GetMultiThreader()->GetMaximumNumberOfThreads() > 1;
   if (singlePass && c.PairGrid)
   {
     // The single pass on one voxel grid starts at the nearer of the two: the pair's footprint.
-    m_ReferenceFootprint.Compute(*c.PairGrid, c.Reference, c.Frame, c.ReferenceGrid, c.DependentGrid);
+    m_ReferenceFootprint.Compute(*c.PairGrid, c.Reference, c.Frame, c.ReferenceGrid, c.DependentGrid, parallel);
     c.ReferenceFootprint = &m_ReferenceFootprint;
     c.DependentFootprint = &m_ReferenceFootprint;
   }
@@ -1560,12 +1561,12 @@ DependentRenderingImageFilter::GenerateData()
   {
     if (c.ReferenceGrid)
     {
-      m_ReferenceFootprint.Compute(*c.ReferenceGrid, c.Reference, c.Frame, c.ReferenceGrid);
+      m_ReferenceFootprint.Compute(*c.ReferenceGrid, c.Reference, c.Frame, c.ReferenceGrid, nullptr, parallel);
       c.ReferenceFootprint = &m_ReferenceFootprint;
     }
     if (c.DependentGrid && c.HasDependent)
     {
-      m_DependentFootprint.Compute(*c.DependentGrid, c.Dependent, c.Frame, c.DependentGrid);
+      m_DependentFootprint.Compute(*c.DependentGrid, c.Dependent, c.Frame, c.DependentGrid, nullptr, parallel);
       c.DependentFootprint = &m_DependentFootprint;
     }
   }

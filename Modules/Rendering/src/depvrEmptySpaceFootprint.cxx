@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace depvr {
 namespace detail {
@@ -115,7 +116,8 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
                                   const VolumeView & v,
                                   const CameraFrame & frame,
                                   const EmptySpaceGrid * cells,
-                                  const EmptySpaceGrid * moreCells)
+                                  const EmptySpaceGrid * moreCells,
+                                  bool parallel)
 {
   m_Width = frame.Width;
   m_Height = frame.Height;
@@ -166,6 +168,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
       L0[j] += axes[j][i] * w;
     }
   }
+  auto splatBlocks = [&]() {
   for (std::size_t q = 0; q < m_Surface.size(); q += 3) {
     const long bx = m_Surface[q], by = m_Surface[q + 1], bz = m_Surface[q + 2];
     // The block's box of voxel positions, and its extent on screen and in depth.
@@ -233,9 +236,8 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
       }
     }
   }
-  if (!byCells) {
-    return;
-  }
+  };
+  auto splatCells = [&]() {
   // The depths from the surface cells: the same splat with unit boxes, in pixel units, whose
   // extremes are the corner's products plus fixed per-axis parts. A cell covers a few pixels,
   // so its rectangle is found with integer truncation rather than floor and ceil.
@@ -315,6 +317,19 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
       for (long c = cLo; c <= cHi; ++c) {
         pixels[c] = std::min(pixels[c], depth);
       }
+    }
+  }
+  };
+  // The blocks write only the exits and the cells only the depths: with threads to spare, the
+  // two splats run side by side (single-threaded set-up was a twentieth of a preview frame).
+  if (byCells && parallel) {
+    std::thread cellsThread(splatCells);
+    splatBlocks();
+    cellsThread.join();
+  } else {
+    splatBlocks();
+    if (byCells) {
+      splatCells();
     }
   }
 }
