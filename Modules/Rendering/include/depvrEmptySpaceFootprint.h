@@ -10,15 +10,20 @@
 namespace depvr {
 namespace detail {
 /** \brief Per pixel of an orthographic frame, a depth before which its ray meets no visible
- * block of a grid.
+ * block (or cell) of a grid.
  *
  * Only the visible blocks with an empty or missing neighbour among their 26 can be the first
  * visible block on a ray (consecutive blocks along a line are 26-neighbours, and rays start on
- * the domain's faces). Each is splatted as the screen rectangle around its eight corners, one
- * pixel wider on each side, at the depth of its nearest corner. A ray meets a box only inside
- * its rectangle and not before its nearest corner, so every sample in front of the pixel's depth
- * lies in an empty block and the ray starts there: rays pay no leaps for the space in front of
- * the object, and rays beside it none at all. Nothing that is composited changes.
+ * the domain's faces). Each is splatted on the pixels whose rays cross the screen rectangle
+ * around its eight corners (to 1e-6 pixel), at the depth of its nearest corner. A ray meets a box
+ * only inside its rectangle and not before its nearest corner, so every sample in front of the
+ * pixel's depth lies in an empty block and the ray starts there: rays pay no leaps for the space
+ * in front of the object, and rays beside it none at all. Nothing that is composited changes.
+ *
+ * With cell grids the depths come from cells instead: a first visible block often starts with
+ * transparent cells. The first visible cell on a ray has an invisible or missing neighbour one
+ * step back along the ray (a step of 0 or sign(d_a) per index axis a), so per frame only those
+ * cells are splatted, at their nearest corner.
  *
  * The same holds at the far end: the last visible block on a ray has an empty or missing
  * neighbour after it, and the ray leaves it before its farthest corner. So each pixel also keeps
@@ -41,13 +46,14 @@ public:
   std::size_t GetNumberOfSurfaceCells() const { return m_CellsUsable ? m_SurfaceCells.size() : 0; }
 
   /** Lower bound of the ray parameter t (ray o + t d of RayOrigin) at which the pixel's ray
-   * can meet a visible block; +inf when it meets none. */
+   * can meet a visible block (with cell grids: a visible cell); +inf when it meets none. */
   double Depth(unsigned int column, unsigned int row) const
   {
     return static_cast<double>(m_Depth[static_cast<std::size_t>(row) * m_Width + column]);
   }
 
-  /** False when the pixel's ray meets no visible block: it has no sample to composite. */
+  /** False when the pixel's ray meets no visible block (or cell): it has no sample to
+   * composite. */
   bool
   Meets(unsigned int column, unsigned int row) const
   {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <system_error>
 #include <thread>
 
 namespace depvr {
@@ -323,9 +324,18 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
   // The blocks write only the exits and the cells only the depths: with threads to spare, the
   // two splats run side by side (single-threaded set-up was a twentieth of a preview frame).
   if (byCells && parallel) {
-    std::thread cellsThread(splatCells);
+    std::thread cellsThread;
+    try {
+      cellsThread = std::thread(splatCells);
+    } catch (const std::system_error &) {
+      // No thread to be had: the same splats, one after the other.
+    }
     splatBlocks();
-    cellsThread.join();
+    if (cellsThread.joinable()) {
+      cellsThread.join();
+    } else {
+      splatCells();
+    }
   } else {
     splatBlocks();
     if (byCells) {

@@ -3,6 +3,7 @@
 #include "depvrPiecewiseLinearTransferFunction.h"
 #include "gtest/gtest.h"
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -463,15 +464,22 @@ Ball(long nx, long ny, long nz, const double c[3], double r)
 } // namespace
 
 // With cell grids, the depth comes from the visible cells with an invisible neighbour behind
-// them: it must still never be later than a ray's first sample in a visible cell of either
-// grid, for views along, against and oblique to the index axes (where the steps between a ray's
-// cells have other signs or none). It must also be tighter than the blocks' depth: a visible
-// block often starts with transparent cells.
+// them: it must still never be later than where a ray first meets a visible cell of either grid
+// (found exactly, by a slab test against every visible cell), for index directions of all 26 sign
+// patterns (the steps between a ray's cells have those signs, or none), with visible cells on the
+// domain's faces (their missing neighbours, and offsets that wrap into the next row). It must
+// also be tighter than the blocks' depth, and the same on two threads as on one.
 TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndStartItCloser)
 {
   const long nx = 31, ny = 27, nz = 29;
-  const double c1[3] = { 12.3, 13.1, 14.2 }, c2[3] = { 21.0, 11.5, 9.7 };
-  const std::vector<float> a = Ball(nx, ny, nz, c1, 7.6), b = Ball(nx, ny, nz, c2, 4.3);
+  // One ball inside, one cut by the faces x = 0, y = ny - 1 and z = 0, one by z = nz - 1.
+  const double c1[3] = { 12.3, 13.1, 14.2 }, c2[3] = { 1.5, 24.8, 1.2 }, c3[3] = { 24.0, 6.5, 27.4 };
+  std::vector<float> a = Ball(nx, ny, nz, c1, 7.6), b = Ball(nx, ny, nz, c2, 4.3);
+  const std::vector<float> third = Ball(nx, ny, nz, c3, 3.9);
+  for (std::size_t i = 0; i < b.size(); ++i)
+  {
+    b[i] = std::max(b[i], third[i]);
+  }
   VolumeView va = ContiguousView(a, nx, ny, nz), vb = ContiguousView(b, nx, ny, nz);
   // idx = M p + O: a rotation about z by 20 degrees with spacings 1.2, 0.9 and 1.0 mm.
   const double c20 = std::cos(M_PI / 9), s20 = std::sin(M_PI / 9);
@@ -494,64 +502,116 @@ TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndS
   ga.Classify(OpaqueAboveHalf(), va);
   gb.Classify(OpaqueAboveHalf(), vb);
   pair.Combine(ga, gb);
-  // World directions whose index directions have every sign pattern the test can reach, and
-  // one along the index z axis (no step along x or y... or along z only).
-  const std::vector<Vector3d> directions = { { { 0, 0, 1 } }, { { 0, 0, -1 } }, { { 1, 2, -1 } },
-                                             { { -0.3, 0.5, 0.8 } }, { { -1, -0.2, 0.1 } }, { { 0.5, -1, -0.7 } } };
-  double cellGap = 0.0, blockGap = 0.0;
-  long hits = 0;
-  for (const Vector3d & direction : directions)
-  {
-    const CameraFrame frame = FrameAlong(direction, { { 0.7, -0.4, 0.3 } }, 0.8, 52, 48);
-    EmptySpaceFootprint cells, blocks;
-    cells.Compute(pair, va, frame, &ga, &gb);
-    blocks.Compute(pair, va, frame);
-    ASSERT_GT(cells.GetNumberOfSurfaceCells(), 0u);
-    for (unsigned int row = 0; row < frame.Height; ++row)
-    {
-      for (unsigned int column = 0; column < frame.Width; ++column)
+  // The visible cells' first voxels, for the exact reference.
+  std::vector<std::array<long, 3>> visible;
+  bool onFace = false;
+  for (long z = 0; z < nz - 1; ++z)
+    for (long y = 0; y < ny - 1; ++y)
+      for (long x = 0; x < nx - 1; ++x)
       {
-        const Vector3d o = frame.RayOrigin(column, row);
-        double first = HUGE_VAL;
-        for (double t = -60.0; t < 60.0 && first == HUGE_VAL; t += 0.02)
+        const double idx[3] = { x + 0.5, y + 0.5, z + 0.5 };
+        Cell c;
+        LocateCell(va, idx, c);
+        if ((!ga.IsEmpty(c) && ga.IsCellVisible(c)) || (!gb.IsEmpty(c) && gb.IsCellVisible(c)))
         {
-          double idx[3];
-          bool inside = true;
-          for (int i = 0; i < 3; ++i)
-          {
-            idx[i] = va.O[i];
-            for (int j = 0; j < 3; ++j)
-            {
-              idx[i] += va.M[i][j] * (o[j] + t * frame.Direction[j]);
-            }
-            inside = inside && idx[i] >= 0.0 && idx[i] <= static_cast<double>(va.Size[i] - 1);
-          }
-          if (!inside)
-          {
-            continue;
-          }
-          Cell c;
-          LocateCell(va, idx, c);
-          if ((!ga.IsEmpty(c) && ga.IsCellVisible(c)) || (!gb.IsEmpty(c) && gb.IsCellVisible(c)))
-          {
-            first = t;
-          }
-        }
-        const double depth = cells.Depth(column, row);
-        ASSERT_EQ(cells.Exit(column, row), blocks.Exit(column, row)); // exits stay the blocks'
-        if (first < HUGE_VAL)
-        {
-          ASSERT_LE(depth, first) << column << "," << row << " looking along " << direction[0] << ","
-                                  << direction[1] << "," << direction[2];
-          ASSERT_LE(blocks.Depth(column, row), first);
-          ++hits;
-          cellGap += first - depth;
-          blockGap += first - blocks.Depth(column, row);
+          visible.push_back({ { x, y, z } });
+          onFace = onFace || x == 0 || y == ny - 2 || z == nz - 2;
         }
       }
-    }
-  }
-  ASSERT_GT(hits, 1000);
+  ASSERT_TRUE(onFace) << "the construction no longer puts visible cells on the faces";
+  double cellGap = 0.0, blockGap = 0.0;
+  long hits = 0;
+  int patterns = 0;
+  for (int sz = -1; sz <= 1; ++sz)
+    for (int sy = -1; sy <= 1; ++sy)
+      for (int sx = -1; sx <= 1; ++sx)
+      {
+        if (!sx && !sy && !sz)
+        {
+          continue;
+        }
+        // The world direction whose index direction has these signs: M^-1 = R^T diag(spacing).
+        const double d[3] = { sx * 1.0, sy * 0.7, sz * 0.45 };
+        Vector3d direction{ { 0, 0, 0 } };
+        for (int j = 0; j < 3; ++j)
+        {
+          for (int i = 0; i < 3; ++i)
+          {
+            direction[j] += rot[i][j] * spacing[i] * d[i];
+          }
+        }
+        const CameraFrame frame = FrameAlong(direction, { { 0.7, -0.4, 0.3 } }, 0.9, 40, 40);
+        double id[3];
+        for (int i = 0; i < 3; ++i)
+        {
+          id[i] = va.M[i][0] * frame.Direction[0] + va.M[i][1] * frame.Direction[1] + va.M[i][2] * frame.Direction[2];
+        }
+        // A zero of the pattern is exact along z and within rounding along x and y (the rays then
+        // run nearly parallel to those faces, the hardest case for the signs).
+        const int signs[3] = { sx, sy, sz };
+        for (int i = 0; i < 3; ++i)
+        {
+          if (signs[i])
+          {
+            ASSERT_EQ(id[i] > 0 ? 1 : -1, signs[i]);
+          }
+          else
+          {
+            ASSERT_LT(std::abs(id[i]), 1e-12);
+          }
+        }
+        ++patterns;
+        EmptySpaceFootprint cells, threads, blocks;
+        cells.Compute(pair, va, frame, &ga, &gb);
+        threads.Compute(pair, va, frame, &ga, &gb, true);
+        blocks.Compute(pair, va, frame);
+        ASSERT_GT(cells.GetNumberOfSurfaceCells(), 0u);
+        for (unsigned int row = 0; row < frame.Height; ++row)
+        {
+          for (unsigned int column = 0; column < frame.Width; ++column)
+          {
+            const Vector3d o = frame.RayOrigin(column, row);
+            double ia[3];
+            for (int i = 0; i < 3; ++i)
+            {
+              ia[i] = va.O[i] + va.M[i][0] * o[0] + va.M[i][1] * o[1] + va.M[i][2] * o[2];
+            }
+            // Where the ray enters the first visible cell's closed box: slabs per axis.
+            double first = HUGE_VAL;
+            for (const auto & cell : visible)
+            {
+              double enter = -HUGE_VAL, leave = HUGE_VAL;
+              for (int i = 0; i < 3 && enter <= leave; ++i)
+              {
+                const double lo = static_cast<double>(cell[i]), hi = lo + 1.0;
+                if (id[i] == 0.0)
+                {
+                  enter = ia[i] >= lo && ia[i] <= hi ? enter : HUGE_VAL;
+                  continue;
+                }
+                const double t0 = (lo - ia[i]) / id[i], t1 = (hi - ia[i]) / id[i];
+                enter = std::max(enter, std::min(t0, t1));
+                leave = std::min(leave, std::max(t0, t1));
+              }
+              first = enter <= leave ? std::min(first, enter) : first;
+            }
+            const double depth = cells.Depth(column, row);
+            ASSERT_EQ(threads.Depth(column, row), depth);
+            ASSERT_EQ(threads.Exit(column, row), cells.Exit(column, row));
+            ASSERT_EQ(cells.Exit(column, row), blocks.Exit(column, row)); // exits stay the blocks'
+            if (first < HUGE_VAL)
+            {
+              ASSERT_LE(depth, first) << column << "," << row << " index signs " << sx << "," << sy << "," << sz;
+              ASSERT_LE(blocks.Depth(column, row), first);
+              ++hits;
+              cellGap += first - depth;
+              blockGap += first - blocks.Depth(column, row);
+            }
+          }
+        }
+      }
+  EXPECT_EQ(patterns, 26);
+  ASSERT_GT(hits, 5000);
   // A cell is about a millimetre across here, a block four.
   EXPECT_LT(cellGap / hits, 1.5);
   EXPECT_LT(cellGap, 0.5 * blockGap);
