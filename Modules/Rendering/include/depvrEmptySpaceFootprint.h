@@ -36,7 +36,9 @@ public:
   /** Splats the grid's visible surface blocks of volume v (index map idx = M p + O). With
    * `cells` (and `moreCells`: grids of v's voxel grid whose cell bits, together, say which
    * cells are visible), the depths come from the visible cells with an invisible or missing
-   * neighbour instead: a ray's first visible block often starts with transparent cells.
+   * neighbour instead: a ray's first visible block often starts with transparent cells. They
+   * are found on the second call for the same classification: a single picture keeps the
+   * blocks' depths.
    * `parallel` runs the cells' splat on a second thread. */
   void Compute(const EmptySpaceGrid & grid, const VolumeView & v, const CameraFrame & frame,
                const EmptySpaceGrid * cells = nullptr, const EmptySpaceGrid * moreCells = nullptr,
@@ -105,10 +107,11 @@ private:
   bool UpdateSurfaceCells(const VolumeView & v, const EmptySpaceGrid & cells, const EmptySpaceGrid * moreCells);
   const EmptySpaceGrid * m_CellsOf[2]{ nullptr, nullptr };
   unsigned long m_CellsVersion[2]{ 0, 0 };
+  bool m_CellsBuilt{ false }; // the list was made for these grids (on their second frame)
   bool m_CellsUsable{ false };
   struct SurfaceCell
   {
-    int32_t X, Y, Z;
+    uint16_t X, Y, Z;
     uint32_t Hidden; // bit NeighbourBit(dx, dy, dz): that neighbour is invisible or missing
   };
   static constexpr int

@@ -30,23 +30,32 @@ bool EmptySpaceFootprint::UpdateSurfaceCells(const VolumeView & v,
                                              const EmptySpaceGrid * moreCells)
 {
   const unsigned long versions[2] = { cells.GetVersion(), moreCells ? moreCells->GetVersion() : 0 };
-  if (m_CellsOf[0] == &cells && m_CellsOf[1] == moreCells && m_CellsVersion[0] == versions[0] &&
-      m_CellsVersion[1] == versions[1]) {
+  const bool same = m_CellsOf[0] == &cells && m_CellsOf[1] == moreCells && m_CellsVersion[0] == versions[0] &&
+                    m_CellsVersion[1] == versions[1];
+  if (same && m_CellsBuilt) {
     return m_CellsUsable;
   }
-  m_CellsOf[0] = &cells;
-  m_CellsOf[1] = moreCells;
-  m_CellsVersion[0] = versions[0];
-  m_CellsVersion[1] = versions[1];
   m_SurfaceCells.clear();
   m_SurfaceCells.shrink_to_fit();
+  m_CellsBuilt = false;
+  m_CellsUsable = false;
+  if (!same) {
+    // The first frame of a classification keeps the blocks' depths: finding the surface cells
+    // costs about as much as a frame's rays save, so a single picture would only pay for it.
+    m_CellsOf[0] = &cells;
+    m_CellsOf[1] = moreCells;
+    m_CellsVersion[0] = versions[0];
+    m_CellsVersion[1] = versions[1];
+    return false;
+  }
+  m_CellsBuilt = true;
   // The bits of a cell's 26 neighbours are the visible bits shifted by fixed offsets when the
   // volume is stored x fastest without gaps, and every axis has a voxel after its last cell:
   // those voxels (x = Size - 1, ...) start no cell, so their bits are clear and stand for the
   // outside, also where an offset wraps into the next row.
   const long sx = v.Size[0], sy = v.Size[1], sz = v.Size[2];
   m_CellsUsable = sx >= 2 && sy >= 2 && sz >= 2 && v.Stride[0] == 1 && v.Stride[1] == sx && v.Stride[2] == sx * sy &&
-                  sx < (1L << 31) && sy < (1L << 31) && sz < (1L << 31);
+                  sx <= 65536 && sy <= 65536 && sz <= 65536; // cells stored as 16-bit indices
   const long words = static_cast<long>((static_cast<std::size_t>(sx * sy * sz) + 63) / 64);
   m_CellsUsable = m_CellsUsable && cells.GetNumberOfCellFlagWords() == static_cast<std::size_t>(words) &&
                   (!moreCells || moreCells->GetNumberOfCellFlagWords() == static_cast<std::size_t>(words));
@@ -55,21 +64,18 @@ bool EmptySpaceFootprint::UpdateSurfaceCells(const VolumeView & v,
   }
   const uint64_t * a = cells.GetCellFlags();
   const uint64_t * b = moreCells ? moreCells->GetCellFlags() : nullptr;
-  std::vector<uint64_t> visible(a, a + words);
-  if (b) {
-    for (long w = 0; w < words; ++w) {
-      visible[w] |= b[w];
-    }
+  // Zero words before and after, wider than a plane of offsets, so bitsFrom needs no bounds.
+  const long pad = (sx * sy + sx + 1) / 64 + 2;
+  std::vector<uint64_t> visible(static_cast<std::size_t>(words + 2 * pad), 0);
+  for (long w = 0; w < words; ++w) {
+    visible[pad + w] = a[w] | (b ? b[w] : 0);
   }
-  auto bitsFrom = [&](long start) -> uint64_t { // the 64 bits from bit `start` on; 0 outside
-    const long q = start >= 0 ? start / 64 : -((-start + 63) / 64);
-    const long r = start - 64 * q;
-    const uint64_t lo = q >= 0 && q < words ? visible[q] : 0;
-    if (r == 0) {
-      return lo;
-    }
-    const uint64_t hi = q + 1 >= 0 && q + 1 < words ? visible[q + 1] : 0;
-    return (lo >> r) | (hi << (64 - r));
+  const uint64_t * bits = visible.data() + pad;
+  auto bitsFrom = [bits](long start) -> uint64_t { // the 64 bits from bit `start` on; 0 outside
+    const long q = start >> 6; // floor, also below 0
+    const unsigned r = static_cast<unsigned>(start & 63);
+    // (hi << 1) << (63 - r): hi << (64 - r) without the undefined shift by 64 when r is 0.
+    return (bits[q] >> r) | ((bits[q + 1] << 1) << (63 - r));
   };
   // Neighbour (dx, dy, dz) is bit NeighbourBit(dx, dy, dz) of a cell's mask (13, itself, unused).
   long offsets[27];
@@ -78,37 +84,42 @@ bool EmptySpaceFootprint::UpdateSurfaceCells(const VolumeView & v,
       for (long dx = -1; dx <= 1; ++dx) {
         offsets[NeighbourBit(dx, dy, dz)] = dx + sx * (dy + sy * dz);
       }
-  // A noisy volume can make most visible cells surface cells: past one per 16 voxels (a byte
-  // per voxel, a quarter of the float volume; a brain MRI has one per 50) the blocks' depths are
-  // used instead, as the list would cost more memory and more splatting per frame than it saves.
+  // A noisy volume can make most visible cells surface cells: past one per 16 voxels (three
+  // quarters of a byte per voxel; a brain MRI has one per 50) the blocks' depths are used
+  // instead, as the list would cost more memory and more splatting per frame than it saves.
   const std::size_t cap = static_cast<std::size_t>(sx * sy * sz) / 16;
-  for (long w = 0; w < words; ++w) {
-    if (!visible[w]) {
-      continue;
-    }
-    if (m_SurfaceCells.size() > cap) {
-      m_SurfaceCells.clear();
-      m_SurfaceCells.shrink_to_fit();
-      m_CellsUsable = false;
-      return false;
-    }
-    uint64_t neighbours[27];
-    uint64_t inside = ~uint64_t{ 0 }; // every neighbour visible
-    for (int o = 0; o < 27; ++o) {
-      neighbours[o] = o == 13 ? ~uint64_t{ 0 } : bitsFrom(64 * w + offsets[o]);
-      inside &= neighbours[o];
-    }
-    for (uint64_t surface = visible[w] & ~inside; surface; surface &= surface - 1) {
-      const int bit = __builtin_ctzll(surface);
-      const long at = 64 * w + bit;
-      const long z = at / (sx * sy), y = (at / sx) % sy, x = at % sx;
-      uint32_t hidden = 0; // the invisible neighbours
-      for (int o = 0; o < 27; ++o) {
-        hidden |= static_cast<uint32_t>(((~neighbours[o]) >> bit) & 1u) << o;
+  // Row by row, 64 cells at a time, so a cell's x, y and z need no division.
+  for (long z = 0; z + 1 < sz; ++z)
+    for (long y = 0; y + 1 < sy; ++y)
+      for (long x0 = 0; x0 + 1 < sx; x0 += 64) {
+        const long start = x0 + sx * (y + sy * z);
+        const long n = std::min<long>(64, sx - 1 - x0); // the row's cells in this chunk
+        const uint64_t own = bitsFrom(start) & (n == 64 ? ~uint64_t{ 0 } : (uint64_t{ 1 } << n) - 1);
+        if (!own) {
+          continue;
+        }
+        if (m_SurfaceCells.size() > cap) {
+          m_SurfaceCells.clear();
+          m_SurfaceCells.shrink_to_fit();
+          m_CellsUsable = false;
+          return false;
+        }
+        uint64_t hidden[27]; // per neighbour offset: which of the 64 cells see it invisible
+        uint64_t any = 0;
+        for (int o = 0; o < 27; ++o) {
+          hidden[o] = o == 13 ? 0 : ~bitsFrom(start + offsets[o]);
+          any |= hidden[o];
+        }
+        for (uint64_t surface = own & any; surface; surface &= surface - 1) {
+          const int bit = __builtin_ctzll(surface);
+          uint32_t mask = 0;
+          for (int o = 0; o < 27; ++o) {
+            mask |= static_cast<uint32_t>((hidden[o] >> bit) & 1u) << o;
+          }
+          m_SurfaceCells.push_back(
+            { static_cast<uint16_t>(x0 + bit), static_cast<uint16_t>(y), static_cast<uint16_t>(z), mask });
+        }
       }
-      m_SurfaceCells.push_back({ static_cast<int32_t>(x), static_cast<int32_t>(y), static_cast<int32_t>(z), hidden });
-    }
-  }
   m_SurfaceCells.shrink_to_fit();
   return true;
 }

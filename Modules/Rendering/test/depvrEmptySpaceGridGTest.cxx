@@ -562,9 +562,14 @@ TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndS
         }
         ++patterns;
         EmptySpaceFootprint cells, threads, blocks;
+        blocks.Compute(pair, va, frame);
+        // A classification's first frame keeps the blocks' depths; the second uses the cells.
+        cells.Compute(pair, va, frame, &ga, &gb);
+        ASSERT_EQ(cells.GetNumberOfSurfaceCells(), 0u);
+        ASSERT_EQ(cells.Depth(7, 9), blocks.Depth(7, 9));
         cells.Compute(pair, va, frame, &ga, &gb);
         threads.Compute(pair, va, frame, &ga, &gb, true);
-        blocks.Compute(pair, va, frame);
+        threads.Compute(pair, va, frame, &ga, &gb, true);
         ASSERT_GT(cells.GetNumberOfSurfaceCells(), 0u);
         for (unsigned int row = 0; row < frame.Height; ++row)
         {
@@ -635,6 +640,7 @@ TEST(EmptySpaceFootprint, NoisyVolumesKeepTheBlocksDepths)
   const CameraFrame frame = FrameAlong({ { 0.3, -1, 0.4 } }, { { 11.5, 11.5, 11.5 } }, 0.7, 40, 40);
   EmptySpaceFootprint cells, blocks;
   cells.Compute(grid, view, frame, &grid);
+  cells.Compute(grid, view, frame, &grid); // the second frame would use cells
   blocks.Compute(grid, view, frame);
   EXPECT_EQ(cells.GetNumberOfSurfaceCells(), 0u);
   for (unsigned int row = 0; row < frame.Height; ++row)
