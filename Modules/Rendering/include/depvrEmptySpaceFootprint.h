@@ -39,7 +39,7 @@ public:
    * neighbour instead: a ray's first visible block often starts with transparent cells. They
    * are found on the second call for the same classification: a single picture keeps the
    * blocks' depths.
-   * `parallel` runs the cells' splat on a second thread. */
+   * `parallel` runs the cells' search and splat on a second thread. */
   void Compute(const EmptySpaceGrid & grid, const VolumeView & v, const CameraFrame & frame,
                const EmptySpaceGrid * cells = nullptr, const EmptySpaceGrid * moreCells = nullptr,
                bool parallel = false);
@@ -104,7 +104,8 @@ private:
   unsigned long m_SurfaceVersion{ 0 };
   std::vector<long> m_Surface;
   // The surface cells (x, y, z) of the cell grids last seen, and whether they could be found.
-  bool UpdateSurfaceCells(const VolumeView & v, const EmptySpaceGrid & cells, const EmptySpaceGrid * moreCells);
+  bool UpdateSurfaceCells(const VolumeView & v, const EmptySpaceGrid & cells, const EmptySpaceGrid * moreCells,
+                          bool parallel);
   const EmptySpaceGrid * m_CellsOf[2]{ nullptr, nullptr };
   unsigned long m_CellsVersion[2]{ 0, 0 };
   bool m_CellsBuilt{ false }; // the list was made for these grids (on their second frame)

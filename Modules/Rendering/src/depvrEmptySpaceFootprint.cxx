@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <system_error>
 #include <thread>
@@ -27,7 +28,8 @@ void Invert(const double m[3][3], double inv[3][3])
 
 bool EmptySpaceFootprint::UpdateSurfaceCells(const VolumeView & v,
                                              const EmptySpaceGrid & cells,
-                                             const EmptySpaceGrid * moreCells)
+                                             const EmptySpaceGrid * moreCells,
+                                             bool parallel)
 {
   const unsigned long versions[2] = { cells.GetVersion(), moreCells ? moreCells->GetVersion() : 0 };
   const bool same = m_CellsOf[0] == &cells && m_CellsOf[1] == moreCells && m_CellsVersion[0] == versions[0] &&
@@ -88,38 +90,60 @@ bool EmptySpaceFootprint::UpdateSurfaceCells(const VolumeView & v,
   // quarters of a byte per voxel; a brain MRI has one per 50) the blocks' depths are used
   // instead, as the list would cost more memory and more splatting per frame than it saves.
   const std::size_t cap = static_cast<std::size_t>(sx * sy * sz) / 16;
-  // Row by row, 64 cells at a time, so a cell's x, y and z need no division.
-  for (long z = 0; z + 1 < sz; ++z)
-    for (long y = 0; y + 1 < sy; ++y)
-      for (long x0 = 0; x0 + 1 < sx; x0 += 64) {
-        const long start = x0 + sx * (y + sy * z);
-        const long n = std::min<long>(64, sx - 1 - x0); // the row's cells in this chunk
-        const uint64_t own = bitsFrom(start) & (n == 64 ? ~uint64_t{ 0 } : (uint64_t{ 1 } << n) - 1);
-        if (!own) {
-          continue;
-        }
-        if (m_SurfaceCells.size() > cap) {
-          m_SurfaceCells.clear();
-          m_SurfaceCells.shrink_to_fit();
-          m_CellsUsable = false;
-          return false;
-        }
-        uint64_t hidden[27]; // per neighbour offset: which of the 64 cells see it invisible
-        uint64_t any = 0;
-        for (int o = 0; o < 27; ++o) {
-          hidden[o] = o == 13 ? 0 : ~bitsFrom(start + offsets[o]);
-          any |= hidden[o];
-        }
-        for (uint64_t surface = own & any; surface; surface &= surface - 1) {
-          const int bit = __builtin_ctzll(surface);
-          uint32_t mask = 0;
-          for (int o = 0; o < 27; ++o) {
-            mask |= static_cast<uint32_t>((hidden[o] >> bit) & 1u) << o;
+  // Row by row, 64 cells at a time, so a cell's x, y and z need no division; the slabs of z
+  // below and above `middle` on two threads when there are two.
+  auto search = [&](long z0, long z1, std::vector<SurfaceCell> & out) {
+    for (long z = z0; z < z1; ++z)
+      for (long y = 0; y + 1 < sy; ++y)
+        for (long x0 = 0; x0 + 1 < sx; x0 += 64) {
+          const long start = x0 + sx * (y + sy * z);
+          const long n = std::min<long>(64, sx - 1 - x0); // the row's cells in this chunk
+          const uint64_t own = bitsFrom(start) & (n == 64 ? ~uint64_t{ 0 } : (uint64_t{ 1 } << n) - 1);
+          if (!own) {
+            continue;
           }
-          m_SurfaceCells.push_back(
-            { static_cast<uint16_t>(x0 + bit), static_cast<uint16_t>(y), static_cast<uint16_t>(z), mask });
+          if (out.size() > cap) {
+            return; // too many: the caller gives up
+          }
+          uint64_t hidden[27]; // per neighbour offset: which of the 64 cells see it invisible
+          uint64_t any = 0;
+          for (int o = 0; o < 27; ++o) {
+            hidden[o] = o == 13 ? 0 : ~bitsFrom(start + offsets[o]);
+            any |= hidden[o];
+          }
+          for (uint64_t surface = own & any; surface; surface &= surface - 1) {
+            const int bit = __builtin_ctzll(surface);
+            uint32_t mask = 0;
+            for (int o = 0; o < 27; ++o) {
+              mask |= static_cast<uint32_t>((hidden[o] >> bit) & 1u) << o;
+            }
+            out.push_back({ static_cast<uint16_t>(x0 + bit), static_cast<uint16_t>(y), static_cast<uint16_t>(z), mask });
+          }
         }
-      }
+  };
+  const long middle = parallel ? (sz - 1) / 2 : sz - 1;
+  std::vector<SurfaceCell> upper;
+  std::thread upperThread;
+  if (middle < sz - 1) {
+    try {
+      upperThread = std::thread(search, middle, sz - 1, std::ref(upper));
+    } catch (const std::system_error &) {
+      // No thread to be had: the upper slab after the lower one.
+    }
+  }
+  search(0, middle, m_SurfaceCells);
+  if (upperThread.joinable()) {
+    upperThread.join();
+  } else {
+    search(middle, sz - 1, upper);
+  }
+  if (m_SurfaceCells.size() + upper.size() > cap) {
+    m_SurfaceCells.clear();
+    m_SurfaceCells.shrink_to_fit();
+    m_CellsUsable = false;
+    return false;
+  }
+  m_SurfaceCells.insert(m_SurfaceCells.end(), upper.begin(), upper.end());
   m_SurfaceCells.shrink_to_fit();
   return true;
 }
@@ -163,7 +187,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     m_SurfaceOf = &grid;
     m_SurfaceVersion = grid.GetVersion();
   }
-  const bool byCells = cells && UpdateSurfaceCells(v, *cells, moreCells);
+  const bool byCells = cells && UpdateSurfaceCells(v, *cells, moreCells, parallel);
   const double s = frame.PixelSpacing;
   // Screen position (u, v) and depth t of an index point are affine in the index:
   // L[j] . idx + L0[j] with L[j] = axis_j^T M^-1 and L0[j] = axis_j . (-M^-1 O - centre). So a box's
