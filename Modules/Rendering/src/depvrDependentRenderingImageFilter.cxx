@@ -525,6 +525,31 @@ TraceIntermix(const RenderContext & c, const PixelRay & r, Accumulator & acc, ui
   return -1;
 }
 
+/** Composites sample k in each volume that samples it there, the reference first (its cell
+ * refCell, the dependent's depCell); returns true when the reference ray has become opaque. The
+ * sample tail of TraceBoth and TraceBothSameGridLoop. */
+template <bool Color, bool Shade>
+DEPVR_INLINE bool
+CompositeBoth(const RenderContext & c, const PixelRay & r, long k, bool refSampled, const Cell & refCell,
+              bool depSampled, const Cell & depCell, Accumulator & ref, Accumulator & dep, CellGradients & gradients,
+              uint64_t & refSamples, uint64_t & depSamples, bool & dependentDone)
+{
+  if (refSampled)
+  {
+    ++refSamples;
+    if (ReferenceSample<Color, Shade>(c, r, k, refCell, ref, gradients))
+    {
+      return true;
+    }
+  }
+  if (depSampled)
+  {
+    ++depSamples;
+    dependentDone = DependentSample(c, r, k, depCell, dep);
+  }
+  return false;
+}
+
 /** Both volumes on one traversal (thesis 5.1.1.2): returns the termination sample, or -1.
  * Each volume remembers until which sample it stays in an empty block (the ray is straight and
  * blocks are convex), so neither is located there again; the ray leaps where both are empty. */
@@ -593,18 +618,11 @@ TraceBoth(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumu
         k = std::max(next, k + 1);
         continue;
       }
-      if (!refEmpty && (!refGrid || refGrid->IsCellVisible(refCell)))
+      if (CompositeBoth<Color, Shade>(c, r, k, !refEmpty && (!refGrid || refGrid->IsCellVisible(refCell)), refCell,
+                                      !depEmpty && (!depGrid || depGrid->IsCellVisible(depCell)), depCell, ref, dep,
+                                      gradients, refSamples, depSamples, dependentDone))
       {
-        ++refSamples;
-        if (ReferenceSample<Color, Shade>(c, r, k, refCell, ref, gradients))
-        {
-          return k;
-        }
-      }
-      if (!depEmpty && (!depGrid || depGrid->IsCellVisible(depCell)))
-      {
-        ++depSamples;
-        dependentDone = DependentSample(c, r, k, depCell, dep);
+        return k;
       }
       ++k;
     }
@@ -652,18 +670,11 @@ TraceBothSameGridLoop(const RenderContext & c, const PixelRay & r, Accumulator &
         k = std::max(next, k + 1);
         continue;
       }
-      if (!refGrid->IsEmptyAt(block) && refGrid->IsCellVisible(cell))
+      if (CompositeBoth<Color, Shade>(c, r, k, !refGrid->IsEmptyAt(block) && refGrid->IsCellVisible(cell), cell,
+                                      dependentActive && !depGrid->IsEmptyAt(block) && depGrid->IsCellVisible(cell),
+                                      cell, ref, dep, gradients, refSamples, depSamples, dependentDone))
       {
-        ++refSamples;
-        if (ReferenceSample<Color, Shade>(c, r, k, cell, ref, gradients))
-        {
-          return k;
-        }
-      }
-      if (dependentActive && !depGrid->IsEmptyAt(block) && depGrid->IsCellVisible(cell))
-      {
-        ++depSamples;
-        dependentDone = DependentSample(c, r, k, cell, dep);
+        return k;
       }
       ++k;
     }
