@@ -249,10 +249,14 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     const long rHi = static_cast<long>(std::min(r1, static_cast<double>(m_Height - 1)));
     // A millimetre-scale margin in depth on top of the sample's: the frame's axes are
     // orthonormal only up to rounding.
-    const double exact = tmin - 1e-6 * (1.0 + std::abs(tmin));
-    float depth = static_cast<float>(exact);
-    if (static_cast<double>(depth) > exact) {
-      depth = std::nextafter(depth, -std::numeric_limits<float>::infinity());
+    // (Only without cells: the depths come from them otherwise.)
+    float depth = std::numeric_limits<float>::infinity();
+    if (!byCells) {
+      const double exact = tmin - 1e-6 * (1.0 + std::abs(tmin));
+      depth = static_cast<float>(exact);
+      if (static_cast<double>(depth) > exact) {
+        depth = std::nextafter(depth, -std::numeric_limits<float>::infinity());
+      }
     }
     const double exactExit = tmax + 1e-6 * (1.0 + std::abs(tmax));
     float exit = static_cast<float>(exactExit);
