@@ -6,7 +6,8 @@
 #include <cmath>
 #include <limits>
 #include <vector>
-#include <xmmintrin.h>
+#include <cstdint>
+#include <emmintrin.h>
 
 namespace depvr
 {
@@ -70,6 +71,7 @@ public:
     m_Unshaded.resize(4 * entries);
     m_Scale = (entries - 1) / (m_Upper - m_Lower);
     m_Last = static_cast<float>(entries - 1);
+    m_LastIndexF = static_cast<float>(entries - 2);
     // Positions in float where the range and scale are far inside float's (every realistic
     // function): two float operations per sample instead of two conversions to double and back.
     const double big = 1e30, small = 1e-30;
@@ -194,15 +196,53 @@ public:
   float
   AlphaStepAt(float position, unsigned int & index, float & fraction) const
   {
+    IndexAt(position, index, fraction);
+    return AlphaStepAtIndex(index, fraction);
+  }
+
+  /** The entry at or below a table position (at most the last but one) and the fraction of
+   * the position beyond it. */
+  void
+  IndexAt(float position, unsigned int & index, float & fraction) const
+  {
     unsigned int i = static_cast<unsigned int>(position);
-    if (i > m_Alpha.size() - 2)
-    {
-      i = static_cast<unsigned int>(m_Alpha.size() - 2);
-    }
-    const float f = position - static_cast<float>(i);
+    const unsigned int last = static_cast<unsigned int>(m_Alpha.size() - 2);
+    i = i > last ? last : i;
     index = i;
-    fraction = f;
-    return m_Alpha[i] + f * (m_Alpha[i + 1] - m_Alpha[i]);
+    fraction = position - static_cast<float>(i);
+  }
+
+  /** The step opacity at entry `index` plus `fraction` (AlphaStepAt's). */
+  float
+  AlphaStepAtIndex(unsigned int index, float fraction) const
+  {
+    return m_Alpha[index] + fraction * (m_Alpha[index + 1] - m_Alpha[index]);
+  }
+
+  /** Whether PositionsOf serves this table: its positions are computed in float (Build). */
+  bool
+  HasFloatPositions() const
+  {
+    return m_FloatPosition;
+  }
+
+  /** Position, then IndexAt, of four values at once, with the same
+   * operations lane by lane; `finite` gets bit l where value l is finite. Only where
+   * HasFloatPositions(). */
+  void
+  PositionsOf(const float values[4], int32_t index[4], float fraction[4], unsigned int & finite) const
+  {
+    const __m128 v = _mm_loadu_ps(values);
+    const __m128 magnitude = _mm_andnot_ps(_mm_set1_ps(-0.0f), v);
+    finite = static_cast<unsigned int>(
+      _mm_movemask_ps(_mm_cmplt_ps(magnitude, _mm_set1_ps(std::numeric_limits<float>::infinity()))));
+    // MAXPS and MINPS select as Position's p > 0 ? p : 0 and p < last ? p : last (NaN gives 0).
+    __m128 p = _mm_mul_ps(_mm_sub_ps(v, _mm_set1_ps(m_LowerF)), _mm_set1_ps(m_ScaleF));
+    p = _mm_min_ps(_mm_max_ps(p, _mm_setzero_ps()), _mm_set1_ps(m_Last));
+    // For p >= 0, truncating min(p, entries - 2) is truncating p and clamping to entries - 2.
+    const __m128i i = _mm_cvttps_epi32(_mm_min_ps(p, _mm_set1_ps(m_LastIndexF)));
+    _mm_storeu_si128(reinterpret_cast<__m128i *>(index), i);
+    _mm_storeu_ps(fraction, _mm_sub_ps(p, _mm_cvtepi32_ps(i)));
   }
 
   /** Interpolated step opacity and unshaded colour in one lookup of 8 adjacent floats: the
@@ -210,15 +250,21 @@ public:
   void
   UnshadedAt(float position, float out[4]) const
   {
-    unsigned int i = static_cast<unsigned int>(position);
-    const unsigned int last = static_cast<unsigned int>(m_Alpha.size() - 2);
-    i = i > last ? last : i;
-    const float f = position - static_cast<float>(i);
-    const float * a = &m_Unshaded[4 * i];
+    unsigned int i;
+    float f;
+    IndexAt(position, i, f);
+    UnshadedAtIndex(i, f, out);
+  }
+
+  /** UnshadedAt at entry `index` plus `fraction`. */
+  void
+  UnshadedAtIndex(unsigned int index, float fraction, float out[4]) const
+  {
+    const float * a = &m_Unshaded[4 * index];
     // The same a + f (b - a) in each lane as the scalar loop, so the same bits.
     const __m128 lo = _mm_loadu_ps(a);
     const __m128 hi = _mm_loadu_ps(a + 4);
-    _mm_storeu_ps(out, _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f), _mm_sub_ps(hi, lo))));
+    _mm_storeu_ps(out, _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(fraction), _mm_sub_ps(hi, lo))));
   }
 
   /** Interpolated entry (all fields) at index + fraction. */
@@ -273,6 +319,7 @@ private:
   float m_ScaleF{ 1.0f };
   bool m_FloatPosition{ false };
   float m_Last{ 1.0f };
+  float m_LastIndexF{ 0.0f }; // entries - 2, the last index AlphaStepAt interpolates from
   bool m_AnyOpaque{ false };
 };
 

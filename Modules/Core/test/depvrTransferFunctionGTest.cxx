@@ -4,6 +4,8 @@
 #include "depvrSigmoidTransferFunction.h"
 #include "gtest/gtest.h"
 #include <cmath>
+#include <cstring>
+#include <random>
 
 using namespace depvr;
 
@@ -215,6 +217,53 @@ TEST(ClassificationTable, NaNAndInfinitiesReadTheEnds)
   EXPECT_EQ(t.AlphaStepAt(t.Position(std::nanf("")), i, fr), 0.0f);
   EXPECT_EQ(t.AlphaStepAt(t.Position(-INFINITY), i, fr), 0.0f);
   EXPECT_EQ(t.AlphaStepAt(t.Position(INFINITY), i, fr), 1.0f);
+}
+
+// The renderer's four-wide lookups (PositionsOf) against Position and IndexAt value by value:
+// the same index and fraction bit for bit, and "finite" exactly where std::isfinite says so,
+// for random values in and around the range, the ends, entry boundaries, NaN and infinities.
+TEST(ClassificationTable, FourPositionsAtOnceEqualThePositionsOneByOne)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { -3.0, 0.0 }, { 0.7, 0.4 }, { 11.0, 1.0 } });
+  ClassificationTable t;
+  t.Build(*f, PhongParameters(), 0.5);
+  ASSERT_TRUE(t.HasFloatPositions());
+  const float lo = static_cast<float>(t.GetLower()), hi = static_cast<float>(t.GetUpper());
+  const float span = hi - lo;
+  std::vector<float> values = { lo, hi, std::nextafter(hi, 1e30f), std::nextafter(lo, -1e30f), 0.0f, -0.0f,
+                                std::nanf(""), INFINITY, -INFINITY, 1e30f, -1e30f };
+  for (unsigned int e = 0; e < t.GetNumberOfEntries(); e += 7)
+  {
+    values.push_back(lo + span * e / static_cast<float>(t.GetNumberOfEntries() - 1)); // on entries
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(lo - 0.2f * span, hi + 0.2f * span);
+  for (int k = 0; k < 4000; ++k)
+  {
+    values.push_back(u(rng));
+  }
+  while (values.size() % 4 != 0)
+  {
+    values.push_back(hi);
+  }
+  for (std::size_t k = 0; k < values.size(); k += 4)
+  {
+    int32_t index[4];
+    float fraction[4];
+    unsigned int finite = 0;
+    t.PositionsOf(&values[k], index, fraction, finite);
+    for (int l = 0; l < 4; ++l)
+    {
+      const float v = values[k + l];
+      unsigned int i;
+      float fr;
+      t.IndexAt(t.Position(v), i, fr);
+      EXPECT_EQ(static_cast<unsigned int>(index[l]), i) << v;
+      EXPECT_EQ(std::memcmp(&fraction[l], &fr, sizeof fr), 0) << v;
+      EXPECT_EQ(((finite >> l) & 1u) != 0, std::isfinite(v)) << v;
+    }
+  }
 }
 
 TEST(ClassificationTable, TransparentFunctionIsReportedAsSuch)

@@ -179,6 +179,10 @@ struct CellBatch
   alignas(16) int32_t Base[4];
   alignas(16) int32_t Block[4]; // EmptySpaceGrid::BlockOf of each lane's cell
   alignas(16) float Value[2][4];
+  // ClassificationTable::PositionsOf of Value[slot], where the loop computed them.
+  alignas(16) int32_t TableIndex[2][4];
+  alignas(16) float TableFraction[2][4];
+  unsigned int Finite[2]{ 0, 0 };
 
   /** Lane l as a Cell (whose offsets D were set by CellOf). */
   void
@@ -370,6 +374,19 @@ struct Accumulator
   }
 };
 
+/** SampleAlpha of a finite value at table entry `index` plus `fraction`. */
+inline float
+SampleAlphaAtIndex(const ClassificationTable & table, unsigned int index, float fraction, bool interior, double weight)
+{
+  if (interior)
+  {
+    return table.AlphaStepAtIndex(index, fraction);
+  }
+  ClassificationTable::Entry e;
+  table.EntryAt(index, fraction, e);
+  return static_cast<float>(ClassificationTable::CorrectOpacity(e.AlphaPerMm, weight));
+}
+
 /** Opacity of a sample: the table's step opacity inside, the exact correction at the ends. */
 inline float
 SampleAlpha(const ClassificationTable & table, float value, bool interior, double weight, unsigned int & index,
@@ -382,15 +399,8 @@ SampleAlpha(const ClassificationTable & table, float value, bool interior, doubl
     fraction = 0.0f;
     return 0.0f;
   }
-  const float position = table.Position(value);
-  const float alphaStep = table.AlphaStepAt(position, index, fraction);
-  if (interior)
-  {
-    return alphaStep;
-  }
-  ClassificationTable::Entry e;
-  table.EntryAt(index, fraction, e);
-  return static_cast<float>(ClassificationTable::CorrectOpacity(e.AlphaPerMm, weight));
+  const float alphaStep = table.AlphaStepAt(table.Position(value), index, fraction);
+  return interior ? alphaStep : SampleAlphaAtIndex(table, index, fraction, false, weight);
 }
 
 /** The central differences at a cell's eight voxels along each axis (one-sided on the domain's

@@ -254,18 +254,13 @@ LocateSample(const VolumeView & v, const SampleRay & ray, long k, Cell & cell)
   LocateCellIndex(v, idx, cell); // the cell's offsets are v's (CellOf)
 }
 
-/** Composites reference sample k of the given interpolated value; returns true when the ray
- * has become opaque. getCell() gives the sample's cell, asked for only by shading. */
+/** Composites a reference sample of opacity `alpha` at table entry ti + tf; returns true
+ * when the ray has become opaque. getCell() gives the sample's cell, asked for only by shading. */
 template <bool Color, bool Shade, class GetCell>
 DEPVR_INLINE bool
-ReferenceSampleOf(const RenderContext & c, const PixelRay & r, long k, const GetCell & getCell, float value,
+ReferenceSampleAt(const RenderContext & c, const GetCell & getCell, float alpha, unsigned int ti, float tf,
                   Accumulator & acc, CellGradients & gradients)
 {
-  const SampleRange & s = r.Samples;
-  unsigned int ti;
-  float tf;
-  const bool interior = k != 0 && k != s.Last;
-  const float alpha = SampleAlpha(*c.ReferenceTable, value, interior, s.Weight(k), ti, tf);
   if (!(alpha > 0.0f))
   {
     return false;
@@ -290,6 +285,21 @@ ReferenceSampleOf(const RenderContext & c, const PixelRay & r, long k, const Get
   return acc.A >= c.Threshold;
 }
 
+/** Composites reference sample k of the given interpolated value; returns true when the ray
+ * has become opaque. */
+template <bool Color, bool Shade, class GetCell>
+DEPVR_INLINE bool
+ReferenceSampleOf(const RenderContext & c, const PixelRay & r, long k, const GetCell & getCell, float value,
+                  Accumulator & acc, CellGradients & gradients)
+{
+  const SampleRange & s = r.Samples;
+  unsigned int ti;
+  float tf;
+  const bool interior = k != 0 && k != s.Last;
+  const float alpha = SampleAlpha(*c.ReferenceTable, value, interior, s.Weight(k), ti, tf);
+  return ReferenceSampleAt<Color, Shade>(c, getCell, alpha, ti, tf, acc, gradients);
+}
+
 /** Composites reference sample k (in cell); returns true when the ray has become opaque. */
 template <bool Color, bool Shade>
 DEPVR_INLINE bool
@@ -300,32 +310,40 @@ ReferenceSample(const RenderContext & c, const PixelRay & r, long k, const Cell 
     c, r, k, [&cell]() -> const Cell & { return cell; }, Trilinear(c.Reference.Data, cell), acc, gradients);
 }
 
-/** Composites dependent sample k of the given interpolated value; returns true when the
- * dependent ray is opaque. */
+/** Composites dependent sample k of a finite value at table entry ti + tf; returns true when
+ * the dependent ray is opaque. */
 DEPVR_INLINE bool
-DependentSampleOf(const RenderContext & c, const PixelRay & r, long k, float value, Accumulator & acc)
+DependentSampleAt(const RenderContext & c, const PixelRay & r, long k, unsigned int ti, float tf, Accumulator & acc)
 {
   const SampleRange & s = r.Samples;
-  if (!std::isfinite(value))
-  {
-    return acc.A >= c.Threshold; // NaN and +-Inf voxels are empty, as in SampleAlpha
-  }
   const ClassificationTable & table = *c.DependentTable;
-  const float position = table.Position(value);
   float e[4];
-  table.UnshadedAt(position, e);
+  table.UnshadedAtIndex(ti, tf, e);
   float alpha = e[0];
   if (k == 0 || k == s.Last)
   {
-    unsigned int ti;
-    float tf;
-    alpha = SampleAlpha(table, value, false, s.Weight(k), ti, tf);
+    alpha = SampleAlphaAtIndex(table, ti, tf, false, s.Weight(k));
   }
   if (alpha > 0.0f)
   {
     acc.Add(alpha, e[1], e[2], e[3]);
   }
   return acc.A >= c.Threshold;
+}
+
+/** Composites dependent sample k of the given interpolated value; returns true when the
+ * dependent ray is opaque. */
+DEPVR_INLINE bool
+DependentSampleOf(const RenderContext & c, const PixelRay & r, long k, float value, Accumulator & acc)
+{
+  if (!std::isfinite(value))
+  {
+    return acc.A >= c.Threshold; // NaN and +-Inf voxels are empty, as in SampleAlpha
+  }
+  unsigned int ti;
+  float tf;
+  c.DependentTable->IndexAt(c.DependentTable->Position(value), ti, tf);
+  return DependentSampleAt(c, r, k, ti, tf, acc);
 }
 
 /** Composites dependent sample k (in cell); returns true when the dependent ray is opaque. */
@@ -717,19 +735,19 @@ ScanLanes(const CellBatch & b, long n, const uint8_t * leapEmpty, const LaneFlag
 }
 
 /** ReferenceSampleOf for lane `lane` (sample k) of a batch: its value from the batch when the
- * batch interpolated the reference four wide, else from its cell; the cell (in `cell`) is built
- * only when the scalar interpolation or shading asks for it. */
+ * batch interpolated the reference four wide, and its table entry too when `tabled` (the batch's
+ * TableIndex[0]), else from its cell; the cell (in `cell`) is built only when the scalar
+ * interpolation or shading asks for it. */
 template <bool Color, bool Shade>
 DEPVR_INLINE bool
 BatchedReferenceSample(const RenderContext & c, const PixelRay & r, long k, const CellBatch & b, int lane, bool wide,
-                       Cell & cell, Accumulator & acc, CellGradients & gradients)
+                       bool tabled, Cell & cell, Accumulator & acc, CellGradients & gradients)
 {
   bool located = !wide;
   if (located)
   {
     b.CellAt(lane, cell);
   }
-  const float value = wide ? b.Value[0][lane] : Trilinear(c.Reference.Data, cell);
   auto getCell = [&]() -> const Cell & {
     if (!located)
     {
@@ -738,6 +756,19 @@ BatchedReferenceSample(const RenderContext & c, const PixelRay & r, long k, cons
     }
     return cell;
   };
+  if (tabled)
+  {
+    if (!((b.Finite[0] >> lane) & 1u))
+    {
+      return false; // SampleAlpha's opacity 0
+    }
+    const unsigned int ti = static_cast<unsigned int>(b.TableIndex[0][lane]);
+    const float tf = b.TableFraction[0][lane];
+    const bool interior = k != 0 && k != r.Samples.Last;
+    const float alpha = SampleAlphaAtIndex(*c.ReferenceTable, ti, tf, interior, r.Samples.Weight(k));
+    return ReferenceSampleAt<Color, Shade>(c, getCell, alpha, ti, tf, acc, gradients);
+  }
+  const float value = wide ? b.Value[0][lane] : Trilinear(c.Reference.Data, cell);
   return ReferenceSampleOf<Color, Shade>(c, r, k, getCell, value, acc, gradients);
 }
 
@@ -751,6 +782,8 @@ TraceReferenceBatchedLoop(const RenderContext & c, const PixelRay & r, Accumulat
   const unsigned long * blocks = grid->GetBlocksPerAxis();
   const uint8_t * empty = grid->GetEmptyFlags();
   const uint64_t * cells = grid->GetCellFlags();
+  const ClassificationTable & refTable = *c.ReferenceTable;
+  const bool refPositions = refTable.HasFloatPositions();
   Cell cell = CellOf(c.Reference);
   CellGradients gradients(c.Reference);
   CellBatch b;
@@ -769,13 +802,18 @@ TraceReferenceBatchedLoop(const RenderContext & c, const PixelRay & r, Accumulat
       if (wide)
       {
         TrilinearBatch(c.Reference.Data, c.Reference.Next, b, 0);
+        if (refPositions)
+        {
+          refTable.PositionsOf(b.Value[0], b.TableIndex[0], b.TableFraction[0], b.Finite[0]);
+        }
       }
       for (unsigned int todo = sampled; todo != 0; todo &= todo - 1)
       {
         const int lane = __builtin_ctz(todo);
         const long kl = k + lane;
         ++samples;
-        if (BatchedReferenceSample<Color, Shade>(c, r, kl, b, lane, wide, cell, acc, gradients))
+        if (BatchedReferenceSample<Color, Shade>(c, r, kl, b, lane, wide, wide && refPositions, cell, acc,
+                                                 gradients))
         {
           return kl;
         }
@@ -821,6 +859,11 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
   const uint8_t * pairEmpty = pairGrid->GetEmptyFlags();
   const uint64_t * refCells = refGrid->GetCellFlags();
   const uint64_t * depCells = c.DependentGrid->GetCellFlags();
+  // Where the tables compute positions in float, four wide lanes get them at once.
+  const ClassificationTable & refTable = *c.ReferenceTable;
+  const ClassificationTable & depTable = *c.DependentTable;
+  const bool refPositions = refTable.HasFloatPositions();
+  const bool depPositions = depTable.HasFloatPositions();
   // On one voxel grid the dependent's domain is the reference's (SetUpRay; the caller checks):
   // it is active at every sample until it is opaque.
   bool dependentDone = false;
@@ -849,13 +892,23 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
       // Four lanes wide where two or more lanes sample a volume, else lane by lane.
       const bool refWide = (refLanes & (refLanes - 1)) != 0;
       const bool depWide = (depLanes & (depLanes - 1)) != 0;
+      const bool refTabled = refWide && refPositions;
+      const bool depTabled = depWide && depPositions;
       if (refWide)
       {
         TrilinearBatch(c.Reference.Data, c.Reference.Next, b, 0);
+        if (refTabled)
+        {
+          refTable.PositionsOf(b.Value[0], b.TableIndex[0], b.TableFraction[0], b.Finite[0]);
+        }
       }
       if (depWide)
       {
         TrilinearBatch(c.Dependent.Data, c.Reference.Next, b, 1); // one grid: the reference's offsets
+        if (depTabled)
+        {
+          depTable.PositionsOf(b.Value[1], b.TableIndex[1], b.TableFraction[1], b.Finite[1]);
+        }
       }
       // The lanes that sample something, in order.
       for (unsigned int todo = refLanes | depLanes; todo != 0; todo &= todo - 1)
@@ -866,7 +919,7 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
         if ((refLanes >> l) & 1u)
         {
           ++refSamples;
-          if (BatchedReferenceSample<Color, Shade>(c, r, kl, b, lane, refWide, cell, ref, gradients))
+          if (BatchedReferenceSample<Color, Shade>(c, r, kl, b, lane, refWide, refTabled, cell, ref, gradients))
           {
             return kl;
           }
@@ -874,17 +927,28 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
         if (!dependentDone && ((depLanes >> l) & 1u))
         {
           ++depSamples;
-          float value;
-          if (depWide)
+          if (depTabled)
           {
-            value = b.Value[1][l];
+            // A value that is not finite is empty (DependentSampleOf).
+            dependentDone = ((b.Finite[1] >> l) & 1u)
+                              ? DependentSampleAt(c, r, kl, static_cast<unsigned int>(b.TableIndex[1][l]),
+                                                  b.TableFraction[1][l], dep)
+                              : dep.A >= c.Threshold;
           }
           else
           {
-            b.CellAt(lane, cell);
-            value = Trilinear(c.Dependent.Data, cell);
+            float value;
+            if (depWide)
+            {
+              value = b.Value[1][l];
+            }
+            else
+            {
+              b.CellAt(lane, cell);
+              value = Trilinear(c.Dependent.Data, cell);
+            }
+            dependentDone = DependentSampleOf(c, r, kl, value, dep);
           }
-          dependentDone = DependentSampleOf(c, r, kl, value, dep);
         }
       }
       long next = k + lanes;

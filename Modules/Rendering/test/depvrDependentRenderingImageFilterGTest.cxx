@@ -602,7 +602,7 @@ TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFe
 
 // The four-lane batches (AVX2) against the scalar loops, in the single pass over a pair on one
 // voxel grid (fused and dependent modes), the two-pass traversal's reference pass and reference
-// mode: sparse random boxes with a NaN voxel, anisotropic spacing, a flipped axis, steps that put
+// mode: sparse random boxes with NaN and infinite voxels, anisotropic spacing, a flipped axis, steps that put
 // the ray's last lanes past its end, oblique views, shading on and off, a clip box, and a cut box
 // that splits rays in two. Every bit the same, with rays and dependents turning opaque; and the
 // batches did run where the CPU has AVX2.
@@ -614,7 +614,15 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
   };
   auto ref = MakeVolume({ 47, 38, 43 }, { 0.9, 1.3, 0.7 }, boxes(-4, 3, 2));
   auto dep = MakeVolume({ 47, 38, 43 }, { 0.9, 1.3, 0.7 }, boxes(5, -2, -3));
-  ref->SetPixel({ { 20, 20, 21 } }, std::numeric_limits<float>::quiet_NaN());
+  // Voxels that are not finite, in both volumes: their cells stay visible, and the lanes that
+  // read them are empty in the four-wide table lookups as in the scalar ones.
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  ref->SetPixel({ { 20, 20, 21 } }, nan);
+  ref->SetPixel({ { 21, 21, 22 } }, -inf);
+  ref->SetPixel({ { 19, 19, 20 } }, inf);
+  dep->SetPixel({ { 28, 17, 17 } }, nan);
+  dep->SetPixel({ { 29, 16, 15 } }, inf);
+  dep->SetPixel({ { 27, 18, 18 } }, -inf);
   auto flipped = ref->GetDirection();
   flipped[1][1] = -1.0;
   auto refFlipped = MakeVolume({ 47, 38, 43 }, { 0.9, 1.3, 0.7 }, boxes(-4, 3, 2));
