@@ -197,14 +197,34 @@ struct CellBatch
   }
 };
 
+/** LocateBatch's constants of a volume and a grid, broadcast once per ray instead of per batch
+ * (the batch's stores may alias them, so the compiler loaded them again for every batch). */
+struct BatchGrid
+{
+  __m128i Hi[3];
+  __m128i Stride[2]; // of y and z
+  __m128i Blocks[2]; // blocks along x and y
+
+  /** For volume v, and blocks[0..1], the blocks per axis of the grid whose BlockOf is wanted. */
+  __attribute__((target("avx2"), always_inline)) BatchGrid(const VolumeView & v, const unsigned long blocks[2])
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      Hi[a] = _mm_set1_epi32(static_cast<int>(v.Hi[a]));
+    }
+    Stride[0] = _mm_set1_epi32(static_cast<int>(v.Stride[1]));
+    Stride[1] = _mm_set1_epi32(static_cast<int>(v.Stride[2]));
+    Blocks[0] = _mm_set1_epi32(static_cast<int>(blocks[0]));
+    Blocks[1] = _mm_set1_epi32(static_cast<int>(blocks[1]));
+  }
+};
+
 /** LocateCellIndex of the index positions origin + (k + l) * delta, l = 0..3, four lanes wide:
  * the same operations on the same numbers (a product, then a sum, truncation, clamp, and the
- * weight rounded once to float), so the same cells and weights bit for bit. blocks[0..1] are the
- * blocks per axis of the grid whose BlockOf is wanted (kBlock = 4 cells). Requires
- * BatchLocatable(v). */
+ * weight rounded once to float), so the same cells and weights bit for bit, with the blocks
+ * (kBlock = 4 cells) of the grid that `g` was made for. Requires BatchLocatable(v). */
 __attribute__((target("avx2"), always_inline)) inline void
-LocateBatch(const VolumeView & v, const double origin[3], const double delta[3], long k,
-            const unsigned long blocks[2], CellBatch & b)
+LocateBatch(const BatchGrid & g, const double origin[3], const double delta[3], long k, CellBatch & b)
 {
   const __m256d kd = _mm256_add_pd(_mm256_set1_pd(static_cast<double>(k)), _mm256_setr_pd(0.0, 1.0, 2.0, 3.0));
   __m128i i[3];
@@ -213,21 +233,28 @@ LocateBatch(const VolumeView & v, const double origin[3], const double delta[3],
     const __m256d x = _mm256_add_pd(_mm256_set1_pd(origin[a]), _mm256_mul_pd(kd, _mm256_set1_pd(delta[a])));
     __m128i t = _mm256_cvttpd_epi32(x);
     t = _mm_max_epi32(t, _mm_setzero_si128());
-    t = _mm_min_epi32(t, _mm_set1_epi32(static_cast<int>(v.Hi[a])));
+    t = _mm_min_epi32(t, g.Hi[a]);
     const __m128 f = _mm256_cvtpd_ps(_mm256_sub_pd(x, _mm256_cvtepi32_pd(t)));
     _mm_store_si128(reinterpret_cast<__m128i *>(b.I[a]), t);
     _mm_store_ps(b.F[a], f);
     i[a] = t;
   }
-  const __m128i base = _mm_add_epi32(_mm_add_epi32(i[0], _mm_mullo_epi32(i[1], _mm_set1_epi32(static_cast<int>(v.Stride[1])))),
-                                     _mm_mullo_epi32(i[2], _mm_set1_epi32(static_cast<int>(v.Stride[2]))));
+  const __m128i base =
+    _mm_add_epi32(_mm_add_epi32(i[0], _mm_mullo_epi32(i[1], g.Stride[0])), _mm_mullo_epi32(i[2], g.Stride[1]));
   _mm_store_si128(reinterpret_cast<__m128i *>(b.Base), base);
   // Blocks of 4 cells per axis (EmptySpaceGrid::kBlock, asserted there).
   const __m128i bz = _mm_srli_epi32(i[2], 2), by = _mm_srli_epi32(i[1], 2), bx = _mm_srli_epi32(i[0], 2);
-  const __m128i block = _mm_add_epi32(
-    bx, _mm_mullo_epi32(_mm_set1_epi32(static_cast<int>(blocks[0])),
-                        _mm_add_epi32(by, _mm_mullo_epi32(_mm_set1_epi32(static_cast<int>(blocks[1])), bz))));
+  const __m128i block =
+    _mm_add_epi32(bx, _mm_mullo_epi32(g.Blocks[0], _mm_add_epi32(by, _mm_mullo_epi32(g.Blocks[1], bz))));
   _mm_store_si128(reinterpret_cast<__m128i *>(b.Block), block);
+}
+
+/** LocateBatch for volume v and a grid with blocks[0..1] blocks along x and y. */
+__attribute__((target("avx2"), always_inline)) inline void
+LocateBatch(const VolumeView & v, const double origin[3], const double delta[3], long k,
+            const unsigned long blocks[2], CellBatch & b)
+{
+  LocateBatch(BatchGrid(v, blocks), origin, delta, k, b);
 }
 
 /** Trilinear of the four lanes' cells in `data` (a volume of the grid the batch was located in),

@@ -782,6 +782,7 @@ TraceReferenceBatchedLoop(const RenderContext & c, const PixelRay & r, Accumulat
   const unsigned long * blocks = grid->GetBlocksPerAxis();
   const uint8_t * empty = grid->GetEmptyFlags();
   const uint64_t * cells = grid->GetCellFlags();
+  const BatchGrid batchGrid(c.Reference, blocks);
   const ClassificationTable & refTable = *c.ReferenceTable;
   const bool refPositions = refTable.HasFloatPositions();
   Cell cell = CellOf(c.Reference);
@@ -792,7 +793,7 @@ TraceReferenceBatchedLoop(const RenderContext & c, const PixelRay & r, Accumulat
     const long end = std::min(r.SegmentLast[g], r.ReferenceExit);
     for (long k = std::max(r.SegmentFirst[g], r.ReferenceEntry); k <= end;)
     {
-      LocateBatch(c.Reference, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, blocks, b);
+      LocateBatch(batchGrid, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, b);
       const long n = std::min(4L, end - k + 1);
       unsigned int sampled = 0;
       const long lanes = ScanLanes(b, n, empty, [&](long l, std::size_t, unsigned long base) {
@@ -859,6 +860,7 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
   const uint8_t * pairEmpty = pairGrid->GetEmptyFlags();
   const uint64_t * refCells = refGrid->GetCellFlags();
   const uint64_t * depCells = c.DependentGrid->GetCellFlags();
+  const BatchGrid batchGrid(c.Reference, blocks);
   // Where the tables compute positions in float, four wide lanes get them at once.
   const ClassificationTable & refTable = *c.ReferenceTable;
   const ClassificationTable & depTable = *c.DependentTable;
@@ -879,7 +881,7 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
     {
       // Samples k .. k+3 at once; lanes after a leap, the end or the termination are dropped
       // (lanes past the ray's end are clamped into the domain, so their reads stay inside).
-      LocateBatch(c.Reference, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, blocks, b);
+      LocateBatch(batchGrid, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, b);
       const long n = std::min(4L, end - k + 1);
       // Which lanes sample which volume, up to the first lane in a block the ray leaps over.
       // (A cell's bit is clear in an empty block: no block flag to test.)
