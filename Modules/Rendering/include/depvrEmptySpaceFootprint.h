@@ -98,6 +98,7 @@ private:
   unsigned int m_Height{ 0 };
   std::vector<float> m_Depth; // rounded down from double: half the memory, never later
   std::vector<float> m_Exit;  // rounded up: never earlier
+  std::vector<float> m_MoreDepth; // the calling thread's share of the cells' depths, merged into m_Depth
   // The surface blocks (x, y, z) of the grid last seen: they change with the classification,
   // not with the view.
   const EmptySpaceGrid * m_SurfaceOf{ nullptr };

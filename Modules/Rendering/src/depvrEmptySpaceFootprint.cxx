@@ -1,6 +1,7 @@
 #include "depvrEmptySpaceFootprint.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -277,7 +278,10 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     }
   }
   };
-  auto splatCells = [&]() {
+  // The cells' splat (below) takes the list in chunks from `nextChunk`, into `depths`.
+  constexpr std::size_t kChunk = 2048;
+  std::atomic<std::size_t> nextChunk{ 0 };
+  auto splatCells = [&](std::vector<float> & depths) {
   // The depths from the surface cells: the same splat with unit boxes, in pixel units, whose
   // extremes are the corner's products plus fixed per-axis parts. A cell covers a few pixels,
   // so its rectangle is found with integer truncation rather than floor and ceil.
@@ -328,7 +332,9 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
         }
   }
   const double width = static_cast<double>(m_Width), height = static_cast<double>(m_Height);
-  for (const SurfaceCell & cell : m_SurfaceCells) {
+  for (std::size_t first = nextChunk.fetch_add(kChunk); first < m_SurfaceCells.size(); first = nextChunk.fetch_add(kChunk))
+  for (std::size_t q = first; q < std::min(first + kChunk, m_SurfaceCells.size()); ++q) {
+    const SurfaceCell & cell = m_SurfaceCells[q];
     if (!(cell.Hidden & behind)) {
       continue;
     }
@@ -353,7 +359,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     // Twice the blocks' margin: the float's rounding (6e-8 relative) then keeps more than theirs.
     const float depth = static_cast<float>(tmin - 2e-6 * (1.0 + std::abs(tmin)));
     for (long r = rLo; r <= rHi; ++r) {
-      float * pixels = m_Depth.data() + static_cast<std::size_t>(r) * m_Width;
+      float * pixels = depths.data() + static_cast<std::size_t>(r) * m_Width;
       for (long c = cLo; c <= cHi; ++c) {
         pixels[c] = std::min(pixels[c], depth);
       }
@@ -361,24 +367,31 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
   }
   };
   // The blocks write only the exits and the cells only the depths: with threads to spare, the
-  // two splats run side by side (single-threaded set-up was a twentieth of a preview frame).
+  // cells' splat runs beside the blocks' (single-threaded set-up was a twentieth of a preview
+  // frame), and the calling thread joins it when the blocks are done, into depths of its own
+  // that are merged after (the split by chunks balances views and sizes alike).
   if (byCells && parallel) {
     std::thread cellsThread;
     try {
-      cellsThread = std::thread(splatCells);
+      cellsThread = std::thread(splatCells, std::ref(m_Depth));
     } catch (const std::system_error &) {
       // No thread to be had: the same splats, one after the other.
     }
     splatBlocks();
     if (cellsThread.joinable()) {
+      m_MoreDepth.assign(m_Depth.size(), std::numeric_limits<float>::infinity());
+      splatCells(m_MoreDepth);
       cellsThread.join();
+      for (std::size_t i = 0; i < m_Depth.size(); ++i) {
+        m_Depth[i] = std::min(m_Depth[i], m_MoreDepth[i]);
+      }
     } else {
-      splatCells();
+      splatCells(m_Depth);
     }
   } else {
     splatBlocks();
     if (byCells) {
-      splatCells();
+      splatCells(m_Depth);
     }
   }
 }
