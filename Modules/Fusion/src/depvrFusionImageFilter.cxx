@@ -1,7 +1,5 @@
 #include "depvrFusionImageFilter.h"
 
-#include "itkImageRegionConstIterator.h"
-#include "itkImageRegionIterator.h"
 
 namespace depvr
 {
@@ -26,12 +24,22 @@ FusionImageFilter::SetDependentImage(const RGBAImageType * image)
 void
 FusionImageFilter::DynamicThreadedGenerateData(const OutputImageRegionType & region)
 {
-  itk::ImageRegionConstIterator<RGBAImageType> ref(this->GetInput(0), region);
-  itk::ImageRegionConstIterator<RGBAImageType> dep(this->GetInput(1), region);
-  itk::ImageRegionIterator<RGBImageType> out(this->GetOutput(), region);
-  for (; !out.IsAtEnd(); ++ref, ++dep, ++out)
+  // Row by row through pointers: three region iterators cost more than a fused pixel.
+  const RGBAImageType * reference = this->GetInput(0);
+  const RGBAImageType * dependent = this->GetInput(1);
+  RGBImageType * output = this->GetOutput();
+  const itk::SizeValueType width = region.GetSize(0);
+  for (itk::SizeValueType y = 0; y < region.GetSize(1); ++y)
   {
-    out.Set(this->FusePixel(ref.Get(), dep.Get()));
+    OutputImageRegionType::IndexType start = region.GetIndex();
+    start[1] += static_cast<itk::IndexValueType>(y);
+    const InputPixelType * r = reference->GetBufferPointer() + reference->ComputeOffset(start);
+    const InputPixelType * d = dependent->GetBufferPointer() + dependent->ComputeOffset(start);
+    OutputPixelType * o = output->GetBufferPointer() + output->ComputeOffset(start);
+    for (itk::SizeValueType x = 0; x < width; ++x)
+    {
+      o[x] = this->FusePixel(r[x], d[x]);
+    }
   }
 }
 
