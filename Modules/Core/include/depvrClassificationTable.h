@@ -256,15 +256,21 @@ public:
     UnshadedAtIndex(i, f, out);
   }
 
-  /** UnshadedAt at entry `index` plus `fraction`. */
-  void
-  UnshadedAtIndex(unsigned int index, float fraction, float out[4]) const
+  /** UnshadedAt at entry `index` plus `fraction`, as one vector (step opacity, r, g, b). */
+  __m128
+  UnshadedAtIndex(unsigned int index, float fraction) const
   {
     const float * a = &m_Unshaded[4 * index];
     // The same a + f (b - a) in each lane as the scalar loop, so the same bits.
     const __m128 lo = _mm_loadu_ps(a);
     const __m128 hi = _mm_loadu_ps(a + 4);
-    _mm_storeu_ps(out, _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(fraction), _mm_sub_ps(hi, lo))));
+    return _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(fraction), _mm_sub_ps(hi, lo)));
+  }
+
+  void
+  UnshadedAtIndex(unsigned int index, float fraction, float out[4]) const
+  {
+    _mm_storeu_ps(out, UnshadedAtIndex(index, fraction));
   }
 
   /** Interpolated entry (all fields) at index + fraction. */

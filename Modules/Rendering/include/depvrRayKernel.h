@@ -399,7 +399,18 @@ struct Accumulator
     B += w * b;
     A += w;
   }
+
+  /** Add of the colour in lanes 0..2 of `rgb1`, whose lane 3 is 1: the same operations four
+   * lanes wide (A += w * 1 is A += w). */
+  void
+  AddRGB1(float alpha, __m128 rgb1)
+  {
+    const float w = (1.0f - A) * alpha;
+    float * p = &R;
+    _mm_storeu_ps(p, _mm_add_ps(_mm_loadu_ps(p), _mm_mul_ps(_mm_set1_ps(w), rgb1)));
+  }
 };
+static_assert(sizeof(Accumulator) == 4 * sizeof(float), "R, G, B, A load as one vector");
 
 /** SampleAlpha of a finite value at table entry `index` plus `fraction`. */
 inline float
@@ -598,10 +609,10 @@ struct FlatGradient
 };
 
 /** Phong with the light and the eye at the camera (direction of view `dir`). Gradients up to
- * `flat` have no normal. */
-inline __attribute__((always_inline)) void
-ShadeSample(const ClassificationTable & table, const ClassificationTable::Entry & e, const float g[3],
-            const float dir[3], const FlatGradient & flat, float rgb[3])
+ * `flat` have no normal. The colour in lanes 0..2, 1 in lane 3 (Accumulator::AddRGB1). */
+inline __attribute__((always_inline)) __m128
+ShadeSampleRGB1(const ClassificationTable & table, const ClassificationTable::Entry & e, const float g[3],
+                const float dir[3], const FlatGradient & flat)
 {
   // Normal n = -g / |g|; light vector l = -dir: n . l = g . dir / |g|.
   const float m = std::max(std::abs(g[0]), std::max(std::abs(g[1]), std::abs(g[2])));
@@ -624,23 +635,38 @@ ShadeSample(const ClassificationTable & table, const ClassificationTable::Entry 
     lit = len2 > flat.Squared && len2 > 0.0 && len2 < HUGE_VAL; // an overflowed gradient has no direction
     ndotl = lit ? static_cast<float>((gx * dir[0] + gy * dir[1] + gz * dir[2]) / std::sqrt(len2)) : 0.0f;
   }
+  // The three channels at once (the fourth lane reads the next field and is replaced by 1);
+  // MINPS(c, 1) is c < 1 ? c : 1 lane by lane.
+  const __m128 one = _mm_set1_ps(1.0f);
+  const __m128 ambient = _mm_loadu_ps(e.Ambient), diffuseColor = _mm_loadu_ps(e.Diffuse);
+  __m128 c;
   if (!lit)
   {
     // No gradient, no normal: ambient plus the unlit diffuse colour, no highlight.
-    for (int k = 0; k < 3; ++k)
-    {
-      rgb[k] = std::min(1.0f, e.Ambient[k] + e.Diffuse[k]);
-    }
-    return;
+    c = _mm_min_ps(_mm_add_ps(ambient, diffuseColor), one);
   }
-  const float diffuse = ndotl > 0.0f ? ndotl : 0.0f;
-  // The half vector equals l when light and eye coincide.
-  const float specular = diffuse > 0.0f ? table.Specular(diffuse, e.Exponent) : 0.0f;
-  for (int k = 0; k < 3; ++k)
+  else
   {
-    const float c = e.Ambient[k] + e.Diffuse[k] * diffuse + e.Specular[k] * specular;
-    rgb[k] = c < 1.0f ? c : 1.0f;
+    const float diffuse = ndotl > 0.0f ? ndotl : 0.0f;
+    // The half vector equals l when light and eye coincide.
+    const float specular = diffuse > 0.0f ? table.Specular(diffuse, e.Exponent) : 0.0f;
+    const __m128 lambert = _mm_add_ps(ambient, _mm_mul_ps(diffuseColor, _mm_set1_ps(diffuse)));
+    c = _mm_min_ps(_mm_add_ps(lambert, _mm_mul_ps(_mm_loadu_ps(e.Specular), _mm_set1_ps(specular))), one);
   }
+  const __m128 high = _mm_unpackhi_ps(c, one);                 // c2 1 c3 1
+  return _mm_shuffle_ps(c, high, _MM_SHUFFLE(1, 0, 1, 0)); // c0 c1 c2 1
+}
+
+/** ShadeSampleRGB1 into rgb[0..2]. */
+inline void
+ShadeSample(const ClassificationTable & table, const ClassificationTable::Entry & e, const float g[3],
+            const float dir[3], const FlatGradient & flat, float rgb[3])
+{
+  alignas(16) float c[4];
+  _mm_store_ps(c, ShadeSampleRGB1(table, e, g, dir, flat));
+  rgb[0] = c[0];
+  rgb[1] = c[1];
+  rgb[2] = c[2];
 }
 
 } // namespace detail

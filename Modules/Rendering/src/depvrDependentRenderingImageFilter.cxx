@@ -273,14 +273,16 @@ ReferenceSampleAt(const RenderContext & c, const GetCell & getCell, float alpha,
   {
     ClassificationTable::Entry e;
     c.ReferenceTable->EntryAt(ti, tf, e);
-    float rgb[3] = { e.Color[0], e.Color[1], e.Color[2] };
     if (Shade)
     {
       float g[3];
       GradientAt(c.Reference, getCell(), gradients, g);
-      ShadeSample(*c.ReferenceTable, e, g, c.DirectionF, c.ReferenceFlat, rgb);
+      acc.AddRGB1(alpha, ShadeSampleRGB1(*c.ReferenceTable, e, g, c.DirectionF, c.ReferenceFlat));
     }
-    acc.Add(alpha, rgb[0], rgb[1], rgb[2]);
+    else
+    {
+      acc.Add(alpha, e.Color[0], e.Color[1], e.Color[2]);
+    }
   }
   return acc.A >= c.Threshold;
 }
@@ -317,16 +319,16 @@ DependentSampleAt(const RenderContext & c, const PixelRay & r, long k, unsigned 
 {
   const SampleRange & s = r.Samples;
   const ClassificationTable & table = *c.DependentTable;
-  float e[4];
-  table.UnshadedAtIndex(ti, tf, e);
-  float alpha = e[0];
+  const __m128 e = table.UnshadedAtIndex(ti, tf); // step opacity, r, g, b
+  float alpha = _mm_cvtss_f32(e);
   if (k == 0 || k == s.Last)
   {
     alpha = SampleAlphaAtIndex(table, ti, tf, false, s.Weight(k));
   }
   if (alpha > 0.0f)
   {
-    acc.Add(alpha, e[1], e[2], e[3]);
+    const __m128 high = _mm_unpackhi_ps(e, _mm_set1_ps(1.0f));          // g 1 b 1
+    acc.AddRGB1(alpha, _mm_shuffle_ps(e, high, _MM_SHUFFLE(1, 2, 2, 1))); // r g b 1
   }
   return acc.A >= c.Threshold;
 }
