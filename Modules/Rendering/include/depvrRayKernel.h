@@ -549,27 +549,37 @@ ComputeCellGradients(const VolumeView & v, const Cell & c, CellGradients & out)
 inline void
 InterpolateGradient(const Cell & c, const CellGradients & cg, float g[3])
 {
-  // Four lanes wide per axis a: the four rows along a, then the two along b1 = a+1, then b2 =
-  // a+2; the same products and sums, in the same order, as the blend written out per value.
-  __m128 gi[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    const int b1 = (a + 1) % 3, b2 = (a + 2) % 3;
-    const __m128 v0 = _mm_loadu_ps(&cg.Row[a][0][0][0]); // q1 = 0: (q2 0: k0 k1) (q2 1: k0 k1)
-    const __m128 v1 = _mm_loadu_ps(&cg.Row[a][1][0][0]); // q1 = 1
-    const __m128 g0 = _mm_shuffle_ps(v0, v1, _MM_SHUFFLE(2, 0, 2, 0)); // k0 of rows 00 01 10 11
-    const __m128 g1 = _mm_shuffle_ps(v0, v1, _MM_SHUFFLE(3, 1, 3, 1)); // k1
-    const __m128 row = _mm_add_ps(g0, _mm_mul_ps(_mm_set1_ps(c.F[a]), _mm_sub_ps(g1, g0)));
-    const __m128 q1 = _mm_movehl_ps(row, row); // rows 10 11
-    const __m128 r = _mm_add_ps(row, _mm_mul_ps(_mm_set1_ps(c.F[b1]), _mm_sub_ps(q1, row))); // r0 r1
-    const __m128 r1 = _mm_shuffle_ps(r, r, _MM_SHUFFLE(1, 1, 1, 1));
-    gi[a] = _mm_add_ss(r, _mm_mul_ss(_mm_set_ss(c.F[b2]), _mm_sub_ss(r1, r)));
-  }
+  // Per axis a: the four rows along a blended with F[a], then the two along b1 = a+1 with F[b1],
+  // then b2 = a+2 with F[b2] (mod 3). Axes 0 and 1 share their vectors (each lane has its own
+  // weight) and the last blend runs for the three axes at once: the same products and sums for
+  // every value as the blend written out per value.
+  const __m128 f = _mm_setr_ps(c.F[0], c.F[1], c.F[2], 0.0f);
+  auto blend = [](__m128 p, __m128 q, __m128 w) { return _mm_add_ps(p, _mm_mul_ps(w, _mm_sub_ps(q, p))); };
+  // Row[a][q1] holds (q2 0: k0 k1) (q2 1: k0 k1).
+  const __m128 a0 = _mm_loadu_ps(&cg.Row[0][0][0][0]), a1 = _mm_loadu_ps(&cg.Row[0][1][0][0]);
+  const __m128 b0 = _mm_loadu_ps(&cg.Row[1][0][0][0]), b1 = _mm_loadu_ps(&cg.Row[1][1][0][0]);
+  const __m128 c0 = _mm_loadu_ps(&cg.Row[2][0][0][0]), c1 = _mm_loadu_ps(&cg.Row[2][1][0][0]);
+  // Axes 0 and 1 along themselves: lanes (axis 0, q2 0) (0, 1) (1, 0) (1, 1), for q1 = 0 and 1.
+  const __m128 wSelf = _mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 1, 0, 0)); // F0 F0 F1 F1
+  auto k0 = [](__m128 p, __m128 q) { return _mm_shuffle_ps(p, q, _MM_SHUFFLE(2, 0, 2, 0)); };
+  auto k1 = [](__m128 p, __m128 q) { return _mm_shuffle_ps(p, q, _MM_SHUFFLE(3, 1, 3, 1)); };
+  const __m128 low = blend(k0(a0, b0), k1(a0, b0), wSelf);
+  const __m128 high = blend(k0(a1, b1), k1(a1, b1), wSelf);
+  // ... and along b1 (q1): F1 for axis 0, F2 for axis 1.
+  const __m128 s01 = blend(low, high, _mm_shuffle_ps(f, f, _MM_SHUFFLE(2, 2, 1, 1)));
+  // Axis 2 along itself (rows 00 01 10 11), then along b1 = 0 (q1).
+  const __m128 row2 = blend(k0(c0, c1), k1(c0, c1), _mm_shuffle_ps(f, f, _MM_SHUFFLE(2, 2, 2, 2)));
+  const __m128 s2 = blend(row2, _mm_movehl_ps(row2, row2), _mm_shuffle_ps(f, f, _MM_SHUFFLE(0, 0, 0, 0)));
+  // Along b2 (q2) for the three axes: weights F2 F0 F1.
+  const __m128 even = _mm_shuffle_ps(s01, s2, _MM_SHUFFLE(0, 0, 2, 0)); // q2 = 0 of axes 0 1 2 2
+  const __m128 odd = _mm_shuffle_ps(s01, s2, _MM_SHUFFLE(1, 1, 3, 1));  // q2 = 1
+  const __m128 gi = blend(even, odd, _mm_shuffle_ps(f, f, _MM_SHUFFLE(1, 1, 0, 2)));
   // g = M^T gi, column by column: (M[0][i] gi0 + M[1][i] gi1) + M[2][i] gi2.
   const __m128 m0 = _mm_load_ps(cg.M[0]), m1 = _mm_load_ps(cg.M[1]), m2 = _mm_load_ps(cg.M[2]);
-  const __m128 s0 = _mm_shuffle_ps(gi[0], gi[0], 0), s1 = _mm_shuffle_ps(gi[1], gi[1], 0),
-               s2 = _mm_shuffle_ps(gi[2], gi[2], 0);
-  const __m128 out = _mm_add_ps(_mm_add_ps(_mm_mul_ps(m0, s0), _mm_mul_ps(m1, s1)), _mm_mul_ps(m2, s2));
+  const __m128 g0 = _mm_shuffle_ps(gi, gi, _MM_SHUFFLE(0, 0, 0, 0));
+  const __m128 g1 = _mm_shuffle_ps(gi, gi, _MM_SHUFFLE(1, 1, 1, 1));
+  const __m128 g2 = _mm_shuffle_ps(gi, gi, _MM_SHUFFLE(2, 2, 2, 2));
+  const __m128 out = _mm_add_ps(_mm_add_ps(_mm_mul_ps(m0, g0), _mm_mul_ps(m1, g1)), _mm_mul_ps(m2, g2));
   alignas(16) float o[4];
   _mm_store_ps(o, out);
   g[0] = o[0];

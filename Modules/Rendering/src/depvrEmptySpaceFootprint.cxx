@@ -332,8 +332,9 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
         }
   }
   const double width = static_cast<double>(m_Width), height = static_cast<double>(m_Height);
-  for (std::size_t first = nextChunk.fetch_add(kChunk); first < m_SurfaceCells.size(); first = nextChunk.fetch_add(kChunk))
-  for (std::size_t q = first; q < std::min(first + kChunk, m_SurfaceCells.size()); ++q) {
+  const std::size_t count = m_SurfaceCells.size();
+  for (std::size_t first = nextChunk.fetch_add(kChunk); first < count; first = nextChunk.fetch_add(kChunk)) {
+  for (std::size_t q = first; q < std::min(first + kChunk, count); ++q) {
     const SurfaceCell & cell = m_SurfaceCells[q];
     if (!(cell.Hidden & behind)) {
       continue;
@@ -364,6 +365,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
         pixels[c] = std::min(pixels[c], depth);
       }
     }
+  }
   }
   };
   // The blocks write only the exits and the cells only the depths: with threads to spare, the
