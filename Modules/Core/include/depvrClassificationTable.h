@@ -273,6 +273,34 @@ public:
     _mm_storeu_ps(out, UnshadedAtIndex(index, fraction));
   }
 
+  /** Floats `first` .. `first` + 3 of the interpolated entry at index + fraction (EntryAt's
+   * lanes, without the others): the Phong colours read from the table, with no entry in between. */
+  __m128
+  EntryFloatsAt(unsigned int index, float fraction, unsigned int first) const
+  {
+    const float * a = reinterpret_cast<const float *>(&m_Entries[index]) + first;
+    const float * b = reinterpret_cast<const float *>(&m_Entries[index + 1]) + first;
+    const __m128 lo = _mm_loadu_ps(a);
+    const __m128 hi = _mm_loadu_ps(b);
+    return _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(fraction), _mm_sub_ps(hi, lo)));
+  }
+
+  /** The interpolated entry's specular exponent (EntryAt's). */
+  float
+  ExponentAt(unsigned int index, float fraction) const
+  {
+    const float a = m_Entries[index].Exponent, b = m_Entries[index + 1].Exponent;
+    return a + fraction * (b - a);
+  }
+
+  /** Whether Specular reads its table (one exponent for the whole function) and ignores the
+   * exponent it is given. */
+  bool
+  HasSpecularTable() const
+  {
+    return !m_SpecularTable.empty();
+  }
+
   /** Interpolated entry (all fields) at index + fraction. */
   void
   EntryAt(unsigned int index, float fraction, Entry & out) const

@@ -4,6 +4,7 @@
 #include "depvrClassificationTable.h"
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <immintrin.h>
 
@@ -618,11 +619,14 @@ struct FlatGradient
   {}
 };
 
-/** Phong with the light and the eye at the camera (direction of view `dir`). Gradients up to
- * `flat` have no normal. The colour in lanes 0..2, 1 in lane 3 (Accumulator::AddRGB1). */
+/** Phong with the light and the eye at the camera (direction of view `dir`), of the ambient,
+ * diffuse and specular colours in lanes 0..2 of the vectors (lane 3 is read by nothing) and the
+ * exponent that exponent() gives. Gradients up to `flat` have no normal. The colour in lanes 0..2,
+ * 1 in lane 3 (Accumulator::AddRGB1). */
+template <class Exponent>
 inline __attribute__((always_inline)) __m128
-ShadeSampleRGB1(const ClassificationTable & table, const ClassificationTable::Entry & e, const float g[3],
-                const float dir[3], const FlatGradient & flat)
+PhongRGB1(const ClassificationTable & table, __m128 ambient, __m128 diffuseColor, __m128 specularColor,
+          const Exponent & exponent, const float g[3], const float dir[3], const FlatGradient & flat)
 {
   // Normal n = -g / |g|; light vector l = -dir: n . l = g . dir / |g|.
   const float m = std::max(std::abs(g[0]), std::max(std::abs(g[1]), std::abs(g[2])));
@@ -645,10 +649,9 @@ ShadeSampleRGB1(const ClassificationTable & table, const ClassificationTable::En
     lit = len2 > flat.Squared && len2 > 0.0 && len2 < HUGE_VAL; // an overflowed gradient has no direction
     ndotl = lit ? static_cast<float>((gx * dir[0] + gy * dir[1] + gz * dir[2]) / std::sqrt(len2)) : 0.0f;
   }
-  // The three channels at once (the fourth lane reads the next field and is replaced by 1);
-  // MINPS(c, 1) is c < 1 ? c : 1 lane by lane.
+  // The three channels at once (lane 3 is replaced by 1); MINPS(c, 1) is c < 1 ? c : 1 lane by
+  // lane.
   const __m128 one = _mm_set1_ps(1.0f);
-  const __m128 ambient = _mm_loadu_ps(e.Ambient), diffuseColor = _mm_loadu_ps(e.Diffuse);
   __m128 c;
   if (!lit)
   {
@@ -659,12 +662,38 @@ ShadeSampleRGB1(const ClassificationTable & table, const ClassificationTable::En
   {
     const float diffuse = ndotl > 0.0f ? ndotl : 0.0f;
     // The half vector equals l when light and eye coincide.
-    const float specular = diffuse > 0.0f ? table.Specular(diffuse, e.Exponent) : 0.0f;
+    const float specular =
+      diffuse > 0.0f ? table.Specular(diffuse, table.HasSpecularTable() ? 0.0f : exponent()) : 0.0f;
     const __m128 lambert = _mm_add_ps(ambient, _mm_mul_ps(diffuseColor, _mm_set1_ps(diffuse)));
-    c = _mm_min_ps(_mm_add_ps(lambert, _mm_mul_ps(_mm_loadu_ps(e.Specular), _mm_set1_ps(specular))), one);
+    c = _mm_min_ps(_mm_add_ps(lambert, _mm_mul_ps(specularColor, _mm_set1_ps(specular))), one);
   }
   const __m128 high = _mm_unpackhi_ps(c, one);                 // c2 1 c3 1
   return _mm_shuffle_ps(c, high, _MM_SHUFFLE(1, 0, 1, 0)); // c0 c1 c2 1
+}
+
+/** PhongRGB1 of entry e (its colours read four floats at a time, within the entry). */
+inline __attribute__((always_inline)) __m128
+ShadeSampleRGB1(const ClassificationTable & table, const ClassificationTable::Entry & e, const float g[3],
+                const float dir[3], const FlatGradient & flat)
+{
+  return PhongRGB1(table, _mm_loadu_ps(e.Ambient), _mm_loadu_ps(e.Diffuse), _mm_loadu_ps(e.Specular),
+                   [&e]() { return e.Exponent; }, g, dir, flat);
+}
+
+/** PhongRGB1 of the table's entry at index + fraction, its colours interpolated straight from
+ * the table (as EntryAt would, lane by lane). */
+inline __attribute__((always_inline)) __m128
+ShadeSampleRGB1At(const ClassificationTable & table, unsigned int index, float fraction, const float g[3],
+                  const float dir[3], const FlatGradient & flat)
+{
+  using Entry = ClassificationTable::Entry;
+  constexpr unsigned int ambient = offsetof(Entry, Ambient) / sizeof(float);
+  constexpr unsigned int diffuse = offsetof(Entry, Diffuse) / sizeof(float);
+  constexpr unsigned int specular = offsetof(Entry, Specular) / sizeof(float);
+  static_assert(specular + 4 <= sizeof(Entry) / sizeof(float), "four floats from each colour stay in the entry");
+  return PhongRGB1(table, table.EntryFloatsAt(index, fraction, ambient), table.EntryFloatsAt(index, fraction, diffuse),
+                   table.EntryFloatsAt(index, fraction, specular),
+                   [&]() { return table.ExponentAt(index, fraction); }, g, dir, flat);
 }
 
 /** ShadeSampleRGB1 into rgb[0..2]. */

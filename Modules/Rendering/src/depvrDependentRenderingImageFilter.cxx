@@ -271,16 +271,16 @@ ReferenceSampleAt(const RenderContext & c, const GetCell & getCell, float alpha,
   }
   else
   {
-    ClassificationTable::Entry e;
-    c.ReferenceTable->EntryAt(ti, tf, e);
     if (Shade)
     {
       float g[3];
       GradientAt(c.Reference, getCell(), gradients, g);
-      acc.AddRGB1(alpha, ShadeSampleRGB1(*c.ReferenceTable, e, g, c.DirectionF, c.ReferenceFlat));
+      acc.AddRGB1(alpha, ShadeSampleRGB1At(*c.ReferenceTable, ti, tf, g, c.DirectionF, c.ReferenceFlat));
     }
     else
     {
+      ClassificationTable::Entry e;
+      c.ReferenceTable->EntryAt(ti, tf, e);
       acc.Add(alpha, e.Color[0], e.Color[1], e.Color[2]);
     }
   }

@@ -1,10 +1,15 @@
 #include "depvrEmptySpaceGrid.h"
+#include "depvrMaterialTransferFunction.h"
+#include "depvrPiecewiseLinearTransferFunction.h"
 #include "depvrRayKernel.h"
 #include "gtest/gtest.h"
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
+using namespace depvr;
 using namespace depvr::detail;
 
 namespace
@@ -156,6 +161,66 @@ TEST(RayKernel, SampleGradientIsTheTrilinearBlendOfTheCornerDifferencesMappedToW
       ASSERT_EQ(g[i], expected) << "trial " << trial << " component " << i;
       const double world = cg.M[0][i] * gd[0] + cg.M[1][i] * gd[1] + cg.M[2][i] * gd[2];
       ASSERT_NEAR(g[i], world, 1e-5 * 64.0) << "trial " << trial << " component " << i;
+    }
+  }
+}
+
+// Shading from the table (the three colours and the exponent interpolated straight from it)
+// against shading the entry that EntryAt interpolates: the same bits, for a function with one
+// exponent (Specular's table) and materials with two (std::pow), lit, unlit and flat gradients.
+TEST(RayKernel, ShadingFromTheTableEqualsShadingTheInterpolatedEntry)
+{
+  auto ramp = PiecewiseLinearTransferFunction::New();
+  ramp->SetOpacityPoints({ { 0.0, 0.0 }, { 1.0, 0.8 } });
+  ramp->SetColorPoints({ { 0.0, { { 0.1, 0.9, 0.3 } } }, { 1.0, { { 1.0, 0.2, 0.6 } } } });
+  auto materials = MaterialTransferFunction::New();
+  MaterialTransferFunction::Material soft, hard;
+  soft.Center = 0.3;
+  soft.Width = 0.4;
+  soft.SpecularExponent = 3.0;
+  soft.Diffuse = { { 0.9, 0.5, 0.2 } };
+  hard.Center = 0.8;
+  hard.Width = 0.3;
+  hard.SpecularExponent = 60.0;
+  hard.Specular = { { 0.8, 0.8, 1.0 } };
+  materials->AddMaterial(soft);
+  materials->AddMaterial(hard);
+  const TransferFunction * functions[2] = { ramp.GetPointer(), materials.GetPointer() };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f), component(-3.0f, 3.0f);
+  for (int which = 0; which < 2; ++which)
+  {
+    ClassificationTable table;
+    table.Build(*functions[which], PhongParameters(), 0.5);
+    ASSERT_EQ(table.HasSpecularTable(), which == 0);
+    const FlatGradient flat(0.05);
+    for (int trial = 0; trial < 20000; ++trial)
+    {
+      const auto index = static_cast<unsigned int>(unit(rng) * (table.GetNumberOfEntries() - 1)) %
+                         static_cast<unsigned int>(table.GetNumberOfEntries() - 1);
+      const float fraction = trial % 7 == 0 ? 0.0f : unit(rng);
+      float g[3] = { component(rng), component(rng), component(rng) };
+      if (trial % 11 == 0)
+      {
+        g[0] = g[1] = g[2] = 0.0f; // no normal
+      }
+      else if (trial % 13 == 0)
+      {
+        g[0] = 0.01f, g[1] = g[2] = 0.0f; // flat
+      }
+      float dir[3] = { component(rng), component(rng), component(rng) };
+      const float n = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+      for (float & d : dir)
+      {
+        d /= n;
+      }
+      ClassificationTable::Entry e;
+      table.EntryAt(index, fraction, e);
+      alignas(16) float want[4], got[4];
+      _mm_store_ps(want, ShadeSampleRGB1(table, e, g, dir, flat));
+      _mm_store_ps(got, ShadeSampleRGB1At(table, index, fraction, g, dir, flat));
+      ASSERT_EQ(std::memcmp(want, got, sizeof want), 0) << "function " << which << " trial " << trial;
+      ASSERT_EQ(got[3], 1.0f);
     }
   }
 }
