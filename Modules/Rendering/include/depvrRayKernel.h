@@ -604,6 +604,8 @@ inline void
 GradientAt(const VolumeView & v, const Cell & c, float g[3])
 {
   CellGradients cache(v);
+  // Set before ComputeFaceCellDifferences writes it, out of the compiler's sight: no warning.
+  std::fill(&cache.Row[0][0][0][0], &cache.Row[0][0][0][0] + 24, 0.0f);
   GradientAt(v, c, cache, g);
 }
 
