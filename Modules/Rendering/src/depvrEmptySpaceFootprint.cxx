@@ -279,7 +279,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
   }
   };
   // The cells' splat (below) takes the list in chunks from `nextChunk`, into `depths`.
-  constexpr std::size_t kChunk = 2048;
+  constexpr std::size_t kChunk = 256;
   std::atomic<std::size_t> nextChunk{ 0 };
   auto splatCells = [&](std::vector<float> & depths) {
   // The depths from the surface cells: the same splat with unit boxes, in pixel units, whose

@@ -570,7 +570,8 @@ TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndS
         cells.Compute(pair, va, frame, &ga, &gb);
         threads.Compute(pair, va, frame, &ga, &gb, true);
         threads.Compute(pair, va, frame, &ga, &gb, true);
-        ASSERT_GT(cells.GetNumberOfSurfaceCells(), 0u);
+        // Enough cells for both threads' shares of the splat (chunks of 256).
+        ASSERT_GT(cells.GetNumberOfSurfaceCells(), 1024u);
         for (unsigned int row = 0; row < frame.Height; ++row)
         {
           for (unsigned int column = 0; column < frame.Width; ++column)
