@@ -79,6 +79,7 @@ public:
     m_LowerF = static_cast<float>(m_Lower);
     m_ScaleF = static_cast<float>(m_Scale);
     m_AnyOpaque = false;
+    m_FiniteColors = true;
     bool exponentUniform = true;
     for (unsigned int i = 0; i < entries; ++i)
     {
@@ -105,6 +106,10 @@ public:
       m_Unshaded[4 * i + 2] = e.Color[1];
       m_Unshaded[4 * i + 3] = e.Color[2];
       m_AnyOpaque = m_AnyOpaque || a > 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        m_FiniteColors = m_FiniteColors && std::isfinite(e.Color[k]);
+      }
     }
     // One exponent for the whole function (all but material maps): x^n from a table.
     m_SpecularTable.clear();
@@ -328,6 +333,15 @@ public:
   {
     return m_Upper;
   }
+  /** Whether every entry's unshaded colour is finite: then compositing a sample of opacity 0
+   * with it changes no bit ((1 - A) * 0 * c is 0, and x + 0 is x), and the renderer need not
+   * branch on the opacity. */
+  bool
+  HasFiniteColors() const
+  {
+    return m_FiniteColors;
+  }
+
   /** False when the function is transparent everywhere: the renderer then skips the volume. */
   bool
   IsAnywhereOpaque() const
@@ -355,6 +369,7 @@ private:
   float m_Last{ 1.0f };
   float m_LastIndexF{ 0.0f }; // entries - 2, the last index AlphaStepAt interpolates from
   bool m_AnyOpaque{ false };
+  bool m_FiniteColors{ true };
 };
 
 } // namespace depvr

@@ -325,7 +325,10 @@ DependentSampleAt(const RenderContext & c, const PixelRay & r, long k, unsigned 
   {
     alpha = SampleAlphaAtIndex(table, ti, tf, false, s.Weight(k));
   }
-  if (alpha > 0.0f)
+  // With finite colours a sample of opacity 0 is composited too, which changes no bit (the
+  // table's HasFiniteColors): a branch on the opacity, which ends the chain from the voxels, was
+  // mispredicted for about one sample in eight.
+  if (table.HasFiniteColors() || alpha > 0.0f)
   {
     const __m128 high = _mm_unpackhi_ps(e, _mm_set1_ps(1.0f));          // g 1 b 1
     acc.AddRGB1(alpha, _mm_shuffle_ps(e, high, _MM_SHUFFLE(1, 2, 2, 1))); // r g b 1
