@@ -165,6 +165,34 @@ TEST(RayKernel, SampleGradientIsTheTrilinearBlendOfTheCornerDifferencesMappedToW
   }
 }
 
+// Why the dependent may composite samples of opacity 0 without a branch: with finite colours
+// such a sample leaves every bit of the accumulator as it was (zeros and an opaque A included),
+// and a positive opacity accumulates as Add does.
+TEST(RayKernel, CompositingOpacityZeroChangesNoBit)
+{
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int trial = 0; trial < 20000; ++trial)
+  {
+    Accumulator acc;
+    if (trial % 5 != 0)
+    {
+      acc.R = unit(rng), acc.G = unit(rng), acc.B = trial % 7 == 0 ? 0.0f : unit(rng);
+      acc.A = trial % 11 == 0 ? 1.0f : unit(rng);
+    }
+    const float r = unit(rng), g = trial % 3 == 0 ? 0.0f : unit(rng), b = unit(rng);
+    const __m128 rgb1 = _mm_setr_ps(r, g, b, 1.0f);
+    Accumulator zero = acc;
+    zero.AddRGB1(trial % 2 ? 0.0f : -0.0f, rgb1);
+    ASSERT_EQ(std::memcmp(&zero, &acc, sizeof acc), 0) << trial;
+    const float alpha = unit(rng);
+    Accumulator wide = acc, scalar = acc;
+    wide.AddRGB1(alpha, rgb1);
+    scalar.Add(alpha, r, g, b);
+    ASSERT_EQ(std::memcmp(&wide, &scalar, sizeof wide), 0) << trial;
+  }
+}
+
 // Shading from the table (the three colours and the exponent interpolated straight from it)
 // against shading the entry that EntryAt interpolates: the same bits, for a function with one
 // exponent (Specular's table) and materials with two (std::pow), lit, unlit and flat gradients.
