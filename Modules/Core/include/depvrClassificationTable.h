@@ -75,7 +75,9 @@ public:
     // Positions in float where the range and scale are far inside float's (every realistic
     // function): two float operations per sample instead of two conversions to double and back.
     const double big = 1e30, small = 1e-30;
-    m_FloatPosition = std::abs(m_Lower) < big && std::abs(m_Upper) < big && m_Scale > small && m_Scale < big;
+    // Up to 2^24 entries, so that float holds every index exactly (PositionsOf clamps in float).
+    m_FloatPosition = std::abs(m_Lower) < big && std::abs(m_Upper) < big && m_Scale > small && m_Scale < big &&
+                      entries <= (1u << 24);
     m_LowerF = static_cast<float>(m_Lower);
     m_ScaleF = static_cast<float>(m_Scale);
     m_AnyOpaque = false;
@@ -108,7 +110,8 @@ public:
       m_AnyOpaque = m_AnyOpaque || a > 0.0;
       for (int k = 0; k < 3; ++k)
       {
-        m_FiniteColors = m_FiniteColors && std::isfinite(e.Color[k]);
+        // Below 1e30 in magnitude: then the blend of two entries is finite too.
+        m_FiniteColors = m_FiniteColors && std::abs(e.Color[k]) < 1e30f;
       }
     }
     // One exponent for the whole function (all but material maps): x^n from a table.
@@ -333,9 +336,9 @@ public:
   {
     return m_Upper;
   }
-  /** Whether every entry's unshaded colour is finite: then compositing a sample of opacity 0
-   * with it changes no bit ((1 - A) * 0 * c is 0, and x + 0 is x), and the renderer need not
-   * branch on the opacity. */
+  /** Whether every entry's unshaded colour is finite, and so small (below 1e30) that every blend
+   * of two entries is finite too: then compositing a sample of opacity 0 changes no bit
+   * ((1 - A) * 0 * c is 0, and x + 0 is x), and the renderer need not branch on the opacity. */
   bool
   HasFiniteColors() const
   {

@@ -77,7 +77,7 @@ HSVFusionColor(double value, double dependentGrey, bool dependentDefined, double
   const double v = std::isnan(value) ? 0.0 : Clamp01(value);
   const double g = std::isnan(dependentGrey) ? 0.0 : Clamp01(dependentGrey);
   const double s = dependentDefined ? Clamp01(saturation) : 0.0;
-  if (!(s > 0.0))
+  if (s == 0.0)
   {
     // Grey, whatever the hue: the conversion's chroma and its parts are 0, so each channel is
     // 0 + v (which makes -0 +0). A shortcut for the pixels (about half of a 3D picture's) where

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 using namespace depvr;
@@ -82,26 +83,25 @@ TEST(HSVToRGB, EqualsTheConversionWithFmodBitForBit)
 }
 
 // Where the saturation is 0 (dependent undefined, or a saturation of 0) the fusion skips the
-// conversion: the same bits as converting, at every value and grey level, NaN among them.
+// conversion: every result has the bits of converting at the fusion's own value, hue and
+// saturation, grey or not, NaN, -0 and out-of-range inputs among them.
 TEST(HSVFusionColor, GreyPixelsSkipTheConversionWithTheSameBits)
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto clamp01 = [](double x) { return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x); }; // NaN passes
   for (double value : { 0.0, -0.0, 1e-300, 0.2, 0.5, 0.83, 1.0, 1.7, -0.3, nan })
     for (double grey : { 0.0, 0.3, 0.5, 1.0, 2.0, -1.0, nan })
       for (int defined = 0; defined < 2; ++defined)
-        for (double saturation : { 0.0, -0.5, 0.7 })
+        for (double saturation : { 0.0, -0.0, -0.5, 0.7, 1.0, nan })
         {
-          if (defined && saturation > 0.0)
-          {
-            continue; // coloured: converted
-          }
-          const double v = std::isnan(value) ? 0.0 : std::min(1.0, std::max(0.0, value));
-          const double g = std::isnan(grey) ? 0.0 : std::min(1.0, std::max(0.0, grey));
+          const double v = std::isnan(value) ? 0.0 : clamp01(value);
+          const double g = std::isnan(grey) ? 0.0 : clamp01(grey);
           const auto got = HSVFusionColor(value, grey, defined != 0, saturation);
-          const auto want = HSVToRGB(240.0 * (1.0 - g), 0.0, v);
+          const auto want = HSVToRGB(240.0 * (1.0 - g), defined ? clamp01(saturation) : 0.0, v);
           for (int k = 0; k < 3; ++k)
           {
-            ASSERT_EQ(std::memcmp(&got[k], &want[k], sizeof(double)), 0) << value << " " << grey << " " << k;
+            ASSERT_EQ(std::memcmp(&got[k], &want[k], sizeof(double)), 0)
+              << value << " " << grey << " " << defined << " " << saturation << " " << k;
           }
         }
 }

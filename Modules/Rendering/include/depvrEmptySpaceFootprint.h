@@ -39,7 +39,8 @@ public:
    * neighbour instead: a ray's first visible block often starts with transparent cells. They
    * are found on the second call for the same classification: a single picture keeps the
    * blocks' depths.
-   * `parallel` runs the cells' search and splat on a second thread. */
+   * `parallel` runs the cells' search on two threads, and their splat on a second thread beside
+   * the blocks' splat, joined by the calling thread when that is done. */
   void Compute(const EmptySpaceGrid & grid, const VolumeView & v, const CameraFrame & frame,
                const EmptySpaceGrid * cells = nullptr, const EmptySpaceGrid * moreCells = nullptr,
                bool parallel = false);

@@ -407,11 +407,13 @@ struct Accumulator
   AddRGB1(float alpha, __m128 rgb1)
   {
     const float w = (1.0f - A) * alpha;
-    float * p = &R;
+    float * p = reinterpret_cast<float *>(this); // R, G, B, A (asserted below)
     _mm_storeu_ps(p, _mm_add_ps(_mm_loadu_ps(p), _mm_mul_ps(_mm_set1_ps(w), rgb1)));
   }
 };
-static_assert(sizeof(Accumulator) == 4 * sizeof(float), "R, G, B, A load as one vector");
+static_assert(sizeof(Accumulator) == 4 * sizeof(float) && offsetof(Accumulator, R) == 0 &&
+                offsetof(Accumulator, G) == 4 && offsetof(Accumulator, B) == 8 && offsetof(Accumulator, A) == 12,
+              "R, G, B, A load as one vector");
 
 /** SampleAlpha of a finite value at table entry `index` plus `fraction`. */
 inline float

@@ -373,6 +373,8 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
   // frame), and the calling thread joins it when the blocks are done, into depths of its own
   // that are merged after (the split by chunks balances views and sizes alike).
   if (byCells && parallel) {
+    // Allocated before the thread starts: a throw while it runs would end the process.
+    m_MoreDepth.assign(m_Depth.size(), std::numeric_limits<float>::infinity());
     std::thread cellsThread;
     try {
       cellsThread = std::thread(splatCells, std::ref(m_Depth));
@@ -381,7 +383,6 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     }
     splatBlocks();
     if (cellsThread.joinable()) {
-      m_MoreDepth.assign(m_Depth.size(), std::numeric_limits<float>::infinity());
       splatCells(m_MoreDepth);
       cellsThread.join();
       for (std::size_t i = 0; i < m_Depth.size(); ++i) {

@@ -249,6 +249,21 @@ TEST(RayKernel, ShadingFromTheTableEqualsShadingTheInterpolatedEntry)
       _mm_store_ps(got, ShadeSampleRGB1At(table, index, fraction, g, dir, flat));
       ASSERT_EQ(std::memcmp(want, got, sizeof want), 0) << "function " << which << " trial " << trial;
       ASSERT_EQ(got[3], 1.0f);
+      // And both as the scalar Phong, written out channel by channel (gradients here are far
+      // inside float's range, so its double branch does not apply).
+      float scalar[3];
+      const float len2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+      const bool lit = len2 > flat.SquaredF;
+      const float ndotl = lit ? (g[0] * dir[0] + g[1] * dir[1] + g[2] * dir[2]) / std::sqrt(len2) : 0.0f;
+      const float diffuse = ndotl > 0.0f ? ndotl : 0.0f;
+      const float specular = diffuse > 0.0f ? table.Specular(diffuse, e.Exponent) : 0.0f;
+      for (int k = 0; k < 3; ++k)
+      {
+        const float c = lit ? e.Ambient[k] + e.Diffuse[k] * diffuse + e.Specular[k] * specular
+                            : std::min(1.0f, e.Ambient[k] + e.Diffuse[k]);
+        scalar[k] = c < 1.0f ? c : 1.0f;
+        ASSERT_EQ(std::memcmp(&scalar[k], &got[k], sizeof(float)), 0) << "function " << which << " trial " << trial;
+      }
     }
   }
 }
