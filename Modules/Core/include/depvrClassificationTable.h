@@ -269,10 +269,7 @@ public:
   UnshadedAtIndex(unsigned int index, float fraction) const
   {
     const float * a = &m_Unshaded[4 * index];
-    // The same a + f (b - a) in each lane as the scalar loop, so the same bits.
-    const __m128 lo = _mm_loadu_ps(a);
-    const __m128 hi = _mm_loadu_ps(a + 4);
-    return _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(fraction), _mm_sub_ps(hi, lo)));
+    return Blend4(a, a + 4, fraction);
   }
 
   void
@@ -286,11 +283,8 @@ public:
   __m128
   EntryFloatsAt(unsigned int index, float fraction, unsigned int first) const
   {
-    const float * a = reinterpret_cast<const float *>(&m_Entries[index]) + first;
-    const float * b = reinterpret_cast<const float *>(&m_Entries[index + 1]) + first;
-    const __m128 lo = _mm_loadu_ps(a);
-    const __m128 hi = _mm_loadu_ps(b);
-    return _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(fraction), _mm_sub_ps(hi, lo)));
+    return Blend4(reinterpret_cast<const float *>(&m_Entries[index]) + first,
+                  reinterpret_cast<const float *>(&m_Entries[index + 1]) + first, fraction);
   }
 
   /** The interpolated entry's specular exponent (EntryAt's). */
@@ -317,12 +311,9 @@ public:
     const float * b = reinterpret_cast<const float *>(&m_Entries[index + 1]);
     float * o = reinterpret_cast<float *>(&out);
     static_assert(sizeof(Entry) == 16 * sizeof(float), "four lanes of four");
-    const __m128 f = _mm_set1_ps(fraction);
     for (unsigned int k = 0; k < 16; k += 4)
     {
-      const __m128 lo = _mm_loadu_ps(a + k);
-      const __m128 hi = _mm_loadu_ps(b + k);
-      _mm_storeu_ps(o + k, _mm_add_ps(lo, _mm_mul_ps(f, _mm_sub_ps(hi, lo))));
+      _mm_storeu_ps(o + k, Blend4(a + k, b + k, fraction));
     }
   }
 
@@ -358,6 +349,16 @@ public:
   }
 
 private:
+  /** a[l] + f (b[l] - a[l]) for the four floats from a and b: the scalar blend lane by lane, so
+   * the same bits. */
+  static __m128
+  Blend4(const float * a, const float * b, float f)
+  {
+    const __m128 lo = _mm_loadu_ps(a);
+    const __m128 hi = _mm_loadu_ps(b);
+    return _mm_add_ps(lo, _mm_mul_ps(_mm_set1_ps(f), _mm_sub_ps(hi, lo)));
+  }
+
   std::vector<Entry> m_Entries;
   std::vector<float> m_Alpha;
   std::vector<float> m_Unshaded; // alpha step, r, g, b per entry
