@@ -152,8 +152,9 @@ HasAVX2()
   return has;
 }
 
-/** Whether LocateBatch serves volume v: x runs fastest and every voxel index fits in 32 bits
- * (with room for the offsets to a cell's far corner). */
+/** Whether LocateBatch and TrilinearBatch serve volume v: x runs fastest, with two voxels or
+ * more (a cell's pair along x is one load), and every voxel index fits in 32 bits (with room for
+ * the offsets to a cell's far corner). */
 inline bool
 BatchLocatable(const VolumeView & v)
 {
@@ -168,7 +169,7 @@ BatchLocatable(const VolumeView & v)
     }
     last += static_cast<double>(v.Size[a] - 1) * static_cast<double>(v.Stride[a]);
   }
-  return v.Stride[0] == 1 && last < limit;
+  return v.Stride[0] == 1 && v.Size[0] >= 2 && last < limit;
 }
 
 /** The cells of four consecutive samples k .. k+3 of one ray, lane by lane, and their
@@ -258,24 +259,38 @@ LocateBatch(const VolumeView & v, const double origin[3], const double delta[3],
   LocateBatch(BatchGrid(v, blocks), origin, delta, k, b);
 }
 
+/** The four lanes' lerps along x of the voxel pairs p[o], p[o + 1], from one 8-byte load per
+ * lane: half the loads and inserts of loading the eight values one by one. */
+__attribute__((target("avx2"), always_inline)) inline __m128
+LerpPairsX(const float * p0, const float * p1, const float * p2, const float * p3, long o, __m128 fx)
+{
+  // __m64 may alias float.
+  const __m128 a01 = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64 *>(p0 + o)),
+                                  reinterpret_cast<const __m64 *>(p1 + o));
+  const __m128 a23 = _mm_loadh_pi(_mm_loadl_pi(_mm_setzero_ps(), reinterpret_cast<const __m64 *>(p2 + o)),
+                                  reinterpret_cast<const __m64 *>(p3 + o));
+  const __m128 lo = _mm_shuffle_ps(a01, a23, _MM_SHUFFLE(2, 0, 2, 0));
+  const __m128 hi = _mm_shuffle_ps(a01, a23, _MM_SHUFFLE(3, 1, 3, 1));
+  return _mm_add_ps(lo, _mm_mul_ps(fx, _mm_sub_ps(hi, lo)));
+}
+
 /** Trilinear of the four lanes' cells in `data` (a volume of the grid the batch was located in),
- * into b.Value[slot]: Trilinear's operations lane by lane. */
+ * into b.Value[slot]: Trilinear's operations lane by lane. Requires BatchLocatable of the grid. */
 __attribute__((target("avx2"), always_inline)) inline void
 TrilinearBatch(const float * data, const long next[3], CellBatch & b, int slot)
 {
-  const long dx = next[0], dy = next[1], dz = next[2];
+  const long dy = next[1], dz = next[2];
   const float * p0 = data + b.Base[0];
   const float * p1 = data + b.Base[1];
   const float * p2 = data + b.Base[2];
   const float * p3 = data + b.Base[3];
-  auto at = [&](long o) { return _mm_setr_ps(p0[o], p1[o], p2[o], p3[o]); };
   const __m128 fx = _mm_load_ps(b.F[0]), fy = _mm_load_ps(b.F[1]), fz = _mm_load_ps(b.F[2]);
   auto lerp = [](__m128 a, __m128 c, __m128 f) { return _mm_add_ps(a, _mm_mul_ps(f, _mm_sub_ps(c, a))); };
-  const __m128 v000 = at(0), v010 = at(dy), v001 = at(dz), v011 = at(dz + dy);
-  const __m128 c00 = lerp(v000, at(dx), fx);
-  const __m128 c10 = lerp(v010, at(dy + dx), fx);
-  const __m128 c01 = lerp(v001, at(dz + dx), fx);
-  const __m128 c11 = lerp(v011, at(dz + dy + dx), fx);
+  // A cell's two voxels along x are adjacent (BatchLocatable).
+  const __m128 c00 = LerpPairsX(p0, p1, p2, p3, 0, fx);
+  const __m128 c10 = LerpPairsX(p0, p1, p2, p3, dy, fx);
+  const __m128 c01 = LerpPairsX(p0, p1, p2, p3, dz, fx);
+  const __m128 c11 = LerpPairsX(p0, p1, p2, p3, dz + dy, fx);
   const __m128 c0 = lerp(c00, c10, fy);
   const __m128 c1 = lerp(c01, c11, fy);
   _mm_store_ps(b.Value[slot], lerp(c0, c1, fz));

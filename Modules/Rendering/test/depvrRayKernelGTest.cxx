@@ -345,3 +345,17 @@ TEST(RayKernel, FourLaneBatchesLocateAndInterpolateAsTheScalarKernel)
   }
   EXPECT_GT(outside, 1000); // lanes past the ends were checked too
 }
+
+// TrilinearBatch loads a cell's two voxels along x as one pair, so a volume of one voxel along x
+// (whose pair would reach past its row, or its buffer) goes to the scalar kernel; so does one
+// whose x is not stored fastest.
+TEST(RayKernel, BatchesServeOnlyVolumesWithAdjacentPairsAlongX)
+{
+  const long thin[3] = { 1, 6, 5 }, flat[3] = { 2, 6, 1 };
+  const std::vector<float> d(30, 1.0f);
+  EXPECT_FALSE(BatchLocatable(DenseView(d, thin)));
+  EXPECT_TRUE(BatchLocatable(DenseView(d, flat)));
+  VolumeView transposed = DenseView(d, flat);
+  std::swap(transposed.Stride[0], transposed.Stride[1]);
+  EXPECT_FALSE(BatchLocatable(transposed));
+}
