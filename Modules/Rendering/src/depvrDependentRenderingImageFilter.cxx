@@ -917,46 +917,58 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
           depTable.PositionsOf(b.Value[1], b.TableIndex[1], b.TableFraction[1], b.Finite[1]);
         }
       }
-      // The lanes that sample something, in order.
-      for (unsigned int todo = refLanes | depLanes; todo != 0; todo &= todo - 1)
+      // The reference's lanes first, then the dependent's before the lane where the reference
+      // turns opaque: the two accumulators are independent, so each gets the samples the
+      // lane-by-lane order gives it, in that order, without a branch per lane on which volume
+      // it samples.
+      long term = -1;
+      unsigned int depTodo = dependentDone ? 0u : depLanes;
+      for (unsigned int todo = refLanes; todo != 0; todo &= todo - 1)
       {
         const int lane = __builtin_ctz(todo);
-        const long l = lane;
-        const long kl = k + l;
-        if ((refLanes >> l) & 1u)
+        ++refSamples;
+        if (BatchedReferenceSample<Color, Shade>(c, r, k + lane, b, lane, refWide, refTabled, cell, ref, gradients))
         {
-          ++refSamples;
-          if (BatchedReferenceSample<Color, Shade>(c, r, kl, b, lane, refWide, refTabled, cell, ref, gradients))
-          {
-            return kl;
-          }
+          term = k + lane;
+          depTodo &= (1u << lane) - 1u;
+          break;
         }
-        if (!dependentDone && ((depLanes >> l) & 1u))
+      }
+      for (unsigned int todo = depTodo; todo != 0; todo &= todo - 1)
+      {
+        const int lane = __builtin_ctz(todo);
+        const long kl = k + lane;
+        ++depSamples;
+        if (depTabled)
         {
-          ++depSamples;
-          if (depTabled)
+          // A value that is not finite is empty (DependentSampleOf).
+          dependentDone = ((b.Finite[1] >> lane) & 1u)
+                            ? DependentSampleAt(c, r, kl, static_cast<unsigned int>(b.TableIndex[1][lane]),
+                                                b.TableFraction[1][lane], dep)
+                            : dep.A >= c.Threshold;
+        }
+        else
+        {
+          float value;
+          if (depWide)
           {
-            // A value that is not finite is empty (DependentSampleOf).
-            dependentDone = ((b.Finite[1] >> l) & 1u)
-                              ? DependentSampleAt(c, r, kl, static_cast<unsigned int>(b.TableIndex[1][l]),
-                                                  b.TableFraction[1][l], dep)
-                              : dep.A >= c.Threshold;
+            value = b.Value[1][lane];
           }
           else
           {
-            float value;
-            if (depWide)
-            {
-              value = b.Value[1][l];
-            }
-            else
-            {
-              b.CellAt(lane, cell);
-              value = Trilinear(c.Dependent.Data, cell);
-            }
-            dependentDone = DependentSampleOf(c, r, kl, value, dep);
+            b.CellAt(lane, cell);
+            value = Trilinear(c.Dependent.Data, cell);
           }
+          dependentDone = DependentSampleOf(c, r, kl, value, dep);
         }
+        if (dependentDone)
+        {
+          break;
+        }
+      }
+      if (term >= 0)
+      {
+        return term;
       }
       long next = k + lanes;
       if (lanes < n)
