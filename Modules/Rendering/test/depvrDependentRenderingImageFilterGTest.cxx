@@ -682,6 +682,61 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
   EXPECT_GT(dependentOpaque, 100); // and dependents that turn opaque there
 }
 
+// Values of 1e31 and beyond, where the tables compute positions in double (HasFloatPositions is
+// false) and the shading's gradients take the double path: the batches then take each lane's
+// table entry one by one, with the same bits as the scalar loops, in the single pass and the
+// reference pass.
+TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBitWhereTablePositionsNeedDouble)
+{
+  std::mt19937 rng(37);
+  const float scale = 1e31f;
+  auto boxes = [&](double cx, double cy, double cz) {
+    auto unit = SparseBoxes(rng, { cx, cy, cz }, { 9, 7, 8 }, { 4, 5, 4 });
+    return [unit, scale](const VolumeType::PointType & p) { return scale * unit(p); };
+  };
+  auto ref = MakeVolume({ 41, 36, 39 }, { 0.9, 1.3, 0.7 }, boxes(-4, 3, 2));
+  auto dep = MakeVolume({ 41, 36, 39 }, { 0.9, 1.3, 0.7 }, boxes(5, -2, -3));
+  auto rtf = Ramp(0.3 * scale, 0.0, 1.0 * scale, 0.6, 0.2, 1.0);
+  auto dtf = Ramp(0.1 * scale, 0.0, 1.0 * scale, 0.9, 0.0, 1.0);
+  for (const TransferFunction * f : { static_cast<TransferFunction *>(rtf), static_cast<TransferFunction *>(dtf) })
+  {
+    ClassificationTable table;
+    table.Build(*f, PhongParameters(), 0.5);
+    ASSERT_FALSE(table.HasFloatPositions());
+  }
+  int batched = 0;
+  long terminated = 0;
+  for (Mode mode : { Mode::Fused, Mode::Reference })
+    for (double azimuth : { 0.0, 41.0 })
+      for (bool shading : { false, true })
+      {
+        Filter::Pointer out[2];
+        for (int i = 0; i < 2; ++i)
+        {
+          out[i] = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 33, 29, 0.5);
+          out[i]->GetCamera()->SetAzimuth(azimuth);
+          out[i]->GetCamera()->SetElevation(-23);
+          out[i]->SetShading(shading);
+          out[i]->SetMode(mode);
+          out[i]->SetVectorized(i == 1);
+          out[i]->Update();
+        }
+        batched += out[1]->GetUsedVectorized() ? 1 : 0;
+        EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << azimuth << shading;
+        EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << azimuth << shading;
+        EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+        EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
+        EXPECT_EQ(out[0]->GetDependentSampleCount(), out[1]->GetDependentSampleCount());
+        const FloatImageType * depth = out[1]->GetTerminationDepthOutput();
+        for (std::size_t p = 0; p < depth->GetBufferedRegion().GetNumberOfPixels(); ++p)
+        {
+          terminated += std::isfinite(depth->GetBufferPointer()[p]) ? 1 : 0;
+        }
+      }
+  EXPECT_EQ(batched, detail::HasAVX2() ? 8 : 0);
+  EXPECT_GT(terminated, 100); // rays that end in the batched loops
+}
+
 // A lattice of bright voxels, one in every block: no block is empty, but most cells are, so the
 // cell flags alone skip; the same bits as without skipping, single- and two-pass, for a dependent
 // on the reference's grid and on its own.
