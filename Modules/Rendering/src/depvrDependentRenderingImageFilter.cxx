@@ -927,9 +927,10 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
       {
         const int lane = __builtin_ctz(todo);
         ++refSamples;
-        if (BatchedReferenceSample<Color, Shade>(c, r, k + lane, b, lane, refWide, refTabled, cell, ref, gradients))
+        const long kl = k + lane;
+        if (BatchedReferenceSample<Color, Shade>(c, r, kl, b, lane, refWide, refTabled, cell, ref, gradients))
         {
-          term = k + lane;
+          term = kl;
           depTodo &= (1u << lane) - 1u;
           break;
         }

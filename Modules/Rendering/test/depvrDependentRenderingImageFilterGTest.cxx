@@ -698,7 +698,7 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBitWhereTablePosit
   auto dep = MakeVolume({ 41, 36, 39 }, { 0.9, 1.3, 0.7 }, boxes(5, -2, -3));
   auto rtf = Ramp(0.3 * scale, 0.0, 1.0 * scale, 0.6, 0.2, 1.0);
   auto dtf = Ramp(0.1 * scale, 0.0, 1.0 * scale, 0.9, 0.0, 1.0);
-  for (const TransferFunction * f : { static_cast<TransferFunction *>(rtf), static_cast<TransferFunction *>(dtf) })
+  for (const TransferFunction * f : { rtf.GetPointer(), dtf.GetPointer() })
   {
     ClassificationTable table;
     table.Build(*f, PhongParameters(), 0.5);
@@ -722,8 +722,8 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBitWhereTablePosit
           out[i]->Update();
         }
         batched += out[1]->GetUsedVectorized() ? 1 : 0;
-        EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << azimuth << shading;
-        EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << azimuth << shading;
+        EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << azimuth;
+        EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << azimuth;
         EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
         EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
         EXPECT_EQ(out[0]->GetDependentSampleCount(), out[1]->GetDependentSampleCount());
