@@ -922,7 +922,7 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
       // lane-by-lane order gives it, in that order, without a branch per lane on which volume
       // it samples.
       long term = -1;
-      unsigned int depTodo = dependentDone ? 0u : depLanes;
+      unsigned int depTodo = depLanes; // clear once the dependent is opaque (the scan above)
       for (unsigned int todo = refLanes; todo != 0; todo &= todo - 1)
       {
         const int lane = __builtin_ctz(todo);
