@@ -50,9 +50,11 @@ protected:
   FusionImageFilter();
   ~FusionImageFilter() override = default;
 
-  /** One output pixel from one reference and one dependent pixel. */
-  virtual OutputPixelType
-  FusePixel(const InputPixelType & reference, const InputPixelType & dependent) const = 0;
+  /** Output pixels [0, n) of a row from the reference and dependent pixels at the same places.
+   * A row per call, not a pixel: a virtual call per pixel cost a fifth of an HSV pixel. */
+  virtual void
+  FuseRow(const InputPixelType * reference, const InputPixelType * dependent, OutputPixelType * output,
+          itk::SizeValueType n) const = 0;
 
   void
   DynamicThreadedGenerateData(const OutputImageRegionType & region) override;

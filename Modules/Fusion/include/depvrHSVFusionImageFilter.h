@@ -45,8 +45,9 @@ public:
 protected:
   HSVFusionImageFilter() = default;
   ~HSVFusionImageFilter() override = default;
-  OutputPixelType
-  FusePixel(const InputPixelType & reference, const InputPixelType & dependent) const override;
+  void
+  FuseRow(const InputPixelType * reference, const InputPixelType * dependent, OutputPixelType * output,
+          itk::SizeValueType n) const override;
   void
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 

@@ -36,10 +36,7 @@ FusionImageFilter::DynamicThreadedGenerateData(const OutputImageRegionType & reg
     const InputPixelType * r = reference->GetBufferPointer() + reference->ComputeOffset(start);
     const InputPixelType * d = dependent->GetBufferPointer() + dependent->ComputeOffset(start);
     OutputPixelType * o = output->GetBufferPointer() + output->ComputeOffset(start);
-    for (itk::SizeValueType x = 0; x < width; ++x)
-    {
-      o[x] = this->FusePixel(r[x], d[x]);
-    }
+    this->FuseRow(r, d, o, width);
   }
 }
 

@@ -12,10 +12,10 @@ Clamp01(double x)
 {
   return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x);
 }
-} // namespace
 
-std::array<double, 3>
-HSVToRGB(double hue, double s, double v)
+// The bodies of HSVToRGB and HSVFusionColor, for the filter's row loop to inline.
+inline std::array<double, 3>
+ToRGB(double hue, double s, double v)
 {
   // fmod is exact, and so are its shortcuts here: x itself below the modulus, and hp - 2 or
   // hp - 4 on [2, 6) (Sterbenz). The fused hues (0 to 240) all take them: two fmod calls were a
@@ -71,8 +71,8 @@ HSVToRGB(double hue, double s, double v)
   return { { r + m, g + m, b + m } };
 }
 
-std::array<double, 3>
-HSVFusionColor(double value, double dependentGrey, bool dependentDefined, double saturation)
+inline std::array<double, 3>
+FusionColor(double value, double dependentGrey, bool dependentDefined, double saturation)
 {
   const double v = std::isnan(value) ? 0.0 : Clamp01(value);
   const double g = std::isnan(dependentGrey) ? 0.0 : Clamp01(dependentGrey);
@@ -85,23 +85,43 @@ HSVFusionColor(double value, double dependentGrey, bool dependentDefined, double
     const double grey = 0.0 + v;
     return { { grey, grey, grey } };
   }
-  return HSVToRGB(240.0 * (1.0 - g), s, v);
+  return ToRGB(240.0 * (1.0 - g), s, v);
+}
+} // namespace
+
+std::array<double, 3>
+HSVToRGB(double hue, double s, double v)
+{
+  return ToRGB(hue, s, v);
 }
 
-HSVFusionImageFilter::OutputPixelType
-HSVFusionImageFilter::FusePixel(const InputPixelType & r, const InputPixelType & d) const
+std::array<double, 3>
+HSVFusionColor(double value, double dependentGrey, bool dependentDefined, double saturation)
+{
+  return FusionColor(value, dependentGrey, dependentDefined, saturation);
+}
+
+void
+HSVFusionImageFilter::FuseRow(const InputPixelType * reference, const InputPixelType * dependent,
+                              OutputPixelType * output, itk::SizeValueType n) const
 {
   const ColorType & background = this->GetBackground();
-  const double transmit = 1.0 - r[3];
-  const double value = Luminance(r[0] + transmit * background[0], r[1] + transmit * background[1],
-                                 r[2] + transmit * background[2]);
-  const double grey = Luminance(d[0], d[1], d[2]);
-  const auto rgb = HSVFusionColor(value, grey, d[3] > 0.0f, m_Saturation);
-  OutputPixelType p;
-  p[0] = static_cast<float>(rgb[0]);
-  p[1] = static_cast<float>(rgb[1]);
-  p[2] = static_cast<float>(rgb[2]);
-  return p;
+  for (itk::SizeValueType x = 0; x < n; ++x)
+  {
+    const InputPixelType & r = reference[x];
+    const InputPixelType & d = dependent[x];
+    const double transmit = 1.0 - r[3];
+    const double value = Luminance(r[0] + transmit * background[0], r[1] + transmit * background[1],
+                                   r[2] + transmit * background[2]);
+    // The dependent's grey level only where it is defined: elsewhere the hue is not used.
+    const bool defined = d[3] > 0.0f;
+    const double grey = defined ? Luminance(d[0], d[1], d[2]) : 0.0;
+    const auto rgb = FusionColor(value, grey, defined, m_Saturation);
+    OutputPixelType & p = output[x];
+    p[0] = static_cast<float>(rgb[0]);
+    p[1] = static_cast<float>(rgb[1]);
+    p[2] = static_cast<float>(rgb[2]);
+  }
 }
 
 void

@@ -2,7 +2,9 @@
 #include "depvrPictures.h"
 #include "depvrWeightedFusionImageFilter.h"
 #include "gtest/gtest.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -169,6 +171,95 @@ TEST(WeightedFusionImageFilter, BlendsBothImagesAndCompositesTheBlendOverTheBack
   const auto o = fusion->GetOutput()->GetPixel(idx);
   EXPECT_NEAR(o[0], 0.25 * 0.2 + 0.1, 1e-6);
   EXPECT_NEAR(o[1], 0.0, 1e-6);
+}
+
+namespace
+{
+/** A 13x7 image whose pixels all differ: premultiplied colours, opacities 0 to 1 (0 in every
+ * fourth pixel, so some dependent pixels are undefined). */
+RGBAImageType::Pointer
+Varied(unsigned int seed)
+{
+  auto image = RGBAImageType::New();
+  RGBAImageType::RegionType region;
+  region.SetSize({ { 13, 7 } });
+  image->SetRegions(region);
+  image->Allocate();
+  unsigned int state = seed;
+  auto next = [&state]() {
+    state = state * 1664525u + 1013904223u;
+    return static_cast<float>(state >> 8) / 16777216.0f;
+  };
+  for (unsigned int i = 0; i < 13 * 7; ++i)
+  {
+    itk::RGBAPixel<float> & p = image->GetBufferPointer()[i];
+    const float a = i % 4 == 0 ? 0.0f : next();
+    p[0] = a * next(), p[1] = a * next(), p[2] = a * next(), p[3] = a;
+  }
+  return image;
+}
+
+/** A sub-region, split into several work units: the rows start inside the images. */
+const RGBImageType::RegionType kSubRegion({ { 2, 1 } }, { { 9, 5 } });
+} // namespace
+
+TEST(HSVFusionImageFilter, FusesEachPixelOfARequestedSubRegionAsTheColourTable)
+{
+  auto reference = Varied(1);
+  auto dependent = Varied(2);
+  auto fusion = HSVFusionImageFilter::New();
+  fusion->SetReferenceImage(reference);
+  fusion->SetDependentImage(dependent);
+  const std::array<double, 3> background{ { 0.1, 0.25, 0.6 } };
+  fusion->SetBackground(background);
+  fusion->SetSaturation(0.7);
+  fusion->SetNumberOfWorkUnits(3);
+  fusion->GetOutput()->SetRequestedRegion(kSubRegion);
+  fusion->Update();
+  ASSERT_EQ(fusion->GetOutput()->GetBufferedRegion(), kSubRegion);
+  for (itk::ImageRegionConstIteratorWithIndex<RGBImageType> it(fusion->GetOutput(), kSubRegion); !it.IsAtEnd();
+       ++it)
+  {
+    const auto r = reference->GetPixel(it.GetIndex());
+    const auto d = dependent->GetPixel(it.GetIndex());
+    const double t = 1.0 - r[3];
+    const auto want =
+      HSVFusionColor(Luminance(r[0] + t * background[0], r[1] + t * background[1], r[2] + t * background[2]),
+                     Luminance(d[0], d[1], d[2]), d[3] > 0.0f, 0.7);
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_EQ(it.Get()[k], static_cast<float>(want[k])) << it.GetIndex() << " channel " << k;
+    }
+  }
+}
+
+TEST(WeightedFusionImageFilter, BlendsEachPixelOfARequestedSubRegion)
+{
+  auto reference = Varied(3);
+  auto dependent = Varied(4);
+  auto fusion = WeightedFusionImageFilter::New();
+  fusion->SetReferenceImage(reference);
+  fusion->SetDependentImage(dependent);
+  const std::array<double, 3> background{ { 0.5, 0.0, 0.3 } };
+  fusion->SetBackground(background);
+  fusion->SetReferenceWeight(0.8);
+  fusion->SetDependentWeight(0.6);
+  fusion->SetNumberOfWorkUnits(3);
+  fusion->GetOutput()->SetRequestedRegion(kSubRegion);
+  fusion->Update();
+  ASSERT_EQ(fusion->GetOutput()->GetBufferedRegion(), kSubRegion);
+  for (itk::ImageRegionConstIteratorWithIndex<RGBImageType> it(fusion->GetOutput(), kSubRegion); !it.IsAtEnd();
+       ++it)
+  {
+    const auto r = reference->GetPixel(it.GetIndex());
+    const auto d = dependent->GetPixel(it.GetIndex());
+    const double alpha = 0.8 * r[3] + 0.6 * d[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      const double blend = 0.8 * r[k] + 0.6 * d[k] + std::max(0.0, 1.0 - alpha) * background[k];
+      EXPECT_EQ(it.Get()[k], static_cast<float>(std::min(1.0, blend))) << it.GetIndex() << " channel " << k;
+    }
+  }
 }
 
 TEST(Pictures, MapLinearToBytesByRoundingWithoutGamma)
