@@ -12,9 +12,10 @@ namespace detail {
 /** \brief Per pixel of an orthographic frame, a depth before which its ray meets no visible
  * block (or cell) of a grid.
  *
- * Only the visible blocks with an empty or missing neighbour among their 26 can be the first
- * visible block on a ray (consecutive blocks along a line are 26-neighbours, and rays start on
- * the domain's faces). Each is splatted on the pixels whose rays cross the screen rectangle
+ * Only the visible blocks with an empty or missing neighbour one step back along the rays (a
+ * step of 0 or -sign(d_a) per index axis a, d the rays' index direction) can be the first visible
+ * block on a ray (consecutive blocks along a line are such neighbours, and rays start on the
+ * domain's faces). Each is splatted on the pixels whose rays cross the screen rectangle
  * around its eight corners (to 1e-6 pixel), at the depth of its nearest corner. A ray meets a box
  * only inside its rectangle and not before its nearest corner, so every sample in front of the
  * pixel's depth lies in an empty block and the ray starts there: rays pay no leaps for the space
@@ -26,8 +27,8 @@ namespace detail {
  * cells are splatted, at their nearest corner.
  *
  * The same holds at the far end: the last visible block on a ray has an empty or missing
- * neighbour after it, and the ray leaves it before its farthest corner. So each pixel also keeps
- * the largest far-corner depth of the blocks splatted on it, and rays stop there instead of
+ * neighbour one step ahead, and the ray leaves it before its farthest corner. So each pixel also
+ * keeps the largest far-corner depth of those blocks splatted on it, and rays stop there instead of
  * leaping through the empty space behind the object to the domain's far face.
  */
 class EmptySpaceFootprint
@@ -104,7 +105,12 @@ private:
   // not with the view.
   const EmptySpaceGrid * m_SurfaceOf{ nullptr };
   unsigned long m_SurfaceVersion{ 0 };
-  std::vector<long> m_Surface;
+  struct SurfaceBlock
+  {
+    long X, Y, Z;
+    uint32_t Hidden; // bit NeighbourBit(dx, dy, dz): that neighbour is empty or missing
+  };
+  std::vector<SurfaceBlock> m_Surface;
   // The surface cells (x, y, z) of the cell grids last seen, and whether they could be found.
   bool UpdateSurfaceCells(const VolumeView & v, const EmptySpaceGrid & cells, const EmptySpaceGrid * moreCells,
                           bool parallel);

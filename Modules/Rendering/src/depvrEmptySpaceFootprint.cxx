@@ -175,20 +175,47 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
           if (grid.IsBlockEmpty(bx, by, bz)) {
             continue;
           }
-          bool surface = false;
-          for (long dz = -1; dz <= 1 && !surface; ++dz)
-            for (long dy = -1; dy <= 1 && !surface; ++dy)
-              for (long dx = -1; dx <= 1 && !surface; ++dx) {
-                surface = (dx || dy || dz) && emptyOrOutside(bx + dx, by + dy, bz + dz);
+          uint32_t hidden = 0;
+          for (long dz = -1; dz <= 1; ++dz)
+            for (long dy = -1; dy <= 1; ++dy)
+              for (long dx = -1; dx <= 1; ++dx) {
+                const bool h = (dx || dy || dz) && emptyOrOutside(bx + dx, by + dy, bz + dz);
+                hidden |= h ? uint32_t{ 1 } << NeighbourBit(dx, dy, dz) : 0u;
               }
-          if (surface) {
-            m_Surface.insert(m_Surface.end(), { bx, by, bz });
+          if (hidden) {
+            m_Surface.push_back({ bx, by, bz, hidden });
           }
         }
     m_SurfaceOf = &grid;
     m_SurfaceVersion = grid.GetVersion();
   }
   const bool byCells = cells && UpdateSurfaceCells(v, *cells, moreCells, parallel);
+  // A ray's blocks (and cells) follow each other by steps of 0 or sign(d_a) along each index
+  // axis a (d: the rays' index direction), also for a ray moved sideways by the rounding of its
+  // samples. So the first visible one on a ray has an invisible (or missing) neighbour among the
+  // steps back, and the last one among the steps ahead: only those can start or end a ray in
+  // this view, about half of the surface each.
+  uint32_t behind = 0, ahead = 0;
+  {
+    int sign[3];
+    for (int a = 0; a < 3; ++a) {
+      const double d =
+        v.M[a][0] * frame.Direction[0] + v.M[a][1] * frame.Direction[1] + v.M[a][2] * frame.Direction[2];
+      sign[a] = d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
+    }
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+          const long o[3] = { dx, dy, dz };
+          bool back = dx || dy || dz, forth = back;
+          for (int a = 0; a < 3; ++a) {
+            back = back && (o[a] == 0 || o[a] == -sign[a]);
+            forth = forth && (o[a] == 0 || o[a] == sign[a]);
+          }
+          behind |= back ? uint32_t{ 1 } << NeighbourBit(dx, dy, dz) : 0u;
+          ahead |= forth ? uint32_t{ 1 } << NeighbourBit(dx, dy, dz) : 0u;
+        }
+  }
   const double s = frame.PixelSpacing;
   // Screen position (u, v) and depth t of an index point are affine in the index:
   // L[j] . idx + L0[j] with L[j] = axis_j^T M^-1 and L0[j] = axis_j . (-M^-1 O - centre). So a box's
@@ -206,10 +233,16 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     }
   }
   auto splatBlocks = [&]() {
-  for (std::size_t q = 0; q < m_Surface.size(); q += 3) {
-    const long bx = m_Surface[q], by = m_Surface[q + 1], bz = m_Surface[q + 2];
+  for (const SurfaceBlock & block : m_Surface) {
+    // Its depth (without cells: they give the depths otherwise) and its exit, where it can
+    // start or end a ray.
+    const bool starts = !byCells && (block.Hidden & behind);
+    const bool ends = (block.Hidden & ahead) != 0;
+    if (!starts && !ends) {
+      continue;
+    }
     // The block's box of voxel positions, and its extent on screen and in depth.
-    const long b[3] = { bx, by, bz };
+    const long b[3] = { block.X, block.Y, block.Z };
     double lo[3], hi[3];
     // Widened by a millionth of a voxel: samples up to kFaceTolerance outside the domain's faces
     // still lie in its first and last cells, and a rectangle without margin must keep them at
@@ -250,9 +283,8 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     const long rHi = static_cast<long>(std::min(r1, static_cast<double>(m_Height - 1)));
     // A millimetre-scale margin in depth on top of the sample's: the frame's axes are
     // orthonormal only up to rounding.
-    // (Only without cells: the depths come from them otherwise.)
     float depth = std::numeric_limits<float>::infinity();
-    if (!byCells) {
+    if (starts) {
       const double exact = tmin - 1e-6 * (1.0 + std::abs(tmin));
       depth = static_cast<float>(exact);
       if (static_cast<double>(depth) > exact) {
@@ -265,11 +297,13 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
       exit = std::nextafter(exit, std::numeric_limits<float>::infinity());
     }
     for (long r = rLo; r <= rHi; ++r) {
-      float * rowExit = m_Exit.data() + static_cast<std::size_t>(r) * m_Width;
-      for (long c = cLo; c <= cHi; ++c) {
-        rowExit[c] = std::max(rowExit[c], exit);
+      if (ends) {
+        float * rowExit = m_Exit.data() + static_cast<std::size_t>(r) * m_Width;
+        for (long c = cLo; c <= cHi; ++c) {
+          rowExit[c] = std::max(rowExit[c], exit);
+        }
       }
-      if (!byCells) {
+      if (starts) {
         float * row = m_Depth.data() + static_cast<std::size_t>(r) * m_Width;
         for (long c = cLo; c <= cHi; ++c) {
           row[c] = std::min(row[c], depth);
@@ -309,28 +343,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
   low[1] -= kPixelTolerance;
   high[0] += kPixelTolerance;
   high[1] += kPixelTolerance;
-  // A ray's cells follow each other by steps of 0 or sign(d_a) along each index axis a (d: the
-  // rays' index direction), also for a ray moved sideways by the rounding of its samples. So the
-  // first visible cell on a ray has an invisible (or missing) neighbour among the steps back:
-  // only cells with one can start a ray in this view, about half of them.
-  uint32_t behind = 0;
-  {
-    int sign[3];
-    for (int a = 0; a < 3; ++a) {
-      const double d = v.M[a][0] * frame.Direction[0] + v.M[a][1] * frame.Direction[1] + v.M[a][2] * frame.Direction[2];
-      sign[a] = d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
-    }
-    for (long dz = -1; dz <= 1; ++dz)
-      for (long dy = -1; dy <= 1; ++dy)
-        for (long dx = -1; dx <= 1; ++dx) {
-          const long o[3] = { dx, dy, dz };
-          bool back = dx || dy || dz;
-          for (int a = 0; a < 3; ++a) {
-            back = back && (o[a] == 0 || o[a] == -sign[a]);
-          }
-          behind |= back ? uint32_t{ 1 } << NeighbourBit(dx, dy, dz) : 0u;
-        }
-  }
+  // Only the cells that can start a ray in this view (`behind`, as for the blocks).
   const double width = static_cast<double>(m_Width), height = static_cast<double>(m_Height);
   const std::size_t count = m_SurfaceCells.size();
   for (std::size_t first = nextChunk.fetch_add(kChunk); first < count; first = nextChunk.fetch_add(kChunk)) {

@@ -600,6 +600,46 @@ TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFe
     }
 }
 
+// A turntable: one filter kept across frames, as `bench` and an interactive viewer use it. From
+// its second frame on, the footprint's depths come from the surface cells and only the blocks
+// with an empty neighbour ahead give its exits (per view); every frame must still have the bits
+// of a filter that skips nothing, in both traversals.
+TEST(DependentRenderingImageFilter, TurntableFramesAfterTheFirstChangeNoBit)
+{
+  std::mt19937 rng(31);
+  auto boxes = [&](double cx, double cy, double cz) {
+    return SparseBoxes(rng, { cx, cy, cz }, { 7, 6, 8 }, { 3, 4, 3 });
+  };
+  auto ref = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(-4, 3, 2));
+  auto dep = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(5, -2, -3));
+  auto rtf = Ramp(0.3, 0.0, 1.0, 0.6);
+  auto dtf = Ramp(0.1, 0.0, 1.0, 0.3);
+  for (DepthLimit limit : { DepthLimit::SinglePass, DepthLimit::TwoPass })
+  {
+    auto kept = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
+    kept->SetMode(Mode::Fused);
+    kept->SetShading(true);
+    kept->SetDepthLimit(limit);
+    for (double azimuth : { 0.0, 53.0, 131.0, 199.0, 277.0, 340.0 })
+    {
+      kept->GetCamera()->SetAzimuth(azimuth);
+      kept->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
+      kept->Update();
+      auto plain = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
+      plain->GetCamera()->SetAzimuth(azimuth);
+      plain->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
+      plain->SetMode(Mode::Fused);
+      plain->SetShading(true);
+      plain->SetEmptySpaceSkipping(false);
+      plain->Update();
+      EXPECT_TRUE(SameBits(kept->GetReferenceOutput(), plain->GetReferenceOutput())) << azimuth << " " << limit;
+      EXPECT_TRUE(SameBits(kept->GetDependentOutput(), plain->GetDependentOutput())) << azimuth << " " << limit;
+      EXPECT_TRUE(SameBits(kept->GetTerminationDepthOutput(), plain->GetTerminationDepthOutput())) << azimuth;
+      EXPECT_LT(kept->GetReferenceSampleCount(), plain->GetReferenceSampleCount() / 2) << azimuth;
+    }
+  }
+}
+
 // The four-lane batches (AVX2) against the scalar loops, in the single pass over a pair on one
 // voxel grid (fused and dependent modes), the two-pass traversal's reference pass and reference
 // mode: sparse random boxes with NaN and infinite voxels, anisotropic spacing, a flipped axis, steps that put

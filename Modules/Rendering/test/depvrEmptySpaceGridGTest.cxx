@@ -468,7 +468,8 @@ Ball(long nx, long ny, long nz, const double c[3], double r)
 // (found exactly, by a slab test against every visible cell), for index directions of all 26 sign
 // patterns (the steps between a ray's cells have those signs, or none), with visible cells on the
 // domain's faces (their missing neighbours, and offsets that wrap into the next row). It must
-// also be tighter than the blocks' depth, and the same on two threads as on one.
+// also be tighter than the blocks' depth, and the same on two threads as on one; the exit (from
+// the blocks with an empty neighbour ahead) never earlier than where the last visible cell ends.
 TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndStartItCloser)
 {
   const long nx = 31, ny = 27, nz = 29;
@@ -582,8 +583,9 @@ TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndS
             {
               ia[i] = va.O[i] + va.M[i][0] * o[0] + va.M[i][1] * o[1] + va.M[i][2] * o[2];
             }
-            // Where the ray enters the first visible cell's closed box: slabs per axis.
-            double first = HUGE_VAL;
+            // Where the ray enters the first visible cell's closed box, and leaves the last one:
+            // slabs per axis.
+            double first = HUGE_VAL, last = -HUGE_VAL;
             for (const auto & cell : visible)
             {
               double enter = -HUGE_VAL, leave = HUGE_VAL;
@@ -600,6 +602,7 @@ TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndS
                 leave = std::min(leave, std::max(t0, t1));
               }
               first = enter <= leave ? std::min(first, enter) : first;
+              last = enter <= leave ? std::max(last, leave) : last;
             }
             const double depth = cells.Depth(column, row);
             ASSERT_EQ(threads.Depth(column, row), depth);
@@ -609,6 +612,10 @@ TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndS
             {
               ASSERT_LE(depth, first) << column << "," << row << " index signs " << sx << "," << sy << "," << sz;
               ASSERT_LE(blocks.Depth(column, row), first);
+              // Only the blocks with an empty neighbour ahead give exits: still never before the
+              // last visible cell is left.
+              ASSERT_GE(cells.Exit(column, row), last) << column << "," << row << " index signs " << sx << ","
+                                                       << sy << "," << sz;
               ++hits;
               cellGap += first - depth;
               blockGap += first - blocks.Depth(column, row);
