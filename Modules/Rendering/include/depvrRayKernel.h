@@ -378,13 +378,14 @@ struct SampleRange
   }
 };
 
+/** With inverseStep = 1 / step, computed once for all the rays of a frame. */
 inline SampleRange
-MakeSampleRange(double t0, double t1, double step)
+MakeSampleRange(double t0, double t1, double step, double inverseStep)
 {
   SampleRange s;
   s.T0 = t0;
   s.Step = step;
-  s.InvStep = 1.0 / step;
+  s.InvStep = inverseStep;
   const double length = std::max(0.0, t1 - t0);
   s.Last = static_cast<long>(Floor(length * s.InvStep + 1e-9));
   if (s.Last == 0)
@@ -399,6 +400,12 @@ MakeSampleRange(double t0, double t1, double step)
     s.LastWeight = 0.5 * step + remainder;
   }
   return s;
+}
+
+inline SampleRange
+MakeSampleRange(double t0, double t1, double step)
+{
+  return MakeSampleRange(t0, t1, step, 1.0 / step);
 }
 
 /** Front-to-back "over" accumulation of premultiplied colour. */

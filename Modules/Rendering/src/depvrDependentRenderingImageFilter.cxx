@@ -37,6 +37,7 @@ struct RenderContext
   float DirectionF[3]{ 0, 0, 1 };
   FlatGradient ReferenceFlat; // gradients with no normal (FlatGradientThreshold of the reference)
   double Step{ 0.5 };
+  double InvStep{ 2.0 }; // 1 / Step
   float Threshold{ 0.97f };
   bool HasDependent{ false };
   bool SameGrid{ false }; // the dependent's index map equals the reference's: one cell serves both
@@ -192,7 +193,7 @@ SetUpRay(const RenderContext & c, unsigned int column, unsigned int row)
     return r;
   }
   r.Hit = true;
-  r.Samples = MakeSampleRange(t0, t1, c.Step);
+  r.Samples = MakeSampleRange(t0, t1, c.Step, c.InvStep);
   r.ReferenceExit = r.Samples.Last;
   r.DependentExit = r.Samples.Last;
   if (c.ReferenceFootprint)
@@ -1083,6 +1084,7 @@ FillContext(RenderContext & c, const DependentRenderingImageFilter & f, const Vo
     c.DirectionF[i] = static_cast<float>(frame.Direction[i]);
   }
   c.Step = f.GetStep();
+  c.InvStep = 1.0 / c.Step;
   c.Threshold = static_cast<float>(f.GetThreshold());
   c.Reference = MakeView(reference);
   c.ReferenceTable = referenceTable;
@@ -1672,10 +1674,13 @@ DependentRenderingImageFilter::GenerateData()
   itk::RGBAPixel<float> * depBuffer = depOut->GetBufferPointer();
   float * depthBuffer = depthOut->GetBufferPointer();
   itk::Vector<float, 3> * pointBuffer = pointOut->GetBufferPointer();
-  // The termination sample per pixel, handed from the reference pass to the dependent pass.
-  std::vector<long> termination(static_cast<std::size_t>(m_Size[0] * m_Size[1]), -1);
+  // The termination sample per pixel, handed from the reference pass to the dependent pass when
+  // there is one (the single pass needs none: 8 bytes a pixel written for nothing).
+  const bool dependentPassFollows = c.HasDependent && !singlePass;
+  const std::size_t pixels = static_cast<std::size_t>(m_Size[0]) * m_Size[1];
+  std::vector<long> termination(dependentPassFollows ? pixels : 0, -1);
   // The reference surface per pixel, only for the search depth.
-  std::vector<long> surfaces(searchDepth ? termination.size() : 0, -1);
+  std::vector<long> surfaces(searchDepth ? pixels : 0, -1);
 
   auto store = [&](long at, const PixelRay & r, long term, const Accumulator & ref) {
     itk::RGBAPixel<float> & p = refBuffer[at];
@@ -1683,7 +1688,10 @@ DependentRenderingImageFilter::GenerateData()
     p[1] = ref.G;
     p[2] = ref.B;
     p[3] = ref.A;
-    termination[at] = term;
+    if (dependentPassFollows)
+    {
+      termination[at] = term;
+    }
     if (term >= 0)
     {
       const double t = r.Samples.T0 + static_cast<double>(term) * r.Samples.Step;
@@ -1850,7 +1858,7 @@ DependentRenderingImageFilter::GenerateData()
   this->GetMultiThreader()->ParallelizeImageRegion<2>(region, referencePass, this);
   m_ReferencePassMilliseconds = Milliseconds(startReference);
   m_DependentPassMilliseconds = 0.0;
-  if (c.HasDependent && !singlePass)
+  if (dependentPassFollows)
   {
     const auto startDependent = std::chrono::steady_clock::now();
     this->GetMultiThreader()->ParallelizeImageRegion<2>(region, dependentPass, this);
