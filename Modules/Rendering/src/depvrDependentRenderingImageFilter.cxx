@@ -897,11 +897,11 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
           refLanes |= (EmptySpaceGrid::IsCellBitSet(refCells, base) ? 1u : 0u) << l;
           depLanes |= (!dependentDone && EmptySpaceGrid::IsCellBitSet(depCells, base) ? 1u : 0u) << l;
         });
-      // Four lanes wide where two or more lanes sample a volume, else lane by lane.
+      // The reference four lanes wide where two or more lanes sample it, else lane by lane. The
+      // dependent four wide wherever a lane samples it: a single lane's scalar interpolation and
+      // cell cost about as much, and the branch on how many lanes there are was mispredicted.
       const bool refWide = (refLanes & (refLanes - 1)) != 0;
-      const bool depWide = (depLanes & (depLanes - 1)) != 0;
       const bool refTabled = refWide && refPositions;
-      const bool depTabled = depWide && depPositions;
       if (refWide)
       {
         TrilinearBatch(c.Reference.Data, c.Reference.Next, b, 0);
@@ -910,7 +910,8 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
           refTable.PositionsOf(b.Value[0], b.TableIndex[0], b.TableFraction[0], b.Finite[0]);
         }
       }
-      if (depWide)
+      const bool depTabled = depLanes != 0 && depPositions;
+      if (depLanes)
       {
         TrilinearBatch(c.Dependent.Data, c.Reference.Next, b, 1); // one grid: the reference's offsets
         if (depTabled)
@@ -951,17 +952,7 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
         }
         else
         {
-          float value;
-          if (depWide)
-          {
-            value = b.Value[1][lane];
-          }
-          else
-          {
-            b.CellAt(lane, cell);
-            value = Trilinear(c.Dependent.Data, cell);
-          }
-          dependentDone = DependentSampleOf(c, r, kl, value, dep);
+          dependentDone = DependentSampleOf(c, r, kl, b.Value[1][lane], dep);
         }
         if (dependentDone)
         {
