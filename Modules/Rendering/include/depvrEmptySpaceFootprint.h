@@ -41,13 +41,14 @@ public:
    * are found on the second call for the same classification: a single picture keeps the
    * blocks' depths.
    * `parallel` runs the cells' search on two threads, and their splat on a second thread beside
-   * the blocks' splat, joined by the calling thread when that is done. */
+   * the blocks' splat, joined by the calling thread when that is done. `vectorize` projects four
+   * cells at once where the CPU has AVX2: the same depths bit for bit. */
   void Compute(const EmptySpaceGrid & grid, const VolumeView & v, const CameraFrame & frame,
                const EmptySpaceGrid * cells = nullptr, const EmptySpaceGrid * moreCells = nullptr,
-               bool parallel = false);
+               bool parallel = false, bool vectorize = true);
 
   /** The number of surface cells the depths come from (0 without cells). */
-  std::size_t GetNumberOfSurfaceCells() const { return m_CellsUsable ? m_SurfaceCells.size() : 0; }
+  std::size_t GetNumberOfSurfaceCells() const { return m_CellsUsable ? m_CellX.size() : 0; }
 
   /** Lower bound of the ray parameter t (ray o + t d of RayOrigin) at which the pixel's ray
    * can meet a visible block (with cell grids: a visible cell); +inf when it meets none. */
@@ -101,6 +102,9 @@ private:
   std::vector<float> m_Depth; // rounded down from double: half the memory, never later
   std::vector<float> m_Exit;  // rounded up: never earlier
   std::vector<float> m_MoreDepth; // the calling thread's share of the cells' depths, merged into m_Depth
+  // Floats after the last pixel of m_Depth and m_MoreDepth, which the cells' splat reads and
+  // writes back unchanged: it takes four pixels of a row at a time.
+  static constexpr std::size_t kRowPadding = 3;
   // The surface blocks (x, y, z) of the grid last seen: they change with the classification,
   // not with the view.
   const EmptySpaceGrid * m_SurfaceOf{ nullptr };
@@ -128,7 +132,10 @@ private:
   {
     return static_cast<int>((dz + 1) * 9 + (dy + 1) * 3 + (dx + 1));
   }
-  std::vector<SurfaceCell> m_SurfaceCells;
+  // The surface cells, one array per field: the splat reads four cells' coordinates at once.
+  std::vector<uint16_t> m_CellX, m_CellY, m_CellZ;
+  std::vector<uint32_t> m_CellHidden;
+  void ClearSurfaceCells();
 };
 
 } // namespace detail

@@ -1641,7 +1641,8 @@ DependentRenderingImageFilter::GenerateData()
   if (singlePass && c.PairGrid)
   {
     // The single pass on one voxel grid starts at the nearer of the two: the pair's footprint.
-    m_ReferenceFootprint.Compute(*c.PairGrid, c.Reference, c.Frame, c.ReferenceGrid, c.DependentGrid, parallel);
+    m_ReferenceFootprint.Compute(*c.PairGrid, c.Reference, c.Frame, c.ReferenceGrid, c.DependentGrid,
+                                 parallel, m_Vectorized);
     c.ReferenceFootprint = &m_ReferenceFootprint;
     c.DependentFootprint = &m_ReferenceFootprint;
   }
@@ -1649,12 +1650,14 @@ DependentRenderingImageFilter::GenerateData()
   {
     if (c.ReferenceGrid)
     {
-      m_ReferenceFootprint.Compute(*c.ReferenceGrid, c.Reference, c.Frame, c.ReferenceGrid, nullptr, parallel);
+      m_ReferenceFootprint.Compute(*c.ReferenceGrid, c.Reference, c.Frame, c.ReferenceGrid, nullptr, parallel,
+                                   m_Vectorized);
       c.ReferenceFootprint = &m_ReferenceFootprint;
     }
     if (c.DependentGrid && c.HasDependent)
     {
-      m_DependentFootprint.Compute(*c.DependentGrid, c.Dependent, c.Frame, c.DependentGrid, nullptr, parallel);
+      m_DependentFootprint.Compute(*c.DependentGrid, c.Dependent, c.Frame, c.DependentGrid, nullptr, parallel,
+                                   m_Vectorized);
       c.DependentFootprint = &m_DependentFootprint;
     }
   }

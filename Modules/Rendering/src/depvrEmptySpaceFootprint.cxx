@@ -1,4 +1,5 @@
 #include "depvrEmptySpaceFootprint.h"
+#include "depvrRayKernel.h"
 
 #include <algorithm>
 #include <atomic>
@@ -25,6 +26,160 @@ void Invert(const double m[3][3], double inv[3][3])
     }
   }
 }
+
+/** The cells' splat of one frame: each cell's corner (x, y, z) maps to column, row and depth
+ * P0 + P (x, y, z), its unit box to those plus [low, high]. */
+struct CellSplat
+{
+  double P[3][3];
+  double P0[3];
+  double Low[3];
+  double High[3];
+  double Width;  // pixels, as doubles
+  double Height;
+  long Columns;
+  long Rows;
+  uint32_t Behind; // the neighbours one step back along the view (NeighbourBit)
+};
+
+/** The depth of a cell's nearest corner tmin on the pixels [cLo, cHi] x [rLo, rHi]. */
+inline void
+SplatRectangle(const CellSplat & p, long cLo, long cHi, long rLo, long rHi, double tmin, float * depths)
+{
+  // Twice the blocks' margin: the float's rounding (6e-8 relative) then keeps more than theirs.
+  const float depth = static_cast<float>(tmin - 2e-6 * (1.0 + std::abs(tmin)));
+  for (long r = rLo; r <= rHi; ++r) {
+    float * pixels = depths + static_cast<std::size_t>(r) * static_cast<std::size_t>(p.Columns);
+    for (long c = cLo; c <= cHi; ++c) {
+      pixels[c] = std::min(pixels[c], depth);
+    }
+  }
+}
+
+/** One cell's splat, if its `hidden` neighbours include one behind it. */
+inline void
+SplatCell(const CellSplat & p, double x, double y, double z, uint32_t hidden, float * depths)
+{
+  if (!(hidden & p.Behind)) {
+    return;
+  }
+  const double col = p.P0[0] + p.P[0][0] * x + p.P[0][1] * y + p.P[0][2] * z;
+  const double row = p.P0[1] + p.P[1][0] * x + p.P[1][1] * y + p.P[1][2] * z;
+  const double c0 = col + p.Low[0], c1 = col + p.High[0], r0 = row + p.Low[1], r1 = row + p.High[1];
+  // Pixels c with c0 <= c <= c1 (and rows alike), inside the picture.
+  if (!(c1 >= 0.0 && r1 >= 0.0 && c0 <= p.Width - 1.0 && r0 <= p.Height - 1.0)) {
+    return;
+  }
+  // Truncation is floor for the non-negative values here; c0 + 1 > 0 after the test above
+  // only when c0 > -1, so clamp first.
+  auto up = [](double v) { // the ceiling of v > 0
+    return static_cast<long>(v) + (static_cast<double>(static_cast<long>(v)) < v ? 1 : 0);
+  };
+  const long cLo = c0 <= 0.0 ? 0 : up(c0);
+  const long rLo = r0 <= 0.0 ? 0 : up(r0);
+  const long cHi = c1 >= p.Width - 1.0 ? p.Columns - 1 : static_cast<long>(c1);
+  const long rHi = r1 >= p.Height - 1.0 ? p.Rows - 1 : static_cast<long>(r1);
+  if (cLo > cHi || rLo > rHi) {
+    return; // between pixel centres
+  }
+  const double tmin = p.P0[2] + p.P[2][0] * x + p.P[2][1] * y + p.P[2][2] * z + p.Low[2];
+  SplatRectangle(p, cLo, cHi, rLo, rHi, tmin, depths);
+}
+
+/** SplatCell for cells [first, last), four at a time: the same products and sums in the same
+ * order, the same tests, and ceil / floor for the truncations they stand for (the values are
+ * non-negative where they count), so the same rectangles and depths bit for bit. */
+/** Four cells' coordinates along one axis, as doubles. */
+__attribute__((target("avx2"), always_inline)) inline __m256d
+FourCoordinates(const uint16_t * at)
+{
+  return _mm256_cvtepi32_pd(_mm_cvtepu16_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i *>(at))));
+}
+
+/** ((p0 + m0 x) + m1 y) + m2 z, four lanes wide: the scalar sum's order. */
+__attribute__((target("avx2"), always_inline)) inline __m256d
+FourAffine(double p0, const double m[3], __m256d x, __m256d y, __m256d z)
+{
+  __m256d v = _mm256_add_pd(_mm256_set1_pd(p0), _mm256_mul_pd(_mm256_set1_pd(m[0]), x));
+  v = _mm256_add_pd(v, _mm256_mul_pd(_mm256_set1_pd(m[1]), y));
+  return _mm256_add_pd(v, _mm256_mul_pd(_mm256_set1_pd(m[2]), z));
+}
+
+/** SplatRectangle four pixels of a row at a time: the pixels past the rectangle's right edge
+ * take min(pixel, +inf), which changes nothing (up to three floats past the picture, which the
+ * depths keep as padding: kRowPadding). */
+__attribute__((target("avx2"), always_inline)) inline void
+SplatRectangleFour(const CellSplat & p, long cLo, long cHi, long rLo, long rHi, double tmin, float * depths)
+{
+  const __m128 depth = _mm_set1_ps(static_cast<float>(tmin - 2e-6 * (1.0 + std::abs(tmin))));
+  const __m128 infinity = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+  for (long r = rLo; r <= rHi; ++r) {
+    float * pixels = depths + static_cast<std::size_t>(r) * static_cast<std::size_t>(p.Columns);
+    for (long c = cLo; c <= cHi; c += 4) {
+      const __m128 past = _mm_castsi128_ps(_mm_cmpgt_epi32(lane, _mm_set1_epi32(static_cast<int>(cHi - c))));
+      // min(depth, pixel) as std::min(pixel, depth): the pixel unless depth is smaller.
+      const __m128 value = _mm_blendv_ps(depth, infinity, past);
+      _mm_storeu_ps(pixels + c, _mm_min_ps(value, _mm_loadu_ps(pixels + c)));
+    }
+  }
+}
+
+__attribute__((target("avx2"))) void
+SplatCellsFourAtATime(const CellSplat & p, const uint16_t * X, const uint16_t * Y, const uint16_t * Z,
+                      const uint32_t * hidden, std::size_t first, std::size_t last, float * depths)
+{
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d lastColumn = _mm256_set1_pd(p.Width - 1.0), lastRow = _mm256_set1_pd(p.Height - 1.0);
+  const __m128i behind = _mm_set1_epi32(static_cast<int>(p.Behind));
+  std::size_t q = first;
+  for (; q + 4 <= last; q += 4) {
+    const __m128i h = _mm_and_si128(_mm_loadu_si128(reinterpret_cast<const __m128i *>(hidden + q)), behind);
+    const int splatted = ~_mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(h, _mm_setzero_si128()))) & 15;
+    if (!splatted) {
+      continue;
+    }
+    const __m256d x = FourCoordinates(X + q), y = FourCoordinates(Y + q), z = FourCoordinates(Z + q);
+    const __m256d col = FourAffine(p.P0[0], p.P[0], x, y, z);
+    const __m256d row = FourAffine(p.P0[1], p.P[1], x, y, z);
+    const __m256d c0 = _mm256_add_pd(col, _mm256_set1_pd(p.Low[0]));
+    const __m256d c1 = _mm256_add_pd(col, _mm256_set1_pd(p.High[0]));
+    const __m256d r0 = _mm256_add_pd(row, _mm256_set1_pd(p.Low[1]));
+    const __m256d r1 = _mm256_add_pd(row, _mm256_set1_pd(p.High[1]));
+    const __m256d fromStart =
+      _mm256_and_pd(_mm256_cmp_pd(c1, zero, _CMP_GE_OQ), _mm256_cmp_pd(r1, zero, _CMP_GE_OQ));
+    const __m256d beforeEnd =
+      _mm256_and_pd(_mm256_cmp_pd(c0, lastColumn, _CMP_LE_OQ), _mm256_cmp_pd(r0, lastRow, _CMP_LE_OQ));
+    const __m256d inside = _mm256_and_pd(fromStart, beforeEnd);
+    int lanes = splatted & _mm256_movemask_pd(inside);
+    if (!lanes) {
+      continue;
+    }
+    // cLo: 0 at or below 0, else the ceiling; cHi: the last column from it on, else the floor.
+    alignas(16) int32_t bounds[4][4];
+    _mm_store_si128(reinterpret_cast<__m128i *>(bounds[0]),
+                    _mm256_cvttpd_epi32(_mm256_max_pd(_mm256_ceil_pd(c0), zero)));
+    _mm_store_si128(reinterpret_cast<__m128i *>(bounds[1]),
+                    _mm256_cvttpd_epi32(_mm256_min_pd(_mm256_floor_pd(c1), lastColumn)));
+    _mm_store_si128(reinterpret_cast<__m128i *>(bounds[2]),
+                    _mm256_cvttpd_epi32(_mm256_max_pd(_mm256_ceil_pd(r0), zero)));
+    _mm_store_si128(reinterpret_cast<__m128i *>(bounds[3]),
+                    _mm256_cvttpd_epi32(_mm256_min_pd(_mm256_floor_pd(r1), lastRow)));
+    alignas(32) double tmin[4];
+    _mm256_store_pd(tmin, _mm256_add_pd(FourAffine(p.P0[2], p.P[2], x, y, z), _mm256_set1_pd(p.Low[2])));
+    for (; lanes; lanes &= lanes - 1) {
+      const int l = __builtin_ctz(static_cast<unsigned int>(lanes));
+      const long cLo = bounds[0][l], cHi = bounds[1][l], rLo = bounds[2][l], rHi = bounds[3][l];
+      if (cLo > cHi || rLo > rHi) {
+        continue; // between pixel centres
+      }
+      SplatRectangleFour(p, cLo, cHi, rLo, rHi, tmin[l], depths);
+    }
+  }
+  for (; q < last; ++q) {
+    SplatCell(p, X[q], Y[q], Z[q], hidden[q], depths);
+  }
+}
 } // namespace
 
 bool EmptySpaceFootprint::UpdateSurfaceCells(const VolumeView & v,
@@ -38,8 +193,7 @@ bool EmptySpaceFootprint::UpdateSurfaceCells(const VolumeView & v,
   if (same && m_CellsBuilt) {
     return m_CellsUsable;
   }
-  m_SurfaceCells.clear();
-  m_SurfaceCells.shrink_to_fit();
+  ClearSurfaceCells();
   m_CellsBuilt = false;
   m_CellsUsable = false;
   if (!same) {
@@ -132,21 +286,41 @@ bool EmptySpaceFootprint::UpdateSurfaceCells(const VolumeView & v,
       // No thread to be had: the upper slab after the lower one.
     }
   }
-  search(0, middle, m_SurfaceCells);
+  std::vector<SurfaceCell> lower;
+  search(0, middle, lower);
   if (upperThread.joinable()) {
     upperThread.join();
   } else {
     search(middle, sz - 1, upper);
   }
-  if (m_SurfaceCells.size() + upper.size() > cap) {
-    m_SurfaceCells.clear();
-    m_SurfaceCells.shrink_to_fit();
+  if (lower.size() + upper.size() > cap) {
     m_CellsUsable = false;
     return false;
   }
-  m_SurfaceCells.insert(m_SurfaceCells.end(), upper.begin(), upper.end());
-  m_SurfaceCells.shrink_to_fit();
+  const std::size_t count = lower.size() + upper.size();
+  m_CellX.reserve(count);
+  m_CellY.reserve(count);
+  m_CellZ.reserve(count);
+  m_CellHidden.reserve(count);
+  for (const std::vector<SurfaceCell> * part : { &lower, &upper }) {
+    for (const SurfaceCell & cell : *part) {
+      m_CellX.push_back(cell.X);
+      m_CellY.push_back(cell.Y);
+      m_CellZ.push_back(cell.Z);
+      m_CellHidden.push_back(cell.Hidden);
+    }
+  }
   return true;
+}
+
+void EmptySpaceFootprint::ClearSurfaceCells()
+{
+  for (std::vector<uint16_t> * field : { &m_CellX, &m_CellY, &m_CellZ }) {
+    field->clear();
+    field->shrink_to_fit();
+  }
+  m_CellHidden.clear();
+  m_CellHidden.shrink_to_fit();
 }
 
 void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
@@ -154,12 +328,14 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
                                   const CameraFrame & frame,
                                   const EmptySpaceGrid * cells,
                                   const EmptySpaceGrid * moreCells,
-                                  bool parallel)
+                                  bool parallel,
+                                  bool vectorize)
 {
   m_Width = frame.Width;
   m_Height = frame.Height;
-  m_Depth.assign(static_cast<std::size_t>(m_Width) * m_Height, std::numeric_limits<float>::infinity());
-  m_Exit.assign(m_Depth.size(), -std::numeric_limits<float>::infinity());
+  const std::size_t pixels = static_cast<std::size_t>(m_Width) * m_Height;
+  m_Depth.assign(pixels + kRowPadding, std::numeric_limits<float>::infinity());
+  m_Exit.assign(pixels, -std::numeric_limits<float>::infinity());
   double inv[3][3];
   Invert(v.M, inv);
   const long n[3] = { grid.GetNumberOfBlocks(0), grid.GetNumberOfBlocks(1), grid.GetNumberOfBlocks(2) };
@@ -320,65 +496,47 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
   // extremes are the corner's products plus fixed per-axis parts. A cell covers a few pixels,
   // so its rectangle is found with integer truncation rather than floor and ceil.
   const double inverse = 1.0 / s;
-  double P[3][3], P0[3], low[3], high[3];
+  CellSplat p;
   for (int a = 0; a < 3; ++a) {
-    P[0][a] = L[0][a] * inverse;  // column
-    P[1][a] = -L[1][a] * inverse; // row
-    P[2][a] = L[2][a];            // depth
+    p.P[0][a] = L[0][a] * inverse;  // column
+    p.P[1][a] = -L[1][a] * inverse; // row
+    p.P[2][a] = L[2][a];            // depth
   }
-  P0[0] = L0[0] * inverse + 0.5 * m_Width - 0.5;
-  P0[1] = 0.5 * m_Height - 0.5 - L0[1] * inverse;
-  P0[2] = L0[2];
+  p.P0[0] = L0[0] * inverse + 0.5 * m_Width - 0.5;
+  p.P0[1] = 0.5 * m_Height - 0.5 - L0[1] * inverse;
+  p.P0[2] = L0[2];
   for (int j = 0; j < 3; ++j) {
-    low[j] = high[j] = 0.0;
+    p.Low[j] = p.High[j] = 0.0;
     for (int a = 0; a < 3; ++a) {
-      const double p = P[j][a] * -1e-6, q = P[j][a] * (1.0 + 1e-6);
-      low[j] += std::min(p, q);
-      high[j] += std::max(p, q);
+      const double lo = p.P[j][a] * -1e-6, hi = p.P[j][a] * (1.0 + 1e-6);
+      p.Low[j] += std::min(lo, hi);
+      p.High[j] += std::max(lo, hi);
     }
   }
   // Up to kPixelTolerance for rounding, as the blocks' rectangles.
   constexpr double kPixelTolerance = 1e-6;
-  low[0] -= kPixelTolerance;
-  low[1] -= kPixelTolerance;
-  high[0] += kPixelTolerance;
-  high[1] += kPixelTolerance;
+  p.Low[0] -= kPixelTolerance;
+  p.Low[1] -= kPixelTolerance;
+  p.High[0] += kPixelTolerance;
+  p.High[1] += kPixelTolerance;
+  p.Width = static_cast<double>(m_Width);
+  p.Height = static_cast<double>(m_Height);
+  p.Columns = static_cast<long>(m_Width);
+  p.Rows = static_cast<long>(m_Height);
   // Only the cells that can start a ray in this view (`behind`, as for the blocks).
-  const double width = static_cast<double>(m_Width), height = static_cast<double>(m_Height);
-  const std::size_t count = m_SurfaceCells.size();
+  p.Behind = behind;
+  const bool fourAtATime = vectorize && HasAVX2();
+  const std::size_t count = m_CellX.size();
   for (std::size_t first = nextChunk.fetch_add(kChunk); first < count; first = nextChunk.fetch_add(kChunk)) {
-  for (std::size_t q = first; q < std::min(first + kChunk, count); ++q) {
-    const SurfaceCell & cell = m_SurfaceCells[q];
-    if (!(cell.Hidden & behind)) {
+    const std::size_t last = std::min(first + kChunk, count);
+    if (fourAtATime) {
+      SplatCellsFourAtATime(p, m_CellX.data(), m_CellY.data(), m_CellZ.data(), m_CellHidden.data(), first,
+                            last, depths.data());
       continue;
     }
-    const double x = cell.X, y = cell.Y, z = cell.Z;
-    const double col = P0[0] + P[0][0] * x + P[0][1] * y + P[0][2] * z;
-    const double row = P0[1] + P[1][0] * x + P[1][1] * y + P[1][2] * z;
-    const double c0 = col + low[0], c1 = col + high[0], r0 = row + low[1], r1 = row + high[1];
-    // Pixels c with c0 <= c <= c1 (and rows alike), inside the picture.
-    if (!(c1 >= 0.0 && r1 >= 0.0 && c0 <= width - 1.0 && r0 <= height - 1.0)) {
-      continue;
+    for (std::size_t q = first; q < last; ++q) {
+      SplatCell(p, m_CellX[q], m_CellY[q], m_CellZ[q], m_CellHidden[q], depths.data());
     }
-    // Truncation is floor for the non-negative values here; c0 + 1 > 0 after the test above
-    // only when c0 > -1, so clamp first.
-    const long cLo = c0 <= 0.0 ? 0 : static_cast<long>(c0) + (static_cast<double>(static_cast<long>(c0)) < c0 ? 1 : 0);
-    const long rLo = r0 <= 0.0 ? 0 : static_cast<long>(r0) + (static_cast<double>(static_cast<long>(r0)) < r0 ? 1 : 0);
-    const long cHi = c1 >= width - 1.0 ? static_cast<long>(m_Width) - 1 : static_cast<long>(c1);
-    const long rHi = r1 >= height - 1.0 ? static_cast<long>(m_Height) - 1 : static_cast<long>(r1);
-    if (cLo > cHi || rLo > rHi) {
-      continue; // between pixel centres
-    }
-    const double tmin = P0[2] + P[2][0] * x + P[2][1] * y + P[2][2] * z + low[2];
-    // Twice the blocks' margin: the float's rounding (6e-8 relative) then keeps more than theirs.
-    const float depth = static_cast<float>(tmin - 2e-6 * (1.0 + std::abs(tmin)));
-    for (long r = rLo; r <= rHi; ++r) {
-      float * pixels = depths.data() + static_cast<std::size_t>(r) * m_Width;
-      for (long c = cLo; c <= cHi; ++c) {
-        pixels[c] = std::min(pixels[c], depth);
-      }
-    }
-  }
   }
   };
   // The blocks write only the exits and the cells only the depths: with threads to spare, the
@@ -387,7 +545,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
   // that are merged after (the split by chunks balances views and sizes alike).
   if (byCells && parallel) {
     // Allocated before the thread starts: a throw while it runs would end the process.
-    m_MoreDepth.assign(m_Depth.size(), std::numeric_limits<float>::infinity());
+    m_MoreDepth.assign(pixels + kRowPadding, std::numeric_limits<float>::infinity());
     std::thread cellsThread;
     try {
       cellsThread = std::thread(splatCells, std::ref(m_Depth));
@@ -398,7 +556,7 @@ void EmptySpaceFootprint::Compute(const EmptySpaceGrid & grid,
     if (cellsThread.joinable()) {
       splatCells(m_MoreDepth);
       cellsThread.join();
-      for (std::size_t i = 0; i < m_Depth.size(); ++i) {
+      for (std::size_t i = 0; i < pixels; ++i) {
         m_Depth[i] = std::min(m_Depth[i], m_MoreDepth[i]);
       }
     } else {

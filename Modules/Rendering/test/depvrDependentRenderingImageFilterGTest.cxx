@@ -615,29 +615,34 @@ TEST(DependentRenderingImageFilter, TurntableFramesAfterTheFirstChangeNoBit)
   auto rtf = Ramp(0.3, 0.0, 1.0, 0.6);
   auto dtf = Ramp(0.1, 0.0, 1.0, 0.3);
   for (DepthLimit limit : { DepthLimit::SinglePass, DepthLimit::TwoPass })
-  {
-    auto kept = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
-    kept->SetMode(Mode::Fused);
-    kept->SetShading(true);
-    kept->SetDepthLimit(limit);
-    for (double azimuth : { 0.0, 53.0, 131.0, 199.0, 277.0, 340.0 })
+    for (bool vectorized : { true, false })
     {
-      kept->GetCamera()->SetAzimuth(azimuth);
-      kept->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
-      kept->Update();
-      auto plain = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
-      plain->GetCamera()->SetAzimuth(azimuth);
-      plain->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
-      plain->SetMode(Mode::Fused);
-      plain->SetShading(true);
-      plain->SetEmptySpaceSkipping(false);
-      plain->Update();
-      EXPECT_TRUE(SameBits(kept->GetReferenceOutput(), plain->GetReferenceOutput())) << azimuth << " " << limit;
-      EXPECT_TRUE(SameBits(kept->GetDependentOutput(), plain->GetDependentOutput())) << azimuth << " " << limit;
-      EXPECT_TRUE(SameBits(kept->GetTerminationDepthOutput(), plain->GetTerminationDepthOutput())) << azimuth;
-      EXPECT_LT(kept->GetReferenceSampleCount(), plain->GetReferenceSampleCount() / 2) << azimuth;
+      auto kept = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
+      kept->SetMode(Mode::Fused);
+      kept->SetShading(true);
+      kept->SetDepthLimit(limit);
+      kept->SetVectorized(vectorized); // the batches, and the footprint's cells four at a time
+      for (double azimuth : { 0.0, 53.0, 131.0, 199.0, 277.0, 340.0 })
+      {
+        kept->GetCamera()->SetAzimuth(azimuth);
+        kept->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
+        kept->Update();
+        auto plain = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
+        plain->GetCamera()->SetAzimuth(azimuth);
+        plain->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
+        plain->SetMode(Mode::Fused);
+        plain->SetShading(true);
+        plain->SetEmptySpaceSkipping(false);
+        plain->Update();
+        EXPECT_TRUE(SameBits(kept->GetReferenceOutput(), plain->GetReferenceOutput()))
+          << azimuth << " " << limit << " " << vectorized;
+        EXPECT_TRUE(SameBits(kept->GetDependentOutput(), plain->GetDependentOutput()))
+          << azimuth << " " << limit << " " << vectorized;
+        EXPECT_TRUE(SameBits(kept->GetTerminationDepthOutput(), plain->GetTerminationDepthOutput()))
+          << azimuth;
+        EXPECT_LT(kept->GetReferenceSampleCount(), plain->GetReferenceSampleCount() / 2) << azimuth;
+      }
     }
-  }
 }
 
 // The four-lane batches (AVX2) against the scalar loops, in the single pass over a pair on one

@@ -468,8 +468,9 @@ Ball(long nx, long ny, long nz, const double c[3], double r)
 // (found exactly, by a slab test against every visible cell), for index directions of all 26 sign
 // patterns (the steps between a ray's cells have those signs, or none), with visible cells on the
 // domain's faces (their missing neighbours, and offsets that wrap into the next row). It must
-// also be tighter than the blocks' depth, and the same on two threads as on one; the exit (from
-// the blocks with an empty neighbour ahead) never earlier than where the last visible cell ends.
+// also be tighter than the blocks' depth, the same on two threads as on one and four cells at a
+// time as one by one; the exit (from the blocks with an empty neighbour ahead) never earlier than
+// where the last visible cell ends.
 TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndStartItCloser)
 {
   const long nx = 31, ny = 27, nz = 29;
@@ -562,7 +563,7 @@ TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndS
           }
         }
         ++patterns;
-        EmptySpaceFootprint cells, threads, blocks;
+        EmptySpaceFootprint cells, threads, blocks, scalar;
         blocks.Compute(pair, va, frame);
         // A classification's first frame keeps the blocks' depths; the second uses the cells.
         cells.Compute(pair, va, frame, &ga, &gb);
@@ -571,8 +572,37 @@ TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndS
         cells.Compute(pair, va, frame, &ga, &gb);
         threads.Compute(pair, va, frame, &ga, &gb, true);
         threads.Compute(pair, va, frame, &ga, &gb, true);
+        // The cells one at a time (without AVX2 all of them are).
+        scalar.Compute(pair, va, frame, &ga, &gb, false, false);
+        scalar.Compute(pair, va, frame, &ga, &gb, false, false);
         // Enough cells for both threads' shares of the splat (chunks of 256).
         ASSERT_GT(cells.GetNumberOfSurfaceCells(), 1024u);
+        {
+          // Zoomed in, a cell's rectangle is several times four pixels wide, and it meets the
+          // picture's last row and column: four cells at a time still give the same depths.
+          const CameraFrame zoomed = FrameAlong(direction, { { 0.7, -0.4, 0.3 } }, 0.17, 61, 47);
+          EmptySpaceFootprint four, one;
+          for (int twice = 0; twice < 2; ++twice)
+          {
+            four.Compute(pair, va, zoomed, &ga, &gb, true);
+            one.Compute(pair, va, zoomed, &ga, &gb, false, false);
+          }
+          long met = 0, metOnLastColumn = 0, metOnLastRow = 0;
+          for (unsigned int row = 0; row < zoomed.Height; ++row)
+          {
+            for (unsigned int column = 0; column < zoomed.Width; ++column)
+            {
+              ASSERT_EQ(four.Depth(column, row), one.Depth(column, row)) << column << "," << row;
+              const long m = four.Meets(column, row) ? 1 : 0;
+              met += m;
+              metOnLastColumn += column + 1 == zoomed.Width ? m : 0;
+              metOnLastRow += row + 1 == zoomed.Height ? m : 0;
+            }
+          }
+          ASSERT_GT(met, 100);
+          ASSERT_GT(metOnLastColumn, 0);
+          ASSERT_GT(metOnLastRow, 0);
+        }
         for (unsigned int row = 0; row < frame.Height; ++row)
         {
           for (unsigned int column = 0; column < frame.Width; ++column)
@@ -606,6 +636,7 @@ TEST(EmptySpaceFootprint, SurfaceCellsNeverStartARayAfterItsFirstVisibleCellAndS
             }
             const double depth = cells.Depth(column, row);
             ASSERT_EQ(threads.Depth(column, row), depth);
+            ASSERT_EQ(scalar.Depth(column, row), depth) << column << "," << row;
             ASSERT_EQ(threads.Exit(column, row), cells.Exit(column, row));
             ASSERT_EQ(cells.Exit(column, row), blocks.Exit(column, row)); // exits stay the blocks'
             if (first < HUGE_VAL)
