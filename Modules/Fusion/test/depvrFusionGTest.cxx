@@ -199,67 +199,61 @@ Varied(unsigned int seed)
   return image;
 }
 
-/** A sub-region, split into several work units: the rows start inside the images. */
-const RGBImageType::RegionType kSubRegion({ { 2, 1 } }, { { 9, 5 } });
+/** Runs `fusion` on the pair and background over a sub-region, in three work units (the rows
+ * start inside the images), and calls check(reference pixel, dependent pixel, fused pixel, index)
+ * for each of its pixels. */
+template <class Check>
+void
+FuseSubRegion(FusionImageFilter * fusion, const RGBAImageType * reference, const RGBAImageType * dependent,
+              const std::array<double, 3> & background, Check check)
+{
+  const RGBImageType::RegionType subRegion({ { 2, 1 } }, { { 9, 5 } });
+  fusion->SetReferenceImage(reference);
+  fusion->SetDependentImage(dependent);
+  fusion->SetBackground(background);
+  fusion->SetNumberOfWorkUnits(3);
+  fusion->GetOutput()->SetRequestedRegion(subRegion);
+  fusion->Update();
+  ASSERT_EQ(fusion->GetOutput()->GetBufferedRegion(), subRegion);
+  using Iterator = itk::ImageRegionConstIteratorWithIndex<RGBImageType>;
+  for (Iterator it(fusion->GetOutput(), subRegion); !it.IsAtEnd(); ++it)
+  {
+    check(reference->GetPixel(it.GetIndex()), dependent->GetPixel(it.GetIndex()), it.Get(), it.GetIndex());
+  }
+}
 } // namespace
 
 TEST(HSVFusionImageFilter, FusesEachPixelOfARequestedSubRegionAsTheColourTable)
 {
-  auto reference = Varied(1);
-  auto dependent = Varied(2);
   auto fusion = HSVFusionImageFilter::New();
-  fusion->SetReferenceImage(reference);
-  fusion->SetDependentImage(dependent);
-  const std::array<double, 3> background{ { 0.1, 0.25, 0.6 } };
-  fusion->SetBackground(background);
   fusion->SetSaturation(0.7);
-  fusion->SetNumberOfWorkUnits(3);
-  fusion->GetOutput()->SetRequestedRegion(kSubRegion);
-  fusion->Update();
-  ASSERT_EQ(fusion->GetOutput()->GetBufferedRegion(), kSubRegion);
-  for (itk::ImageRegionConstIteratorWithIndex<RGBImageType> it(fusion->GetOutput(), kSubRegion); !it.IsAtEnd();
-       ++it)
-  {
-    const auto r = reference->GetPixel(it.GetIndex());
-    const auto d = dependent->GetPixel(it.GetIndex());
+  const std::array<double, 3> background{ { 0.1, 0.25, 0.6 } };
+  FuseSubRegion(fusion, Varied(1), Varied(2), background, [&](auto r, auto d, auto fused, auto index) {
     const double t = 1.0 - r[3];
     const auto want =
       HSVFusionColor(Luminance(r[0] + t * background[0], r[1] + t * background[1], r[2] + t * background[2]),
                      Luminance(d[0], d[1], d[2]), d[3] > 0.0f, 0.7);
     for (int k = 0; k < 3; ++k)
     {
-      EXPECT_EQ(it.Get()[k], static_cast<float>(want[k])) << it.GetIndex() << " channel " << k;
+      EXPECT_EQ(fused[k], static_cast<float>(want[k])) << index << " channel " << k;
     }
-  }
+  });
 }
 
 TEST(WeightedFusionImageFilter, BlendsEachPixelOfARequestedSubRegion)
 {
-  auto reference = Varied(3);
-  auto dependent = Varied(4);
   auto fusion = WeightedFusionImageFilter::New();
-  fusion->SetReferenceImage(reference);
-  fusion->SetDependentImage(dependent);
-  const std::array<double, 3> background{ { 0.5, 0.0, 0.3 } };
-  fusion->SetBackground(background);
   fusion->SetReferenceWeight(0.8);
   fusion->SetDependentWeight(0.6);
-  fusion->SetNumberOfWorkUnits(3);
-  fusion->GetOutput()->SetRequestedRegion(kSubRegion);
-  fusion->Update();
-  ASSERT_EQ(fusion->GetOutput()->GetBufferedRegion(), kSubRegion);
-  for (itk::ImageRegionConstIteratorWithIndex<RGBImageType> it(fusion->GetOutput(), kSubRegion); !it.IsAtEnd();
-       ++it)
-  {
-    const auto r = reference->GetPixel(it.GetIndex());
-    const auto d = dependent->GetPixel(it.GetIndex());
+  const std::array<double, 3> background{ { 0.5, 0.0, 0.3 } };
+  FuseSubRegion(fusion, Varied(3), Varied(4), background, [&](auto r, auto d, auto fused, auto index) {
     const double alpha = 0.8 * r[3] + 0.6 * d[3];
     for (int k = 0; k < 3; ++k)
     {
       const double blend = 0.8 * r[k] + 0.6 * d[k] + std::max(0.0, 1.0 - alpha) * background[k];
-      EXPECT_EQ(it.Get()[k], static_cast<float>(std::min(1.0, blend))) << it.GetIndex() << " channel " << k;
+      EXPECT_EQ(fused[k], static_cast<float>(std::min(1.0, blend))) << index << " channel " << k;
     }
-  }
+  });
 }
 
 TEST(Pictures, MapLinearToBytesByRoundingWithoutGamma)

@@ -261,6 +261,13 @@ public:
   /** Fractions of blocks found empty by the last update (0 without skipping). */
   itkGetConstMacro(ReferenceEmptyFraction, double);
   itkGetConstMacro(DependentEmptyFraction, double);
+  /** The surface cells the last update's reference (or pair) footprint took its depths from: 0
+   * on a classification's first frame, without skipping, or where the blocks' depths serve. */
+  std::size_t
+  GetFootprintSurfaceCells() const
+  {
+    return m_ReferenceFootprint.GetNumberOfSurfaceCells();
+  }
 
   /** Leap over blocks of 4^3 cells that the transfer functions make transparent (default on);
    * pictures are bit-identical either way. */

@@ -86,9 +86,6 @@ SplatCell(const CellSplat & p, double x, double y, double z, uint32_t hidden, fl
   SplatRectangle(p, cLo, cHi, rLo, rHi, tmin, depths);
 }
 
-/** SplatCell for cells [first, last), four at a time: the same products and sums in the same
- * order, the same tests, and ceil / floor for the truncations they stand for (the values are
- * non-negative where they count), so the same rectangles and depths bit for bit. */
 /** Four cells' coordinates along one axis, as doubles. */
 __attribute__((target("avx2"), always_inline)) inline __m256d
 FourCoordinates(const uint16_t * at)
@@ -125,6 +122,9 @@ SplatRectangleFour(const CellSplat & p, long cLo, long cHi, long rLo, long rHi, 
   }
 }
 
+/** SplatCell for cells [first, last), four at a time: the same products and sums in the same
+ * order, the same tests, and ceil / floor for the truncations they stand for (the values are
+ * non-negative where they count), so the same rectangles and depths bit for bit. */
 __attribute__((target("avx2"))) void
 SplatCellsFourAtATime(const CellSplat & p, const uint16_t * X, const uint16_t * Y, const uint16_t * Z,
                       const uint32_t * hidden, std::size_t first, std::size_t last, float * depths)

@@ -558,6 +558,20 @@ SparseBoxes(std::mt19937 & rng, std::array<double, 3> c, std::array<double, 3> b
     return in ? std::uniform_real_distribution<float>(0.0f, 1.0f)(rng) : 0.0f;
   };
 }
+
+/** A reference and a dependent of sparse boxes on one anisotropic voxel grid (44x39x41), which
+ * overlap in part. */
+std::array<VolumeType::Pointer, 2>
+BoxesOnOneGrid(unsigned int seed)
+{
+  std::mt19937 rng(seed);
+  auto boxes = [&](double cx, double cy, double cz) {
+    return SparseBoxes(rng, { cx, cy, cz }, { 7, 6, 8 }, { 3, 4, 3 });
+  };
+  auto ref = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(-4, 3, 2));
+  auto dep = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(5, -2, -3));
+  return { { ref, dep } };
+}
 } // namespace
 
 // A PET resampled onto the MRI: both volumes on one voxel grid, so the single pass leaps over
@@ -565,12 +579,9 @@ SparseBoxes(std::mt19937 & rng, std::array<double, 3> c, std::array<double, 3> b
 // that overlap in part, seen obliquely, so rays cross blocks empty in one volume only.
 TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFewerSamples)
 {
-  std::mt19937 rng(23);
-  auto boxes = [&](double cx, double cy, double cz) {
-    return SparseBoxes(rng, { cx, cy, cz }, { 7, 6, 8 }, { 3, 4, 3 });
-  };
-  auto ref = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(-4, 3, 2));
-  auto dep = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(5, -2, -3));
+  const auto volumes = BoxesOnOneGrid(23);
+  const VolumeType::Pointer & ref = volumes[0];
+  const VolumeType::Pointer & dep = volumes[1];
   auto rtf = Ramp(0.3, 0.0, 1.0, 0.6);
   auto dtf = Ramp(0.1, 0.0, 1.0, 0.3);
   for (double azimuth : { 0.0, 37.0, 101.0 })
@@ -606,12 +617,9 @@ TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFe
 // of a filter that skips nothing, in both traversals.
 TEST(DependentRenderingImageFilter, TurntableFramesAfterTheFirstChangeNoBit)
 {
-  std::mt19937 rng(31);
-  auto boxes = [&](double cx, double cy, double cz) {
-    return SparseBoxes(rng, { cx, cy, cz }, { 7, 6, 8 }, { 3, 4, 3 });
-  };
-  auto ref = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(-4, 3, 2));
-  auto dep = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(5, -2, -3));
+  const auto volumes = BoxesOnOneGrid(31);
+  const VolumeType::Pointer & ref = volumes[0];
+  const VolumeType::Pointer & dep = volumes[1];
   auto rtf = Ramp(0.3, 0.0, 1.0, 0.6);
   auto dtf = Ramp(0.1, 0.0, 1.0, 0.3);
   for (DepthLimit limit : { DepthLimit::SinglePass, DepthLimit::TwoPass })
@@ -627,6 +635,10 @@ TEST(DependentRenderingImageFilter, TurntableFramesAfterTheFirstChangeNoBit)
         kept->GetCamera()->SetAzimuth(azimuth);
         kept->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
         kept->Update();
+        if (azimuth > 0.0)
+        {
+          ASSERT_GT(kept->GetFootprintSurfaceCells(), 100u) << "the later frames no longer use the cells";
+        }
         auto plain = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
         plain->GetCamera()->SetAzimuth(azimuth);
         plain->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
