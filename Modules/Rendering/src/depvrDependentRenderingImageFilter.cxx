@@ -1714,9 +1714,11 @@ DependentRenderingImageFilter::GenerateData()
   // search depth looks for a surface regardless of opacity, so it sets up every ray.
   const bool footprintsCoverPass =
     c.ReferenceFootprint && !searchDepth && (!singlePass || c.DependentFootprint);
+  // The single pass on one voxel grid has one footprint for both: asked once.
+  const bool secondFootprint = singlePass && c.DependentFootprint != c.ReferenceFootprint;
   auto meetsNothing = [&](unsigned int column, unsigned int row) {
     return footprintsCoverPass && !c.ReferenceFootprint->Meets(column, row) &&
-           (!singlePass || !c.DependentFootprint->Meets(column, row));
+           (!secondFootprint || !c.DependentFootprint->Meets(column, row));
   };
   const PixelRay missed{};
   auto referencePass = [&](const itk::ImageRegion<2> & region) {

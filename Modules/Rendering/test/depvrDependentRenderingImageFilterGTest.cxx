@@ -561,16 +561,15 @@ SparseBoxes(std::mt19937 & rng, std::array<double, 3> c, std::array<double, 3> b
 
 /** A reference and a dependent of sparse boxes on one anisotropic voxel grid (44x39x41), which
  * overlap in part. */
-std::array<VolumeType::Pointer, 2>
-BoxesOnOneGrid(unsigned int seed)
+void
+BoxesOnOneGrid(unsigned int seed, VolumeType::Pointer & ref, VolumeType::Pointer & dep)
 {
   std::mt19937 rng(seed);
   auto boxes = [&](double cx, double cy, double cz) {
     return SparseBoxes(rng, { cx, cy, cz }, { 7, 6, 8 }, { 3, 4, 3 });
   };
-  auto ref = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(-4, 3, 2));
-  auto dep = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(5, -2, -3));
-  return { { ref, dep } };
+  ref = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(-4, 3, 2));
+  dep = MakeVolume({ 44, 39, 41 }, { 1.0, 1.2, 0.8 }, boxes(5, -2, -3));
 }
 } // namespace
 
@@ -579,9 +578,8 @@ BoxesOnOneGrid(unsigned int seed)
 // that overlap in part, seen obliquely, so rays cross blocks empty in one volume only.
 TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFewerSamples)
 {
-  const auto volumes = BoxesOnOneGrid(23);
-  const VolumeType::Pointer & ref = volumes[0];
-  const VolumeType::Pointer & dep = volumes[1];
+  VolumeType::Pointer ref, dep;
+  BoxesOnOneGrid(23, ref, dep);
   auto rtf = Ramp(0.3, 0.0, 1.0, 0.6);
   auto dtf = Ramp(0.1, 0.0, 1.0, 0.3);
   for (double azimuth : { 0.0, 37.0, 101.0 })
@@ -617,9 +615,8 @@ TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFe
 // of a filter that skips nothing, in both traversals.
 TEST(DependentRenderingImageFilter, TurntableFramesAfterTheFirstChangeNoBit)
 {
-  const auto volumes = BoxesOnOneGrid(31);
-  const VolumeType::Pointer & ref = volumes[0];
-  const VolumeType::Pointer & dep = volumes[1];
+  VolumeType::Pointer ref, dep;
+  BoxesOnOneGrid(31, ref, dep);
   auto rtf = Ramp(0.3, 0.0, 1.0, 0.6);
   auto dtf = Ramp(0.1, 0.0, 1.0, 0.3);
   for (DepthLimit limit : { DepthLimit::SinglePass, DepthLimit::TwoPass })
