@@ -91,7 +91,9 @@ DepthLimitFromString(const std::string & name);
  *
  * NaN voxels classify as the transfer function's lowest value (empty for the usual functions).
  * The filter is a pure function of its inputs and parameters; results do not depend on the
- * number of threads.
+ * number of threads or work units. The picture's rows are split into NumberOfWorkUnits pieces
+ * (ProcessObject's setting): rays differ in length, so several pieces per thread keep the threads
+ * busy to the end of a frame (depvr's commands use 32 per thread).
  *
  * \sa Camera, ClassificationTable, HSVFusionImageFilter, WeightedFusionImageFilter
  */

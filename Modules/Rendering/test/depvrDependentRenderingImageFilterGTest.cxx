@@ -451,6 +451,8 @@ TEST(DependentRenderingImageFilter, ResultDoesNotDependOnTheNumberOfThreads)
     out[i]->GetMultiThreader()->SetMaximumNumberOfThreads(i == 0 ? 1 : 2);
     out[i]->SetNumberOfWorkUnits(i == 0 ? 1 : 7);
     out[i]->Update();
+    // The passes split the picture as the filter says, not into the threader's default pieces.
+    EXPECT_EQ(out[i]->GetMultiThreader()->GetNumberOfWorkUnits(), i == 0 ? 1u : 7u);
   }
   EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput()));
   EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput()));
