@@ -199,6 +199,30 @@ Varied(unsigned int seed)
   return image;
 }
 
+/** A 13x7 picture whose components cycle through values a renderer never writes (NaN, infinite,
+ * negative, above 1, -0) and some it does, with strides that mix them across pixels and lanes. */
+RGBAImageType::Pointer
+Unusual(unsigned int stride)
+{
+  const float inf = std::numeric_limits<float>::infinity();
+  const float values[] = { std::nanf(""), inf, -inf, -0.5f, -0.0f, 0.0f, 0.3f, 1.0f, 1.7f, 0.8f, 0.05f };
+  constexpr unsigned int count = sizeof(values) / sizeof(values[0]);
+  auto image = RGBAImageType::New();
+  RGBAImageType::RegionType region;
+  region.SetSize({ { 13, 7 } });
+  image->SetRegions(region);
+  image->Allocate();
+  for (unsigned int i = 0; i < 13 * 7; ++i)
+  {
+    itk::RGBAPixel<float> & p = image->GetBufferPointer()[i];
+    for (unsigned int k = 0; k < 4; ++k)
+    {
+      p[k] = values[(i * stride + k * 3 + i / count) % count];
+    }
+  }
+  return image;
+}
+
 /** Runs `fusion` on the pair and background over a sub-region, in three work units (the rows
  * start inside the images), and calls check(reference pixel, dependent pixel, fused pixel, index)
  * for each of its pixels. */
@@ -238,6 +262,30 @@ TEST(HSVFusionImageFilter, FusesEachPixelOfARequestedSubRegionAsTheColourTable)
       EXPECT_EQ(fused[k], static_cast<float>(want[k])) << index << " channel " << k;
     }
   });
+}
+
+TEST(HSVFusionImageFilter, FusesNaNInfiniteAndOutOfRangePixelsAsTheColourTable)
+{
+  // Rows of nine pixels from the second column: two groups of four and one pixel apart.
+  for (const double saturation : { 0.0, 0.4, 1.0, 1.5, -0.2 })
+  {
+    auto fusion = HSVFusionImageFilter::New();
+    fusion->SetSaturation(saturation);
+    const std::array<double, 3> background{ { 0.2, 0.0, 1.0 } };
+    FuseSubRegion(fusion, Unusual(5), Unusual(7), background, [&](auto r, auto d, auto fused, auto index) {
+      const double t = 1.0 - r[3];
+      const auto want =
+        HSVFusionColor(Luminance(r[0] + t * background[0], r[1] + t * background[1], r[2] + t * background[2]),
+                       Luminance(d[0], d[1], d[2]), d[3] > 0.0f, saturation);
+      for (int k = 0; k < 3; ++k)
+      {
+        const float expected = static_cast<float>(want[k]);
+        EXPECT_EQ(std::memcmp(&fused[k], &expected, sizeof(float)), 0)
+          << index << " channel " << k << ": " << fused[k] << " against " << expected << " (saturation "
+          << saturation << ")";
+      }
+    });
+  }
 }
 
 TEST(WeightedFusionImageFilter, BlendsEachPixelOfARequestedSubRegion)

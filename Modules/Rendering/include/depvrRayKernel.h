@@ -1,6 +1,7 @@
 #ifndef depvrRayKernel_h
 #define depvrRayKernel_h
 
+#include "depvrCPU.h"
 #include "depvrClassificationTable.h"
 #include <algorithm>
 #include <cmath>
@@ -142,14 +143,6 @@ Trilinear(const float * d, const Cell & c, int components = 1, int component = 0
   const float c0 = c00 + fy * (c10 - c00);
   const float c1 = c01 + fy * (c11 - c01);
   return c0 + fz * (c1 - c0);
-}
-
-/** Whether the CPU runs the AVX2 batches below (x86-64's baseline is SSE2). */
-inline bool
-HasAVX2()
-{
-  static const bool has = __builtin_cpu_supports("avx2") != 0;
-  return has;
 }
 
 /** Whether LocateBatch and TrilinearBatch serve volume v: x runs fastest, with two voxels or

@@ -733,7 +733,7 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
               dependentOpaque += d->GetBufferPointer()[p][3] >= 0.97f ? 1 : 0;
             }
           }
-  EXPECT_EQ(batched, detail::HasAVX2() ? 144 : 0);
+  EXPECT_EQ(batched, HasAVX2() ? 144 : 0);
   EXPECT_GT(terminated, 1000);     // rays that end in the batched loops
   EXPECT_GT(dependentOpaque, 100); // and dependents that turn opaque there
 }
@@ -789,7 +789,7 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBitWhereTablePosit
           terminated += std::isfinite(depth->GetBufferPointer()[p]) ? 1 : 0;
         }
       }
-  EXPECT_EQ(batched, detail::HasAVX2() ? 8 : 0);
+  EXPECT_EQ(batched, HasAVX2() ? 8 : 0);
   EXPECT_GT(terminated, 100); // rays that end in the batched loops
 }
 
