@@ -160,8 +160,8 @@ FuseFour(const itk::RGBAPixel<float> * reference, const itk::RGBAPixel<float> * 
   const __m256d green =
     _mm256_blendv_pd(_mm256_blendv_pd(_mm256_blendv_pd(x, c, ge1), x, ge3), zero, ge4);
   const __m256d blue = _mm256_blendv_pd(_mm256_blendv_pd(zero, x, ge2), c, ge3);
-  // Where s is 0 this is FusionColor's shortcut, 0 + v in every channel: c and x are +-0 there,
-  // and m = v - c is v, or +0 where v is -0.
+  // Where s is +-0 this gives FusionColor's shortcut, 0 + v in every channel: c and x are signed
+  // zeros there, so each channel is v where v > 0 and +0 where v is +0 or -0.
   const __m256d m = _mm256_sub_pd(v, c);
   alignas(16) float out[3][4];
   _mm_store_ps(out[0], _mm256_cvtpd_ps(_mm256_add_pd(red, m)));

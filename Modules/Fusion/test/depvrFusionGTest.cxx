@@ -266,25 +266,36 @@ TEST(HSVFusionImageFilter, FusesEachPixelOfARequestedSubRegionAsTheColourTable)
 
 TEST(HSVFusionImageFilter, FusesNaNInfiniteAndOutOfRangePixelsAsTheColourTable)
 {
-  // Rows of nine pixels from the second column: two groups of four and one pixel apart.
-  for (const double saturation : { 0.0, 0.4, 1.0, 1.5, -0.2 })
+  // Rows of nine pixels from the third column: two groups of four and one pixel apart. Two
+  // pixels have the value -0 over a black background (-0 + (1 - 1.7) 0 is -0).
+  auto reference = Unusual(5);
+  const float negativeZero[4] = { -0.0f, -0.0f, -0.0f, 1.7f };
+  for (const itk::Index<2> & at : { itk::Index<2>{ { 3, 2 } }, itk::Index<2>{ { 10, 4 } } })
   {
-    auto fusion = HSVFusionImageFilter::New();
-    fusion->SetSaturation(saturation);
-    const std::array<double, 3> background{ { 0.2, 0.0, 1.0 } };
-    FuseSubRegion(fusion, Unusual(5), Unusual(7), background, [&](auto r, auto d, auto fused, auto index) {
-      const double t = 1.0 - r[3];
-      const auto want =
-        HSVFusionColor(Luminance(r[0] + t * background[0], r[1] + t * background[1], r[2] + t * background[2]),
-                       Luminance(d[0], d[1], d[2]), d[3] > 0.0f, saturation);
-      for (int k = 0; k < 3; ++k)
-      {
-        const float expected = static_cast<float>(want[k]);
-        EXPECT_EQ(std::memcmp(&fused[k], &expected, sizeof(float)), 0)
-          << index << " channel " << k << ": " << fused[k] << " against " << expected << " (saturation "
-          << saturation << ")";
-      }
-    });
+    reference->SetPixel(at, itk::RGBAPixel<float>(negativeZero));
+  }
+  for (const std::array<double, 3> & background : { std::array<double, 3>{ { 0.2, 0.0, 1.0 } },
+                                                    std::array<double, 3>{ { 0.0, 0.0, 0.0 } } })
+  {
+    for (const double saturation : { 0.0, -0.0, 0.4, 1.0, std::nan("") })
+    {
+      auto fusion = HSVFusionImageFilter::New();
+      fusion->SetSaturation(saturation);
+      const double s = fusion->GetSaturation();
+      FuseSubRegion(fusion, reference, Unusual(7), background, [&](auto r, auto d, auto fused, auto index) {
+        const double t = 1.0 - r[3];
+        const double value =
+          Luminance(r[0] + t * background[0], r[1] + t * background[1], r[2] + t * background[2]);
+        const auto want = HSVFusionColor(value, Luminance(d[0], d[1], d[2]), d[3] > 0.0f, s);
+        for (int k = 0; k < 3; ++k)
+        {
+          const float expected = static_cast<float>(want[k]);
+          EXPECT_EQ(std::memcmp(&fused[k], &expected, sizeof(float)), 0)
+            << index << " channel " << k << ": " << fused[k] << " against " << expected << " (saturation "
+            << s << ")";
+        }
+      });
+    }
   }
 }
 

@@ -93,7 +93,7 @@ DepthLimitFromString(const std::string & name);
  * The filter is a pure function of its inputs and parameters; results do not depend on the
  * number of threads or work units. The picture's rows are split into NumberOfWorkUnits pieces
  * (ProcessObject's setting): rays differ in length, so several pieces per thread keep the threads
- * busy to the end of a frame (depvr's commands use 32 per thread).
+ * busy to the end of a frame (depvr's commands use 32 per thread, up to ITK's 128 in all).
  *
  * \sa Camera, ClassificationTable, HSVFusionImageFilter, WeightedFusionImageFilter
  */
