@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.16)
 # C is enabled because ITK's HDF5 and VTK's MPI targets need it.
-project(depvr VERSION 0.1.9 LANGUAGES C CXX)
+project(depvr VERSION 0.1.10 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
