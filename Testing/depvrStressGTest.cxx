@@ -126,8 +126,7 @@ TEST(Stress, NonFiniteVoxelsInsideAFieldAgreeWithTheReference)
     return v;
   });
   auto tf = Ramp(0.0, 0.02, 1.0, 0.3);
-  auto guarded = FiniteOnlyTransferFunction::New();
-  guarded->SetInner(tf);
+  auto guarded = FiniteOnly(tf);
   for (RenderSetup s : AllViews(RenderSetup{}))
   {
     s.Width = s.Height = 13;

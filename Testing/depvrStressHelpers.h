@@ -48,41 +48,15 @@ Ramp(double v0, double a0, double v1, double a1, double c0 = 1.0, double c1 = 1.
 
 /** The documented meaning of non-finite voxels (README): a sample whose value is not finite is
  * empty. Wraps a function for the reference renderer, which has no such rule of its own. */
-class FiniteOnlyTransferFunction : public TransferFunction
+inline testing::WrappedTransferFunction::Pointer
+FiniteOnly(const TransferFunction * inner)
 {
-public:
-  ITK_DISALLOW_COPY_AND_MOVE(FiniteOnlyTransferFunction);
-  using Self = FiniteOnlyTransferFunction;
-  using Pointer = itk::SmartPointer<Self>;
-  itkNewMacro(Self);
-  itkTypeMacro(FiniteOnlyTransferFunction, TransferFunction);
-  void
-  SetInner(const TransferFunction * f)
-  {
-    m_Inner = f;
-  }
-  Classification
-  Evaluate(double value, const PhongParameters & phong) const override
-  {
-    if (!std::isfinite(value))
-    {
-      return Classification{};
-    }
-    return m_Inner->Evaluate(value, phong);
-  }
-  void
-  GetValueRange(double & lower, double & upper) const override
-  {
-    m_Inner->GetValueRange(lower, upper);
-  }
-
-protected:
-  FiniteOnlyTransferFunction() = default;
-  ~FiniteOnlyTransferFunction() override = default;
-
-private:
-  TransferFunction::ConstPointer m_Inner;
-};
+  auto f = testing::WrappedTransferFunction::New();
+  f->Set(inner, [](double value, const PhongParameters & phong, const TransferFunction & function) {
+    return std::isfinite(value) ? function.Evaluate(value, phong) : Classification{};
+  });
+  return f;
+}
 
 struct RenderSetup
 {

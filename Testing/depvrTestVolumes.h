@@ -8,6 +8,7 @@
 #include "depvrPiecewiseLinearTransferFunction.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <functional>
 
@@ -134,6 +135,47 @@ SameBits(const FloatImageType * a, const FloatImageType * b)
   return n == b->GetBufferedRegion().GetNumberOfPixels() &&
          std::memcmp(a->GetBufferPointer(), b->GetBufferPointer(), n * sizeof(float)) == 0;
 }
+/** A transfer function that evaluates another one its own way: Evaluate(value, phong) is
+ * evaluate(value, phong, inner), over inner's value range from `lower` (NaN: inner's own lower
+ * end). For functions the library's cannot express (colours outside [0,1], rules of its own). */
+class WrappedTransferFunction : public TransferFunction
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(WrappedTransferFunction);
+  using Self = WrappedTransferFunction;
+  using Pointer = itk::SmartPointer<Self>;
+  using Evaluator = std::function<Classification(double, const PhongParameters &, const TransferFunction &)>;
+  itkNewMacro(Self);
+  itkTypeMacro(WrappedTransferFunction, TransferFunction);
+  void
+  Set(const TransferFunction * inner, Evaluator evaluate, double lower = std::nan(""))
+  {
+    m_Inner = inner;
+    m_Evaluate = std::move(evaluate);
+    m_Lower = lower;
+  }
+  Classification
+  Evaluate(double value, const PhongParameters & phong) const override
+  {
+    return m_Evaluate(value, phong, *m_Inner);
+  }
+  void
+  GetValueRange(double & lower, double & upper) const override
+  {
+    m_Inner->GetValueRange(lower, upper);
+    lower = std::isnan(m_Lower) ? lower : m_Lower;
+  }
+
+protected:
+  WrappedTransferFunction() = default;
+  ~WrappedTransferFunction() override = default;
+
+private:
+  TransferFunction::ConstPointer m_Inner;
+  Evaluator m_Evaluate;
+  double m_Lower{ 0.0 };
+};
+
 } // namespace testing
 } // namespace depvr
 

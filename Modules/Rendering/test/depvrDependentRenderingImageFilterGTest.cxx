@@ -561,6 +561,20 @@ SparseBoxes(std::mt19937 & rng, std::array<double, 3> c, std::array<double, 3> b
   };
 }
 
+/** f(limit, vectorized) for both traversals, with the batches (and the footprint's cells four at a
+ * time) and without. */
+void
+ForEachTraversal(const std::function<void(DepthLimit, bool)> & f)
+{
+  for (DepthLimit limit : { DepthLimit::SinglePass, DepthLimit::TwoPass })
+  {
+    for (bool vectorized : { true, false })
+    {
+      f(limit, vectorized);
+    }
+  }
+}
+
 /** A reference and a dependent of sparse boxes on one anisotropic voxel grid (44x39x41), which
  * overlap in part. */
 void
@@ -621,132 +635,90 @@ TEST(DependentRenderingImageFilter, TurntableFramesAfterTheFirstChangeNoBit)
   BoxesOnOneGrid(31, ref, dep);
   auto rtf = Ramp(0.3, 0.0, 1.0, 0.6);
   auto dtf = Ramp(0.1, 0.0, 1.0, 0.3);
-  for (DepthLimit limit : { DepthLimit::SinglePass, DepthLimit::TwoPass })
-    for (bool vectorized : { true, false })
+  ForEachTraversal([&](DepthLimit limit, bool vectorized) {
+    auto kept = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
+    kept->SetMode(Mode::Fused);
+    kept->SetShading(true);
+    kept->SetDepthLimit(limit);
+    kept->SetVectorized(vectorized); // the batches, and the footprint's cells four at a time
+    for (double azimuth : { 0.0, 53.0, 131.0, 199.0, 277.0, 340.0 })
     {
-      auto kept = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
-      kept->SetMode(Mode::Fused);
-      kept->SetShading(true);
-      kept->SetDepthLimit(limit);
-      kept->SetVectorized(vectorized); // the batches, and the footprint's cells four at a time
-      for (double azimuth : { 0.0, 53.0, 131.0, 199.0, 277.0, 340.0 })
+      kept->GetCamera()->SetAzimuth(azimuth);
+      kept->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
+      kept->Update();
+      if (azimuth > 0.0)
       {
-        kept->GetCamera()->SetAzimuth(azimuth);
-        kept->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
-        kept->Update();
-        if (azimuth > 0.0)
-        {
-          ASSERT_GT(kept->GetFootprintSurfaceCells(), 100u) << "the later frames no longer use the cells";
-        }
-        auto plain = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
-        plain->GetCamera()->SetAzimuth(azimuth);
-        plain->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
-        plain->SetMode(Mode::Fused);
-        plain->SetShading(true);
-        plain->SetEmptySpaceSkipping(false);
-        plain->Update();
-        EXPECT_TRUE(SameBits(kept->GetReferenceOutput(), plain->GetReferenceOutput()))
-          << azimuth << " " << limit << " " << vectorized;
-        EXPECT_TRUE(SameBits(kept->GetDependentOutput(), plain->GetDependentOutput()))
-          << azimuth << " " << limit << " " << vectorized;
-        EXPECT_TRUE(SameBits(kept->GetTerminationDepthOutput(), plain->GetTerminationDepthOutput()))
-          << azimuth;
-        EXPECT_LT(kept->GetReferenceSampleCount(), plain->GetReferenceSampleCount() / 2) << azimuth;
+        ASSERT_GT(kept->GetFootprintSurfaceCells(), 100u) << "the later frames no longer use the cells";
       }
+      auto plain = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 47, 43, 0.31);
+      plain->GetCamera()->SetAzimuth(azimuth);
+      plain->GetCamera()->SetElevation(azimuth > 150.0 ? -23.0 : 17.0);
+      plain->SetMode(Mode::Fused);
+      plain->SetShading(true);
+      plain->SetEmptySpaceSkipping(false);
+      plain->Update();
+      EXPECT_TRUE(SameBits(kept->GetReferenceOutput(), plain->GetReferenceOutput()))
+        << azimuth << " " << limit << " " << vectorized;
+      EXPECT_TRUE(SameBits(kept->GetDependentOutput(), plain->GetDependentOutput()))
+        << azimuth << " " << limit << " " << vectorized;
+      EXPECT_TRUE(SameBits(kept->GetTerminationDepthOutput(), plain->GetTerminationDepthOutput()))
+        << azimuth;
+      EXPECT_LT(kept->GetReferenceSampleCount(), plain->GetReferenceSampleCount() / 2) << azimuth;
     }
+  });
 }
-
-namespace
-{
-/** `inner` over [lower, inner's upper end], with the colour `color` (any double, also infinite)
- * below `cut`: a function of a developer's own, which PiecewiseLinearTransferFunction (colours
- * in [0,1]) cannot express. */
-class ColourBelowTransferFunction : public TransferFunction
-{
-public:
-  ITK_DISALLOW_COPY_AND_MOVE(ColourBelowTransferFunction);
-  using Self = ColourBelowTransferFunction;
-  using Pointer = itk::SmartPointer<Self>;
-  itkNewMacro(Self);
-  itkTypeMacro(ColourBelowTransferFunction, TransferFunction);
-  void
-  Set(const TransferFunction * inner, double lower, double cut, double color)
-  {
-    m_Inner = inner;
-    m_Lower = lower;
-    m_Cut = cut;
-    m_Color = color;
-  }
-  Classification
-  Evaluate(double value, const PhongParameters & phong) const override
-  {
-    Classification c = m_Inner->Evaluate(value, phong);
-    if (value < m_Cut)
-    {
-      c.Color = { { m_Color, m_Color, m_Color } };
-    }
-    return c;
-  }
-  void
-  GetValueRange(double & lower, double & upper) const override
-  {
-    m_Inner->GetValueRange(lower, upper);
-    lower = m_Lower;
-  }
-
-protected:
-  ColourBelowTransferFunction() = default;
-  ~ColourBelowTransferFunction() override = default;
-
-private:
-  TransferFunction::ConstPointer m_Inner;
-  double m_Lower{ 0.0 };
-  double m_Cut{ 0.0 };
-  double m_Color{ 0.0 };
-};
-} // namespace
 
 // A dependent whose colour is infinite where it is transparent: its samples of opacity 0 must
 // still leave the picture alone (0 x inf is NaN, so they are not composited: the table's
 // HasFiniteColors), batched or not, and the picture is the one with a finite colour there.
 TEST(DependentRenderingImageFilter, InfiniteColoursWhereTransparentChangeNothing)
 {
+  // The dependent's function over [0, 1] (the table's range from 0), transparent up to 0.5.
+  auto ramp = Ramp(0.5, 0.0, 1.0, 0.3);
   VolumeType::Pointer ref, dep;
   BoxesOnOneGrid(7, ref, dep);
   auto rtf = Ramp(0.3, 0.0, 1.0, 0.6);
-  auto ramp = Ramp(0.5, 0.0, 1.0, 0.3); // transparent up to 0.5, and so over [0, 0.5]
-  for (DepthLimit limit : { DepthLimit::SinglePass, DepthLimit::TwoPass })
-    for (bool vectorized : { true, false })
+  ForEachTraversal([&](DepthLimit limit, bool vectorized) {
+    Filter::Pointer out[2];
+    for (int i = 0; i < 2; ++i)
     {
-      Filter::Pointer out[2];
-      for (int i = 0; i < 2; ++i)
-      {
-        // Up to 0.3: two table entries or more below where the opacity starts, so no sample
-        // with an opacity blends an infinite colour.
-        auto dtf = ColourBelowTransferFunction::New();
-        dtf->Set(ramp, 0.0, 0.3, i == 0 ? std::numeric_limits<double>::infinity() : 0.25);
-        out[i] = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 37, 33, 0.43);
-        out[i]->GetCamera()->SetAzimuth(31.0);
-        out[i]->GetCamera()->SetElevation(-12.0);
-        out[i]->SetMode(Mode::Fused);
-        out[i]->SetShading(true);
-        out[i]->SetDepthLimit(limit);
-        out[i]->SetVectorized(vectorized);
-        out[i]->Update();
-      }
-      EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << limit << vectorized;
-      EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << limit << vectorized;
-      double alpha = 0.0;
-      for (unsigned j = 0; j < 33; ++j)
-        for (unsigned i = 0; i < 37; ++i)
-        {
-          const auto p = Pixel(out[0]->GetDependentOutput(), i, j);
-          ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[3])) << i << "," << j;
-          alpha += p[3];
-        }
-      EXPECT_GT(alpha, 10.0) << "the dependent shows"; // the comparison is about something
-      EXPECT_GT(out[0]->GetDependentSampleCount(), 1000u);
+      // Up to 0.3: two table entries or more below where the opacity starts, so no sample
+      // with an opacity blends an infinite colour.
+      const double color = i == 0 ? std::numeric_limits<double>::infinity() : 0.25;
+      auto dtf = WrappedTransferFunction::New();
+      dtf->Set(
+        ramp,
+        [color](double value, const PhongParameters & phong, const TransferFunction & function) {
+          Classification c = function.Evaluate(value, phong);
+          if (value < 0.3)
+          {
+            c.Color = { { color, color, color } };
+          }
+          return c;
+        },
+        0.0);
+      out[i] = MakeFilter(ref, dep, rtf, dtf, CameraEnums::View::Anterior, 37, 33, 0.43);
+      out[i]->GetCamera()->SetAzimuth(31.0);
+      out[i]->GetCamera()->SetElevation(-12.0);
+      out[i]->SetMode(Mode::Fused);
+      out[i]->SetShading(true);
+      out[i]->SetDepthLimit(limit);
+      out[i]->SetVectorized(vectorized);
+      out[i]->Update();
     }
+    EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << limit << vectorized;
+    EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << limit << vectorized;
+    double alpha = 0.0;
+    for (unsigned j = 0; j < 33; ++j)
+      for (unsigned i = 0; i < 37; ++i)
+      {
+        const auto p = Pixel(out[0]->GetDependentOutput(), i, j);
+        ASSERT_TRUE(std::isfinite(p[0]) && std::isfinite(p[3])) << i << "," << j;
+        alpha += p[3];
+      }
+    EXPECT_GT(alpha, 10.0) << "the dependent shows"; // the comparison is about something
+    EXPECT_GT(out[0]->GetDependentSampleCount(), 1000u);
+  });
 }
 
 // The four-lane batches (AVX2) against the scalar loops, in the single pass over a pair on one
