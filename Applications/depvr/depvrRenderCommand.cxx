@@ -1091,9 +1091,9 @@ RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench
   renderer->SetSearchDepth(searchDepth);
   renderer->SetDependentCompositing(compositing);
   // More work units than threads balance rays of unequal length (ITK caps them at 128 in all):
-  // with 32 per thread one of two threads idled for 0.6% of a 512x512 frame's rays, with 16 for
-  // 1.0%, with 8 pieces in all 4.5%. One thread takes one piece (ITK's pool runs the first piece
-  // on the calling thread, beside the others).
+  // with 32 per thread two threads wait for 0.6% of their time in a 512x512 frame's pass, with 16
+  // for 1.0%, with 8 pieces in all 4.5%. One thread takes one piece (ITK's pool runs the first
+  // piece on the calling thread, beside the others).
   renderer->SetNumberOfWorkUnits(
     threads == 1 ? 1u : std::min<unsigned int>(threads * 32, static_cast<unsigned int>(size[1])));
   if (ProgressWanted(o.Progress))

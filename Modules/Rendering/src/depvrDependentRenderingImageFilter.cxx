@@ -1851,8 +1851,8 @@ DependentRenderingImageFilter::GenerateData()
 
   const itk::ImageRegion<2> region = refOut->GetRequestedRegion();
   // The filter's work units, as ImageSource hands them to its threader: without this the passes
-  // split the picture into the threader's default (8 pieces of rays of unequal length, so one
-  // thread idled for 4.5% of a 512x512 frame).
+  // split the picture into the threader's default (8 pieces of rays of unequal length, so two
+  // threads spent 4.5% of their time in a 512x512 frame's pass waiting).
   this->GetMultiThreader()->SetNumberOfWorkUnits(this->GetNumberOfWorkUnits());
   const auto startReference = std::chrono::steady_clock::now();
   this->GetMultiThreader()->ParallelizeImageRegion<2>(region, referencePass, this);
