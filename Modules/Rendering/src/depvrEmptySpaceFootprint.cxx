@@ -42,12 +42,19 @@ struct CellSplat
   uint32_t Behind; // the neighbours one step back along the view (NeighbourBit)
 };
 
+/** The depth a cell whose nearest corner lies at tmin writes: twice the blocks' margin earlier,
+ * so that the float's rounding (6e-8 relative) keeps more than theirs. Both splats use it. */
+inline float
+CellDepth(double tmin)
+{
+  return static_cast<float>(tmin - 2e-6 * (1.0 + std::abs(tmin)));
+}
+
 /** The depth of a cell's nearest corner tmin on the pixels [cLo, cHi] x [rLo, rHi]. */
 inline void
 SplatRectangle(const CellSplat & p, long cLo, long cHi, long rLo, long rHi, double tmin, float * depths)
 {
-  // Twice the blocks' margin: the float's rounding (6e-8 relative) then keeps more than theirs.
-  const float depth = static_cast<float>(tmin - 2e-6 * (1.0 + std::abs(tmin)));
+  const float depth = CellDepth(tmin);
   for (long r = rLo; r <= rHi; ++r) {
     float * pixels = depths + static_cast<std::size_t>(r) * static_cast<std::size_t>(p.Columns);
     for (long c = cLo; c <= cHi; ++c) {
@@ -108,7 +115,7 @@ FourAffine(double p0, const double m[3], __m256d x, __m256d y, __m256d z)
 __attribute__((target("avx2"), always_inline)) inline void
 SplatRectangleFour(const CellSplat & p, long cLo, long cHi, long rLo, long rHi, double tmin, float * depths)
 {
-  const __m128 depth = _mm_set1_ps(static_cast<float>(tmin - 2e-6 * (1.0 + std::abs(tmin))));
+  const __m128 depth = _mm_set1_ps(CellDepth(tmin));
   const __m128 infinity = _mm_set1_ps(std::numeric_limits<float>::infinity());
   const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
   for (long r = rLo; r <= rHi; ++r) {
