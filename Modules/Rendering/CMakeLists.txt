@@ -1,5 +1,10 @@
 add_library(depvrRendering STATIC
   src/depvrDependentRenderingImageFilter.cxx
+  src/depvrDependentRenderingPasses.cxx
+  src/depvrSinglePassTraversal.cxx
+  src/depvrTwoPassTraversal.cxx
+  src/depvrBatchedTraversal.cxx
+  src/depvrComparisonCompositing.cxx
   src/depvrEmptySpaceGrid.cxx
   src/depvrEmptySpaceFootprint.cxx
   src/depvrRayKernel.cxx

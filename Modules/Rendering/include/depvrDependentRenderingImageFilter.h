@@ -89,7 +89,7 @@ DepthLimitFromString(const std::string & name);
  *  2 termination depth in mm from the entry into the reference domain (NaN where none);
  *  3 termination point, LPS mm (NaN where none).
  *
- * NaN voxels classify as the transfer function's lowest value (empty for the usual functions).
+ * NaN and +-Inf voxels are empty: opacity 0 whatever the transfer function (conventions.md).
  * The filter is a pure function of its inputs and parameters; results do not depend on the
  * number of threads or work units. The picture's rows are split into NumberOfWorkUnits pieces
  * (ProcessObject's setting): rays differ in length, so several pieces per thread keep the threads

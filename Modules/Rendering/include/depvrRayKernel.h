@@ -450,7 +450,7 @@ SampleAlpha(const ClassificationTable & table, float value, bool interior, doubl
 {
   if (!std::isfinite(value))
   {
-    // NaN and +-Inf voxels are empty (README): any sample whose trilinear stencil meets one.
+    // NaN and +-Inf voxels are empty (docs/conventions.md): any sample whose trilinear stencil meets one.
     index = 0;
     fraction = 0.0f;
     return 0.0f;

@@ -234,7 +234,7 @@ GroundTruthRenderer::Render(unsigned int column, unsigned int row) const
     const Vector3d p{ { o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2] } };
     const double value = ValueAt(m_Reference, p);
     const Classification c = m_RefTF->Evaluate(value, m_Settings.Phong);
-    // Non-finite samples (a NaN or Inf voxel in the stencil) are empty (README).
+    // Non-finite samples (a NaN or Inf voxel in the stencil) are empty (docs/conventions.md).
     const double alpha = std::isfinite(value) ? Correct(c.Opacity, Weight(k, last, length, step)) : 0.0;
     if (alpha > 0)
     {
