@@ -4,7 +4,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CTEST_ARGS ?=
 
-.PHONY: all deps build test demo clean
+.PHONY: all deps build test demo clean cli-doc
 
 all: build
 
@@ -25,6 +25,10 @@ demo: build
 
 clean:
 	rm -rf $(BUILD_DIR) out
+
+# docs/cli.md from the executable's --help (a test checks that they agree).
+cli-doc: build
+	bash scripts/cli-reference.sh $(BUILD_DIR)/bin/depvr > docs/cli.md
 
 SHELL := /bin/bash
 
@@ -82,7 +86,7 @@ fuzz-ci: build-sanitize
 	  $(MAKE) --no-print-directory fuzz FUZZ_TARGETS=$$t FUZZ_RUNS=$$n || exit 1; \
 	done
 
-# Issue 6: the thesis' figures (README "Exploring"), from the pots and Debian's mricron-data.
+# Issue 6: the thesis' figures (docs/exploring.md), from the pots and Debian's mricron-data.
 .PHONY: figures
 figures: build
 	$(BUILD_DIR)/bin/depvr figures --output-dir out/figures --templates "$$(bash Data/mricron-data.sh)"

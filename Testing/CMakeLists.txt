@@ -108,3 +108,8 @@ depvr_add_gtest(depvrExploreGTest
 depvr_add_gtest(depvrExploreCommandLineGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Testing/depvrExploreCommandLineGTest.cxx
   LIBRARIES depvrApp)
+
+# Issue 26: the command reference is the executable's own --help.
+add_test(NAME depvr.docs.CliReferenceMatchesHelp
+  COMMAND ${CMAKE_COMMAND} -DDEPVR=$<TARGET_FILE:depvr> -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}
+          -P ${PROJECT_SOURCE_DIR}/Testing/depvrCliReference.cmake)

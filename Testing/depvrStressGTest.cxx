@@ -407,7 +407,7 @@ TEST(Stress, LongRaysAccumulateWithoutDrift)
 // The dependent's sigmoid with extreme slopes and offsets stays finite. It agrees with the
 // reference only where the function's range (colour and sigmoid saturation, offset +- 8/slope)
 // stays within a few orders of magnitude of the data: the classification table has 4096
-// entries over that whole range (a known limit, README).
+// entries over that whole range (a known limit, docs/conventions.md).
 TEST(Stress, ExtremeSigmoids)
 {
   auto v = Ball({ 8, 8, 8 }, { 1, 1, 1 });

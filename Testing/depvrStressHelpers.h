@@ -46,7 +46,7 @@ Ramp(double v0, double a0, double v1, double a1, double c0 = 1.0, double c1 = 1.
   return f;
 }
 
-/** The documented meaning of non-finite voxels (README): a sample whose value is not finite is
+/** The documented meaning of non-finite voxels (conventions.md): a sample whose value is not finite is
  * empty. Wraps a function for the reference renderer, which has no such rule of its own. */
 inline testing::WrappedTransferFunction::Pointer
 FiniteOnly(const TransferFunction * inner)
