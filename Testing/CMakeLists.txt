@@ -113,3 +113,11 @@ depvr_add_gtest(depvrExploreCommandLineGTest
 add_test(NAME depvr.docs.CliReferenceMatchesHelp
   COMMAND ${CMAKE_COMMAND} -DDEPVR=$<TARGET_FILE:depvr> -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}
           -P ${PROJECT_SOURCE_DIR}/Testing/depvrCliReference.cmake)
+
+# Issue 20: what nibabel and pydicom read from the files Debian ships (their test data, mricron-data),
+# written by an independent Python script at test time; the corpus tests compare depvr's reader
+# with it (fixture "corpus"). Debian's python3, not whatever python3 comes first on PATH.
+add_test(NAME depvr.corpus.ExpectedFromNibabelAndPydicom
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/Testing/corpus/depvr_corpus_expected.py
+          ${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json --synth ${CMAKE_CURRENT_BINARY_DIR}/corpus/synth)
+set_tests_properties(depvr.corpus.ExpectedFromNibabelAndPydicom PROPERTIES FIXTURES_SETUP corpus)
