@@ -1,4 +1,12 @@
-add_library(depvrIO STATIC src/depvrVolumeIO.cxx)
+add_library(depvrIO STATIC
+  src/depvrIOInternal.cxx
+  src/depvrVolumeIO.cxx
+  src/depvrFormatChecks.cxx
+  src/depvrDicomSeries.cxx
+  src/depvrTransformIO.cxx
+  src/depvrOutputPaths.cxx
+  src/depvrAtomicOutputs.cxx
+  )
 target_include_directories(depvrIO PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrIO PUBLIC depvrCore)
 # zlib: the NIfTI length check reads .nii.gz streams (Issue 5).
