@@ -3,6 +3,12 @@ add_library(depvrApp STATIC
   depvrCLI.cxx
   depvrScene.cxx
   depvrRenderCommand.cxx
+  depvrRenderOptions.cxx
+  depvrRenderChecks.cxx
+  depvrRenderOptionParsing.cxx
+  depvrRenderPipeline.cxx
+  depvrRenderOutputs.cxx
+  depvrRenderJson.cxx
   depvrPhantomCommand.cxx
   depvrInfoCommand.cxx
   depvrBench.cxx
