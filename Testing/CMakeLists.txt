@@ -18,6 +18,7 @@ depvr_add_gtest(depvrCoreGTest
 depvr_add_gtest(depvrRenderingGTest
   SOURCES
     ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrDependentRenderingImageFilterGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrDependentRenderingSkippingGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrEmptySpaceGridGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrRayKernelGTest.cxx
   LIBRARIES depvrRendering depvrPhantom)
