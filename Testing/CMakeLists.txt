@@ -122,3 +122,9 @@ add_test(NAME depvr.corpus.ExpectedFromNibabelAndPydicom
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/Testing/corpus/depvr_corpus_expected.py
           ${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json --synth ${CMAKE_CURRENT_BINARY_DIR}/corpus/synth)
 set_tests_properties(depvr.corpus.ExpectedFromNibabelAndPydicom PROPERTIES FIXTURES_SETUP corpus)
+
+# Issue 28: the render description shared by every front end, tested without the command line
+# (and against its messages).
+depvr_add_gtest(depvrSceneGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Modules/Scene/test/depvrRenderDescriptionGTest.cxx
+  LIBRARIES depvrApp)

@@ -1,33 +1,29 @@
-// depvr render, bench and pick: one command line, run in stages (depvrRenderInternal.h): the
-// options declared and checked, the inputs read, the transfer functions and the renderer built;
-// then the bench loop, the picked ray, or the render and its files.
-#include "depvrRenderInternal.h"
-
+// depvr render, bench and pick: the command line parsed into a render description (the option
+// table of Modules/Scene), prepared and run there; then the bench loop, the picked ray, or the
+// render's files.
+#include "depvrBench.h"
 #include "depvrCLI.h"
 #include "depvrCommands.h"
-#include "depvrScene.h"
+#include "depvrRenderOptionTable.h"
+#include "depvrRenderScene.h"
+#include "depvrSceneFile.h"
 #include <iostream>
 
 namespace depvr
 {
-using render_detail::Clock;
-using render_detail::PickRequest;
-using render_detail::RenderOptions;
-using render_detail::RenderPlan;
-
 namespace
 {
-/** depvr bench: the configured pipeline handed to the bench loop. */
+/** depvr bench: the prepared pipeline handed to the bench loop. */
 int
-RunBenchStage(const RenderOptions & o, RenderPlan & plan, BenchOptions & bench)
+RunBenchStage(const RenderDescription & d, RenderPlan & plan, BenchOptions & bench)
 {
-  auto picture = [&o, &plan](const RGBAImageType * referenceImage,
+  auto picture = [&d, &plan](const RGBAImageType * referenceImage,
                              const RGBAImageType * dependentImage) -> RGBImageType::Pointer {
-    return render_detail::MakePicture(o, plan, referenceImage, dependentImage);
+    return MakePicture(d, plan, referenceImage, dependentImage);
   };
   BenchContext context{
     plan.Renderer,    plan.RenderCamera, plan.Reference, plan.Dependent, plan.Transform,
-    plan.RefFunction, plan.DepFunction,  picture,        plan.Threads,   render_detail::Since(plan.StartRead)
+    plan.RefFunction, plan.DepFunction,  picture,        plan.Threads,   MillisecondsSince(plan.StartRead)
   };
   return RunBenchLoop(context, bench);
 }
@@ -39,63 +35,78 @@ RunPickStage(const RenderPlan & plan)
   const auto u = static_cast<unsigned int>(plan.PickPixel[0]),
              v = static_cast<unsigned int>(plan.PickPixel[1]);
   const auto result = plan.Renderer->Pick(u, v);
-  std::cout << render_detail::PickJson(result, u, v, plan.Reference,
-                                       plan.NeedDependent ? plan.Dependent.GetPointer() : nullptr,
-                                       plan.Transform)
+  std::cout << PickJson(result, u, v, plan.Reference, plan.NeedDependent ? plan.Dependent.GetPointer() : nullptr,
+                        plan.Transform)
                  .dump(2)
             << std::endl;
   return kExitSuccess;
 }
 
 int
-RunRenderBenchOrPick(const std::vector<std::string> & args, BenchOptions * bench, PickRequest * pick)
+RunRenderBenchOrPick(const std::vector<std::string> & args, RenderCommand command, BenchOptions * bench)
 {
-  RenderOptions o;
-  CLI::App app(pick ? "Print as JSON what the ray of one pixel meets: termination point, voxels, values."
-                    : (bench ? "Benchmark rendering: a turntable of frames, optionally the time-vs-error table."
-                             : "Render a reference and a dependent volume (dependent rendering, DESIGN.md)."),
-               pick ? "depvr pick" : (bench ? "depvr bench" : "depvr render"));
-  render_detail::DeclareRenderOptions(app, o, bench, pick);
+  RenderDescription d;
+  CLI::App app(command == RenderCommand::Pick
+                 ? "Print as JSON what the ray of one pixel meets: termination point, voxels, values."
+                 : (command == RenderCommand::Bench
+                      ? "Benchmark rendering: a turntable of frames, optionally the time-vs-error table."
+                      : "Render a reference and a dependent volume (dependent rendering, DESIGN.md)."),
+               command == RenderCommand::Pick ? "depvr pick"
+                                              : (command == RenderCommand::Bench ? "depvr bench" : "depvr render"));
+  std::function<void(CLI::App &)> benchOptions;
+  RenderCommandChecks checks;
+  if (bench)
+  {
+    benchOptions = [bench](CLI::App & a) { AddBenchOptions(a, *bench); };
+    checks.CheckOptions = [bench] {
+      CheckBenchOptions(*bench);
+      return std::vector<std::pair<std::string, std::string>>{ { "--json", bench->Json },
+                                                               { "--accuracy-csv", bench->AccuracyCsv },
+                                                               { "--accuracy-plot", bench->AccuracyPlot },
+                                                               { "--vtk-picture", bench->VtkPicture } };
+    };
+  }
+  AddRenderOptions(app, d, command, benchOptions);
   if (!ParseArguments(app, ExpandScene(app, args)))
   {
     return kExitSuccess;
   }
-  const auto startAll = Clock::now();
-
-  RenderPlan plan;
-  render_detail::CheckRenderOptions(o, bench, pick, plan);
-  render_detail::ReadRenderInputs(o, plan);
-  render_detail::BuildTransferFunctions(o, plan);
-  render_detail::ConfigureRenderer(o, plan);
+  const auto start = SceneClock::now();
+  if (bench && bench->Accuracy)
+  {
+    checks.GroundTruthOption = "--accuracy";
+  }
+  RenderPlan plan = PrepareRender(d, command, checks);
   if (bench)
   {
-    return RunBenchStage(o, plan, *bench);
+    return RunBenchStage(d, plan, *bench);
   }
-  if (pick)
+  if (command == RenderCommand::Pick)
   {
     return RunPickStage(plan);
   }
-  return render_detail::RenderAndWrite(o, plan, startAll);
+  RenderResult result = RunPreparedRender(d, plan);
+  WriteRenderResult(d, plan, result, start);
+  return kExitSuccess;
 }
 } // namespace
 
 int
 RunRender(const std::vector<std::string> & args)
 {
-  return RunRenderOrBench(args, nullptr);
+  return RunRenderBenchOrPick(args, RenderCommand::Render, nullptr);
 }
 
 int
 RunRenderOrBench(const std::vector<std::string> & args, BenchOptions * bench)
 {
-  return RunRenderBenchOrPick(args, bench, nullptr);
+  return RunRenderBenchOrPick(args, bench ? RenderCommand::Bench : RenderCommand::Render, bench);
 }
 
 int
 RunPick(const std::vector<std::string> & args)
 {
-  PickRequest pick;
-  return RunRenderBenchOrPick(args, nullptr, &pick);
+  return RunRenderBenchOrPick(args, RenderCommand::Pick, nullptr);
 }
 
 } // namespace depvr

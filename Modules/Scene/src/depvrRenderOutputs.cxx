@@ -1,8 +1,7 @@
-// depvr render: runs the configured renderer, makes the picture (cursor, slices) and writes it,
-// the intermediate images and the sidecars, all or none (depvrRenderInternal.h).
-#include "depvrRenderInternal.h"
+// A prepared render run (depvrRenderScene.h): the renderer, the picture of the mode with the
+// cursor and the slices, the sidecar; then its files, all or none.
+#include "depvrRenderScene.h"
 
-#include "depvrCommands.h"
 #include "depvrCursorOverlay.h"
 #include "depvrOrthoSlice.h"
 #include "depvrPictures.h"
@@ -10,13 +9,13 @@
 
 namespace depvr
 {
-namespace render_detail
-{
 namespace
 {
+using Json = nlohmann::json;
+
 /** The sidecar: everything needed to reproduce and interpret the picture. */
 Json
-SidecarJson(const RenderOptions & o, const RenderPlan & plan, const CursorStyle & cursorStyle,
+SidecarJson(const RenderDescription & o, const RenderPlan & plan, const CursorStyle & cursorStyle,
             const CursorPixels & cursorPixels)
 {
   const auto & renderer = plan.Renderer;
@@ -95,52 +94,9 @@ SidecarJson(const RenderOptions & o, const RenderPlan & plan, const CursorStyle 
   return sidecar;
 }
 
-/** The picture (beside the slices with --with-slices) and the requested intermediate images. */
-void
-WritePictures(const RenderOptions & o, const RenderPlan & plan, const RGBImageType::Pointer & picture,
-              Json & sidecar, AtomicOutputs & files)
-{
-  const auto & renderer = plan.Renderer;
-  auto writeIntermediate = [&](RGBAImageType * image, const std::string & path) {
-    if (IsPicturePath(path))
-    {
-      files.Write(ToPicture(CompositeOverBackground(image, plan.BackgroundColor)), path);
-    }
-    else
-    {
-      files.Write(image, path);
-    }
-  };
-  if (o.WithSlices)
-  {
-    // The slices show the volumes as rendered (after any window or gradient weighting).
-    SlicePanelOptions so;
-    so.Cursor = { { plan.Cursor[0], plan.Cursor[1], plan.Cursor[2] } };
-    so.Radiological = o.Display == "radiological";
-    so.Saturation = o.Saturation;
-    Json info;
-    files.Write(
-      SideBySide(ToPicture(picture), SlicePanel(plan.Reference, plan.Dependent, plan.Transform, so, info)),
-      o.Output);
-    sidecar["parameters"]["slices"] = info;
-  }
-  else
-  {
-    files.Write(ToPicture(picture), o.Output);
-  }
-  if (!o.OutReference.empty())
-    writeIntermediate(renderer->GetReferenceOutput(), o.OutReference);
-  if (!o.OutDependent.empty())
-    writeIntermediate(renderer->GetDependentOutput(), o.OutDependent);
-  if (!o.OutDepth.empty())
-    files.Write(renderer->GetTerminationDepthOutput(), o.OutDepth);
-  if (!o.OutTermination.empty())
-    files.Write(renderer->GetTerminationPointOutput(), o.OutTermination);
-}
-
 /** The outputs in the sidecar, and one sidecar beside each picture. */
 void
-WriteSidecars(const RenderOptions & o, const RenderPlan & plan, Json & sidecar, AtomicOutputs & files)
+WriteSidecars(const RenderDescription & o, const RenderPlan & plan, Json & sidecar, AtomicOutputs & files)
 {
   Json outputsJson;
   for (const auto & out : plan.Outputs)
@@ -157,17 +113,31 @@ WriteSidecars(const RenderOptions & o, const RenderPlan & plan, Json & sidecar, 
     }
   }
 }
+
+/** The intermediate image as the option's file: a picture over the background, or the float RGBA. */
+void
+WriteIntermediate(AtomicOutputs & files, const RenderPlan & plan, RGBAImageType * image, const std::string & path)
+{
+  if (IsPicturePath(path))
+  {
+    files.Write(ToPicture(CompositeOverBackground(image, plan.BackgroundColor)), path);
+  }
+  else
+  {
+    files.Write(image, path);
+  }
+}
 } // namespace
 
-int
-RenderAndWrite(const RenderOptions & o, RenderPlan & plan, Clock::time_point startAll)
+RenderResult
+RunPreparedRender(const RenderDescription & o, RenderPlan & plan)
 {
   const auto & renderer = plan.Renderer;
-  const auto startRender = Clock::now();
+  const auto startRender = SceneClock::now();
   renderer->Update();
-  const double renderMs = Since(startRender);
+  const double renderMs = MillisecondsSince(startRender);
 
-  const auto startFusion = Clock::now();
+  const auto startFusion = SceneClock::now();
   RGBImageType::Pointer picture =
     MakePicture(o, plan, renderer->GetReferenceOutput(), renderer->GetDependentOutput());
   CursorPixels cursorPixels;
@@ -185,26 +155,59 @@ RenderAndWrite(const RenderOptions & o, RenderPlan & plan, Clock::time_point sta
     cursorPixels = DrawCursor(picture, f, renderer->GetTerminationPointOutput(),
                               { { plan.Cursor[0], plan.Cursor[1], plan.Cursor[2] } }, cursorStyle);
   }
-  const double fusionMs = Since(startFusion);
+  const double fusionMs = MillisecondsSince(startFusion);
 
-  Json sidecar = SidecarJson(o, plan, cursorStyle, cursorPixels);
-
-  AtomicOutputs files;
-  const auto startWrite = Clock::now();
-  WritePictures(o, plan, picture, sidecar, files);
-  const double writeMs = Since(startWrite);
-  sidecar["timings_ms"] = { { "read", plan.ReadMs },
-                            { "precompute", renderer->GetPrecomputeMilliseconds() },
-                            { "render", renderMs },
-                            { "reference_pass", renderer->GetReferencePassMilliseconds() },
-                            { "dependent_pass", renderer->GetDependentPassMilliseconds() },
-                            { "fusion", fusionMs },
-                            { "write", writeMs },
-                            { "total", Since(startAll) } };
-  WriteSidecars(o, plan, sidecar, files);
-  files.Commit();
-  return kExitSuccess;
+  RenderResult result;
+  result.Sidecar = SidecarJson(o, plan, cursorStyle, cursorPixels);
+  if (o.WithSlices)
+  {
+    // The slices show the volumes as rendered (after any window or gradient weighting).
+    SlicePanelOptions so;
+    so.Cursor = { { plan.Cursor[0], plan.Cursor[1], plan.Cursor[2] } };
+    so.Radiological = o.Display == "radiological";
+    so.Saturation = o.Saturation;
+    Json info;
+    result.Picture =
+      SideBySide(ToPicture(picture), SlicePanel(plan.Reference, plan.Dependent, plan.Transform, so, info));
+    result.Sidecar["parameters"]["slices"] = info;
+  }
+  else
+  {
+    result.Picture = ToPicture(picture);
+  }
+  result.Reference = renderer->GetReferenceOutput();
+  result.Dependent = renderer->GetDependentOutput();
+  result.Depth = renderer->GetTerminationDepthOutput();
+  result.Termination = renderer->GetTerminationPointOutput();
+  result.Sidecar["timings_ms"] = { { "read", plan.ReadMs },
+                                   { "precompute", renderer->GetPrecomputeMilliseconds() },
+                                   { "render", renderMs },
+                                   { "reference_pass", renderer->GetReferencePassMilliseconds() },
+                                   { "dependent_pass", renderer->GetDependentPassMilliseconds() },
+                                   { "fusion", fusionMs } };
+  return result;
 }
 
-} // namespace render_detail
+void
+WriteRenderResult(const RenderDescription & o, const RenderPlan & plan, RenderResult & result,
+                  SceneClock::time_point start)
+{
+  AtomicOutputs files;
+  const auto startWrite = SceneClock::now();
+  files.Write(result.Picture, o.Output);
+  if (!o.OutReference.empty())
+    WriteIntermediate(files, plan, result.Reference, o.OutReference);
+  if (!o.OutDependent.empty())
+    WriteIntermediate(files, plan, result.Dependent, o.OutDependent);
+  if (!o.OutDepth.empty())
+    files.Write(result.Depth, o.OutDepth);
+  if (!o.OutTermination.empty())
+    files.Write(result.Termination, o.OutTermination);
+  Json & timings = result.Sidecar["timings_ms"];
+  timings["write"] = MillisecondsSince(startWrite);
+  timings["total"] = MillisecondsSince(start);
+  WriteSidecars(o, plan, result.Sidecar, files);
+  files.Commit();
+}
+
 } // namespace depvr

@@ -1,7 +1,7 @@
-// depvr render: the parsers of the options that are more than a number (depvrRenderInternal.h).
-#include "depvrRenderInternal.h"
+// depvr render: the parsers of the options that are more than a number (depvrRenderScene.h).
+#include "depvrRenderScene.h"
 
-#include "depvrCLI.h"
+#include "depvrCommandLineParsing.h"
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -10,8 +10,7 @@
 
 namespace depvr
 {
-namespace render_detail
-{
+using Json = nlohmann::json;
 /** "X0,X1,Y0,Y1,Z0,Z1" in LPS mm, each low bound at most its high bound. */
 DependentRenderingImageFilter::BoxType
 BoxOption(const std::string & text, const char * option)
@@ -181,5 +180,5 @@ ParseSize(const std::string & text)
   return s;
 }
 
-} // namespace render_detail
+
 } // namespace depvr

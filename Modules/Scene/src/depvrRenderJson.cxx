@@ -1,13 +1,12 @@
-// depvr render and pick: the JSON of the sidecars and of a picked ray (depvrRenderInternal.h).
-#include "depvrRenderInternal.h"
+// depvr render and pick: the JSON of the sidecars and of a picked ray (depvrRenderScene.h).
+#include "depvrRenderScene.h"
 
 #include "itkLinearInterpolateImageFunction.h"
 #include <cmath>
 
 namespace depvr
 {
-namespace render_detail
-{
+using Json = nlohmann::json;
 namespace
 {
 /** A volume at a world point: the nearest voxel's index and value and the trilinear value. */
@@ -101,5 +100,5 @@ PickJson(const DependentRenderingImageFilter::PickResult & r, unsigned int u, un
   return j;
 }
 
-} // namespace render_detail
+
 } // namespace depvr

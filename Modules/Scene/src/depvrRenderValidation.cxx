@@ -1,20 +1,19 @@
 // depvr render, bench and pick: every option is checked before any file is read or written
-// (depvrRenderInternal.h). The order of the checks is the order of the errors a user sees.
-#include "depvrRenderInternal.h"
+// (depvrRenderScene.h). The order of the checks is the order of the errors a user sees.
+#include "depvrRenderScene.h"
 
-#include "depvrCLI.h"
+#include "depvrCommandLineParsing.h"
 #include <sstream>
 #include <stdexcept>
 
 namespace depvr
 {
-namespace render_detail
-{
+using Json = nlohmann::json;
 namespace
 {
 /** --dep-composite and --mode (intermix, mip and average are dependent renderings). */
 void
-CheckModes(const RenderOptions & o, RenderPlan & plan)
+CheckModes(const RenderDescription & o, RenderPlan & plan)
 {
   try
   {
@@ -49,7 +48,7 @@ CheckModes(const RenderOptions & o, RenderPlan & plan)
 
 /** The cursor, the slices, cutting, the search depth and the picked pixel. */
 void
-CheckExploration(const RenderOptions & o, const BenchOptions * bench, const PickRequest * pick,
+CheckExploration(const RenderDescription & o, RenderCommand command, const RenderCommandChecks & checks,
                  RenderPlan & plan)
 {
   if (!o.Cursor.empty())
@@ -67,7 +66,7 @@ CheckExploration(const RenderOptions & o, const BenchOptions * bench, const Pick
   {
     throw UserError("--display", "'" + o.Display + "' (expected radiological or neurological)");
   }
-  if (o.WithSlices && o.Dependent.empty())
+  if (o.WithSlices && o.Dependent.empty() && !o.DependentImage)
   {
     throw UserError("--with-slices", "needs a dependent volume");
   }
@@ -83,12 +82,12 @@ CheckExploration(const RenderOptions & o, const BenchOptions * bench, const Pick
   {
     plan.CutBox = BoxOption(o.CutBox, "--cut-box");
   }
-  if (bench && bench->Accuracy &&
+  if (!checks.GroundTruthOption.empty() &&
       (!o.ClipBox.empty() || !o.CutBox.empty() || !o.ClipPlanes.empty() || !o.SearchDepth.empty() ||
        plan.Compositing != DependentRenderingEnums::DependentCompositing::Over))
   {
     // The ground truth renderer implements the optical model of DESIGN.md only.
-    throw UserError("--accuracy", "cannot be combined with cutting, --search-depth or comparison modes");
+    throw UserError(checks.GroundTruthOption, "cannot be combined with cutting, --search-depth or comparison modes");
   }
   if (!o.SearchDepth.empty())
   {
@@ -98,14 +97,14 @@ CheckExploration(const RenderOptions & o, const BenchOptions * bench, const Pick
       throw UserError("--search-depth", "must be a non-negative number of mm");
     }
   }
-  if (pick)
+  if (command == RenderCommand::Pick)
   {
-    plan.PickPixel = ParseNumberList(pick->Pixel, 2, "--pixel");
+    plan.PickPixel = ParseNumberList(o.Pixel, 2, "--pixel");
     for (double x : plan.PickPixel)
     {
       if (!(x >= 0.0) || std::floor(x) != x)
       {
-        throw UserError("--pixel", "'" + pick->Pixel + "': U and V must be whole numbers from 0");
+        throw UserError("--pixel", "'" + o.Pixel + "': U and V must be whole numbers from 0");
       }
     }
   }
@@ -113,7 +112,7 @@ CheckExploration(const RenderOptions & o, const BenchOptions * bench, const Pick
 
 /** The traversal, the camera, the shading, the picture's size and background. */
 void
-CheckRendering(const RenderOptions & o, const PickRequest * pick, RenderPlan & plan)
+CheckRendering(const RenderDescription & o, RenderCommand command, RenderPlan & plan)
 {
   try
   {
@@ -190,9 +189,9 @@ CheckRendering(const RenderOptions & o, const PickRequest * pick, RenderPlan & p
     throw UserError("--exponent", "must be a non-negative number");
   }
   plan.PictureSize = ParseSize(o.Size);
-  if (pick && (plan.PickPixel[0] >= plan.PictureSize[0] || plan.PickPixel[1] >= plan.PictureSize[1]))
+  if (command == RenderCommand::Pick && (plan.PickPixel[0] >= plan.PictureSize[0] || plan.PickPixel[1] >= plan.PictureSize[1]))
   {
-    throw UserError("--pixel", "'" + pick->Pixel + "' is outside the " + o.Size + " picture");
+    throw UserError("--pixel", "'" + o.Pixel + "' is outside the " + o.Size + " picture");
   }
   plan.Weights = ParseNumberList(o.Weights, 2, "--weights");
   if (plan.Weights[0] < 0.0 || plan.Weights[1] < 0.0)
@@ -212,7 +211,7 @@ CheckRendering(const RenderOptions & o, const PickRequest * pick, RenderPlan & p
 
 /** The transfer functions, the reading and the preprocessing of the volumes. */
 void
-CheckTransferFunctionsAndInputs(const RenderOptions & o, RenderPlan & plan)
+CheckTransferFunctionsAndInputs(const RenderDescription & o, RenderPlan & plan)
 {
   if (!o.RefMaterials.empty() && !o.RefColor.empty())
   {
@@ -273,7 +272,7 @@ CheckTransferFunctionsAndInputs(const RenderOptions & o, RenderPlan & plan)
       throw UserError("--dep-window", "LOW must be below HIGH");
   }
   plan.NeedDependent = plan.Mode != DependentRenderingEnums::Mode::Reference;
-  if (plan.NeedDependent && o.Dependent.empty())
+  if (plan.NeedDependent && o.Dependent.empty() && !o.DependentImage)
   {
     throw UserError("--dependent", "mode " + o.Mode + " needs a dependent volume");
   }
@@ -296,20 +295,18 @@ CheckTransferFunctionsAndInputs(const RenderOptions & o, RenderPlan & plan)
 
 /** The output paths: extensions, directories, and no output over an input or another output. */
 void
-CheckOutputs(const RenderOptions & o, const BenchOptions * bench, const PickRequest * pick, RenderPlan & plan)
+CheckOutputs(const RenderDescription & o, RenderCommand command, const RenderCommandChecks & checks,
+             RenderPlan & plan)
 {
-  if (bench)
+  if (checks.CheckOptions)
   {
-    CheckBenchOptions(*bench);
-    for (const auto & out : { std::make_pair("--json", &bench->Json), std::make_pair("--accuracy-csv", &bench->AccuracyCsv),
-                              std::make_pair("--accuracy-plot", &bench->AccuracyPlot),
-                              std::make_pair("--vtk-picture", &bench->VtkPicture) })
+    for (const auto & out : checks.CheckOptions())
     {
-      if (!out.second->empty())
-        plan.Outputs.emplace_back(out.first, *out.second);
+      if (!out.second.empty())
+        plan.Outputs.push_back(out);
     }
   }
-  else if (!pick)
+  if (command == RenderCommand::Render)
   {
     CheckOutputPath(o.Output, "--output", true, false);
     plan.Outputs.emplace_back("--output", o.Output);
@@ -348,8 +345,8 @@ CheckOutputs(const RenderOptions & o, const BenchOptions * bench, const PickRequ
     for (const auto & out : plan.Outputs)
     {
       files.push_back({ out.first, out.second });
-      const bool benchFile = out.first.rfind("--output", 0) != 0; // the bench's files have no sidecar
-      if (IsPicturePath(out.second) && !benchFile)
+      const bool commandFile = out.first.rfind("--output", 0) != 0; // the command's own files have no sidecar
+      if (IsPicturePath(out.second) && !commandFile)
         files.push_back({ out.first + " sidecar", SidecarPath(out.second) });
     }
     CheckDistinctOutputs(files, { o.Reference, o.Dependent, o.Transform, o.Scene });
@@ -358,15 +355,18 @@ CheckOutputs(const RenderOptions & o, const BenchOptions * bench, const PickRequ
 } // namespace
 
 void
-CheckRenderOptions(const RenderOptions & o, const BenchOptions * bench, const PickRequest * pick,
-                   RenderPlan & plan)
+ValidateRenderDescription(const RenderDescription & o, RenderCommand command, RenderPlan & plan,
+                          const RenderCommandChecks & checks)
 {
+  if (o.Reference.empty() && !o.ReferenceImage)
+  {
+    throw UserError("--reference", "a reference volume is required"); // the command line's CLI11 says so first
+  }
   CheckModes(o, plan);
-  CheckExploration(o, bench, pick, plan);
-  CheckRendering(o, pick, plan);
+  CheckExploration(o, command, checks, plan);
+  CheckRendering(o, command, plan);
   CheckTransferFunctionsAndInputs(o, plan);
-  CheckOutputs(o, bench, pick, plan);
+  CheckOutputs(o, command, checks, plan);
 }
 
-} // namespace render_detail
 } // namespace depvr

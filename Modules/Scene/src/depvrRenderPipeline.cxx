@@ -1,8 +1,8 @@
 // depvr render, bench and pick: from the checked options to a configured renderer: the volumes
-// read and preprocessed, the transfer functions, the camera (depvrRenderInternal.h).
-#include "depvrRenderInternal.h"
+// read and preprocessed, the transfer functions, the camera (depvrRenderScene.h).
+#include "depvrRenderScene.h"
 
-#include "depvrCLI.h"
+#include "depvrCommandLineParsing.h"
 #include "depvrHSVFusionImageFilter.h"
 #include "depvrPictures.h"
 #include "depvrProgressPrinter.h"
@@ -18,8 +18,7 @@
 
 namespace depvr
 {
-namespace render_detail
-{
+using Json = nlohmann::json;
 namespace
 {
 std::string
@@ -54,14 +53,27 @@ GreyRamp(const std::array<double, 2> & range, double lowGrey)
 } // namespace
 
 void
-ReadRenderInputs(const RenderOptions & o, RenderPlan & plan)
+ReadRenderInputs(const RenderDescription & o, RenderPlan & plan)
 {
   plan.Threads = o.Threads > 0 ? o.Threads : std::max(1u, std::thread::hardware_concurrency());
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(plan.Threads);
 
-  plan.StartRead = Clock::now();
-  plan.Reference = ReadVolume(o.Reference, plan.ReferenceRead);
-  if (!o.Dependent.empty())
+  plan.StartRead = SceneClock::now();
+  // Volumes held in memory are used as they are: nothing below changes a volume in place (the
+  // window and the gradient weighting make new ones), so the const_cast is only for the plan's type.
+  if (o.ReferenceImage)
+  {
+    plan.Reference = const_cast<VolumeType *>(o.ReferenceImage.GetPointer());
+  }
+  else
+  {
+    plan.Reference = ReadVolume(o.Reference, plan.ReferenceRead);
+  }
+  if (o.DependentImage)
+  {
+    plan.Dependent = const_cast<VolumeType *>(o.DependentImage.GetPointer());
+  }
+  else if (!o.Dependent.empty())
   {
     plan.Dependent = ReadVolume(o.Dependent, plan.DependentRead);
   }
@@ -106,11 +118,15 @@ ReadRenderInputs(const RenderOptions & o, RenderPlan & plan)
       plan.Dependent =
         ApplyWindowLevel(plan.Dependent, plan.DepWindow[0], plan.DepWindow[1], plan.DepWindowMode);
   }
-  if (!o.Transform.empty())
+  if (o.TransformObject)
+  {
+    plan.Transform = o.TransformObject;
+  }
+  else if (!o.Transform.empty())
   {
     plan.Transform = ReadAffineTransform(o.Transform);
   }
-  plan.ReadMs = Since(plan.StartRead);
+  plan.ReadMs = MillisecondsSince(plan.StartRead);
   {
     // The longest ray is the reference domain's diagonal.
     const auto corners = DependentRenderingImageFilter::DomainCorners(plan.Reference);
@@ -129,7 +145,7 @@ ReadRenderInputs(const RenderOptions & o, RenderPlan & plan)
 }
 
 void
-BuildTransferFunctions(const RenderOptions & o, RenderPlan & plan)
+BuildTransferFunctions(const RenderDescription & o, RenderPlan & plan)
 {
   // Transfer functions: the user's, or defaults from the data.
   {
@@ -209,7 +225,7 @@ BuildTransferFunctions(const RenderOptions & o, RenderPlan & plan)
 }
 
 void
-ConfigureRenderer(const RenderOptions & o, RenderPlan & plan)
+ConfigureRenderer(const RenderDescription & o, RenderPlan & plan)
 {
   auto camera = Camera::New();
   camera->SetView(plan.View);
@@ -260,7 +276,7 @@ ConfigureRenderer(const RenderOptions & o, RenderPlan & plan)
 }
 
 RGBImageType::Pointer
-MakePicture(const RenderOptions & o, const RenderPlan & plan, const RGBAImageType * referenceImage,
+MakePicture(const RenderDescription & o, const RenderPlan & plan, const RGBAImageType * referenceImage,
             const RGBAImageType * dependentImage)
 {
   if (plan.Mode == DependentRenderingEnums::Mode::Fused)
@@ -297,5 +313,16 @@ MakePicture(const RenderOptions & o, const RenderPlan & plan, const RGBAImageTyp
   }
 }
 
-} // namespace render_detail
+
+RenderPlan
+PrepareRender(const RenderDescription & d, RenderCommand command, const RenderCommandChecks & checks)
+{
+  RenderPlan plan;
+  ValidateRenderDescription(d, command, plan, checks);
+  ReadRenderInputs(d, plan);
+  BuildTransferFunctions(d, plan);
+  ConfigureRenderer(d, plan);
+  return plan;
+}
+
 } // namespace depvr
