@@ -175,30 +175,33 @@ PiecewiseForVTK(const TransferFunction * f)
   return *piecewise;
 }
 
-/** The time-vs-error table: steps x thresholds x skipping against a converged ground truth. */
-Json
-RunAccuracy(BenchContext & c, const BenchOptions & options)
+/** The accuracy table's picture size from --accuracy-size (WxH, checked by CheckBenchOptions). */
+DependentRenderingImageFilter::SizeType
+ParseAccuracySize(const std::string & text)
 {
-  DependentRenderingImageFilter * renderer = c.Renderer;
-  const auto originalSize = renderer->GetSize();
-  const double originalStep = renderer->GetStep();
-  const double originalThreshold = renderer->GetThreshold();
-  const bool originalSkipping = renderer->GetEmptySpaceSkipping();
-  std::string sizeText = options.AccuracySize;
+  std::string sizeText = text;
   std::replace(sizeText.begin(), sizeText.end(), 'x', ' ');
   std::istringstream sizeStream(sizeText);
   DependentRenderingImageFilter::SizeType size;
   sizeStream >> size[0] >> size[1];
-  renderer->SetSize(size);
-  renderer->SetReferenceColorRequired(true);
-  renderer->UpdateOutputInformation();
-  const CameraFrame frame = renderer->GetCameraFrame();
+  return size;
+}
 
-  const std::vector<double> steps{ 2.0, 1.0, 0.5, 0.25, 0.125 };
-  const std::vector<double> thresholds{ 0.97, 0.99, 0.999 };
-  std::vector<Row> rows;
-  std::vector<RGBImageType::Pointer> pictures;
-  std::vector<std::vector<float>> refs, deps, depths;
+/** The depvr rows of the table and what each rendered, kept to be scored once the truth is known. */
+struct Measurements
+{
+  std::vector<Row> Rows;
+  std::vector<RGBImageType::Pointer> Pictures;
+  std::vector<std::vector<float>> References, Dependents, Depths; // RGBA, RGBA, one depth per pixel
+};
+
+/** Times and keeps a render for every step x threshold x skipping; errors are filled in later. */
+Measurements
+MeasureRows(BenchContext & c, const BenchOptions & options, const std::vector<double> & steps,
+            const std::vector<double> & thresholds)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  Measurements m;
   for (double step : steps)
     for (double threshold : thresholds)
       for (bool skipping : { true, false })
@@ -220,129 +223,156 @@ RunAccuracy(BenchContext & c, const BenchOptions & options)
         row.Skipping = skipping;
         row.Milliseconds = Median(times);
         row.Samples = renderer->GetReferenceSampleCount() + renderer->GetDependentSampleCount();
-        rows.push_back(row);
-        pictures.push_back(c.Picture(renderer->GetReferenceOutput(), renderer->GetDependentOutput()));
+        m.Rows.push_back(row);
+        m.Pictures.push_back(c.Picture(renderer->GetReferenceOutput(), renderer->GetDependentOutput()));
         const std::size_t n = renderer->GetReferenceOutput()->GetBufferedRegion().GetNumberOfPixels();
         const float * rp = &renderer->GetReferenceOutput()->GetBufferPointer()[0][0];
         const float * dp = &renderer->GetDependentOutput()->GetBufferPointer()[0][0];
-        refs.emplace_back(rp, rp + 4 * n);
-        deps.emplace_back(dp, dp + 4 * n);
+        m.References.emplace_back(rp, rp + 4 * n);
+        m.Dependents.emplace_back(dp, dp + 4 * n);
         const float * zp = renderer->GetTerminationDepthOutput()->GetBufferPointer();
-        depths.emplace_back(zp, zp + n);
+        m.Depths.emplace_back(zp, zp + n);
       }
+  return m;
+}
 
-  // Ground truth at 1/16 mm, halved until halving changes the fused picture by less than a tenth
-  // of the smallest error in the table (or 1/256 mm is reached).
+/** The ground truth of the table's view at one step and threshold, with its fused picture. */
+Truth
+ComputeTruth(BenchContext & c, const CameraFrame & frame, double step, double threshold)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
   const bool limited = renderer->GetMode() == DependentRenderingEnums::Mode::Fused ||
                        renderer->GetMode() == DependentRenderingEnums::Mode::Dependent;
-  auto computeTruth = [&](double step, double threshold) {
-    GroundTruthRenderer::Settings s;
-    s.Step = step;
-    s.Threshold = threshold;
-    s.Shading = renderer->GetShading();
-    s.DepthLimit = limited;
-    s.EarlyTermination = false;
-    s.Phong = renderer->GetPhong();
-    const bool withDependent = renderer->GetMode() != DependentRenderingEnums::Mode::Reference;
-    GroundTruthRenderer truth(c.Reference, withDependent ? c.Dependent.GetPointer() : nullptr, c.ReferenceFunction,
-                              withDependent ? c.DependentFunction.GetPointer() : nullptr, frame, s, c.Transform);
-    Truth t;
-    t.Step = step;
-    const auto start = Clock::now();
-    t.Pixels = truth.RenderAll();
-    RGBAImageType::Pointer ref, dep;
-    ToImages(t.Pixels, renderer->GetReferenceOutput(), ref, dep);
-    t.Picture = c.Picture(ref, dep);
-    std::cerr << "depvr bench: ground truth (threshold " << threshold << ") at step " << step << " mm in " << static_cast<int>(Since(start))
-              << " ms" << std::endl;
-    return t;
-  };
-  auto score = [&](const Truth & truth, const std::vector<std::size_t> & which) {
-    for (std::size_t i : which)
+  GroundTruthRenderer::Settings s;
+  s.Step = step;
+  s.Threshold = threshold;
+  s.Shading = renderer->GetShading();
+  s.DepthLimit = limited;
+  s.EarlyTermination = false;
+  s.Phong = renderer->GetPhong();
+  const bool withDependent = renderer->GetMode() != DependentRenderingEnums::Mode::Reference;
+  GroundTruthRenderer truth(c.Reference, withDependent ? c.Dependent.GetPointer() : nullptr,
+                            c.ReferenceFunction, withDependent ? c.DependentFunction.GetPointer() : nullptr,
+                            frame, s, c.Transform);
+  Truth t;
+  t.Step = step;
+  const auto start = Clock::now();
+  t.Pixels = truth.RenderAll();
+  RGBAImageType::Pointer ref, dep;
+  ToImages(t.Pixels, renderer->GetReferenceOutput(), ref, dep);
+  t.Picture = c.Picture(ref, dep);
+  std::cerr << "depvr bench: ground truth (threshold " << threshold << ") at step " << step << " mm in "
+            << static_cast<int>(Since(start)) << " ms" << std::endl;
+  return t;
+}
+
+/** Fills in the errors of the rows `which` against the truth. */
+void
+Score(Measurements & m, const Truth & truth, const std::vector<std::size_t> & which)
+{
+  for (std::size_t i : which)
+  {
+    Row & row = m.Rows[i];
+    row.Fused = PictureError(m.Pictures[i], truth.Picture);
+    ErrorAccumulator r, d;
+    double depthSum = 0.0;
+    std::size_t depthCount = 0;
+    row.DepthMismatches = 0;
+    for (std::size_t p = 0; p < truth.Pixels.size(); ++p)
     {
-      Row & row = rows[i];
-      row.Fused = PictureError(pictures[i], truth.Picture);
-      ErrorAccumulator r, d;
-      double depthSum = 0.0;
-      std::size_t depthCount = 0;
-      row.DepthMismatches = 0;
-      for (std::size_t p = 0; p < truth.Pixels.size(); ++p)
+      for (int k = 0; k < 4; ++k)
       {
-        for (int k = 0; k < 4; ++k)
-        {
-          r.Add(refs[i][4 * p + k], truth.Pixels[p].Reference[k]);
-          d.Add(deps[i][4 * p + k], truth.Pixels[p].Dependent[k]);
-        }
-        const double z = depths[i][p], zt = truth.Pixels[p].Depth;
-        if (std::isnan(z) != std::isnan(zt))
-          ++row.DepthMismatches;
-        else if (!std::isnan(z))
-        {
-          depthSum += std::abs(z - zt);
-          ++depthCount;
-        }
+        r.Add(m.References[i][4 * p + k], truth.Pixels[p].Reference[k]);
+        d.Add(m.Dependents[i][4 * p + k], truth.Pixels[p].Dependent[k]);
       }
-      row.Reference = r.Result();
-      row.Dependent = d.Result();
-      row.ReferencePicture = ReferencePictureError(refs[i].data(), truth.Pixels);
-      row.DepthError = depthCount ? depthSum / static_cast<double>(depthCount) : 0.0;
+      const double z = m.Depths[i][p], zt = truth.Pixels[p].Depth;
+      if (std::isnan(z) != std::isnan(zt))
+        ++row.DepthMismatches;
+      else if (!std::isnan(z))
+      {
+        depthSum += std::abs(z - zt);
+        ++depthCount;
+      }
     }
-  };
+    row.Reference = r.Result();
+    row.Dependent = d.Result();
+    row.ReferencePicture = ReferencePictureError(m.References[i].data(), truth.Pixels);
+    row.DepthError = depthCount ? depthSum / static_cast<double>(depthCount) : 0.0;
+  }
+}
+
+/** The converged ground truth of each threshold, in the order of `thresholds`; scores the rows. */
+std::vector<Truth>
+RefineTruths(BenchContext & c, const BenchOptions & options, const CameraFrame & frame,
+             const std::vector<double> & thresholds, Measurements & m)
+{
+  // Ground truth at 1/16 mm, halved until halving changes the fused picture by less than a tenth
+  // of the smallest error in the table (or --truth-min-step is reached).
+  //
   // One ground truth per threshold: the threshold places the wall, part of the model; what the
   // truth omits is early termination (the reference ray runs to the end of the domain).
   std::vector<Truth> truths;
   for (double threshold : thresholds)
   {
     std::vector<std::size_t> mine;
-    for (std::size_t i = 0; i < rows.size(); ++i)
-      if (rows[i].Threshold == threshold)
+    for (std::size_t i = 0; i < m.Rows.size(); ++i)
+      if (m.Rows[i].Threshold == threshold)
         mine.push_back(i);
-    Truth previous = computeTruth(1.0 / 16.0, threshold);
-    Truth current = computeTruth(1.0 / 32.0, threshold);
+    Truth previous = ComputeTruth(c, frame, 1.0 / 16.0, threshold);
+    Truth current = ComputeTruth(c, frame, 1.0 / 32.0, threshold);
     for (;;)
     {
       current.Change = PictureError(previous.Picture, current.Picture).Rmse;
-      score(current, mine);
+      Score(m, current, mine);
       double smallest = HUGE_VAL;
       for (std::size_t i : mine)
-        if (rows[i].Fused.Rmse > 0.0)
-          smallest = std::min(smallest, rows[i].Fused.Rmse);
+        if (m.Rows[i].Fused.Rmse > 0.0)
+          smallest = std::min(smallest, m.Rows[i].Fused.Rmse);
       if (current.Change < smallest / 10.0 || current.Step <= options.TruthMinimumStep + 1e-12)
         break;
       previous = std::move(current);
-      current = computeTruth(previous.Step / 2.0, threshold);
+      current = ComputeTruth(c, frame, previous.Step / 2.0, threshold);
     }
     truths.push_back(std::move(current));
   }
+  return truths;
+}
+
 #ifdef DEPVR_WITH_VTK
-  if (options.Vtk)
+/** VTK's rows: its reference picture at each step against the first threshold's truth. */
+void
+AddVTKRows(BenchContext & c, const BenchOptions & options, const CameraFrame & frame,
+           const std::vector<double> & steps, const Truth & truth, std::vector<Row> & rows)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  const auto * piecewise = &PiecewiseForVTK(c.ReferenceFunction);
+  for (double step : steps)
   {
-    const auto * piecewise = &PiecewiseForVTK(c.ReferenceFunction);
-    for (double step : steps)
-    {
-      const VTKRenderResult v =
-        RenderReferenceWithVTK(c.Reference, *piecewise, frame, step, renderer->GetShading(), renderer->GetPhong(),
-                               c.Threads, std::max(1u, options.AccuracyRepeats));
-      Row row;
-      row.Renderer = "vtk";
-      row.Step = step;
-      row.Threshold = std::nan("");
-      row.Milliseconds = Median(v.Milliseconds);
-      ErrorAccumulator acc;
-      const Truth & truth = truths.front();
-      for (std::size_t p = 0; p < truth.Pixels.size(); ++p)
-        for (int k = 0; k < 3; ++k)
-          acc.Add(v.Picture->GetBufferPointer()[p][k], truth.Pixels[p].Reference[k]);
-      row.ReferencePicture = acc.Result();
-      row.Fused = row.Reference = row.Dependent = { std::nan(""), std::nan("") };
-      row.DepthError = std::nan("");
-      rows.push_back(row);
-    }
+    const VTKRenderResult v =
+      RenderReferenceWithVTK(c.Reference, *piecewise, frame, step, renderer->GetShading(),
+                             renderer->GetPhong(), c.Threads, std::max(1u, options.AccuracyRepeats));
+    Row row;
+    row.Renderer = "vtk";
+    row.Step = step;
+    row.Threshold = std::nan("");
+    row.Milliseconds = Median(v.Milliseconds);
+    ErrorAccumulator acc;
+    for (std::size_t p = 0; p < truth.Pixels.size(); ++p)
+      for (int k = 0; k < 3; ++k)
+        acc.Add(v.Picture->GetBufferPointer()[p][k], truth.Pixels[p].Reference[k]);
+    row.ReferencePicture = acc.Result();
+    row.Fused = row.Reference = row.Dependent = { std::nan(""), std::nan("") };
+    row.DepthError = std::nan("");
+    rows.push_back(row);
   }
-#else
-  if (options.Vtk)
-    throw UserError("--vtk", "this depvr was built without VTK (install libvtk9-dev and rebuild)");
+}
 #endif
+
+/** The one truth the header and the CSV state for the whole table: the first threshold's, given
+ * the finest step reached and the largest change on halving over all the thresholds. */
+const Truth &
+SummarizeTruths(std::vector<Truth> & truths)
+{
   Truth & current = truths.front();
   double finestStep = HUGE_VAL, largestChange = 0.0;
   for (const Truth & t : truths)
@@ -352,28 +382,37 @@ RunAccuracy(BenchContext & c, const BenchOptions & options)
   }
   current.Step = finestStep;
   current.Change = largestChange;
+  return current;
+}
 
+/** The time-vs-error table on stdout. */
+void
+PrintTable(const std::vector<Row> & rows, const Truth & current,
+           const DependentRenderingImageFilter::SizeType & size)
+{
   std::cout << std::defaultfloat << std::setprecision(6) << "\ntime vs error (" << size[0] << "x" << size[1]
-            << ", ground truth step <= " << current.Step << " mm, fused change on halving <= " << current.Change
-            << ")\n";
-  std::cout << "renderer  step  thresh  skip  ms/frame   samples   fused_rmse fused_max  ref_rmse   dep_rmse   "
-               "depth_mm  refpic_rmse\n";
+            << ", ground truth step <= " << current.Step
+            << " mm, fused change on halving <= " << current.Change << ")\n";
+  std::cout << "renderer  step  thresh  skip  ms/frame   samples   fused_rmse fused_max  ref_rmse   dep_rmse"
+               "   depth_mm  refpic_rmse\n";
   for (const Row & r : rows)
   {
-    std::cout << std::defaultfloat << std::setprecision(4) << std::left << std::setw(9) << r.Renderer << std::right
-              << std::setw(6) << r.Step << std::setw(7)
-              << r.Threshold << std::setw(6) << (r.Skipping ? "on" : "off") << std::setw(10) << std::fixed
+    std::cout << std::defaultfloat << std::setprecision(4) << std::left << std::setw(9) << r.Renderer
+              << std::right << std::setw(6) << r.Step << std::setw(7) << r.Threshold << std::setw(6)
+              << (r.Skipping ? "on" : "off") << std::setw(10) << std::fixed
               << std::setprecision(2) << r.Milliseconds << std::setw(11) << r.Samples << std::scientific
               << std::setprecision(3) << std::setw(11) << r.Fused.Rmse << std::setw(11) << r.Fused.Max
               << std::setw(11) << r.Reference.Rmse << std::setw(11) << r.Dependent.Rmse << std::fixed
               << std::setprecision(3) << std::setw(9) << r.DepthError << std::scientific << std::setw(12)
               << r.ReferencePicture.Rmse << std::defaultfloat << std::setprecision(6) << '\n';
   }
-  if (!options.AccuracyCsv.empty())
-    WriteCsv(rows, current, options.AccuracyCsv);
-  if (!options.AccuracyPlot.empty())
-    WritePlot(rows, options.AccuracyPlot);
+}
 
+/** The table as the "accuracy" member of the bench's JSON. */
+Json
+TableJson(const std::vector<Row> & rows, const Truth & current,
+          const DependentRenderingImageFilter::SizeType & size)
+{
   Json j = Json::array();
   for (const Row & r : rows)
   {
@@ -385,12 +424,52 @@ RunAccuracy(BenchContext & c, const BenchOptions & options)
                   { "depth_mean_abs_mm", r.DepthError },  { "depth_mismatches", r.DepthMismatches },
                   { "reference_picture_rmse", r.ReferencePicture.Rmse } });
   }
+  return { { "size", { size[0], size[1] } },
+           { "truth_step_mm", current.Step },
+           { "truth_change", current.Change },
+           { "rows", j } };
+}
+
+/** The time-vs-error table: steps x thresholds x skipping against a converged ground truth. */
+Json
+RunAccuracy(BenchContext & c, const BenchOptions & options)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  const auto originalSize = renderer->GetSize();
+  const double originalStep = renderer->GetStep();
+  const double originalThreshold = renderer->GetThreshold();
+  const bool originalSkipping = renderer->GetEmptySpaceSkipping();
+  const DependentRenderingImageFilter::SizeType size = ParseAccuracySize(options.AccuracySize);
+  renderer->SetSize(size);
+  renderer->SetReferenceColorRequired(true);
+  renderer->UpdateOutputInformation();
+  const CameraFrame frame = renderer->GetCameraFrame();
+
+  const std::vector<double> steps{ 2.0, 1.0, 0.5, 0.25, 0.125 };
+  const std::vector<double> thresholds{ 0.97, 0.99, 0.999 };
+  Measurements m = MeasureRows(c, options, steps, thresholds);
+  std::vector<Truth> truths = RefineTruths(c, options, frame, thresholds, m);
+#ifdef DEPVR_WITH_VTK
+  if (options.Vtk)
+    AddVTKRows(c, options, frame, steps, truths.front(), m.Rows);
+#else
+  if (options.Vtk)
+    throw UserError("--vtk", "this depvr was built without VTK (install libvtk9-dev and rebuild)");
+#endif
+  const Truth & current = SummarizeTruths(truths);
+
+  PrintTable(m.Rows, current, size);
+  if (!options.AccuracyCsv.empty())
+    WriteCsv(m.Rows, current, options.AccuracyCsv);
+  if (!options.AccuracyPlot.empty())
+    WritePlot(m.Rows, options.AccuracyPlot);
+  Json j = TableJson(m.Rows, current, size);
+
   renderer->SetSize(originalSize);
   renderer->SetStep(originalStep);
   renderer->SetThreshold(originalThreshold);
   renderer->SetEmptySpaceSkipping(originalSkipping);
-  return { { "size", { size[0], size[1] } }, { "truth_step_mm", current.Step }, { "truth_change", current.Change },
-           { "rows", j } };
+  return j;
 }
 
 void
@@ -423,6 +502,150 @@ WritePlot(const std::vector<Row> & rows, const std::string & path)
   files.Write(LogLogPlot(series, "ms per frame", "rmse against ground truth"), path);
   files.Commit();
 }
+
+/** Wall, CPU and pass times of every turntable frame, the samples of all, and the first frame. */
+struct TurntableTimes
+{
+  double FirstMs = 0.0;
+  double FirstPrecomputeMs = 0.0; // with the grids' build
+  std::vector<double> FrameMs, RefMs, DepMs, CpuMs, PreMs;
+  uint64_t RefSamples = 0, DepSamples = 0;
+};
+
+/** Renders the first frame, then the turntable of --frames views; puts the camera back at its azimuth. */
+TurntableTimes
+RunTurntable(BenchContext & c, const BenchOptions & options)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  Camera * camera = c.RenderCamera;
+  const double baseAzimuth = camera->GetAzimuth();
+  TurntableTimes t;
+  // The first frame builds the block grids; it is reported apart from the turntable.
+  const auto startFirst = Clock::now();
+  renderer->Update();
+  t.FirstMs = Since(startFirst);
+  t.FirstPrecomputeMs = renderer->GetPrecomputeMilliseconds();
+
+  for (unsigned int k = 0; k < options.Frames; ++k)
+  {
+    camera->SetAzimuth(baseAzimuth + 360.0 * k / options.Frames);
+    renderer->Modified(); // every frame renders, also one whose camera did not move
+    const auto start = Clock::now();
+    const std::clock_t cpu = std::clock();
+    renderer->Update();
+    c.Picture(renderer->GetReferenceOutput(), renderer->GetDependentOutput());
+    t.FrameMs.push_back(Since(start));
+    // Process CPU time of all threads: a measure of work that other load on the machine
+    // disturbs less than wall time does.
+    t.CpuMs.push_back(1000.0 * static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC);
+    t.RefMs.push_back(renderer->GetReferencePassMilliseconds());
+    t.PreMs.push_back(renderer->GetPrecomputeMilliseconds());
+    t.DepMs.push_back(renderer->GetDependentPassMilliseconds());
+    t.RefSamples += renderer->GetReferenceSampleCount();
+    t.DepSamples += renderer->GetDependentSampleCount();
+  }
+  camera->SetAzimuth(baseAzimuth);
+  return t;
+}
+
+/** The settings and the turntable's times, samples and inputs as the bench's JSON. */
+Json
+TurntableJson(const BenchContext & c, const BenchOptions & options, const TurntableTimes & t)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  double totalMs = 0.0;
+  for (double ms : t.FrameMs)
+    totalMs += ms;
+  const double samplesPerFrame = static_cast<double>(t.RefSamples + t.DepSamples) / options.Frames;
+  const double inputBytes =
+    4.0 * static_cast<double>(
+            c.Reference->GetLargestPossibleRegion().GetNumberOfPixels() +
+            (c.Dependent ? c.Dependent->GetLargestPossibleRegion().GetNumberOfPixels() : 0));
+  const auto size = renderer->GetSize();
+  Json j;
+  j["frames"] = options.Frames;
+  j["threads"] = c.Threads;
+  j["size"] = { size[0], size[1] };
+  j["step_mm"] = renderer->GetStep();
+  j["threshold"] = renderer->GetThreshold();
+  j["mode"] = ToString(renderer->GetMode());
+  j["depth_limit"] = ToString(renderer->GetDepthLimit());
+  j["skipping"] = renderer->GetEmptySpaceSkipping();
+  j["vectorize"] = renderer->GetVectorized();      // asked for
+  j["vectorized"] = renderer->GetUsedVectorized(); // what ran
+  j["shading"] = renderer->GetShading();
+  j["median_ms"] = Median(t.FrameMs);
+  j["min_ms"] = *std::min_element(t.FrameMs.begin(), t.FrameMs.end());
+  j["max_ms"] = *std::max_element(t.FrameMs.begin(), t.FrameMs.end());
+  j["cpu_median_ms"] = Median(t.CpuMs);
+  j["reference_pass_median_ms"] = Median(t.RefMs);
+  j["dependent_pass_median_ms"] = Median(t.DepMs);
+  j["precompute_median_ms"] = Median(t.PreMs); // tables, block flags, footprints: before the rays
+  j["first_frame_ms"] = t.FirstMs;
+  j["first_frame_precompute_ms"] = t.FirstPrecomputeMs; // block grids built and classified, cell flags
+  j["read_ms"] = c.ReadMilliseconds;
+  j["samples"] = samplesPerFrame;
+  j["reference_samples"] = static_cast<double>(t.RefSamples) / options.Frames;
+  j["dependent_samples"] = static_cast<double>(t.DepSamples) / options.Frames;
+  j["samples_per_second"] = totalMs > 0 ? samplesPerFrame * options.Frames / (totalMs / 1000.0) : 0.0;
+  j["reference_empty_fraction"] = renderer->GetReferenceEmptyFraction();
+  j["dependent_empty_fraction"] = renderer->GetDependentEmptyFraction();
+  j["input_float_mb"] = inputBytes / (1024.0 * 1024.0);
+  return j;
+}
+
+/** The turntable's summary on stdout, from its times and its JSON. */
+void
+PrintTurntable(const BenchContext & c, const BenchOptions & options, const TurntableTimes & t, const Json & j)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  const auto size = renderer->GetSize();
+  const double samplesPerFrame = j["samples"].get<double>();
+  std::cout << "depvr bench: " << options.Frames << " frames " << size[0] << "x" << size[1] << ", step "
+            << renderer->GetStep() << " mm, " << c.Threads << " threads, " << ToString(renderer->GetMode())
+            << ", " << ToString(renderer->GetDepthLimit()) << ", skipping "
+            << (renderer->GetEmptySpaceSkipping() ? "on" : "off")
+            << (renderer->GetUsedVectorized() ? ", 4-sample batches (AVX2)" : "")
+            << "\n  frame ms: median " << std::fixed << std::setprecision(2) << Median(t.FrameMs) << "  min "
+            << j["min_ms"].get<double>() << "  max " << j["max_ms"].get<double>() << "  (reference pass "
+            << Median(t.RefMs) << ", dependent pass " << Median(t.DepMs) << ", set-up " << Median(t.PreMs)
+            << ")\n  first frame " << t.FirstMs << " ms (set-up " << t.FirstPrecomputeMs
+            << "); CPU per frame (all threads) " << Median(t.CpuMs) << " ms; samples/frame "
+            << std::setprecision(0) << samplesPerFrame << " (" << std::setprecision(1)
+            << j["samples_per_second"].get<double>() / 1e6 << " M/s)" << std::endl;
+}
+
+#ifdef DEPVR_WITH_VTK
+/** VTK's reference alone on the first view, timed as the turntable was; adds the ratios to the JSON. */
+void
+CompareWithVTK(BenchContext & c, const BenchOptions & options, const CameraFrame & first,
+               const TurntableTimes & t, Json & j)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  const auto * piecewise = &PiecewiseForVTK(c.ReferenceFunction);
+  const VTKRenderResult v = RenderReferenceWithVTK(c.Reference, *piecewise, first, renderer->GetStep(),
+                                                   renderer->GetShading(), renderer->GetPhong(), c.Threads,
+                                                   options.Frames);
+  const double vtkMedian = Median(v.Milliseconds);
+  if (!options.VtkPicture.empty())
+  {
+    AtomicOutputs files;
+    files.Write(ToPicture(v.Picture), options.VtkPicture);
+    files.Commit();
+  }
+  j["vtk_reference_median_ms"] = vtkMedian;
+  j["vtk_first_ms"] = v.FirstMilliseconds;
+  j["pair_over_vtk"] = vtkMedian > 0 ? Median(t.FrameMs) / vtkMedian : 0.0;
+  // CPU time is disturbed less by other load than wall time (VTK's X server work not counted).
+  const double vtkCpu = Median(v.CpuMilliseconds);
+  j["vtk_reference_cpu_median_ms"] = vtkCpu;
+  j["pair_over_vtk_cpu"] = vtkCpu > 0 ? Median(t.CpuMs) / vtkCpu : 0.0;
+  std::cout << "  VTK vtkFixedPointVolumeRayCastMapper, reference alone, same view/size/step: median "
+            << std::fixed << std::setprecision(2) << vtkMedian << " ms (first " << v.FirstMilliseconds
+            << " ms); depvr pair / VTK single = " << j["pair_over_vtk"].get<double>() << "; in CPU time "
+            << Median(t.CpuMs) << " / " << vtkCpu << " = " << j["pair_over_vtk_cpu"].get<double>() << std::endl;
+}
+#endif
 } // namespace
 
 void
@@ -484,7 +707,6 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
 {
   DependentRenderingImageFilter * renderer = c.Renderer;
   Camera * camera = c.RenderCamera;
-  const double baseAzimuth = camera->GetAzimuth();
   camera->ClearFixedFraming();
   renderer->UpdateOutputInformation();
   const CameraFrame first = renderer->GetCameraFrame();
@@ -499,106 +721,12 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
     CheckVTKComparison(c.Reference);
   }
 #endif
-  // The first frame builds the block grids; it is reported apart from the turntable.
-  const auto startFirst = Clock::now();
-  renderer->Update();
-  const double firstMs = Since(startFirst);
-  const double firstPrecomputeMs = renderer->GetPrecomputeMilliseconds(); // with the grids' build
-
-  std::vector<double> frameMs, refMs, depMs, cpuMs, preMs;
-  uint64_t refSamples = 0, depSamples = 0;
-  for (unsigned int k = 0; k < options.Frames; ++k)
-  {
-    camera->SetAzimuth(baseAzimuth + 360.0 * k / options.Frames);
-    renderer->Modified(); // every frame renders, also one whose camera did not move
-    const auto t = Clock::now();
-    const std::clock_t cpu = std::clock();
-    renderer->Update();
-    c.Picture(renderer->GetReferenceOutput(), renderer->GetDependentOutput());
-    frameMs.push_back(Since(t));
-    // Process CPU time of all threads: a measure of work that other load on the machine
-    // disturbs less than wall time does.
-    cpuMs.push_back(1000.0 * static_cast<double>(std::clock() - cpu) / CLOCKS_PER_SEC);
-    refMs.push_back(renderer->GetReferencePassMilliseconds());
-    preMs.push_back(renderer->GetPrecomputeMilliseconds());
-    depMs.push_back(renderer->GetDependentPassMilliseconds());
-    refSamples += renderer->GetReferenceSampleCount();
-    depSamples += renderer->GetDependentSampleCount();
-  }
-  camera->SetAzimuth(baseAzimuth);
-  double totalMs = 0.0;
-  for (double ms : frameMs)
-    totalMs += ms;
-  const double samplesPerFrame = static_cast<double>(refSamples + depSamples) / options.Frames;
-  const double inputBytes =
-    4.0 * static_cast<double>(c.Reference->GetLargestPossibleRegion().GetNumberOfPixels() +
-                              (c.Dependent ? c.Dependent->GetLargestPossibleRegion().GetNumberOfPixels() : 0));
-  const auto size = renderer->GetSize();
-  Json j;
-  j["frames"] = options.Frames;
-  j["threads"] = c.Threads;
-  j["size"] = { size[0], size[1] };
-  j["step_mm"] = renderer->GetStep();
-  j["threshold"] = renderer->GetThreshold();
-  j["mode"] = ToString(renderer->GetMode());
-  j["depth_limit"] = ToString(renderer->GetDepthLimit());
-  j["skipping"] = renderer->GetEmptySpaceSkipping();
-  j["vectorize"] = renderer->GetVectorized();      // asked for
-  j["vectorized"] = renderer->GetUsedVectorized(); // what ran
-  j["shading"] = renderer->GetShading();
-  j["median_ms"] = Median(frameMs);
-  j["min_ms"] = *std::min_element(frameMs.begin(), frameMs.end());
-  j["max_ms"] = *std::max_element(frameMs.begin(), frameMs.end());
-  j["cpu_median_ms"] = Median(cpuMs);
-  j["reference_pass_median_ms"] = Median(refMs);
-  j["dependent_pass_median_ms"] = Median(depMs);
-  j["precompute_median_ms"] = Median(preMs); // tables, block flags, footprints: before the rays
-  j["first_frame_ms"] = firstMs;
-  j["first_frame_precompute_ms"] = firstPrecomputeMs; // block grids built and classified, cell flags
-  j["read_ms"] = c.ReadMilliseconds;
-  j["samples"] = samplesPerFrame;
-  j["reference_samples"] = static_cast<double>(refSamples) / options.Frames;
-  j["dependent_samples"] = static_cast<double>(depSamples) / options.Frames;
-  j["samples_per_second"] = totalMs > 0 ? samplesPerFrame * options.Frames / (totalMs / 1000.0) : 0.0;
-  j["reference_empty_fraction"] = renderer->GetReferenceEmptyFraction();
-  j["dependent_empty_fraction"] = renderer->GetDependentEmptyFraction();
-  j["input_float_mb"] = inputBytes / (1024.0 * 1024.0);
-
-  std::cout << "depvr bench: " << options.Frames << " frames " << size[0] << "x" << size[1] << ", step "
-            << renderer->GetStep() << " mm, " << c.Threads << " threads, " << ToString(renderer->GetMode()) << ", "
-            << ToString(renderer->GetDepthLimit()) << ", skipping " << (renderer->GetEmptySpaceSkipping() ? "on" : "off")
-            << (renderer->GetUsedVectorized() ? ", 4-sample batches (AVX2)" : "")
-            << "\n  frame ms: median " << std::fixed << std::setprecision(2) << Median(frameMs) << "  min "
-            << j["min_ms"].get<double>() << "  max " << j["max_ms"].get<double>() << "  (reference pass "
-            << Median(refMs) << ", dependent pass " << Median(depMs) << ", set-up " << Median(preMs) << ")\n  first frame " << firstMs
-            << " ms (set-up " << firstPrecomputeMs << "); CPU per frame (all threads) " << Median(cpuMs) << " ms; samples/frame " << std::setprecision(0) << samplesPerFrame << " (" << std::setprecision(1)
-            << j["samples_per_second"].get<double>() / 1e6 << " M/s)" << std::endl;
+  const TurntableTimes times = RunTurntable(c, options);
+  Json j = TurntableJson(c, options, times);
+  PrintTurntable(c, options, times, j);
 #ifdef DEPVR_WITH_VTK
   if (options.Vtk)
-  {
-    const auto * piecewise = &PiecewiseForVTK(c.ReferenceFunction);
-    const VTKRenderResult v = RenderReferenceWithVTK(c.Reference, *piecewise, first, renderer->GetStep(),
-                                                     renderer->GetShading(), renderer->GetPhong(), c.Threads,
-                                                     options.Frames);
-    const double vtkMedian = Median(v.Milliseconds);
-    if (!options.VtkPicture.empty())
-    {
-      AtomicOutputs files;
-      files.Write(ToPicture(v.Picture), options.VtkPicture);
-      files.Commit();
-    }
-    j["vtk_reference_median_ms"] = vtkMedian;
-    j["vtk_first_ms"] = v.FirstMilliseconds;
-    j["pair_over_vtk"] = vtkMedian > 0 ? Median(frameMs) / vtkMedian : 0.0;
-    // CPU time is disturbed less by other load than wall time (VTK's X server work not counted).
-    const double vtkCpu = Median(v.CpuMilliseconds);
-    j["vtk_reference_cpu_median_ms"] = vtkCpu;
-    j["pair_over_vtk_cpu"] = vtkCpu > 0 ? Median(cpuMs) / vtkCpu : 0.0;
-    std::cout << "  VTK vtkFixedPointVolumeRayCastMapper, reference alone, same view/size/step: median " << std::fixed
-              << std::setprecision(2) << vtkMedian << " ms (first " << v.FirstMilliseconds
-              << " ms); depvr pair / VTK single = " << j["pair_over_vtk"].get<double>() << "; in CPU time "
-              << Median(cpuMs) << " / " << vtkCpu << " = " << j["pair_over_vtk_cpu"].get<double>() << std::endl;
-  }
+    CompareWithVTK(c, options, first, times, j);
 #else
   if (options.Vtk)
     throw UserError("--vtk", "this depvr was built without VTK (install libvtk9-dev and rebuild)");
