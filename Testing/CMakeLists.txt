@@ -34,7 +34,10 @@ depvr_add_gtest(depvrPhantomGTest
 depvr_add_gtest(depvrIOGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrVolumeIOGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrVolumeReaderGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrNiftiReaderGTest.cxx
   LIBRARIES depvrIO)
+find_package(ZLIB REQUIRED)
+target_link_libraries(depvrIOGTest PRIVATE ZLIB::ZLIB) # the NIfTI tests write .nii.gz themselves
 
 depvr_add_gtest(depvrCommandLineGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Testing/depvrCommandLineGTest.cxx
@@ -122,3 +125,4 @@ add_test(NAME depvr.corpus.ExpectedFromNibabelAndPydicom
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/Testing/corpus/depvr_corpus_expected.py
           ${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json --synth ${CMAKE_CURRENT_BINARY_DIR}/corpus/synth)
 set_tests_properties(depvr.corpus.ExpectedFromNibabelAndPydicom PROPERTIES FIXTURES_SETUP corpus)
+

@@ -2,6 +2,8 @@ add_library(depvrIO STATIC
   src/depvrIOInternal.cxx
   src/depvrVolumeIO.cxx
   src/depvrFormatChecks.cxx
+  src/depvrNiftiHeader.cxx
+  src/depvrNiftiReader.cxx
   src/depvrDicomSeries.cxx
   src/depvrTransformIO.cxx
   src/depvrOutputPaths.cxx
@@ -9,6 +11,6 @@ add_library(depvrIO STATIC
   )
 target_include_directories(depvrIO PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrIO PUBLIC depvrCore)
-# zlib: the NIfTI length check reads .nii.gz streams (Issue 5).
+# zlib: depvr reads .nii.gz and .hdr/.img.gz itself (depvrNiftiReader.cxx).
 find_package(ZLIB REQUIRED)
 target_link_libraries(depvrIO PRIVATE ZLIB::ZLIB)

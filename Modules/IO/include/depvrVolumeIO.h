@@ -6,6 +6,7 @@
 #include "itkMatrixOffsetTransformBase.h"
 #include "itkTransformBase.h"
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -27,10 +28,24 @@ struct VolumeHeader
   std::vector<double> Spacing;
   std::vector<double> Origin;
   std::vector<std::vector<double>> Direction; // rows
-  std::string Format;         // "NIfTI", "NRRD", "MetaImage", "DICOM", ... (the ImageIO used)
+  std::string Format;         // "NIfTI-1", "NIfTI-2", "Analyze 7.5", "NRRD", "MetaImage", "DICOM"
   uint64_t Frames{ 1 };       // the 4th dimension's size (1 for 2D and 3D images)
   std::string SeriesUID;      // DICOM: the series read
   unsigned int DicomFiles{ 0 }; // DICOM: number of slice files of that series
+
+  // NIfTI and Analyze (depvr's own reader; docs/conventions.md "Space and voxels"): which
+  // transform gave the geometry and which scaling the values.
+  int SformCode{ -1 };    // NIfTI sform_code, qform_code (invalid codes read as 0, as nibabel); -1: not NIfTI
+  int QformCode{ -1 };
+  std::string AffineFrom; // "sform", "qform", "base" (NIfTI); "spm-origin", "image-centre" (Analyze)
+  /** Both codes > 0: the largest distance between where the sform and the qform put a corner of
+   * the volume, in mm and in voxels of the grid read; NaN otherwise. */
+  double SformQformDifferenceMM{ std::numeric_limits<double>::quiet_NaN() };
+  double SformQformDifferenceVoxels{ std::numeric_limits<double>::quiet_NaN() };
+  std::string ScalingFrom; // "scl_slope", "funused1", "glmax/cal_max" or "none" (NIfTI, Analyze)
+  double Slope{ 1.0 };     // value = Slope * stored + Intercept, in double
+  double Intercept{ 0.0 };
+  std::vector<int> SpmOrigin; // Analyze: the 1-based origin field (3 int16) as stored
 };
 
 /** How a volume is read: which frame of a 4D file, which DICOM series of a directory, and the
@@ -63,9 +78,10 @@ ReadVolumeHeader(const std::string & path, const ReadOptions & options = ReadOpt
 VolumeType::Pointer
 ReadVolume(const std::string & path, uint64_t memoryLimitBytes = kDefaultMemoryLimitBytes);
 
-/** The one reader of every subcommand: NIfTI-1/2 (.nii, .nii.gz, .hdr/.img), NRRD, MetaImage,
- * or a DICOM series given as a directory; always float with the file's scaling applied
- * (NIfTI scl_slope/scl_inter, DICOM rescale slope/intercept); options.Frame of a 4D file.
+/** The one reader of every subcommand: NIfTI-1/2 (.nii, .nii.gz, .hdr/.img) and Analyze 7.5
+ * (depvr's own reader, nibabel's rules: DESIGN.md 5), NRRD, MetaImage, or a DICOM series given
+ * as a directory; always float with the file's scaling applied (NIfTI scl_slope/scl_inter,
+ * SPM2's Analyze scale factor, DICOM rescale slope/intercept); options.Frame of a 4D file.
  * Throws UserError for anything wrong with the input. */
 VolumeType::Pointer
 ReadVolume(const std::string & path, const ReadOptions & options);

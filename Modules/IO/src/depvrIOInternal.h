@@ -4,7 +4,9 @@
 // Private to Modules/IO/src (not in include/, not installed): what the IO module's files share.
 //   depvrIOInternal.cxx      the helpers below (names, paths, ITK messages, QuietStderr)
 //   depvrVolumeIO.cxx        reading volumes: ReadVolumeHeader, ReadVolume, geometry and memory checks
-//   depvrFormatChecks.cxx    NIfTI and MetaImage header and length checks made before ITK reads a file
+//   depvrNiftiHeader.cxx     NIfTI-1, NIfTI-2 and Analyze 7.5 headers by nibabel's rules (depvr's own)
+//   depvrNiftiReader.cxx     their voxels
+//   depvrFormatChecks.cxx    MetaImage header and length checks made before ITK reads a file
 //   depvrDicomSeries.cxx     DICOM series discovery and choice, and reading a series
 //   depvrTransformIO.cxx     ReadAffineTransform and its parameter-text checks
 //   depvrOutputPaths.cxx     CheckOutputPath, CheckDistinctOutputs, ResolvedPath, the extension tests
@@ -14,6 +16,7 @@
 
 #include "depvrVolumeIO.h"
 #include "itkMacro.h"
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -85,22 +88,48 @@ CheckFrame(const VolumeHeader & h, uint64_t frame);
 void
 CheckMetaImageHeaderText(const std::string & path);
 
-/** Uncompressed MetaImage and NIfTI: the data are at least as long as the header claims. */
+/** Uncompressed MetaImage: the data are at least as long as the header claims. */
 void
 CheckDataLength(const std::string & path);
 
-/** The raw NIfTI-1 header's pixdim and orientation; returns the length in bytes the
- * (decompressed) file must reach, for CheckNiftiLength, or -1 when ITK's own checks apply. */
-double
-CheckNiftiHeader(const std::string & path);
+// --- depvrNiftiHeader.cxx ---
+
+/** Where a NIfTI/Analyze file's voxels are and how they are stored, from its header. */
+struct NiftiLayout
+{
+  std::string DataPath;   // the file holding the voxels: the .nii itself, or the pair's .img
+  uint64_t Offset{ 0 };   // bytes before them (decompressed)
+  bool Swap{ false };     // stored in the other byte order
+  int DataType{ 0 };      // NIfTI datatype code (Analyze shares those it has)
+  unsigned int TypeBytes{ 0 };
+  std::string TypeName;   // "int16", ... (nibabel's names), for messages
+  std::array<uint64_t, 7> Size{ { 1, 1, 1, 1, 1, 1, 1 } }; // dim[1..7], 1 beyond dim[0]
+  double Affine[3][4] = {}; // RAS mm of voxel (i, j, k): the transform used
+};
+
+/** The header and layout of a NIfTI-1/2 or Analyze file (given as .nii, .hdr or .img), with
+ * its geometry checked (CheckGeometry, sheared affines refused). Throws UserError. */
+VolumeHeader
+ParseNiftiHeader(const std::string & path, NiftiLayout & layout);
 
 /** Whether the file starts with the gzip magic bytes. */
 bool
-IsGzip(const std::string & path);
+IsGzipFile(const std::string & path);
 
-/** The (decompressed) file reaches `expected` bytes: a .nii.gz decompressed in full. */
-void
-CheckNiftiLength(const std::string & path, double expected);
+/** Files depvr's own reader serves: named .nii, .nii.gz, .hdr, .img (either also .gz) or .nia,
+ * or, under another name that is not NRRD or MetaImage, starting with a NIfTI-1/2 header. */
+bool
+IsNiftiFamilyFile(const std::string & path);
+
+// --- depvrNiftiReader.cxx ---
+
+/** ReadVolumeHeader of such a file (an uncompressed one's data length checked too). */
+VolumeHeader
+ReadNiftiHeader(const std::string & path);
+
+/** ReadVolume of such a file: options.Frame as float, scaled in double, NaN kept. */
+VolumeType::Pointer
+ReadNiftiVolume(const std::string & path, const ReadOptions & options);
 
 // --- depvrDicomSeries.cxx ---
 

@@ -1,7 +1,8 @@
-// Reading volumes: ReadVolumeHeader and ReadVolume of a file (NIfTI, NRRD, MetaImage) or of a
-// DICOM directory (depvrDicomSeries.cxx), with the checks of geometry, frame and memory before the
-// voxels are read. The rest of depvrVolumeIO.h: depvrTransformIO.cxx, depvrOutputPaths.cxx and
-// depvrAtomicOutputs.cxx; the file-format checks are in depvrFormatChecks.cxx.
+// Reading volumes: ReadVolumeHeader and ReadVolume of a file (NRRD, MetaImage through ITK; NIfTI
+// and Analyze through depvrNiftiReader.cxx) or of a DICOM directory (depvrDicomSeries.cxx), with
+// the checks of geometry, frame and memory before the voxels are read. The rest of
+// depvrVolumeIO.h: depvrTransformIO.cxx, depvrOutputPaths.cxx and depvrAtomicOutputs.cxx; the
+// file-format checks are in depvrFormatChecks.cxx.
 #include "depvrVolumeIO.h"
 #include "depvrIOInternal.h"
 
@@ -10,9 +11,7 @@
 #include "itkImageIOFactory.h"
 #include <algorithm>
 #include <cmath>
-#include <future>
 #include <sstream>
-#include <system_error>
 
 namespace depvr
 {
@@ -21,17 +20,17 @@ using io_detail::CheckFrame;
 using io_detail::CheckGeometry;
 using io_detail::CheckMemory;
 using io_detail::CheckMetaImageHeaderText;
-using io_detail::CheckNiftiHeader;
-using io_detail::CheckNiftiLength;
 using io_detail::CheckReadableFile;
 using io_detail::Describe;
 using io_detail::FrameVoxels;
 using io_detail::IsDirectory;
-using io_detail::IsGzip;
+using io_detail::IsNiftiFamilyFile;
 using io_detail::Lower;
 using io_detail::QuietStderr;
 using io_detail::ReadDicomHeader;
 using io_detail::ReadDicomVolume;
+using io_detail::ReadNiftiHeader;
+using io_detail::ReadNiftiVolume;
 
 namespace io_detail
 {
@@ -165,18 +164,16 @@ OpenFile(const std::string & path, VolumeHeader & h)
 {
   CheckReadableFile(path);
   CheckMetaImageHeaderText(path);
-  if (IsNiftiPath(path))
-  {
-    CheckNiftiHeader(path); // before ITK reads the header: its orientation can abort the process
-  }
   itk::ImageIOBase::Pointer io =
     itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
   // Only the formats depvr documents: ITK's factory also offers its PNG, JPEG, BMP and TIFF
   // readers (linked for writing pictures), and libpng aborts the process on a corrupt header.
+  // ITK's NIfTI reader neither: a file it takes for NIfTI that depvr's own reader does not serve
+  // (IsNiftiFamilyFile) is no NIfTI file.
   const std::string format = io ? FormatName(io) : std::string();
-  if (format != "NIfTI" && format != "NRRD" && format != "MetaImage" && format != "DICOM")
+  if (format != "NRRD" && format != "MetaImage" && format != "DICOM")
   {
-    throw UserError(path, "not an image format depvr reads (NIfTI, NRRD, MetaImage, or a DICOM directory)");
+    throw UserError(path, "not an image format depvr reads (NIfTI, Analyze, NRRD, MetaImage, or a DICOM directory)");
   }
   io->SetFileName(path);
   try
@@ -244,35 +241,6 @@ ReadFrameOf4D(const std::string & path, uint64_t frame)
   VolumeType::Pointer image = extract->GetOutput();
   image->DisconnectPipeline();
   return image;
-}
-
-/** Truncated .nii.gz streams, which ITK accepts: the check decompresses the whole file, as
- * ITK's read does, so it runs beside the read (a float PET of ch2bet's size: 0.2 s each).
- * Returns that check while it runs, or no future when it is done or not needed. */
-std::future<void>
-StartNiftiLengthCheck(const std::string & path)
-{
-  std::future<void> lengthCheck;
-  if (IsNiftiPath(path))
-  {
-    const double expected = CheckNiftiHeader(path); // pixdim 0 or NaN
-    if (expected >= 0.0 && !IsGzip(path))
-    {
-      CheckNiftiLength(path, expected); // a plain file: no decompression, and ITK never sees it short
-    }
-    else if (expected >= 0.0)
-    {
-      try
-      {
-        lengthCheck = std::async(std::launch::async, [path, expected] { CheckNiftiLength(path, expected); });
-      }
-      catch (const std::system_error &) // no thread to spare: check first
-      {
-        CheckNiftiLength(path, expected);
-      }
-    }
-  }
-  return lengthCheck;
 }
 
 /** Doubles beyond float's range became +-Inf in the float volume, and infinite voxels are
@@ -358,6 +326,10 @@ ReadVolumeHeader(const std::string & path, const ReadOptions & options)
     std::vector<std::string> files;
     return ReadDicomHeader(path, options, files);
   }
+  if (IsNiftiFamilyFile(path))
+  {
+    return ReadNiftiHeader(path);
+  }
   VolumeHeader h;
   OpenFile(path, h);
   return h;
@@ -378,6 +350,10 @@ ReadVolume(const std::string & path, const ReadOptions & options)
   {
     return ReadDicomVolume(path, options);
   }
+  if (IsNiftiFamilyFile(path))
+  {
+    return ReadNiftiVolume(path, options);
+  }
 
   VolumeHeader h;
   itk::ImageIOBase::Pointer io = OpenFile(path, h);
@@ -394,14 +370,6 @@ ReadVolume(const std::string & path, const ReadOptions & options)
   CheckMemory(h, voxels, options.MemoryLimitBytes);
   // After the memory check: a header claiming too much is refused for that, not for its data.
   CheckDataLength(path);
-  std::future<void> lengthCheck = StartNiftiLengthCheck(path);
-  // The check's verdict comes first, read or not: a short file is reported as short.
-  auto checked = [&lengthCheck] {
-    if (lengthCheck.valid())
-    {
-      lengthCheck.get();
-    }
-  };
   VolumeType::Pointer image;
   try
   {
@@ -411,7 +379,6 @@ ReadVolume(const std::string & path, const ReadOptions & options)
     }
     else
     {
-      // ITK's readers apply the file's scaling (NIfTI scl_slope/scl_inter) when the output is float.
       auto reader = itk::ImageFileReader<VolumeType>::New();
       reader->SetFileName(path);
       QuietStderr quiet;
@@ -422,18 +389,8 @@ ReadVolume(const std::string & path, const ReadOptions & options)
   }
   catch (const itk::ExceptionObject & e)
   {
-    checked();
     throw UserError(path, "voxel data cannot be read, the file may be truncated or corrupt (" + Describe(e) + ")");
   }
-  catch (...)
-  {
-    if (lengthCheck.valid())
-    {
-      lengthCheck.wait();
-    }
-    throw;
-  }
-  checked();
   if (io->GetComponentType() == itk::IOComponentEnum::DOUBLE)
   {
     CheckFloat64Range(path, h, image);

@@ -153,7 +153,7 @@ TEST(VolumeReader, NiftiObliqueScaledRoundTripsGeometryAndScaledValues)
   for (std::size_t i = 0; i < n; i += 7)
     ASSERT_FLOAT_EQ(v->GetBufferPointer()[i], s.Slope * Raw(i, 0) + s.Intercept) << i;
   const VolumeHeader h = ReadVolumeHeader(dir + "/v.nii");
-  EXPECT_EQ(h.Format, "NIfTI");
+  EXPECT_EQ(h.Format, "NIfTI-1");
   EXPECT_EQ(h.Frames, 1u);
 }
 
