@@ -84,6 +84,31 @@ RunInfo(const std::vector<std::string> & args)
   {
     j["orientation"] = OrientationCode(h.Direction);
   }
+  const auto finiteOrNull = [](double v) { return std::isfinite(v) ? nlohmann::json(v + 0.0) : nlohmann::json(nullptr); };
+  if (h.SformCode >= 0) // NIfTI: both codes and the transform used (docs/conventions.md)
+  {
+    j["sform_code"] = h.SformCode;
+    j["qform_code"] = h.QformCode;
+    j["affine_from"] = h.AffineFrom;
+    j["sform_qform_difference_mm"] = finiteOrNull(h.SformQformDifferenceMM);
+    j["sform_qform_difference_voxels"] = finiteOrNull(h.SformQformDifferenceVoxels);
+    if (h.SformQformDifferenceVoxels > 1.0)
+    {
+      std::cerr << "depvr: warning: " << path << ": the sform and the qform disagree by " << h.SformQformDifferenceMM
+                << " mm (" << h.SformQformDifferenceVoxels << " voxels); the sform is used, as by nibabel, FSL and SPM"
+                << std::endl;
+    }
+  }
+  else if (!h.AffineFrom.empty()) // Analyze 7.5, read as SPM2
+  {
+    j["affine_from"] = h.AffineFrom;
+    j["spm_origin"] = h.SpmOrigin;
+  }
+  if (!h.ScalingFrom.empty())
+  {
+    j["scaling_from"] = h.ScalingFrom;
+    j["scaling"] = { h.Slope, h.Intercept };
+  }
   j["value_range"] = { std::isnan(lo) ? nlohmann::json(nullptr) : nlohmann::json(lo + 0.0),
                        std::isnan(hi) ? nlohmann::json(nullptr) : nlohmann::json(hi + 0.0) };
   std::cout << j.dump(2) << std::endl;
