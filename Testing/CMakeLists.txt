@@ -126,3 +126,9 @@ add_test(NAME depvr.corpus.ExpectedFromNibabelAndPydicom
           ${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json --synth ${CMAKE_CURRENT_BINARY_DIR}/corpus/synth)
 set_tests_properties(depvr.corpus.ExpectedFromNibabelAndPydicom PROPERTIES FIXTURES_SETUP corpus)
 
+# The corpus tests: depvr's reader against those records (one case per kind of file).
+add_executable(depvrCorpusGTest ${PROJECT_SOURCE_DIR}/Testing/depvrCorpusGTest.cxx)
+target_link_libraries(depvrCorpusGTest PRIVATE depvrIO nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_include_directories(depvrCorpusGTest PRIVATE ${PROJECT_SOURCE_DIR}/Testing)
+target_compile_definitions(depvrCorpusGTest PRIVATE DEPVR_CORPUS_EXPECTED="${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json")
+gtest_discover_tests(depvrCorpusGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED corpus)
