@@ -11,6 +11,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 #include <unistd.h>
@@ -592,4 +593,53 @@ TEST(NiftiReader, MapsWrittenByDepvrReadBack)
     else
       EXPECT_EQ(v->GetBufferPointer()[i], map->GetBufferPointer()[i]) << i;
   }
+}
+
+// A small stand-in for the ReadVolume fuzz target (clang only): header bytes of the three formats
+// changed at random are read or refused with a UserError of one line, never anything else.
+TEST(NiftiReader, RandomlyCorruptedHeadersAreReadOrRefusedInOneLine)
+{
+  const std::string dir = TempDir();
+  std::mt19937 random(20);
+  int read = 0, refused = 0;
+  for (Kind kind : { Kind::Nifti1, Kind::Nifti2, Kind::Analyze })
+  {
+    Spec s = WithSform(kind == Kind::Analyze ? Kind::Nifti1 : kind);
+    s.Format = kind;
+    s.QformCode = 1;
+    std::size_t offset = 0;
+    const bool single = kind != Kind::Analyze;
+    const std::string header = Header(s, single, offset), data = Voxels(s, Ramp(s));
+    const std::size_t headerBytes = kind == Kind::Nifti2 ? 540 : 348;
+    for (int trial = 0; trial < 300; ++trial)
+    {
+      std::string h = header;
+      const int changes = 1 + static_cast<int>(random() % 4);
+      for (int c = 0; c < changes; ++c)
+        h[random() % headerBytes] = static_cast<char>(random() % 256);
+      const std::string path = dir + (single ? "/f.nii" : "/f.hdr");
+      if (single)
+        WriteFile(path, h + data);
+      else
+      {
+        WriteFile(path, h);
+        WriteFile(dir + "/f.img", data);
+      }
+      ReadOptions o;
+      o.MemoryLimitBytes = uint64_t{ 64 } << 20;
+      try
+      {
+        ReadVolumeHeader(path);
+        ReadVolume(path, o);
+        ++read;
+      }
+      catch (const UserError & e)
+      {
+        ASSERT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+        ++refused;
+      }
+    }
+  }
+  EXPECT_GT(read, 0);
+  EXPECT_GT(refused, 0);
 }
