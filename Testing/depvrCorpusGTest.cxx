@@ -11,7 +11,9 @@ using namespace depvr::testing;
 TEST(CorpusNifti, EveryNiftiAndAnalyzeFileReadsAsNibabel)
 {
   const nlohmann::json corpus = LoadCorpus();
-  const auto isNifti = [](const nlohmann::json & r) { return r.at("kind").get<std::string>().rfind("dicom", 0) != 0; };
+  const auto isNifti = [](const nlohmann::json & r) {
+    return r.at("kind").get<std::string>().rfind("dicom", 0) != 0;
+  };
   const auto read = [](const nlohmann::json & r, VolumeHeader & h) {
     const std::string path = r.at("path").get<std::string>();
     h = ReadVolumeHeader(path);

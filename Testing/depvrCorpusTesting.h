@@ -40,7 +40,7 @@ LoadCorpus(const std::string & path = CorpusExpectedPath())
 {
   std::ifstream in(path);
   if (!in)
-    throw std::runtime_error(path + " is missing: run the ctest fixture depvr.corpus.ExpectedFromNibabelAndPydicom");
+    throw std::runtime_error(path + " is missing: run depvr.corpus.ExpectedFromNibabelAndPydicom first");
   return nlohmann::json::parse(in);
 }
 
@@ -157,8 +157,11 @@ CompareWithRecord(const nlohmann::json & r, const VolumeHeader & h, const Volume
     const double expected = CorpusNumber(s.at("value"));
     const double got = v->GetPixel(index);
     if (!Near(got, expected, tolerance.Value))
-      say("voxel (" + std::to_string(index[0]) + ", " + std::to_string(index[1]) + ", " + std::to_string(index[2]) + ")",
-          got, expected);
+    {
+      std::ostringstream voxel;
+      voxel << "voxel (" << index[0] << ", " << index[1] << ", " << index[2] << ")";
+      say(voxel.str(), got, expected);
+    }
   }
   return diffs;
 }
@@ -176,7 +179,8 @@ struct CorpusCounts
 inline std::string
 ShortName(const nlohmann::json & r)
 {
-  return r.at("path").get<std::string>() + (r.contains("series_uid") ? " (series " + r["series_uid"].get<std::string>() + ")" : "");
+  const std::string path = r.at("path").get<std::string>();
+  return r.contains("series_uid") ? path + " (series " + r["series_uid"].get<std::string>() + ")" : path;
 }
 
 /** Reads every record whose kind `select` accepts with `read` (ReadVolume, or what a DICOM case
@@ -219,7 +223,7 @@ RunCorpus(const nlohmann::json & corpus, const std::function<bool(const nlohmann
     if (!image)
     {
       if (refusal.empty())
-        counts.Failures.push_back(name + ": read, but the reference cannot (" + r.value("reason", std::string()) + ")");
+        counts.Failures.push_back(name + ": read, but the reference cannot (" + r.value("reason", "") + ")");
       else
         ++counts.RefusedAsExpected;
       continue;
@@ -251,8 +255,9 @@ inline std::string
 Summary(const std::string & kind, const CorpusCounts & c)
 {
   std::ostringstream s;
-  s << kind << ": read identically " << c.Identical << ", refused as the reference is (skip) " << c.RefusedAsExpected
-    << ", refused with a reason " << c.RefusedWithReason << ", failed " << c.Failures.size();
+  s << kind << ": read identically " << c.Identical << ", refused as the reference is (skip) "
+    << c.RefusedAsExpected << ", refused with a reason " << c.RefusedWithReason << ", failed "
+    << c.Failures.size();
   return s.str();
 }
 

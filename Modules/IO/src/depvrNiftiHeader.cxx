@@ -1,7 +1,8 @@
-// NIfTI-1, NIfTI-2 and Analyze 7.5 headers read by depvr itself, by the rules of nibabel (and FSL, SPM),
-// not ITK's NiftiImageIO (depvrIOInternal.h). Why not ITK 5.2: it prefers the qform when the two
-// transforms disagree (atlases in mricron-data land up to 126 mm off), sets NaN voxels to 0,
-// cannot read NIfTI-2, and reads Analyze without SPM's origin and scale factor.
+// NIfTI-1, NIfTI-2 and Analyze 7.5 headers read by depvr itself, by the rules of nibabel (which
+// FSL and SPM share), not by ITK's NiftiImageIO (depvrIOInternal.h; the voxels:
+// depvrNiftiReader.cxx). Why not ITK 5.2: it prefers the qform when the two transforms disagree
+// (atlases in mricron-data land up to 126 mm off), sets NaN voxels to 0, cannot read NIfTI-2, and
+// reads Analyze without SPM's origin and scale factor.
 //
 // The rules, from nibabel 5 (nifti1.py, analyze.py, spm99analyze.py, spm2analyze.py) and the
 // NIfTI-1/2 specifications (nifti1.h, nifti2.h):
@@ -142,7 +143,8 @@ SiblingWithExtension(const std::string & path, const std::string & from, const s
       if (upper)
         std::transform(replacement.begin(), replacement.end(), replacement.begin(), ::toupper);
       const std::string stem = path.substr(0, at) + replacement;
-      for (const std::string & candidate : { stem + path.substr(at + from.size()), stem, stem + (upper ? ".GZ" : ".gz") })
+      const std::string gzipped = stem + (upper ? ".GZ" : ".gz");
+      for (const std::string & candidate : { stem + path.substr(at + from.size()), stem, gzipped })
       {
         struct stat st;
         if (::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode))
@@ -182,14 +184,16 @@ void
 ParseDims(const std::string & path, const std::array<int64_t, 8> & dim, Parsed & p)
 {
   if (dim[0] < 1 || dim[0] > 7)
-    throw UserError(path, "NIfTI/Analyze dim[0] is " + std::to_string(dim[0]) + ", the number of dimensions must be 1 to 7");
+    throw UserError(path, "NIfTI/Analyze dim[0] is " + std::to_string(dim[0]) +
+                            ", the number of dimensions must be 1 to 7");
   const int n = static_cast<int>(dim[0]);
   for (int d = 1; d <= n; ++d)
   {
     if (dim[d] == 0)
       throw UserError(path, "is empty (size 0 along axis " + std::to_string(d - 1) + ")");
     if (dim[d] < 0)
-      throw UserError(path, "size " + std::to_string(dim[d]) + " along axis " + std::to_string(d - 1) + " is negative");
+      throw UserError(path, "size " + std::to_string(dim[d]) + " along axis " + std::to_string(d - 1) +
+                              " is negative");
     p.Size[d - 1] = static_cast<uint64_t>(dim[d]);
   }
   int used = n;
@@ -199,7 +203,8 @@ ParseDims(const std::string & path, const std::array<int64_t, 8> & dim, Parsed &
     throw UserError(path, "has 1 dimension, expected 3 (or 2, or 4)");
   if (used > 4)
     throw UserError(path, "has " + std::to_string(used) + " dimensions (" + ShapeText(p, used) +
-                            "), expected a scalar 3D volume or a 4D series (vector or multi-component voxels are not read)");
+                            "), expected a scalar 3D volume or a 4D series (vector or multi-component "
+                            "voxels are not read)");
   p.Dims = used;
 }
 
@@ -409,8 +414,9 @@ ReadFields(const std::string & path, Parsed & p, Fields & f)
   const bool singleName = EndsWith(lower, ".nii") || EndsWith(lower, ".nii.gz");
   if (singleName && !f.Single)
   {
-    throw UserError(path, p.Kind == Family::Analyze ? "is not a NIfTI file (no 'n+1' or 'n+2' magic)"
-                                                    : "has the magic of a header/image pair ('ni1' or 'ni2') in a single .nii file");
+    throw UserError(path, p.Kind == Family::Analyze
+                            ? "is not a NIfTI file (no 'n+1' or 'n+2' magic)"
+                            : "has the magic of a header/image pair ('ni1' or 'ni2') in a single .nii file");
   }
   if (p.Kind != Family::Analyze && f.Intent >= 3000 && f.Intent < 3100)
   {
@@ -512,8 +518,10 @@ ChooseAffine(const std::string & path, const Fields & f, Parsed & p, VolumeHeade
     {
       try
       {
-        QformAffine(path, p, f.Quatern, f.QOffset, p.Kind == Family::Nifti2 ? 3 * 2.220446049250313e-16 : 3 * 1.1920929e-7,
-                    qform);
+        // nibabel's quaternion_threshold: 3 epsilons of the header's float type.
+        const double threshold = 3.0 * (p.Kind == Family::Nifti2 ? std::numeric_limits<double>::epsilon()
+                                                                 : std::numeric_limits<float>::epsilon());
+        QformAffine(path, p, f.Quatern, f.QOffset, threshold, qform);
         haveQform = true;
       }
       catch (const UserError &)
@@ -577,7 +585,8 @@ FillHeader(const std::string & path, Parsed & p, VolumeHeader & h)
     for (int r = 0; r < 3; ++r)
       direction[r][k] = spacing[k] > 0 ? flip[r] * p.Affine[r][k] / spacing[k] : 0.0;
   }
-  if (spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0 && std::isfinite(spacing[0] + spacing[1] + spacing[2]))
+  const bool columns = spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0; // else CheckGeometry says why
+  if (columns && std::isfinite(spacing[0] + spacing[1] + spacing[2]))
   {
     for (int a = 0; a < 3; ++a)
       for (int c = a + 1; c < 3; ++c)
@@ -631,7 +640,8 @@ FillHeader(const std::string & path, Parsed & p, VolumeHeader & h)
       ok = std::abs(direction[0][c] * direction[0][2] + direction[1][c] * direction[1][2] +
                     direction[2][c] * direction[2][2]) <= kShearToleranceCosine;
     if (!ok)
-      throw UserError(path, "the third column of the " + h.AffineFrom + " is not a direction (zero, or not perpendicular)");
+      throw UserError(path, "the third column of the " + h.AffineFrom +
+                              " is not a direction (zero, or not perpendicular)");
   }
 }
 
@@ -663,7 +673,6 @@ IsGzipFile(const std::string & path)
   std::fclose(f);
   return got == 2 && magic[0] == 0x1f && magic[1] == 0x8b;
 }
-
 
 bool
 IsNiftiFamilyFile(const std::string & path)

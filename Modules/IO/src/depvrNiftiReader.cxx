@@ -17,6 +17,8 @@ namespace io_detail
 {
 namespace
 {
+constexpr double kFloatMax = static_cast<double>(std::numeric_limits<float>::max());
+
 uint64_t
 TotalBytes(const NiftiLayout & p)
 {
@@ -27,8 +29,8 @@ TotalBytes(const NiftiLayout & p)
       return std::numeric_limits<uint64_t>::max();
     voxels *= n;
   }
-  return voxels > (std::numeric_limits<uint64_t>::max() - p.Offset) / p.TypeBytes ? std::numeric_limits<uint64_t>::max()
-                                                                                      : p.Offset + voxels * p.TypeBytes;
+  const uint64_t most = std::numeric_limits<uint64_t>::max();
+  return voxels > (most - p.Offset) / p.TypeBytes ? most : p.Offset + voxels * p.TypeBytes;
 }
 
 /** An uncompressed data file holds at least what the header claims (stat, no read). */
@@ -83,7 +85,7 @@ Convert(const unsigned char * in, std::size_t n, bool scaled, double slope, doub
   {
     const double x = scaled ? static_cast<double>(Load<T, Swap>(in + i * sizeof(T))) * slope + intercept
                             : static_cast<double>(Load<T, Swap>(in + i * sizeof(T)));
-    const bool fits = !(std::abs(x) > static_cast<double>(std::numeric_limits<float>::max())) || !std::isfinite(x);
+    const bool fits = !(std::abs(x) > kFloatMax) || !std::isfinite(x);
     out[i] = fits ? static_cast<float>(x) : (x > 0 ? 1.0f : -1.0f) * std::numeric_limits<float>::infinity();
     beyond += !fits;
   }
@@ -92,14 +94,16 @@ Convert(const unsigned char * in, std::size_t n, bool scaled, double slope, doub
 
 template <typename T>
 std::size_t
-ConvertAs(const NiftiLayout & p, const unsigned char * in, std::size_t n, bool scaled, double s, double c, float * out)
+ConvertAs(const NiftiLayout & p, const unsigned char * in, std::size_t n, bool scaled, double s, double c,
+          float * out)
 {
   return p.Swap ? Convert<T, true>(in, n, scaled, s, c, out) : Convert<T, false>(in, n, scaled, s, c, out);
 }
 
 /** Voxels stored -> float (DESIGN.md 5): value = slope * stored + intercept in double. */
 std::size_t
-ConvertVoxels(const NiftiLayout & p, const VolumeHeader & h, const unsigned char * in, std::size_t n, float * out)
+ConvertVoxels(const NiftiLayout & p, const VolumeHeader & h, const unsigned char * in, std::size_t n,
+              float * out)
 {
   const bool scaled = h.ScalingFrom != "none" && !(h.Slope == 1.0 && h.Intercept == 0.0);
   const double s = h.Slope, c = h.Intercept;
@@ -154,8 +158,8 @@ public:
       {
         int error = Z_OK;
         const char * text = ::gzerror(m_File, &error);
-        throw UserError(path, std::string("voxel data cannot be read, the file may be truncated or corrupt (") +
-                                (text ? text : "zlib error") + ")");
+        throw UserError(path, std::string("voxel data cannot be read, the file may be truncated or corrupt") +
+                                " (" + (text ? text : "zlib") + ")");
       }
       if (n == 0)
         break;
@@ -172,7 +176,8 @@ private:
 ThrowShort(const std::string & path, uint64_t length, uint64_t expected)
 {
   std::ostringstream msg;
-  msg << "data is shorter than the header claims (" << length << " of " << expected << " bytes; a cut or truncated file?)";
+  msg << "data is shorter than the header claims (" << length << " of " << expected
+      << " bytes; a cut or truncated file?)";
   throw UserError(path, msg.str());
 }
 } // namespace
@@ -274,7 +279,8 @@ ReadNiftiVolume(const std::string & path, const ReadOptions & options)
   if (beyond > 0)
   {
     throw UserError(path, "holds " + std::to_string(beyond) + " " + p.TypeName +
-                            " voxel(s) beyond the range of float (|v| > 3.4e38, after scaling); depvr computes in float");
+                            " voxel(s) beyond the range of float (|v| > 3.4e38, after scaling); depvr "
+                            "computes in float");
   }
   return image;
 }

@@ -214,7 +214,10 @@ Ramp(const Spec & s)
 {
   std::vector<double> v(Count(s));
   for (std::size_t i = 0; i < v.size(); ++i)
-    v[i] = static_cast<double>(i % 97) - (s.DataType == 2 || s.DataType == 512 || s.DataType == 768 || s.DataType == 1280 ? 0 : 20);
+  {
+    const bool unsigned_ = s.DataType == 2 || s.DataType == 512 || s.DataType == 768 || s.DataType == 1280;
+    v[i] = static_cast<double>(i % 97) - (unsigned_ ? 0 : 20);
+  }
   return v;
 }
 
@@ -357,8 +360,10 @@ TEST(NiftiReader, Nifti2SingleFilesAndPairsRead)
   const std::vector<double> raw = Ramp(s);
   double m[3][4];
   SformMatrix(s, m);
-  for (const std::string & path : { Write(dir, "single", s, raw), Write(dir, "gz", s, raw, false, true),
-                                    Write(dir, "pair", s, raw, true), Write(dir, "pairgz", s, raw, true, true) })
+  const std::vector<std::string> paths{ Write(dir, "single", s, raw), Write(dir, "gz", s, raw, false, true),
+                                        Write(dir, "pair", s, raw, true),
+                                        Write(dir, "pairgz", s, raw, true, true) };
+  for (const std::string & path : paths)
   {
     SCOPED_TRACE(path);
     const auto v = ReadVolume(path, ReadOptions());
@@ -369,7 +374,8 @@ TEST(NiftiReader, Nifti2SingleFilesAndPairsRead)
     EXPECT_EQ(ReadVolumeHeader(path).Format, "NIfTI-2");
   }
   // The pair named by its .img reads the same.
-  EXPECT_FLOAT_EQ(ReadVolume(dir + "/pair.img", ReadOptions())->GetBufferPointer()[5], static_cast<float>(0.5 * raw[5] + 100));
+  EXPECT_FLOAT_EQ(ReadVolume(dir + "/pair.img", ReadOptions())->GetBufferPointer()[5],
+                  static_cast<float>(0.5 * raw[5] + 100));
 }
 
 TEST(NiftiReader, NaNAndInfiniteVoxelsAreKeptScaledOrNot)
@@ -404,9 +410,10 @@ TEST(NiftiReader, ScaledValuesAreComputedInDouble)
                                     14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25 };
   const auto v = ReadVolume(Write(dir, "v", s, raw), ReadOptions());
   for (std::size_t i = 0; i < raw.size(); ++i)
-    EXPECT_EQ(v->GetBufferPointer()[i], static_cast<float>(raw[i] * static_cast<double>(static_cast<float>(1e-3)) +
-                                                           static_cast<double>(16777217.0f)))
-      << i;
+  {
+    const double slope = static_cast<float>(1e-3), intercept = 16777217.0f; // as stored
+    EXPECT_EQ(v->GetBufferPointer()[i], static_cast<float>(raw[i] * slope + intercept)) << i;
+  }
 }
 
 TEST(NiftiReader, EveryIntegerAndFloatTypeReadsExactly)
@@ -420,9 +427,10 @@ TEST(NiftiReader, EveryIntegerAndFloatTypeReadsExactly)
       s.DataType = type;
       s.BigEndian = big;
       const std::vector<double> raw = Ramp(s);
-      const auto v = ReadVolume(Write(dir, "t" + std::to_string(type) + (big ? "b" : "l"), s, raw), ReadOptions());
+      const std::string name = "t" + std::to_string(type) + (big ? "b" : "l");
+      const auto v = ReadVolume(Write(dir, name, s, raw), ReadOptions());
       for (std::size_t i = 0; i < raw.size(); ++i)
-        ASSERT_EQ(v->GetBufferPointer()[i], static_cast<float>(raw[i])) << "type " << type << " big " << big << " voxel " << i;
+        ASSERT_EQ(v->GetBufferPointer()[i], static_cast<float>(raw[i])) << name << " voxel " << i;
     }
   }
 }
@@ -485,7 +493,8 @@ TEST(NiftiReader, AnalyzeUsesTheSpmOriginAndFlipsX)
   EXPECT_EQ(h.AffineFrom, "spm-origin");
   EXPECT_EQ(h.SformCode, -1);
   // An origin outside (-dim, 2 dim), or none: the centre.
-  for (std::array<int16_t, 3> origin : { std::array<int16_t, 3>{ { 0, 0, 0 } }, std::array<int16_t, 3>{ { 2, 6, 1 } } })
+  using Origin = std::array<int16_t, 3>;
+  for (Origin origin : { Origin{ { 0, 0, 0 } }, Origin{ { 2, 6, 1 } } })
   {
     s.Origin = origin;
     const std::string p = Write(dir, "c", s, Ramp(s));
@@ -574,7 +583,7 @@ TEST(NiftiReader, MapsWrittenByDepvrReadBack)
   map->SetSpacing(spacing);
   map->Allocate();
   for (std::size_t i = 0; i < 20; ++i)
-    map->GetBufferPointer()[i] = i == 3 ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(i) - 4.5f;
+    map->GetBufferPointer()[i] = i == 3 ? std::nanf("") : static_cast<float>(i) - 4.5f;
   {
     AtomicOutputs out;
     out.Write(map.GetPointer(), dir + "/depth.nii.gz");
