@@ -34,7 +34,10 @@ depvr_add_gtest(depvrPhantomGTest
 depvr_add_gtest(depvrIOGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrVolumeIOGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrVolumeReaderGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrNiftiReaderGTest.cxx
   LIBRARIES depvrIO)
+find_package(ZLIB REQUIRED)
+target_link_libraries(depvrIOGTest PRIVATE ZLIB::ZLIB) # the NIfTI tests write .nii.gz themselves
 
 depvr_add_gtest(depvrCommandLineGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Testing/depvrCommandLineGTest.cxx
@@ -128,3 +131,10 @@ set_tests_properties(depvr.corpus.ExpectedFromNibabelAndPydicom PROPERTIES FIXTU
 depvr_add_gtest(depvrSceneGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Modules/Scene/test/depvrRenderDescriptionGTest.cxx
   LIBRARIES depvrApp)
+
+# The corpus tests: depvr's reader against those records (one case per kind of file).
+add_executable(depvrCorpusGTest ${PROJECT_SOURCE_DIR}/Testing/depvrCorpusGTest.cxx)
+target_link_libraries(depvrCorpusGTest PRIVATE depvrIO nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_include_directories(depvrCorpusGTest PRIVATE ${PROJECT_SOURCE_DIR}/Testing)
+target_compile_definitions(depvrCorpusGTest PRIVATE DEPVR_CORPUS_EXPECTED="${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json")
+gtest_discover_tests(depvrCorpusGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED corpus)
