@@ -11,7 +11,9 @@ templates=$(bash "$here/mricron-data.sh")
 data="$out/real"
 mkdir -p "$data"
 mri="$templates/ch2bet.nii.gz"
-"$depvr" simulate-pet --mri "$mri" --atlas "$templates/aal.nii.gz" --seed 1 \
+# As a scanner writes it: noise over the whole field of view (negative values kept), so that the
+# default transfer functions and the registration meet what real PET carries.
+"$depvr" simulate-pet --mri "$mri" --atlas "$templates/aal.nii.gz" --seed 1 --noise-model scanner \
   -o "$data/pet.nii.gz" --true-transform "$data/T_true.tfm"
 "$depvr" register --fixed "$mri" --moving "$data/pet.nii.gz" -o "$data/T.tfm" \
   --true-transform "$data/T_true.tfm" --resampled "$data/pet_on_mri.nii.gz"

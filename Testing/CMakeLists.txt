@@ -13,6 +13,7 @@ depvr_add_gtest(depvrCoreGTest
     ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrTransferFunctionGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrCameraGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrVolumeStatisticsGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrBackgroundEstimateGTest.cxx
   LIBRARIES depvrCore)
 
 depvr_add_gtest(depvrRenderingGTest

@@ -13,8 +13,8 @@ int
 RunSimulatePET(const std::vector<std::string> & args)
 {
   std::string mriPath, atlasPath, output, truePath, side = "left", rotation = "3,-4,5", translation = "6,-5,4";
-  std::string memory = "8G";
-  double fwhm = 6.0, voxel = 2.0, noise = 0.08, factor = 0.55;
+  std::string memory = "8G", noiseModel = "counts", orientation = "LPS", units = "uptake";
+  double fwhm = 6.0, voxel = 2.0, noise = 0.08, factor = 0.55, backgroundNoise = 0.3, oblique = 0.0, axialFov = 0.0;
   unsigned int seed = 1;
   CLI::App app("Build a simulated FDG-PET from a brain-extracted T1 MRI and the AAL atlas on the same grid\n"
                "(Debian's mricron-data: /usr/share/mricron/templates/ch2bet.nii.gz and aal.nii.gz): grey matter\n"
@@ -38,6 +38,22 @@ RunSimulatePET(const std::vector<std::string> & args)
   app.add_option("--rotation", rotation, "misalignment RX,RY,RZ in degrees about the brain's centre")
     ->capture_default_str();
   app.add_option("--translation", translation, "misalignment TX,TY,TZ in mm (LPS)")->capture_default_str();
+  app.add_option("--noise-model", noiseModel,
+                 "counts | scanner: noise only where there is uptake, clipped at 0 (counts), or over the whole "
+                 "field of view with negative values, as a reconstructed PET (scanner)")
+    ->capture_default_str();
+  app.add_option("--background-noise", backgroundNoise,
+                 "scanner model: standard deviation of the noise outside the head, uptake units")
+    ->capture_default_str();
+  app.add_option("--orientation", orientation,
+                 "the PET grid's axes as LPS letters (LPS: identity, RAS: x and y flipped, RSA, ...)")
+    ->capture_default_str();
+  app.add_option("--oblique", oblique, "tilt of the PET grid about its first axis, degrees (gantry tilt)")
+    ->capture_default_str();
+  app.add_option("--axial-fov", axialFov, "extent of the field of view along the superior axis, mm (0: whole head)")
+    ->capture_default_str();
+  app.add_option("--units", units, "uptake | bqml | suv: grey matter 10, 10000 Bq/ml or SUV 8")
+    ->capture_default_str();
   app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();
   if (!ParseArguments(app, args))
   {
@@ -53,6 +69,16 @@ RunSimulatePET(const std::vector<std::string> & args)
     throw UserError("--voxel-size", "must be from 0.25 to 20 mm");
   if (!(noise >= 0.0) || !std::isfinite(noise) || noise > 1.0)
     throw UserError("--noise", "must be in [0, 1]");
+  if (noiseModel != "counts" && noiseModel != "scanner")
+    throw UserError("--noise-model", "'" + noiseModel + "' (expected counts or scanner)");
+  if (!(backgroundNoise >= 0.0) || !std::isfinite(backgroundNoise) || backgroundNoise > 100.0)
+    throw UserError("--background-noise", "must be from 0 to 100 uptake units");
+  if (!(std::abs(oblique) <= 45.0))
+    throw UserError("--oblique", "must be within +-45 degrees");
+  if (!(axialFov >= 0.0) || !std::isfinite(axialFov) || (axialFov > 0.0 && axialFov < 20.0))
+    throw UserError("--axial-fov", "must be 0 (whole head) or at least 20 mm");
+  if (units != "uptake" && units != "bqml" && units != "suv")
+    throw UserError("--units", "'" + units + "' (expected uptake, bqml or suv)");
   const auto r = ParseNumberList(rotation, 3, "--rotation");
   const auto t = ParseNumberList(translation, 3, "--translation");
   for (double x : r)
@@ -76,6 +102,20 @@ RunSimulatePET(const std::vector<std::string> & args)
   simulation->SetFWHMMm(fwhm);
   simulation->SetVoxelSizeMm(voxel);
   simulation->SetNoiseLevel(noise);
+  simulation->SetScannerNoise(noiseModel == "scanner");
+  simulation->SetBackgroundNoise(backgroundNoise);
+  try
+  {
+    simulation->SetOrientation(orientation);
+  }
+  catch (const itk::ExceptionObject & e)
+  {
+    throw UserError("--orientation", e.GetDescription());
+  }
+  simulation->SetObliqueDegrees(oblique);
+  simulation->SetAxialFieldOfViewMm(axialFov);
+  simulation->SetUnitScale(units == "bqml" ? SimulatedPET::kBecquerelPerUptake
+                                           : (units == "suv" ? SimulatedPET::kSUVPerUptake : 1.0));
   simulation->SetHypometabolismFactor(factor);
   simulation->SetHypometabolismSide(side == "left" ? SimulatedPETEnums::Side::Left : SimulatedPETEnums::Side::Right);
   simulation->SetRotationDegrees({ { r[0], r[1], r[2] } });

@@ -2,6 +2,7 @@
 #define depvrSigmoidTransferFunction_h
 
 #include "depvrPiecewiseLinearTransferFunction.h"
+#include <cmath>
 
 namespace depvr
 {
@@ -12,6 +13,11 @@ namespace depvr
  *
  * Few samples of high dependent value are opaque, the large low-valued regions nearly
  * transparent, so cold regions do not occlude hot ones.
+ *
+ * A sigmoid is never exactly 0, so a volume with noise in its background is nowhere empty for
+ * skipping. With a finite LowerCutoff c the opacity is exactly 0 at and below c and
+ * amax * (f(x) - f(c)) / (amax - f(c)) above it: continuous at c, the same maximum far above
+ * (the default transfer functions put c at the estimated background threshold).
  *
  * \sa TransferFunction, PiecewiseLinearTransferFunction
  */
@@ -35,6 +41,9 @@ public:
   /** Value at which the opacity is half the maximum. */
   itkSetMacro(Offset, double);
   itkGetConstMacro(Offset, double);
+  /** Value at and below which the opacity is exactly 0 (default -infinity: none). */
+  itkSetMacro(LowerCutoff, double);
+  itkGetConstMacro(LowerCutoff, double);
 
   void
   SetColorPoints(std::vector<PiecewiseLinearTransferFunction::ColorPoint> points);
@@ -45,6 +54,9 @@ public:
   Evaluate(double value, const PhongParameters & phong) const override;
   void
   GetValueRange(double & lower, double & upper) const override;
+  /** The cutoff, where the opacity's slope jumps (none without one). */
+  std::vector<double>
+  GetBreakpoints() const override;
 
 protected:
   SigmoidTransferFunction();
@@ -56,6 +68,7 @@ private:
   double m_MaximumOpacity{ 1.0 };
   double m_Slope{ 1.0 };
   double m_Offset{ 0.0 };
+  double m_LowerCutoff{ -HUGE_VAL };
   PiecewiseLinearTransferFunction::Pointer m_Color;
 };
 

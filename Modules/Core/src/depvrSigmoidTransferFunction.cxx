@@ -26,7 +26,18 @@ SigmoidTransferFunction::SetColorPoints(std::vector<PiecewiseLinearTransferFunct
 double
 SigmoidTransferFunction::EvaluateOpacity(double value) const
 {
-  return m_MaximumOpacity * 0.5 * (1.0 + std::tanh(m_Slope * (value - m_Offset)));
+  const double f = m_MaximumOpacity * 0.5 * (1.0 + std::tanh(m_Slope * (value - m_Offset)));
+  if (!(m_LowerCutoff > -HUGE_VAL))
+  {
+    return f; // no cutoff: the thesis' function as it is
+  }
+  if (value <= m_LowerCutoff)
+  {
+    return 0.0;
+  }
+  const double atCutoff = m_MaximumOpacity * 0.5 * (1.0 + std::tanh(m_Slope * (m_LowerCutoff - m_Offset)));
+  const double rest = m_MaximumOpacity - atCutoff;
+  return rest > 0.0 ? std::max(0.0, m_MaximumOpacity * (f - atCutoff) / rest) : 0.0;
 }
 
 Classification
@@ -50,6 +61,18 @@ SigmoidTransferFunction::GetValueRange(double & lower, double & upper) const
     lower = hasColor ? std::min(lower, lo) : lo;
     upper = hasColor ? std::max(upper, hi) : hi;
   }
+  if (std::isfinite(m_LowerCutoff))
+  {
+    // The table must reach the cutoff, so that values below its range read the 0 there.
+    lower = std::min(lower, m_LowerCutoff);
+    upper = std::max(upper, m_LowerCutoff);
+  }
+}
+
+std::vector<double>
+SigmoidTransferFunction::GetBreakpoints() const
+{
+  return std::isfinite(m_LowerCutoff) ? std::vector<double>{ m_LowerCutoff } : std::vector<double>{};
 }
 
 void
@@ -58,7 +81,8 @@ SigmoidTransferFunction::PrintSelf(std::ostream & os, itk::Indent indent) const
   Superclass::PrintSelf(os, indent);
   os << indent << "MaximumOpacity: " << m_MaximumOpacity << '\n'
      << indent << "Slope: " << m_Slope << '\n'
-     << indent << "Offset: " << m_Offset << '\n';
+     << indent << "Offset: " << m_Offset << '\n'
+     << indent << "LowerCutoff: " << m_LowerCutoff << '\n';
 }
 
 } // namespace depvr

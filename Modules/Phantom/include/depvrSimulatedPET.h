@@ -7,6 +7,7 @@
 #include "itkObjectFactory.h"
 #include <array>
 #include <ostream>
+#include <string>
 #include <vector>
 
 namespace depvr
@@ -92,6 +93,40 @@ public:
   /** Relative noise at grey-matter uptake (default 0.08; 0 for none). */
   itkSetMacro(NoiseLevel, double);
   itkGetConstMacro(NoiseLevel, double);
+  /** Noise over the whole field of view, as a reconstructed scanner image has (false, default:
+   * noise only where there is uptake, negative values clipped, 0 outside the head). When true,
+   * every voxel gets Gaussian noise of standard deviation
+   * sqrt(NoiseLevel^2 v kCortexUptake + BackgroundNoise^2), and negative values stay. */
+  itkSetMacro(ScannerNoise, bool);
+  itkGetConstMacro(ScannerNoise, bool);
+  itkBooleanMacro(ScannerNoise);
+  /** Standard deviation of the noise outside the head with ScannerNoise, uptake units
+   * (default 0.3: 3% of grey matter). */
+  itkSetMacro(BackgroundNoise, double);
+  itkGetConstMacro(BackgroundNoise, double);
+  /** The PET grid's axes as a scanner writes them: a three-letter code of the directions its index
+   * axes point to in LPS (ITK's convention: "LPS" is the identity, "RAS" flips x and y, "RSA"
+   * makes the second index axis superior), then tilted by ObliqueDegrees about the first axis
+   * (a gantry tilt). Default "LPS", 0. */
+  void
+  SetOrientation(const std::string & code);
+  const std::string &
+  GetOrientation() const
+  {
+    return m_Orientation;
+  }
+  itkSetMacro(ObliqueDegrees, double);
+  itkGetConstMacro(ObliqueDegrees, double);
+  /** Extent of the field of view along the superior axis, mm, centred on the brain (0, default:
+   * the whole head with margins); a smaller one cuts the top and bottom of the head off. */
+  itkSetMacro(AxialFieldOfViewMm, double);
+  itkGetConstMacro(AxialFieldOfViewMm, double);
+  /** Factor from uptake units to the output's (1; Bq/ml: kBecquerelPerUptake, SUV: kSUVPerUptake). */
+  itkSetMacro(UnitScale, double);
+  itkGetConstMacro(UnitScale, double);
+  /** Grey matter (uptake 10) at 10 kBq/ml, and at SUV 8: typical FDG brain values. */
+  static constexpr double kBecquerelPerUptake = 1000.0;
+  static constexpr double kSUVPerUptake = 0.8;
   itkSetMacro(Seed, unsigned int);
   itkGetConstMacro(Seed, unsigned int);
   /** Grey-matter uptake factor of the hypometabolic temporal lobe (default 0.55). */
@@ -186,11 +221,21 @@ protected:
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
+  /** The PET grid's direction cosines: the orientation code's axes, tilted. */
+  VolumeType::DirectionType
+  GridDirection() const;
+
   VolumeType::ConstPointer m_MRI;
   VolumeType::ConstPointer m_Atlas;
   double m_FWHMMm{ 6.0 };
   double m_VoxelSizeMm{ 2.0 };
   double m_NoiseLevel{ 0.08 };
+  bool m_ScannerNoise{ false };
+  double m_BackgroundNoise{ 0.3 };
+  std::string m_Orientation{ "LPS" };
+  double m_ObliqueDegrees{ 0.0 };
+  double m_AxialFieldOfViewMm{ 0.0 };
+  double m_UnitScale{ 1.0 };
   unsigned int m_Seed{ 1 };
   double m_HypometabolismFactor{ 0.55 };
   SideEnum m_HypometabolismSide{ SideEnum::Left };

@@ -12,6 +12,11 @@
 
 namespace depvr
 {
+namespace
+{
+constexpr double kDegree = 3.14159265358979323846 / 180.0;
+}
+
 std::ostream &
 operator<<(std::ostream & os, SimulatedPETEnums::Side side)
 {
@@ -165,7 +170,6 @@ SimulatedPET::Generate()
   }
 
   // The misalignment and the PET grid around the moved MRI domain.
-  constexpr double kDegree = 3.14159265358979323846 / 180.0;
   m_TrueTransform = TransformType::New();
   m_TrueTransform->SetCenter(centre);
   m_TrueTransform->SetRotation(m_RotationDegrees[0] * kDegree, m_RotationDegrees[1] * kDegree,
@@ -177,9 +181,16 @@ SimulatedPET::Generate()
   auto inverse = TransformType::New();
   m_TrueTransform->GetInverse(inverse);
 
-  itk::Point<double, 3> lo, hi;
-  lo.Fill(std::numeric_limits<double>::infinity());
-  hi.Fill(-std::numeric_limits<double>::infinity());
+  // The PET grid's axes (SetOrientation, ObliqueDegrees) and the box of the moved MRI domain in
+  // their coordinates.
+  const VolumeType::DirectionType direction = GridDirection();
+  const auto axes = direction.GetTranspose(); // world -> grid coordinates (orthonormal)
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] = std::numeric_limits<double>::infinity();
+    hi[a] = -std::numeric_limits<double>::infinity();
+  }
   const auto size = region.GetSize();
   for (int corner = 0; corner < 8; ++corner)
   {
@@ -191,29 +202,48 @@ SimulatedPET::Generate()
     const auto q = m_TrueTransform->TransformPoint(x);
     for (int a = 0; a < 3; ++a)
     {
-      lo[a] = std::min(lo[a], q[a]);
-      hi[a] = std::max(hi[a], q[a]);
+      double g = 0.0;
+      for (int k = 0; k < 3; ++k)
+        g += axes(a, k) * q[k];
+      lo[a] = std::min(lo[a], g);
+      hi[a] = std::max(hi[a], g);
     }
   }
   // A field of view larger than the head and not centred on it (more below, towards the neck),
-  // so that neither the geometry nor the moments alone explain the misalignment.
+  // so that neither the geometry nor the moments alone explain the misalignment. The margins are
+  // the world axes' (x, y, z), given to the grid axis nearest each.
   const double marginLow[3] = { 10.0, 16.0, 30.0 }, marginHigh[3] = { 18.0, 8.0, 6.0 };
   for (int a = 0; a < 3; ++a)
   {
-    lo[a] -= marginLow[a];
-    hi[a] += marginHigh[a];
+    int w = 0;
+    for (int k = 1; k < 3; ++k)
+      if (std::abs(direction(k, a)) > std::abs(direction(w, a)))
+        w = k;
+    const bool positive = direction(w, a) > 0.0;
+    lo[a] -= positive ? marginLow[w] : marginHigh[w];
+    hi[a] += positive ? marginHigh[w] : marginLow[w];
+    if (w == 2 && m_AxialFieldOfViewMm > 0.0)
+    {
+      // A scanner's axial field of view shorter than the head: centred on the brain's box.
+      const double middle = 0.5 * (lo[a] + hi[a] + (positive ? 1.0 : -1.0) * (marginLow[2] - marginHigh[2]));
+      lo[a] = std::max(lo[a], middle - 0.5 * m_AxialFieldOfViewMm);
+      hi[a] = std::min(hi[a], middle + 0.5 * m_AxialFieldOfViewMm);
+    }
   }
   VolumeType::SizeType petSize;
   VolumeType::PointType petOrigin;
   for (int a = 0; a < 3; ++a)
   {
     petSize[a] = static_cast<itk::SizeValueType>(std::ceil((hi[a] - lo[a]) / m_VoxelSizeMm)) + 1;
-    petOrigin[a] = lo[a];
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    petOrigin[k] = 0.0;
+    for (int a = 0; a < 3; ++a)
+      petOrigin[k] += direction(k, a) * lo[a];
   }
   VolumeType::SpacingType petSpacing;
   petSpacing.Fill(m_VoxelSizeMm);
-  VolumeType::DirectionType identity;
-  identity.SetIdentity();
 
   auto resample = itk::ResampleImageFilter<VolumeType, VolumeType, double>::New();
   resample->SetInput(blurred);
@@ -222,26 +252,82 @@ SimulatedPET::Generate()
   resample->SetSize(petSize);
   resample->SetOutputOrigin(petOrigin);
   resample->SetOutputSpacing(petSpacing);
-  resample->SetOutputDirection(identity);
+  resample->SetOutputDirection(direction);
   resample->SetDefaultPixelValue(0.0f);
   resample->Update();
   m_PET = resample->GetOutput();
   m_PET->DisconnectPipeline();
 
-  if (m_NoiseLevel > 0.0)
+  float * buffer = m_PET->GetBufferPointer();
+  const std::size_t n = m_PET->GetLargestPossibleRegion().GetNumberOfPixels();
+  if (m_NoiseLevel > 0.0 || (m_ScannerNoise && m_BackgroundNoise > 0.0))
   {
     std::mt19937 random(m_Seed);
     std::normal_distribution<double> normal(0.0, 1.0);
-    float * buffer = m_PET->GetBufferPointer();
-    const std::size_t n = m_PET->GetLargestPossibleRegion().GetNumberOfPixels();
     for (std::size_t i = 0; i < n; ++i)
     {
       const double v = buffer[i];
       const double z = normal(random); // drawn for every voxel: the noise field does not depend on v
-      if (v > 0.0)
+      if (m_ScannerNoise)
+      {
+        // Noise everywhere, negative values kept, as in a reconstructed image.
+        const double variance = m_NoiseLevel * m_NoiseLevel * std::max(0.0, v) * kCortexUptake +
+                                m_BackgroundNoise * m_BackgroundNoise;
+        buffer[i] = static_cast<float>(v + std::sqrt(variance) * z);
+      }
+      else if (v > 0.0)
         buffer[i] = static_cast<float>(std::max(0.0, v + m_NoiseLevel * std::sqrt(v * kCortexUptake) * z));
     }
   }
+  if (m_UnitScale != 1.0)
+  {
+    for (std::size_t i = 0; i < n; ++i)
+      buffer[i] = static_cast<float>(buffer[i] * m_UnitScale);
+  }
+}
+
+void
+SimulatedPET::SetOrientation(const std::string & code)
+{
+  // Each letter names the LPS direction of one index axis: every world axis once.
+  bool seen[3] = { false, false, false };
+  for (char c : code)
+  {
+    const int w = (c == 'L' || c == 'R') ? 0 : (c == 'P' || c == 'A') ? 1 : (c == 'S' || c == 'I') ? 2 : -1;
+    if (w < 0 || seen[w])
+    {
+      itkExceptionMacro("orientation '" << code << "' is not three letters naming x (L/R), y (P/A) and z (S/I) once each");
+    }
+    seen[w] = true;
+  }
+  if (code.size() != 3)
+  {
+    itkExceptionMacro("orientation '" << code << "' is not three letters naming x (L/R), y (P/A) and z (S/I) once each");
+  }
+  m_Orientation = code;
+  this->Modified();
+}
+
+VolumeType::DirectionType
+SimulatedPET::GridDirection() const
+{
+  VolumeType::DirectionType d;
+  d.Fill(0.0);
+  for (int a = 0; a < 3; ++a)
+  {
+    const char c = m_Orientation[a];
+    const int w = (c == 'L' || c == 'R') ? 0 : (c == 'P' || c == 'A') ? 1 : 2;
+    d(w, a) = (c == 'L' || c == 'P' || c == 'S') ? 1.0 : -1.0;
+  }
+  // The tilt: a rotation of the grid about its first index axis.
+  const double t = m_ObliqueDegrees * kDegree;
+  VolumeType::DirectionType tilt;
+  tilt.SetIdentity();
+  tilt(1, 1) = std::cos(t);
+  tilt(1, 2) = -std::sin(t);
+  tilt(2, 1) = std::sin(t);
+  tilt(2, 2) = std::cos(t);
+  return d * tilt;
 }
 
 void
@@ -251,6 +337,9 @@ SimulatedPET::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "FWHMMm: " << m_FWHMMm << "\n";
   os << indent << "VoxelSizeMm: " << m_VoxelSizeMm << "\n";
   os << indent << "NoiseLevel: " << m_NoiseLevel << "\n";
+  os << indent << "ScannerNoise: " << m_ScannerNoise << ", BackgroundNoise: " << m_BackgroundNoise << "\n";
+  os << indent << "Orientation: " << m_Orientation << ", ObliqueDegrees: " << m_ObliqueDegrees << "\n";
+  os << indent << "AxialFieldOfViewMm: " << m_AxialFieldOfViewMm << ", UnitScale: " << m_UnitScale << "\n";
   os << indent << "Seed: " << m_Seed << "\n";
   os << indent << "HypometabolismFactor: " << m_HypometabolismFactor << "\n";
   os << indent << "HypometabolismSide: " << m_HypometabolismSide << "\n";

@@ -5,6 +5,7 @@
 #include "itkLinearInterpolateImageFunction.h"
 #include "gtest/gtest.h"
 #include <algorithm>
+#include <cmath>
 #include <sys/stat.h>
 
 using namespace depvr;
@@ -127,4 +128,70 @@ TEST_F(SimulatedPETOnCh2, HypometabolicTemporalLobeIsLowerThanTheOtherSide)
     return label == 0 && s_MRI->GetPixel(s_MRI->TransformPhysicalPointToIndex(x)) > 115;
   });
   EXPECT_GT(cortex, 1.3 * white) << "cortex " << cortex << ", white " << white;
+}
+
+// A PET as a scanner writes it: noise over the whole field of view (negative values kept), its own
+// grid (RAS axes tilted by 10 degrees, 3 mm voxels, an axial field of view of 120 mm) and Bq/ml.
+TEST_F(SimulatedPETOnCh2, ScannerLikePETHasNoiseEverywhereItsOwnGridAndUnits)
+{
+  auto scanner = SimulatedPET::New();
+  scanner->SetMRI(s_MRI);
+  scanner->SetAtlas(s_Atlas);
+  scanner->SetScannerNoise(true);
+  scanner->SetBackgroundNoise(0.3);
+  scanner->SetOrientation("RAS");
+  scanner->SetObliqueDegrees(10.0);
+  scanner->SetVoxelSizeMm(3.0);
+  scanner->SetAxialFieldOfViewMm(120.0);
+  scanner->SetUnitScale(SimulatedPET::kBecquerelPerUptake);
+  scanner->Generate();
+  const VolumeType::Pointer pet = scanner->GetPET(); // kept: Generate() makes a new one
+  const auto d = pet->GetDirection();
+  const double c = std::cos(10.0 * 3.14159265358979 / 180.0), s = std::sin(10.0 * 3.14159265358979 / 180.0);
+  // RAS: the first axis points right (-x), the second anterior (-y), the third superior; then the
+  // tilt about the first.
+  EXPECT_NEAR(d(0, 0), -1.0, 1e-12);
+  EXPECT_NEAR(d(1, 1), -c, 1e-12);
+  EXPECT_NEAR(d(2, 1), s, 1e-12);
+  EXPECT_NEAR(d(1, 2), s, 1e-12);
+  EXPECT_NEAR(d(2, 2), c, 1e-12);
+  EXPECT_DOUBLE_EQ(pet->GetSpacing()[0], 3.0);
+  // The axial field of view: the third axis (nearly superior) spans at most 120 mm.
+  EXPECT_LE((pet->GetLargestPossibleRegion().GetSize()[2] - 1) * 3.0, 123.0);
+  // Noise outside the head: the voxels whose point maps outside the MRI's domain hold noise only,
+  // of standard deviation 0.3 uptake units = 300 Bq/ml, about 0, with negative values.
+  const auto inverse = SimulatedPET::TransformType::New();
+  scanner->GetTrueTransform()->GetInverse(inverse);
+  double sum = 0.0, squares = 0.0;
+  std::size_t n = 0, negative = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<VolumeType> it(pet, pet->GetLargestPossibleRegion()); !it.IsAtEnd();
+       ++it)
+  {
+    VolumeType::PointType q;
+    pet->TransformIndexToPhysicalPoint(it.GetIndex(), q);
+    VolumeType::IndexType i;
+    if (s_MRI->TransformPhysicalPointToIndex(inverse->TransformPoint(q), i))
+      continue;
+    sum += it.Get();
+    squares += static_cast<double>(it.Get()) * it.Get();
+    negative += it.Get() < 0.0f;
+    ++n;
+  }
+  ASSERT_GT(n, 10000u);
+  const double mean = sum / n, sd = std::sqrt(squares / n - mean * mean);
+  EXPECT_NEAR(sd, 300.0, 15.0);
+  EXPECT_NEAR(mean, 0.0, 5.0 * 300.0 / std::sqrt(static_cast<double>(n)));
+  EXPECT_GT(negative, n / 3);
+  // Bq/ml: the same PET in uptake units (same seed, same noise) times 1000, voxel by voxel.
+  scanner->SetUnitScale(1.0);
+  scanner->Generate();
+  const float * bq = pet->GetBufferPointer();
+  const float * uptake = scanner->GetPET()->GetBufferPointer();
+  ASSERT_NE(bq, uptake);
+  const std::size_t voxels = pet->GetLargestPossibleRegion().GetNumberOfPixels();
+  ASSERT_EQ(voxels, scanner->GetPET()->GetLargestPossibleRegion().GetNumberOfPixels());
+  std::size_t off = 0;
+  for (std::size_t k = 0; k < voxels; ++k)
+    off += std::abs(bq[k] - 1000.0 * uptake[k]) > 1e-4 * std::max(1.0, std::abs(1000.0 * uptake[k]));
+  EXPECT_EQ(off, 0u);
 }

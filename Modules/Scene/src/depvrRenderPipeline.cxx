@@ -2,6 +2,7 @@
 // read and preprocessed, the transfer functions, the camera (depvrRenderScene.h).
 #include "depvrRenderScene.h"
 
+#include "depvrBackgroundEstimate.h"
 #include "depvrCommandLineParsing.h"
 #include "depvrHSVFusionImageFilter.h"
 #include "depvrPictures.h"
@@ -43,6 +44,14 @@ Describe(const PiecewiseLinearTransferFunction & f, bool opacity)
     }
   }
   return s.str();
+}
+
+/** The background estimate as the sidecar reports it. */
+Json
+BackgroundJson(const BackgroundEstimate & b)
+{
+  return { { "level", b.Level }, { "noise", b.Noise }, { "threshold", b.Threshold }, { "noisy", b.Noisy },
+           { "fraction", b.Fraction } };
 }
 
 std::vector<PiecewiseLinearTransferFunction::ColorPoint>
@@ -149,8 +158,11 @@ BuildTransferFunctions(const RenderDescription & o, RenderPlan & plan)
 {
   // Transfer functions: the user's, or defaults from the data.
   {
-    const auto p = NonZeroPercentiles(plan.Reference, { kColorLowPercentile, kRefOpacityLowPercentile,
-                                                        kRefOpacityHighPercentile, kColorHighPercentile });
+    // A noisy background (a whole-head MRI) is left out of the percentiles and made transparent.
+    const BackgroundEstimate background = EstimateBackground(plan.Reference);
+    plan.TransferFunctionJson["reference_background"] = BackgroundJson(background);
+    const auto p = ForegroundPercentiles(plan.Reference, background, { kColorLowPercentile, kRefOpacityLowPercentile,
+                                                                       kRefOpacityHighPercentile, kColorHighPercentile });
     if (plan.Materials)
     {
       plan.RefFunction = plan.Materials;
@@ -161,7 +173,13 @@ BuildTransferFunctions(const RenderDescription & o, RenderPlan & plan)
       auto f = PiecewiseLinearTransferFunction::New();
       if (plan.RefOpacity.empty())
       {
-        const auto range = DefaultRampRange(plan.Reference, p[1], p[2], 1e-6 * std::max(1.0, std::abs(p[1])));
+        auto range = DefaultRampRange(plan.Reference, p[1], p[2], 1e-6 * std::max(1.0, std::abs(p[1])));
+        if (background.Noisy && range[0] < background.Threshold)
+        {
+          // Opacity 0 at and below the threshold: the noise is empty for skipping too.
+          range[0] = background.Threshold;
+          range[1] = std::max(range[1], range[0] + 1e-6 * std::max(1.0, std::abs(range[0])));
+        }
         plan.RefOpacity = { { range[0], 0.0 }, { range[1], kRefOpacityDefault } };
       }
       f->SetOpacityPoints(plan.RefOpacity);
@@ -175,8 +193,13 @@ BuildTransferFunctions(const RenderDescription & o, RenderPlan & plan)
   }
   if (plan.Dependent)
   {
-    const auto p = NonZeroPercentiles(
-      plan.Dependent, { kColorLowPercentile, 50.0, kDepSigmoidOffsetPercentile, 95.0, kColorHighPercentile });
+    // A noisy background (every reconstructed PET) is left out of the percentiles, and the
+    // default sigmoid is exactly 0 at and below its threshold: a sigmoid is never 0, so noise
+    // everywhere made the whole field of view a fog that no block could skip.
+    const BackgroundEstimate background = EstimateBackground(plan.Dependent);
+    plan.TransferFunctionJson["dependent_background"] = BackgroundJson(background);
+    const auto p = ForegroundPercentiles(
+      plan.Dependent, background, { kColorLowPercentile, 50.0, kDepSigmoidOffsetPercentile, 95.0, kColorHighPercentile });
     const auto colors = plan.DepColor.empty()
                           ? GreyRamp(DefaultRampRange(plan.Dependent, p[0], p[4], 1.0), 0.0)
                           : plan.DepColor;
@@ -217,6 +240,11 @@ BuildTransferFunctions(const RenderDescription & o, RenderPlan & plan)
       plan.TransferFunctionJson["dependent_sigmoid"] = { { "offset", offset },
                                                          { "slope", slope },
                                                          { "maximum", o.DepSigmoidMax } };
+      if (plan.Sigmoid.empty() && background.Noisy)
+      {
+        f->SetLowerCutoff(background.Threshold);
+        plan.TransferFunctionJson["dependent_sigmoid"]["cutoff"] = background.Threshold;
+      }
     }
     auto c = PiecewiseLinearTransferFunction::New();
     c->SetColorPoints(colors);

@@ -8,6 +8,7 @@
 #include "depvrTestVolumes.h"
 #include "gtest/gtest.h"
 #include <cstring>
+#include <random>
 #include <functional>
 #include <set>
 
@@ -201,4 +202,33 @@ TEST_F(RenderDescriptionTest, TheTableNamesEachOptionOnceWithHelp)
     for (const RenderOption & o : RenderOptionTable())
       EXPECT_EQ(app.get_option_no_throw("--" + o.Name) != nullptr, OptionBelongsTo(o, command)) << o.Name;
   }
+}
+
+TEST_F(RenderDescriptionTest, NoisyBackgroundIsEmptyWithTheDefaultTransferFunctions)
+{
+  // A PET-like dependent: noise of 0.3 everywhere around a sphere of 10. The defaults find the
+  // background and make it exactly transparent: the rays that meet only noise keep the black
+  // background, and most blocks are empty for skipping.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.3);
+  auto pet = depvr::testing::MakeVolume({ 24, 24, 24 }, { 1.0, 1.0, 1.0 }, [&](const VolumeType::PointType & p) {
+    const bool hot = p[0] * p[0] + p[1] * p[1] + p[2] * p[2] <= 36.0;
+    return static_cast<float>((hot ? 10.0 : 0.0) + noise(rng));
+  });
+  RenderDescription d = Small();
+  d.Dependent.clear();
+  d.DependentImage = pet;
+  d.Mode = "dependent";
+  RenderPlan plan = PrepareRender(d, RenderCommand::Render);
+  EXPECT_TRUE(plan.TransferFunctionJson["dependent_background"]["noisy"].get<bool>());
+  EXPECT_TRUE(plan.TransferFunctionJson["dependent_sigmoid"].contains("cutoff"));
+  const RenderResult r = RunPreparedRender(d, plan);
+  EXPECT_GT(plan.Renderer->GetDependentEmptyFraction(), 0.5);
+  const auto * px = r.Picture->GetBufferPointer();
+  const unsigned w = 40, h = 32;
+  for (unsigned corner : { 0u, w - 1, (h - 1) * w, h * w - 1 })
+    for (int k = 0; k < 3; ++k)
+      EXPECT_EQ(px[corner][k], 0) << corner;
+  // The sphere is seen: the centre pixel is bright.
+  EXPECT_GT(px[(h / 2) * w + w / 2][0], 0);
 }

@@ -1,0 +1,53 @@
+#ifndef depvrBackgroundEstimate_h
+#define depvrBackgroundEstimate_h
+
+#include "depvrImageTypes.h"
+#include <cstddef>
+#include <vector>
+
+namespace depvr
+{
+/** Multiples of the background noise above the background level at which default transfer
+ * functions start: a Gaussian background exceeds it in 3e-7 of its voxels. */
+constexpr double kBackgroundNoiseMultiple = 5.0;
+
+/** \class BackgroundEstimate
+ * \brief The background of a volume and its noise, from the histogram of its finite voxels
+ * (EstimateBackground): what a scanner's image holds outside the object.
+ *
+ * Level: the mode of the lower half of the values (the background outnumbers any one tissue
+ * value there): a 64-bin histogram's fullest bin, refined four times to the median of the voxels
+ * within one Noise of it. Noise: 1.4826 times the median distance below Level of the voxels below it (the
+ * lower side of the background peak, where no tissue adds to it; 1.4826 makes it the standard
+ * deviation of Gaussian noise). Threshold: Level + kBackgroundNoiseMultiple * Noise. Noisy: the
+ * background has noise (above a thousandth of P1..P99: less is the rounding of a blurred image's
+ * tails), takes many values (fewer than half the voxels within one Noise of Level equal it: not a
+ * piecewise-constant volume) and is one: at least kMinimumBackgroundFraction of the voxels
+ * lie within 3 Noise of Level, and Level lies in the bottom quarter of the values' P1..P99. A brain-extracted MRI, our phantoms and a PET that is exactly 0
+ * outside the head are not noisy; a reconstructed PET or a whole-head MRI is.
+ * \sa EstimateBackground, ForegroundPercentiles, NonZeroPercentiles
+ */
+struct BackgroundEstimate
+{
+  static constexpr double kMinimumBackgroundFraction = 0.1;
+  double Level = 0.0;
+  double Noise = 0.0;
+  double Threshold = 0.0;
+  double Fraction = 0.0; // of the finite voxels within 3 Noise of Level
+  bool Noisy = false;
+};
+
+/** The background of the volume's finite voxels, from the same deterministic subsample of at
+ * most 2^18 voxels as NonZeroPercentiles. All 0 for a volume without finite voxels. */
+BackgroundEstimate
+EstimateBackground(const VolumeType * image);
+
+/** The percentiles behind the default transfer functions: of the finite voxels above the
+ * background threshold when the background is noisy, else NonZeroPercentiles (zero being the
+ * background of brain-extracted MRI, of PET that is 0 outside the head, of the phantoms). */
+std::vector<double>
+ForegroundPercentiles(const VolumeType * image, const BackgroundEstimate & background, const std::vector<double> & q);
+
+} // namespace depvr
+
+#endif
