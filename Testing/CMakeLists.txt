@@ -24,6 +24,8 @@ depvr_add_gtest(depvrRenderingGTest
 
 depvr_add_gtest(depvrFusionGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Modules/Fusion/test/depvrFusionGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/Fusion/test/depvrColorScienceGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/Fusion/test/depvrPerceptualColorMapGTest.cxx
   LIBRARIES depvrFusion)
 
 depvr_add_gtest(depvrPhantomGTest

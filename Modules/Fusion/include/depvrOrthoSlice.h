@@ -1,6 +1,7 @@
 #ifndef depvrOrthoSlice_h
 #define depvrOrthoSlice_h
 
+#include "depvrFusionColorMap.h"
 #include "depvrImageTypes.h"
 #include "itkMatrixOffsetTransformBase.h"
 #include <array>
@@ -61,15 +62,16 @@ DomainBox(const VolumeType * image);
 double
 SampleVolume(const VolumeType * image, const std::array<double, 3> & point);
 
-/** One fused slice: at each pixel, HSVFusionColor(V, g, defined, saturation) with V the
+/** One fused slice: at each pixel, FusionColor(map, V, g, defined, saturation) with V the
  * reference value (already window/levelled onto [0,1]; 0 outside its domain), g the dependent value
  * at transform(point) (window/levelled onto [0,1]), defined where that point is inside the
- * dependent's domain and g > 0 (above the window's low bound). The same colour table as the 3D
- * HSVFusionImageFilter, so equal inputs give equal colours. Output linear RGB. */
+ * dependent's domain and g > 0 (above the window's low bound). The same colour function as the 3D
+ * HSVFusionImageFilter (PerceptualFusionImageFilter for the perceptual map), so equal inputs give
+ * equal colours. Output: the map's values (linear RGB for HSV, sRGB-encoded for perceptual). */
 RGBImageType::Pointer
 FusedSlice(const VolumeType * reference, const VolumeType * dependent,
            const itk::MatrixOffsetTransformBase<double, 3, 3> * transform, const SliceGeometry & geometry,
-           double saturation);
+           double saturation, FusionColorMapEnums::ColorMap map = FusionColorMapEnums::ColorMap::HSV);
 
 } // namespace depvr
 

@@ -1,6 +1,5 @@
 #include "depvrOrthoSlice.h"
 
-#include "depvrHSVFusionImageFilter.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include <cmath>
 #include <limits>
@@ -136,7 +135,7 @@ SampleVolume(const VolumeType * image, const std::array<double, 3> & point)
 RGBImageType::Pointer
 FusedSlice(const VolumeType * reference, const VolumeType * dependent,
            const itk::MatrixOffsetTransformBase<double, 3, 3> * transform, const SliceGeometry & geometry,
-           double saturation)
+           double saturation, FusionColorMapEnums::ColorMap map)
 {
   auto out = RGBImageType::New();
   RGBImageType::RegionType region;
@@ -166,7 +165,7 @@ FusedSlice(const VolumeType * reference, const VolumeType * dependent,
       }
       const double g = Sample(dependent, depInterpolator, q);
       const bool defined = std::isfinite(g) && g > 0.0;
-      const auto c = HSVFusionColor(std::isfinite(v) ? v : 0.0, defined ? g : 0.0, defined, saturation);
+      const auto c = FusionColor(map, std::isfinite(v) ? v : 0.0, defined ? g : 0.0, defined, saturation);
       auto & o = buffer[row * static_cast<long>(geometry.Width) + column];
       for (int k = 0; k < 3; ++k)
         o[k] = static_cast<float>(c[k]);

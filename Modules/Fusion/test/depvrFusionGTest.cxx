@@ -1,4 +1,6 @@
 #include "depvrHSVFusionImageFilter.h"
+#include "depvrPerceptualColorMap.h"
+#include "depvrPerceptualFusionImageFilter.h"
 #include "depvrPictures.h"
 #include "depvrWeightedFusionImageFilter.h"
 #include "gtest/gtest.h"
@@ -296,6 +298,49 @@ TEST(HSVFusionImageFilter, FusesNaNInfiniteAndOutOfRangePixelsAsTheColourTable)
         }
       });
     }
+  }
+}
+
+// The perceptual filter reads its inputs as the HSV filter does: r = luminance of the reference
+// over the background, d = luminance of the premultiplied dependent, defined where its opacity > 0.
+TEST(PerceptualFusionImageFilter, UsesReferenceLuminanceOverBackgroundAndDependentOpacity)
+{
+  auto fusion = PerceptualFusionImageFilter::New();
+  fusion->SetReferenceImage(Constant(0.3f, 0.3f, 0.3f, 0.5f)); // r = 0.3 + 0.5 * 0.4
+  fusion->SetDependentImage(Constant(0.5f, 0.5f, 0.5f, 0.5f)); // d = 0.5
+  fusion->SetBackground({ { 0.4, 0.4, 0.4 } });
+  fusion->Update();
+  RGBImageType::IndexType idx{ { 2, 1 } };
+  const auto p = fusion->GetOutput()->GetPixel(idx);
+  const auto want = PerceptualFusionColor(0.5, 0.5, true, 1.0);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(p[k], want[k], 1e-6);
+  // No dependent: the grey of lightness L(0.5), in sRGB-encoded values.
+  fusion->SetDependentImage(Constant(0.2f, 0.2f, 0.2f, 0.0f));
+  fusion->Update();
+  const auto q = fusion->GetOutput()->GetPixel(idx);
+  const double grey = SRGBEncode(LightnessToLuminance(PerceptualLightness(0.5)));
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(q[k], grey, 1e-6);
+}
+
+TEST(PerceptualFusionImageFilter, FusesEachPixelOfARequestedSubRegionAsTheColourMap)
+{
+  for (const auto & inputs : { std::make_pair(Varied(5), Varied(6)), std::make_pair(Unusual(5), Unusual(7)) })
+  {
+    auto fusion = PerceptualFusionImageFilter::New();
+    fusion->SetSaturation(0.7);
+    const std::array<double, 3> background{ { 0.1, 0.25, 0.6 } };
+    FuseSubRegion(fusion, inputs.first, inputs.second, background, [&](auto r, auto d, auto fused, auto index) {
+      const double t = 1.0 - r[3];
+      const auto want = PerceptualFusionColor(
+        Luminance(r[0] + t * background[0], r[1] + t * background[1], r[2] + t * background[2]),
+        Luminance(d[0], d[1], d[2]), d[3] > 0.0f, 0.7);
+      for (int k = 0; k < 3; ++k)
+      {
+        EXPECT_EQ(fused[k], static_cast<float>(std::min(1.0, std::max(0.0, want[k])))) << index << " channel " << k;
+      }
+    });
   }
 }
 

@@ -1,6 +1,8 @@
 // The 2D fused viewer's slices (issue 6): geometry, and colours from the same table as 3D.
 #include "depvrHSVFusionImageFilter.h"
+#include "depvrPerceptualFusionImageFilter.h"
 #include "depvrOrthoSlice.h"
+#include "depvrPerceptualColorMap.h"
 #include "itkImageRegionIteratorWithIndex.h"
 #include "itkTranslationTransform.h"
 #include "gtest/gtest.h"
@@ -97,41 +99,75 @@ TEST(OrthoSlice, SliceColoursEqualTheFusionFormulaAtTheCursor)
 }
 
 // The 3D filter's V is the reference picture's luminance and its dependent grey the dependent
-// picture's: grey pictures of the slice's values give the slice's colour.
+// picture's: grey pictures of the slice's values give the slice's colour, for both maps.
 TEST(OrthoSlice, EqualInputsGiveEqualColoursIn2DAnd3D)
 {
-  for (double v : { 0.2, 0.6, 1.0 })
+  for (const auto map : { FusionColorMapEnums::ColorMap::HSV, FusionColorMapEnums::ColorMap::Perceptual })
   {
-    for (double g : { 0.1, 0.5, 0.9 })
+    for (double v : { 0.2, 0.6, 1.0 })
     {
-      auto ref = MakeVolume({ 3, 3, 3 }, 1.0, { { -1, -1, -1 } }, [&](const VolumeType::PointType &) { return v; });
-      auto dep = MakeVolume({ 3, 3, 3 }, 1.0, { { -1, -1, -1 } }, [&](const VolumeType::PointType &) { return g; });
-      const SliceGeometry geometry = MakeSliceGeometry(SliceOrientation::Axial, DomainBox(ref), { { 0, 0, 0 } }, 1.0, true);
-      auto slice = FusedSlice(ref, dep, nullptr, geometry, 1.0);
-      auto picture = [](double grey) {
-        auto image = RGBAImageType::New();
-        RGBAImageType::RegionType region;
-        region.SetSize({ { 1, 1 } });
-        image->SetRegions(region);
-        image->Allocate();
-        itk::RGBAPixel<float> p;
-        p[0] = p[1] = p[2] = static_cast<float>(grey);
-        p[3] = 1.0f;
-        image->FillBuffer(p);
-        return image;
-      };
-      auto fusion = HSVFusionImageFilter::New();
-      auto refPicture = picture(v);
-      auto depPicture = picture(g);
-      fusion->SetReferenceImage(refPicture);
-      fusion->SetDependentImage(depPicture);
-      fusion->Update();
-      RGBImageType::IndexType zero{ { 0, 0 } };
-      const auto c3 = fusion->GetOutput()->GetPixel(zero);
-      const auto c2 = At(slice, geometry.CursorColumn, geometry.CursorRow);
-      for (int k = 0; k < 3; ++k)
-        EXPECT_NEAR(c2[k], c3[k], 1e-6) << v << " " << g;
+      for (double g : { 0.1, 0.5, 0.9 })
+      {
+        auto ref = MakeVolume({ 3, 3, 3 }, 1.0, { { -1, -1, -1 } }, [&](const VolumeType::PointType &) { return v; });
+        auto dep = MakeVolume({ 3, 3, 3 }, 1.0, { { -1, -1, -1 } }, [&](const VolumeType::PointType &) { return g; });
+        const SliceGeometry geometry =
+          MakeSliceGeometry(SliceOrientation::Axial, DomainBox(ref), { { 0, 0, 0 } }, 1.0, true);
+        auto slice = FusedSlice(ref, dep, nullptr, geometry, 1.0, map);
+        auto picture = [](double grey) {
+          auto image = RGBAImageType::New();
+          RGBAImageType::RegionType region;
+          region.SetSize({ { 1, 1 } });
+          image->SetRegions(region);
+          image->Allocate();
+          itk::RGBAPixel<float> p;
+          p[0] = p[1] = p[2] = static_cast<float>(grey);
+          p[3] = 1.0f;
+          image->FillBuffer(p);
+          return image;
+        };
+        FusionImageFilter::Pointer fusion;
+        if (map == FusionColorMapEnums::ColorMap::HSV)
+          fusion = HSVFusionImageFilter::New().GetPointer();
+        else
+          fusion = PerceptualFusionImageFilter::New().GetPointer();
+        auto refPicture = picture(v);
+        auto depPicture = picture(g);
+        fusion->SetReferenceImage(refPicture);
+        fusion->SetDependentImage(depPicture);
+        fusion->Update();
+        RGBImageType::IndexType zero{ { 0, 0 } };
+        const auto c3 = fusion->GetOutput()->GetPixel(zero);
+        const auto c2 = At(slice, geometry.CursorColumn, geometry.CursorRow);
+        for (int k = 0; k < 3; ++k)
+          EXPECT_NEAR(c2[k], c3[k], 1e-6) << map << " " << v << " " << g;
+      }
     }
+  }
+}
+
+// The perceptual slice is the perceptual map of the window/levelled values, grey outside the
+// dependent's domain.
+TEST(OrthoSlice, PerceptualSliceColoursEqualTheMapAtThePixels)
+{
+  auto ref = MakeVolume({ 21, 21, 21 }, 1.0, { { -10, -10, -10 } }, [](const VolumeType::PointType & p) {
+    return static_cast<float>(RefField({ { p[0], p[1], p[2] } }));
+  });
+  // The dependent covers x in [-4, 4] only.
+  auto dep = MakeVolume({ 9, 21, 21 }, 1.0, { { -4, -10, -10 } }, [](const VolumeType::PointType & p) {
+    return static_cast<float>(DepField({ { p[0], p[1], p[2] } }));
+  });
+  const std::array<double, 3> cursor{ { 0.5, -1.5, 2.0 } };
+  const SliceGeometry g = MakeSliceGeometry(SliceOrientation::Axial, DomainBox(ref), cursor, 1.0, true);
+  auto slice = FusedSlice(ref, dep, nullptr, g, 0.9, FusionColorMapEnums::ColorMap::Perceptual);
+  ASSERT_EQ(g.Width, 20u);
+  for (long column : { 0L, 5L, 10L, 13L, 19L })
+  {
+    const auto p = g.Point(column, g.CursorRow + 1);
+    const bool inside = p[0] >= -4.0 && p[0] <= 4.0;
+    const auto want = PerceptualFusionColor(RefField(p), inside ? DepField(p) : 0.0, inside, 0.9);
+    const auto c = At(slice, column, g.CursorRow + 1);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(c[k], want[k], 1e-5) << column << " " << k;
   }
 }
 
