@@ -4,7 +4,8 @@
 #include "depvrColorScience.h"
 #include <functional>
 
-namespace depvr {
+namespace depvr
+{
 /** Points per axis of the measurement grid of (reference grey r, dependent grey d) in [0,1]^2. */
 constexpr unsigned int kColorMapGridSize = 101;
 /** The steps compared, in grid points: 10 of 100, i.e. 0.1 of r or d. */
@@ -55,7 +56,8 @@ using FusionColorMapFunction =
  * figures but GreyStepCV are of the dependent defined.
  *
  * \sa PerceptualFusionColor, HSVFusionColor */
-ColorMapMetrics MeasureFusionColorMap(const FusionColorMapFunction & map);
+ColorMapMetrics
+MeasureFusionColorMap(const FusionColorMapFunction & map);
 
 } // namespace depvr
 

@@ -3,7 +3,8 @@
 
 #include "depvrColorScience.h"
 
-namespace depvr {
+namespace depvr
+{
 /** The perceptual fusion colour map (thesis outlook 6.2.3; docs/conventions.md, "Perceptual
  * fusion"): a bivariate map in CIELAB (D65) whose two channels can be read apart.
  *
@@ -38,27 +39,26 @@ constexpr double kPerceptualHueLowDegrees = 285.0;
 constexpr double kPerceptualHueHighDegrees = 35.0;
 
 /** L* of reference grey r (clamped to [0,1]; NaN as 0): 0 at r = 0, kPerceptualLightnessMax at 1. */
-double PerceptualLightness(double referenceGrey);
+double
+PerceptualLightness(double referenceGrey);
 
 /** The map's chroma C* at lightness L* (saturation 1); 0 at L* = 0. */
-double PerceptualChroma(double lightness);
+double
+PerceptualChroma(double lightness);
 
 /** The hue angle in degrees, in [0, 360), of dependent grey d at reference grey r (both clamped). */
-double PerceptualHueDegrees(double referenceGrey, double dependentGrey);
+double
+PerceptualHueDegrees(double referenceGrey, double dependentGrey);
 
 /** The map's CIELAB colour: (L(r), s C(L) cos h, s C(L) sin h) where the dependent is defined,
  * (L(r), 0, 0) where not; s = saturation clamped to [0,1] (NaN as 0). */
-LabColorType PerceptualFusionLab(double referenceGrey,
-                                 double dependentGrey,
-                                 bool dependentDefined,
-                                 double saturation);
+LabColorType
+PerceptualFusionLab(double referenceGrey, double dependentGrey, bool dependentDefined, double saturation);
 
 /** The same colour as sRGB-encoded values, unclamped (in [0,1] by construction; the colour-map
  * metrics measure how far any leaves). */
-RGBColorType PerceptualFusionColor(double referenceGrey,
-                                   double dependentGrey,
-                                   bool dependentDefined,
-                                   double saturation);
+RGBColorType
+PerceptualFusionColor(double referenceGrey, double dependentGrey, bool dependentDefined, double saturation);
 
 } // namespace depvr
 

@@ -3,7 +3,8 @@
 
 #include "depvrFusionImageFilter.h"
 
-namespace depvr {
+namespace depvr
+{
 /** \class PerceptualFusionImageFilter
  * \brief Fuses the reference and dependent intermediate images by the perceptual fusion map:
  * lightness from the reference alone, the dependent as hue at that lightness.
@@ -36,12 +37,13 @@ public:
 protected:
   PerceptualFusionImageFilter() = default;
   ~PerceptualFusionImageFilter() override = default;
-  void BeforeThreadedGenerateData() override;
-  void FuseRow(const InputPixelType * reference,
-               const InputPixelType * dependent,
-               OutputPixelType * output,
-               itk::SizeValueType n) const override;
-  void PrintSelf(std::ostream & os, itk::Indent indent) const override;
+  void
+  BeforeThreadedGenerateData() override;
+  void
+  FuseRow(const InputPixelType * reference, const InputPixelType * dependent, OutputPixelType * output,
+          itk::SizeValueType n) const override;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
   double m_Saturation{ 1.0 };

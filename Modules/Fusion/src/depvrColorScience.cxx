@@ -4,13 +4,16 @@
 #include <cmath>
 #include <ostream>
 
-namespace depvr {
-namespace {
+namespace depvr
+{
+namespace
+{
 using MatrixType = std::array<std::array<double, 3>, 3>;
 
 constexpr double kPi = 3.14159265358979323846;
 
-MatrixType Inverse(const MatrixType & m)
+MatrixType
+Inverse(const MatrixType & m)
 {
   const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
                      m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
@@ -28,7 +31,8 @@ MatrixType Inverse(const MatrixType & m)
   return inv;
 }
 
-std::array<double, 3> Apply(const MatrixType & m, const std::array<double, 3> & v)
+std::array<double, 3>
+Apply(const MatrixType & m, const std::array<double, 3> & v)
 {
   return { { m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2],
              m[1][0] * v[0] + m[1][1] * v[1] + m[1][2] * v[2],
@@ -50,7 +54,8 @@ struct SRGBSpace
     const double wx = 0.3127, wy = 0.3290;
     White = { { wx / wy, 1.0, (1.0 - wx - wy) / wy } };
     MatrixType primaries;
-    for (int c = 0; c < 3; ++c) {
+    for (int c = 0; c < 3; ++c)
+    {
       primaries[0][c] = x[c] / y[c];
       primaries[1][c] = 1.0;
       primaries[2][c] = (1.0 - x[c] - y[c]) / y[c];
@@ -63,7 +68,8 @@ struct SRGBSpace
   }
 };
 
-const SRGBSpace & Space()
+const SRGBSpace &
+Space()
 {
   static const SRGBSpace space;
   return space;
@@ -72,28 +78,33 @@ const SRGBSpace & Space()
 // CIELAB's f and its inverse (CIE 15:2004): cube root above (6/29)^3, a line below.
 constexpr double kDelta = 6.0 / 29.0;
 
-double LabF(double t)
+double
+LabF(double t)
 {
   return t > kDelta * kDelta * kDelta ? std::cbrt(t) : t / (3.0 * kDelta * kDelta) + 4.0 / 29.0;
 }
 
-double LabFInverse(double f)
+double
+LabFInverse(double f)
 {
   return f > kDelta ? f * f * f : 3.0 * kDelta * kDelta * (f - 4.0 / 29.0);
 }
 
-double Radians(double degrees)
+double
+Radians(double degrees)
 {
   return degrees * kPi / 180.0;
 }
 
-double Degrees(double radians)
+double
+Degrees(double radians)
 {
   return radians * 180.0 / kPi;
 }
 
 /** The hue angle of (a, b) in degrees, [0, 360); 0 for the neutral axis (Sharma et al., eq. 4). */
-double HueAngle(double a, double b)
+double
+HueAngle(double a, double b)
 {
   if (a == 0.0 && b == 0.0)
     return 0.0;
@@ -102,17 +113,20 @@ double HueAngle(double a, double b)
 }
 } // namespace
 
-double SRGBEncode(double linear)
+double
+SRGBEncode(double linear)
 {
   return linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1.0 / 2.4) - 0.055;
 }
 
-double SRGBDecode(double encoded)
+double
+SRGBDecode(double encoded)
 {
   return encoded <= 0.04045 ? encoded / 12.92 : std::pow((encoded + 0.055) / 1.055, 2.4);
 }
 
-LabColorType LinearRGBToLab(const RGBColorType & linear)
+LabColorType
+LinearRGBToLab(const RGBColorType & linear)
 {
   const SRGBSpace & space = Space();
   const auto xyz = Apply(space.ToXYZ, linear);
@@ -122,29 +136,32 @@ LabColorType LinearRGBToLab(const RGBColorType & linear)
   return { { 116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz) } };
 }
 
-RGBColorType LabToLinearRGB(const LabColorType & lab)
+RGBColorType
+LabToLinearRGB(const LabColorType & lab)
 {
   const SRGBSpace & space = Space();
   const double fy = (lab[0] + 16.0) / 116.0;
   const double fx = fy + lab[1] / 500.0;
   const double fz = fy - lab[2] / 200.0;
-  const std::array<double, 3> xyz{
-    { space.White[0] * LabFInverse(fx), space.White[1] * LabFInverse(fy), space.White[2] * LabFInverse(fz) }
-  };
+  const std::array<double, 3> xyz{ { space.White[0] * LabFInverse(fx), space.White[1] * LabFInverse(fy),
+                                     space.White[2] * LabFInverse(fz) } };
   return Apply(space.FromXYZ, xyz);
 }
 
-double LightnessToLuminance(double lightness)
+double
+LightnessToLuminance(double lightness)
 {
   return LabFInverse((lightness + 16.0) / 116.0);
 }
 
-LabColorType SRGBToLab(const RGBColorType & encoded)
+LabColorType
+SRGBToLab(const RGBColorType & encoded)
 {
   return LinearRGBToLab({ { SRGBDecode(encoded[0]), SRGBDecode(encoded[1]), SRGBDecode(encoded[2]) } });
 }
 
-RGBColorType LabToSRGB(const LabColorType & lab)
+RGBColorType
+LabToSRGB(const LabColorType & lab)
 {
   const auto linear = LabToLinearRGB(lab);
   // The transfer function of a component outside [0,1] is extended oddly (negative values) and by
@@ -153,7 +170,8 @@ RGBColorType LabToSRGB(const LabColorType & lab)
   return { { encode(linear[0]), encode(linear[1]), encode(linear[2]) } };
 }
 
-double CIEDE2000(const LabColorType & first, const LabColorType & second)
+double
+CIEDE2000(const LabColorType & first, const LabColorType & second)
 {
   // Sharma, Wu and Dalal (2005), equations (2)-(22); kL = kC = kH = 1.
   const double L1 = first[0], a1 = first[1], b1 = first[2];
@@ -170,7 +188,8 @@ double CIEDE2000(const LabColorType & first, const LabColorType & second)
   const double dLp = L2 - L1;
   const double dCp = C2p - C1p;
   double dhp = 0.0;
-  if (C1p * C2p != 0.0) {
+  if (C1p * C2p != 0.0)
+  {
     dhp = h2p - h1p;
     if (dhp > 180.0)
       dhp -= 360.0;
@@ -182,7 +201,8 @@ double CIEDE2000(const LabColorType & first, const LabColorType & second)
   const double Lbarp = 0.5 * (L1 + L2);
   const double Cbarp = 0.5 * (C1p + C2p);
   double hbarp = h1p + h2p;
-  if (C1p * C2p != 0.0) {
+  if (C1p * C2p != 0.0)
+  {
     if (std::abs(h1p - h2p) <= 180.0)
       hbarp = 0.5 * (h1p + h2p);
     else if (h1p + h2p < 360.0)
@@ -204,27 +224,32 @@ double CIEDE2000(const LabColorType & first, const LabColorType & second)
   return std::sqrt(std::max(0.0, l * l + c * c + h * h + RT * c * h));
 }
 
-double MaxSRGBChroma(double lightness, double hueDegrees)
+double
+MaxSRGBChroma(double lightness, double hueDegrees)
 {
   if (!(lightness > 0.0 && lightness < 100.0))
     return 0.0;
   const double ca = std::cos(Radians(hueDegrees)), sb = std::sin(Radians(hueDegrees));
-  auto inside = [&](double chroma) {
+  auto inside = [&](double chroma)
+  {
     const auto rgb = LabToLinearRGB({ { lightness, chroma * ca, chroma * sb } });
     return rgb[0] >= 0.0 && rgb[0] <= 1.0 && rgb[1] >= 0.0 && rgb[1] <= 1.0 && rgb[2] >= 0.0 && rgb[2] <= 1.0;
   };
   // sRGB's largest chroma is about 134 (blue at L* 32): 200 is outside for every hue.
   double lo = 0.0, hi = 200.0;
-  while (hi - lo > 1e-7) {
+  while (hi - lo > 1e-7)
+  {
     const double mid = 0.5 * (lo + hi);
     (inside(mid) ? lo : hi) = mid;
   }
   return lo;
 }
 
-std::ostream & operator<<(std::ostream & os, ColorVisionEnums::Deficiency deficiency)
+std::ostream &
+operator<<(std::ostream & os, ColorVisionEnums::Deficiency deficiency)
 {
-  switch (deficiency) {
+  switch (deficiency)
+  {
     case ColorVisionEnums::Deficiency::Protanopia:
       return os << "protanopia";
     case ColorVisionEnums::Deficiency::Deuteranopia:
@@ -235,7 +260,8 @@ std::ostream & operator<<(std::ostream & os, ColorVisionEnums::Deficiency defici
   return os << "unknown";
 }
 
-const std::array<std::array<double, 3>, 3> & MachadoMatrix(ColorVisionEnums::Deficiency deficiency)
+const std::array<std::array<double, 3>, 3> &
+MachadoMatrix(ColorVisionEnums::Deficiency deficiency)
 {
   // Machado, Oliveira and Fernandes (2009), precomputed matrices for severity 1.0.
   static const MatrixType protanopia{ { { { 0.152286, 1.052583, -0.204868 } },
@@ -247,7 +273,8 @@ const std::array<std::array<double, 3>, 3> & MachadoMatrix(ColorVisionEnums::Def
   static const MatrixType tritanopia{ { { { 1.255528, -0.076749, -0.178779 } },
                                         { { -0.078411, 0.930809, 0.147602 } },
                                         { { 0.004733, 0.691367, 0.303900 } } } };
-  switch (deficiency) {
+  switch (deficiency)
+  {
     case ColorVisionEnums::Deficiency::Protanopia:
       return protanopia;
     case ColorVisionEnums::Deficiency::Deuteranopia:
@@ -258,8 +285,8 @@ const std::array<std::array<double, 3>, 3> & MachadoMatrix(ColorVisionEnums::Def
   return tritanopia;
 }
 
-RGBColorType SimulateColorVisionDeficiency(const RGBColorType & encoded,
-                                           ColorVisionEnums::Deficiency deficiency)
+RGBColorType
+SimulateColorVisionDeficiency(const RGBColorType & encoded, ColorVisionEnums::Deficiency deficiency)
 {
   const RGBColorType linear{ { SRGBDecode(encoded[0]), SRGBDecode(encoded[1]), SRGBDecode(encoded[2]) } };
   auto simulated = Apply(MachadoMatrix(deficiency), linear);

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <vector>
 
-namespace depvr {
-namespace {
+namespace depvr
+{
+namespace
+{
 constexpr double kPi = 3.14159265358979323846;
 /** The path's extent: from the low hue down to the high one (285 -> 35 through 160). */
 constexpr double kHueArcDegrees = kPerceptualHueLowDegrees - kPerceptualHueHighDegrees;
@@ -29,13 +31,15 @@ constexpr int kHueTableSize = 257;
  * MeasureFusionColorMap). */
 constexpr double kGreyWeight = 0.4;
 
-double Clamp01(double x)
+double
+Clamp01(double x)
 {
   return x > 0.0 ? (x < 1.0 ? x : 1.0) : 0.0; // NaN -> 0
 }
 
 /** Hue (degrees, [0, 360)) at path parameter t in [0,1]. */
-double PathHue(double t)
+double
+PathHue(double t)
 {
   const double h = kPerceptualHueLowDegrees - kHueArcDegrees * t;
   return h < 0.0 ? h + 360.0 : h;
@@ -44,13 +48,16 @@ double PathHue(double t)
 /** Inverts the increasing table s (s[0] = 0) of arc length at n + 1 equally spaced parameters in
  * [0, 1]: entry j of the result is the parameter where the length is j / (size - 1) of the total.
  * A path of no length (the black end) keeps the parameter as it is. */
-std::vector<double> InvertArcLength(const std::vector<double> & s, int size)
+std::vector<double>
+InvertArcLength(const std::vector<double> & s, int size)
 {
   const int n = static_cast<int>(s.size()) - 1;
   std::vector<double> inverse(size);
-  for (int j = 0; j < size; ++j) {
+  for (int j = 0; j < size; ++j)
+  {
     const double u = static_cast<double>(j) / (size - 1);
-    if (!(s[n] > 0.0)) {
+    if (!(s[n] > 0.0))
+    {
       inverse[j] = u;
       continue;
     }
@@ -60,7 +67,8 @@ std::vector<double> InvertArcLength(const std::vector<double> & s, int size)
       inverse[j] = 0.0;
     else if (k > n)
       inverse[j] = 1.0;
-    else {
+    else
+    {
       const double span = s[k] - s[k - 1];
       const double f = span > 0.0 ? (target - s[k - 1]) / span : 0.0;
       inverse[j] = (k - 1 + f) / n;
@@ -72,7 +80,8 @@ std::vector<double> InvertArcLength(const std::vector<double> & s, int size)
 }
 
 /** Linear reading of a table over [0, 1]. */
-double Read(const std::vector<double> & table, double u)
+double
+Read(const std::vector<double> & table, double u)
 {
   const double x = u * static_cast<double>(table.size() - 1);
   const int i = std::min(static_cast<int>(x), static_cast<int>(table.size()) - 2);
@@ -87,12 +96,14 @@ struct Tables
   std::vector<double> Lightness; // L(r) at r = i / (kLightnessTableSize - 1)
   std::vector<std::vector<double>> Parameter; // path parameter t at (r level, d)
 
-  double ChromaAt(double L) const
+  double
+  ChromaAt(double L) const
   {
     return Read(Chroma, std::min(1.0, std::max(0.0, L / kPerceptualLightnessMax)));
   }
 
-  LabColorType PathColor(double L, double t) const
+  LabColorType
+  PathColor(double L, double t) const
   {
     const double C = ChromaAt(L);
     const double h = PathHue(t) * kPi / 180.0;
@@ -105,7 +116,8 @@ struct Tables
     // fraction.
     const int chromaEntries = static_cast<int>(std::lround(kPerceptualLightnessMax / kChromaTableStep)) + 1;
     Chroma.resize(chromaEntries);
-    for (int i = 0; i < chromaEntries; ++i) {
+    for (int i = 0; i < chromaEntries; ++i)
+    {
       const double L = kPerceptualLightnessMax * i / (chromaEntries - 1);
       double smallest = HUGE_VAL;
       for (int k = 0; k < kPathHueSamples; ++k)
@@ -117,11 +129,13 @@ struct Tables
     // whole, the length being a weighted mean of the grey's (chroma 0) and of the path's colours'
     // (chroma C(L), averaged over the hues).
     std::vector<double> s(kLightnessArcSteps + 1, 0.0);
-    for (int i = 1; i <= kLightnessArcSteps; ++i) {
+    for (int i = 1; i <= kLightnessArcSteps; ++i)
+    {
       const double La = kPerceptualLightnessMax * (i - 1) / kLightnessArcSteps;
       const double Lb = kPerceptualLightnessMax * i / kLightnessArcSteps;
       double sum = 0.0;
-      for (int k = 0; k < kLightnessHueSamples; ++k) {
+      for (int k = 0; k < kLightnessHueSamples; ++k)
+      {
         const double t = static_cast<double>(k) / (kLightnessHueSamples - 1);
         sum += CIEDE2000(PathColor(La, t), PathColor(Lb, t));
       }
@@ -134,10 +148,12 @@ struct Tables
     // 3. Hue: at each of kHueLevels reference greys, d is the CIEDE2000 arc length along the
     // path at that lightness and chroma, as a fraction of the whole.
     Parameter.resize(kHueLevels);
-    for (int level = 0; level < kHueLevels; ++level) {
+    for (int level = 0; level < kHueLevels; ++level)
+    {
       const double L = Read(Lightness, static_cast<double>(level) / (kHueLevels - 1));
       std::vector<double> a(kHueArcSteps + 1, 0.0);
-      for (int i = 1; i <= kHueArcSteps; ++i) {
+      for (int i = 1; i <= kHueArcSteps; ++i)
+      {
         a[i] = a[i - 1] + CIEDE2000(PathColor(L, static_cast<double>(i - 1) / kHueArcSteps),
                                     PathColor(L, static_cast<double>(i) / kHueArcSteps));
       }
@@ -146,14 +162,16 @@ struct Tables
   }
 };
 
-const Tables & TheTables()
+const Tables &
+TheTables()
 {
   static const Tables tables; // thread-safe initialisation (C++11)
   return tables;
 }
 
 /** Path parameter t of (r, d): bilinear in the reference grey's levels and d. */
-double PathParameter(const Tables & tables, double r, double d)
+double
+PathParameter(const Tables & tables, double r, double d)
 {
   const double x = r * (kHueLevels - 1);
   const int i = std::min(static_cast<int>(x), kHueLevels - 2);
@@ -163,25 +181,26 @@ double PathParameter(const Tables & tables, double r, double d)
 }
 } // namespace
 
-double PerceptualLightness(double referenceGrey)
+double
+PerceptualLightness(double referenceGrey)
 {
   return Read(TheTables().Lightness, Clamp01(referenceGrey));
 }
 
-double PerceptualChroma(double lightness)
+double
+PerceptualChroma(double lightness)
 {
   return TheTables().ChromaAt(std::isnan(lightness) ? 0.0 : lightness);
 }
 
-double PerceptualHueDegrees(double referenceGrey, double dependentGrey)
+double
+PerceptualHueDegrees(double referenceGrey, double dependentGrey)
 {
   return PathHue(PathParameter(TheTables(), Clamp01(referenceGrey), Clamp01(dependentGrey)));
 }
 
-LabColorType PerceptualFusionLab(double referenceGrey,
-                                 double dependentGrey,
-                                 bool dependentDefined,
-                                 double saturation)
+LabColorType
+PerceptualFusionLab(double referenceGrey, double dependentGrey, bool dependentDefined, double saturation)
 {
   const Tables & tables = TheTables();
   const double r = Clamp01(referenceGrey);
@@ -194,13 +213,12 @@ LabColorType PerceptualFusionLab(double referenceGrey,
   return { { L, C * std::cos(h), C * std::sin(h) } };
 }
 
-RGBColorType PerceptualFusionColor(double referenceGrey,
-                                   double dependentGrey,
-                                   bool dependentDefined,
-                                   double saturation)
+RGBColorType
+PerceptualFusionColor(double referenceGrey, double dependentGrey, bool dependentDefined, double saturation)
 {
   const LabColorType lab = PerceptualFusionLab(referenceGrey, dependentGrey, dependentDefined, saturation);
-  if (lab[1] == 0.0 && lab[2] == 0.0) {
+  if (lab[1] == 0.0 && lab[2] == 0.0)
+  {
     // The grey of that lightness, its three components equal (the matrices would leave them
     // unequal in the last bits).
     const double grey = SRGBEncode(LightnessToLuminance(lab[0]));

@@ -11,7 +11,8 @@ using namespace depvr;
 
 TEST(CIEDE2000, ReproducesSharmaWuDalalTestPairs)
 {
-  for (const auto & pair : colortest::kSharmaPairs) {
+  for (const auto & pair : colortest::kSharmaPairs)
+  {
     const LabColorType x{ { pair.Lab1[0], pair.Lab1[1], pair.Lab1[2] } };
     const LabColorType y{ { pair.Lab2[0], pair.Lab2[1], pair.Lab2[2] } };
     // The table gives four decimals; the formula is symmetric in its arguments.
@@ -23,7 +24,8 @@ TEST(CIEDE2000, ReproducesSharmaWuDalalTestPairs)
 
 TEST(CIEDE2000, TheTestsIndependentImplementationReproducesTheTestPairsToo)
 {
-  for (const auto & pair : colortest::kSharmaPairs) {
+  for (const auto & pair : colortest::kSharmaPairs)
+  {
     const colortest::Triple x{ { pair.Lab1[0], pair.Lab1[1], pair.Lab1[2] } };
     const colortest::Triple y{ { pair.Lab2[0], pair.Lab2[1], pair.Lab2[2] } };
     EXPECT_NEAR(colortest::DeltaE2000(x, y), pair.DeltaE00, 5e-5);
@@ -35,7 +37,8 @@ TEST(CIEDE2000, TheTestsIndependentImplementationReproducesTheTestPairsToo)
 // library derives its matrix from the primaries' chromaticities, hence the tolerance).
 TEST(ColorScience, SRGBPrimariesHaveTheirPublishedCIELABValues)
 {
-  auto expectLab = [](const RGBColorType & rgb, double L, double a, double b) {
+  auto expectLab = [](const RGBColorType & rgb, double L, double a, double b)
+  {
     const auto lab = SRGBToLab(rgb);
     EXPECT_NEAR(lab[0], L, 0.01);
     EXPECT_NEAR(lab[1], a, 0.02);
@@ -55,18 +58,20 @@ TEST(ColorScience, ConversionsRoundTrip)
 {
   // Not at the pieces' joint (0.04045 encoded, 0.0031308 linear), where IEC 61966-2-1's two
   // constants disagree by 3e-8.
-  for (double v : { 0.0, 0.002, 0.03, 0.2, 0.5, 0.93, 1.0 }) {
+  for (double v : { 0.0, 0.002, 0.03, 0.2, 0.5, 0.93, 1.0 })
+  {
     EXPECT_NEAR(SRGBDecode(SRGBEncode(v)), v, 1e-12);
     EXPECT_NEAR(SRGBEncode(SRGBDecode(v)), v, 1e-12);
   }
-  for (const RGBColorType & c : { RGBColorType{ { 0.1, 0.7, 0.3 } },
-                                  RGBColorType{ { 0.9, 0.05, 0.6 } },
-                                  RGBColorType{ { 0.001, 0.002, 0.0 } } }) {
+  for (const RGBColorType & c : { RGBColorType{ { 0.1, 0.7, 0.3 } }, RGBColorType{ { 0.9, 0.05, 0.6 } },
+                                  RGBColorType{ { 0.001, 0.002, 0.0 } } })
+  {
     const auto back = LabToSRGB(SRGBToLab(c));
     for (int k = 0; k < 3; ++k)
       EXPECT_NEAR(back[k], c[k], 1e-10);
   }
-  for (double L : { 0.5, 8.0, 50.0, 99.0 }) {
+  for (double L : { 0.5, 8.0, 50.0, 99.0 })
+  {
     const auto grey = LabToLinearRGB({ { L, 0.0, 0.0 } });
     for (int k = 0; k < 3; ++k)
       EXPECT_NEAR(grey[k], LightnessToLuminance(L), 1e-12);
@@ -80,7 +85,8 @@ TEST(ColorScience, AgreesWithTheTestsIndependentConversion)
 {
   for (double r = 0.0; r <= 1.0; r += 0.125)
     for (double g = 0.0; g <= 1.0; g += 0.25)
-      for (double b = 0.0; b <= 1.0; b += 0.25) {
+      for (double b = 0.0; b <= 1.0; b += 0.25)
+      {
         const auto mine = SRGBToLab({ { r, g, b } });
         const auto theirs = colortest::EncodedToLab({ { r, g, b } });
         for (int k = 0; k < 3; ++k)
@@ -92,12 +98,14 @@ TEST(ColorScience, AgreesWithTheTestsIndependentConversion)
 TEST(ColorScience, MaxSRGBChromaIsOnTheGamutBoundary)
 {
   for (double L : { 5.0, 20.0, 50.0, 85.0, 97.0 })
-    for (double h = 0.0; h < 360.0; h += 15.0) {
+    for (double h = 0.0; h < 360.0; h += 15.0)
+    {
       const double c = MaxSRGBChroma(L, h);
       const double rad = h * 3.14159265358979323846 / 180.0;
       const auto inside = LabToLinearRGB({ { L, c * std::cos(rad), c * std::sin(rad) } });
       double touch = 1.0;
-      for (double x : inside) {
+      for (double x : inside)
+      {
         EXPECT_GE(x, -1e-12);
         EXPECT_LE(x, 1.0 + 1e-12);
         touch = std::min(touch, std::min(std::abs(x), std::abs(1.0 - x)));
@@ -117,9 +125,10 @@ TEST(ColorScience, MaxSRGBChromaIsOnTheGamutBoundary)
 // a dichromat sees greys as greys; and deuteranopes and protanopes confuse red with green.
 TEST(ColorVisionDeficiency, MachadoMatricesKeepGreysAndConfuseRedWithGreen)
 {
-  for (auto deficiency : { ColorVisionEnums::Deficiency::Protanopia,
-                           ColorVisionEnums::Deficiency::Deuteranopia,
-                           ColorVisionEnums::Deficiency::Tritanopia }) {
+  for (auto deficiency :
+       { ColorVisionEnums::Deficiency::Protanopia, ColorVisionEnums::Deficiency::Deuteranopia,
+         ColorVisionEnums::Deficiency::Tritanopia })
+  {
     for (const auto & row : MachadoMatrix(deficiency))
       EXPECT_NEAR(row[0] + row[1] + row[2], 1.0, 2e-6) << deficiency;
     const auto grey = SimulateColorVisionDeficiency({ { 0.5, 0.5, 0.5 } }, deficiency);
@@ -127,7 +136,8 @@ TEST(ColorVisionDeficiency, MachadoMatricesKeepGreysAndConfuseRedWithGreen)
       EXPECT_NEAR(x, SRGBDecode(0.5), 1e-5);
   }
   for (auto deficiency :
-       { ColorVisionEnums::Deficiency::Protanopia, ColorVisionEnums::Deficiency::Deuteranopia }) {
+       { ColorVisionEnums::Deficiency::Protanopia, ColorVisionEnums::Deficiency::Deuteranopia })
+  {
     // An sRGB red and a green of equal luminance for the normal eye (0.2126 R = 0.7152 G, linear).
     const RGBColorType red{ { 1.0, 0.0, 0.0 } }, green{ { 0.0, SRGBEncode(0.2126 / 0.7152), 0.0 } };
     const double normal = CIEDE2000(SRGBToLab(red), SRGBToLab(green));

@@ -12,21 +12,25 @@
 #include <functional>
 #include <vector>
 
-namespace depvr {
-namespace colortest {
+namespace depvr
+{
+namespace colortest
+{
 using Triple = std::array<double, 3>;
 
 constexpr double kTwoPi = 6.283185307179586;
 
 /** sRGB-encoded value in [0,1] -> linear (IEC 61966-2-1). */
-inline double Linearize(double v)
+inline double
+Linearize(double v)
 {
   return v > 0.04045 ? std::pow((v + 0.055) / 1.055, 2.4) : v / 12.92;
 }
 
 /** Linear sRGB -> CIELAB with Lindbloom's published sRGB (D65) matrix and white, and the CIE's
  * epsilon/kappa form of f. */
-inline Triple LinearToLab(const Triple & c)
+inline Triple
+LinearToLab(const Triple & c)
 {
   const double X = 0.4124564 * c[0] + 0.3575761 * c[1] + 0.1804375 * c[2];
   const double Y = 0.2126729 * c[0] + 0.7151522 * c[1] + 0.0721750 * c[2];
@@ -37,13 +41,15 @@ inline Triple LinearToLab(const Triple & c)
   return { { 116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz) } };
 }
 
-inline Triple EncodedToLab(const Triple & v)
+inline Triple
+EncodedToLab(const Triple & v)
 {
   return LinearToLab({ { Linearize(v[0]), Linearize(v[1]), Linearize(v[2]) } });
 }
 
 /** CIEDE2000 with kL = kC = kH = 1, angles in radians throughout. */
-inline double DeltaE2000(const Triple & x, const Triple & y)
+inline double
+DeltaE2000(const Triple & x, const Triple & y)
 {
   const double cStar = 0.5 * (std::sqrt(x[1] * x[1] + x[2] * x[2]) + std::sqrt(y[1] * y[1] + y[2] * y[2]));
   const double c7 = std::pow(cStar, 7);
@@ -52,7 +58,8 @@ inline double DeltaE2000(const Triple & x, const Triple & y)
   {
     double L, C, h; // h in [0, 2 pi)
   };
-  auto prime = [&](const Triple & c) {
+  auto prime = [&](const Triple & c)
+  {
     const double a = c[1] * (1.0 + g);
     double h = (a == 0.0 && c[2] == 0.0) ? 0.0 : std::atan2(c[2], a);
     if (h < 0.0)
@@ -70,7 +77,8 @@ inline double DeltaE2000(const Triple & x, const Triple & y)
   else if (dh < -pi)
     dh += kTwoPi;
   double hMean = p.h + q.h;
-  if (!neutral) {
+  if (!neutral)
+  {
     if (std::fabs(p.h - q.h) > pi)
       hMean += hMean < kTwoPi ? kTwoPi : -kTwoPi;
     hMean *= 0.5;
@@ -91,7 +99,8 @@ inline double DeltaE2000(const Triple & x, const Triple & y)
 }
 
 /** Machado, Oliveira and Fernandes (2009), severity 1, on linear RGB, clamped. */
-inline Triple Dichromat(const Triple & encoded, bool protanope)
+inline Triple
+Dichromat(const Triple & encoded, bool protanope)
 {
   static const double protanopia[3][3] = { { 0.152286, 1.052583, -0.204868 },
                                            { 0.114503, 0.786281, 0.099216 },
@@ -108,12 +117,14 @@ inline Triple Dichromat(const Triple & encoded, bool protanope)
 }
 
 /** A component rounded to 8 bits as a picture stores it, on [0,1]. */
-inline double EightBit(double v)
+inline double
+EightBit(double v)
 {
   return std::floor(std::min(1.0, std::max(0.0, v)) * 255.0 + 0.5) / 255.0;
 }
 
-inline double CoefficientOfVariation(const std::vector<double> & x)
+inline double
+CoefficientOfVariation(const std::vector<double> & x)
 {
   double mean = 0.0;
   for (double v : x)
@@ -133,20 +144,23 @@ struct Figures
   double DeuteranopeEndpoints{ HUGE_VAL }, ProtanopeEndpoints{ HUGE_VAL };
 };
 
-inline Figures Measure(const std::function<Triple(double, double)> & map)
+inline Figures
+Measure(const std::function<Triple(double, double)> & map)
 {
   constexpr int n = 101, step = 10;
   std::vector<Triple> encoded(n * n), lab(n * n);
   Figures f;
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
+    for (int j = 0; j < n; ++j)
+    {
       const Triple c = map(i / 100.0, j / 100.0);
       for (double v : c)
         f.Clip = std::max(f.Clip, std::max(v - 1.0, -v));
       encoded[i * n + j] = { { EightBit(c[0]), EightBit(c[1]), EightBit(c[2]) } };
       lab[i * n + j] = EncodedToLab(encoded[i * n + j]);
     }
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n; ++i)
+  {
     double lo = 1e9, hi = -1e9;
     for (int j = 0; j < n; ++j)
       lo = std::min(lo, lab[i * n + j][0]), hi = std::max(hi, lab[i * n + j][0]);
@@ -157,14 +171,16 @@ inline Figures Measure(const std::function<Triple(double, double)> & map)
     for (int j = 0; j + step < n; ++j)
       steps.push_back(DeltaE2000(lab[i * n + j], lab[i * n + j + step]));
     f.DependentCV = std::max(f.DependentCV, CoefficientOfVariation(steps));
-    for (const bool protanope : { false, true }) {
+    for (const bool protanope : { false, true })
+    {
       const double de = DeltaE2000(LinearToLab(Dichromat(encoded[i * n], protanope)),
                                    LinearToLab(Dichromat(encoded[i * n + n - 1], protanope)));
       double & worst = protanope ? f.ProtanopeEndpoints : f.DeuteranopeEndpoints;
       worst = std::min(worst, de);
     }
   }
-  for (int j = 0; j < n; ++j) {
+  for (int j = 0; j < n; ++j)
+  {
     std::vector<double> steps;
     for (int i = 0; i + step < n; ++i)
       steps.push_back(DeltaE2000(lab[i * n + j], lab[(i + step) * n + j]));

@@ -13,19 +13,23 @@
 
 using namespace depvr;
 
-namespace {
-double Chroma(const LabColorType & lab)
+namespace
+{
+double
+Chroma(const LabColorType & lab)
 {
   return std::hypot(lab[1], lab[2]);
 }
 
-colortest::Triple Perceptual(double r, double d)
+colortest::Triple
+Perceptual(double r, double d)
 {
   const auto c = PerceptualFusionColor(r, d, true, 1.0);
   return { { c[0], c[1], c[2] } };
 }
 
-colortest::Triple HSV(double r, double d)
+colortest::Triple
+HSV(double r, double d)
 {
   const auto c = HSVFusionColor(r, d, true, 1.0);
   return { { c[0], c[1], c[2] } };
@@ -36,10 +40,12 @@ colortest::Triple HSV(double r, double d)
 // the conversions' rounding (before the 8-bit rounding the metrics include).
 TEST(PerceptualColorMap, LightnessComesFromTheReferenceOnly)
 {
-  for (int i = 0; i <= 50; ++i) {
+  for (int i = 0; i <= 50; ++i)
+  {
     const double r = i / 50.0;
     const double L = PerceptualLightness(r);
-    for (int j = 0; j <= 50; ++j) {
+    for (int j = 0; j <= 50; ++j)
+    {
       EXPECT_NEAR(SRGBToLab(PerceptualFusionColor(r, j / 50.0, true, 1.0))[0], L, 1e-9) << r << " " << j;
       EXPECT_NEAR(SRGBToLab(PerceptualFusionColor(r, j / 50.0, true, 0.4))[0], L, 1e-9);
     }
@@ -52,13 +58,15 @@ TEST(PerceptualColorMap, LightnessRisesFromBlackToItsMaximum)
   EXPECT_EQ(PerceptualLightness(0.0), 0.0);
   EXPECT_DOUBLE_EQ(PerceptualLightness(1.0), kPerceptualLightnessMax);
   double previous = -1.0;
-  for (int i = 0; i <= 1000; ++i) {
+  for (int i = 0; i <= 1000; ++i)
+  {
     const double L = PerceptualLightness(i / 1000.0);
     EXPECT_GT(L, previous);
     previous = L;
   }
   // Black stays black whatever the dependent: chroma 0 at L* = 0.
-  for (double d : { 0.0, 0.5, 1.0 }) {
+  for (double d : { 0.0, 0.5, 1.0 })
+  {
     const auto c = PerceptualFusionColor(0.0, d, true, 1.0);
     for (double x : c)
       EXPECT_NEAR(x, 0.0, 1e-12);
@@ -68,7 +76,8 @@ TEST(PerceptualColorMap, LightnessRisesFromBlackToItsMaximum)
 // The undefined dependent is the grey of the same lightness: three equal components.
 TEST(PerceptualColorMap, UndefinedDependentIsTheGreyOfTheSameLightness)
 {
-  for (double r : { 0.0, 0.05, 0.3, 0.77, 1.0 }) {
+  for (double r : { 0.0, 0.05, 0.3, 0.77, 1.0 })
+  {
     const auto c = PerceptualFusionColor(r, 0.8, false, 1.0);
     EXPECT_EQ(c[0], c[1]);
     EXPECT_EQ(c[1], c[2]);
@@ -83,21 +92,23 @@ TEST(PerceptualColorMap, UndefinedDependentIsTheGreyOfTheSameLightness)
 // through green to 35 deg (red) at d = 1, monotonically; the chroma is saturation x C(L).
 TEST(PerceptualColorMap, DependentRunsFromBlueThroughGreenToRedAtConstantChroma)
 {
-  for (double r : { 0.2, 0.5, 0.8, 1.0 }) {
+  for (double r : { 0.2, 0.5, 0.8, 1.0 })
+  {
     EXPECT_NEAR(PerceptualHueDegrees(r, 0.0), kPerceptualHueLowDegrees, 1e-9);
     EXPECT_NEAR(PerceptualHueDegrees(r, 1.0), kPerceptualHueHighDegrees, 1e-9);
     const double C = PerceptualChroma(PerceptualLightness(r));
     EXPECT_GT(C, 10.0) << r;
     double previous = kPerceptualHueLowDegrees + 1e-6;
-    for (int j = 0; j <= 200; ++j) {
+    for (int j = 0; j <= 200; ++j)
+    {
       const double d = j / 200.0;
       const double h = PerceptualHueDegrees(r, d);
       EXPECT_LT(h, previous) << r << " " << d; // the path never crosses 0 deg: 285 -> 35
       previous = h;
       const auto lab = PerceptualFusionLab(r, d, true, 1.0);
       EXPECT_NEAR(Chroma(lab), C, 1e-9);
-      EXPECT_NEAR(
-        std::atan2(lab[2], lab[1]) * 180.0 / 3.14159265358979323846, h > 180.0 ? h - 360.0 : h, 1e-9);
+      EXPECT_NEAR(std::atan2(lab[2], lab[1]) * 180.0 / 3.14159265358979323846, h > 180.0 ? h - 360.0 : h,
+                  1e-9);
       EXPECT_NEAR(Chroma(PerceptualFusionLab(r, d, true, 0.25)), 0.25 * C, 1e-9);
     }
     // Green in the middle: CIELAB hue between 130 and 180 deg.
@@ -111,9 +122,11 @@ TEST(PerceptualColorMap, DependentRunsFromBlueThroughGreenToRedAtConstantChroma)
 TEST(PerceptualColorMap, EveryColourIsInsideSRGB)
 {
   for (int i = 0; i <= 400; ++i)
-    for (int j = 0; j <= 100; ++j) {
+    for (int j = 0; j <= 100; ++j)
+    {
       const auto c = PerceptualFusionColor(i / 400.0, j / 100.0, true, 1.0);
-      for (double x : c) {
+      for (double x : c)
+      {
         EXPECT_GE(x, 0.0) << i << " " << j;
         EXPECT_LE(x, 1.0) << i << " " << j;
       }
@@ -128,7 +141,8 @@ TEST(PerceptualColorMap, ClampsItsInputsAsHSVFusionDoes)
 {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  auto same = [](const RGBColorType & a, const RGBColorType & b) {
+  auto same = [](const RGBColorType & a, const RGBColorType & b)
+  {
     for (int k = 0; k < 3; ++k)
       EXPECT_EQ(a[k], b[k]);
   };
@@ -144,12 +158,14 @@ TEST(FusionColor, DispatchesToTheChosenMap)
 {
   for (double r : { 0.0, 0.4, 1.0 })
     for (double d : { 0.0, 0.6 })
-      for (bool defined : { false, true }) {
+      for (bool defined : { false, true })
+      {
         const auto h = FusionColor(FusionColorMapEnums::ColorMap::HSV, r, d, defined, 0.7);
         const auto p = FusionColor(FusionColorMapEnums::ColorMap::Perceptual, r, d, defined, 0.7);
         const auto hw = HSVFusionColor(r, d, defined, 0.7);
         const auto pw = PerceptualFusionColor(r, d, defined, 0.7);
-        for (int k = 0; k < 3; ++k) {
+        for (int k = 0; k < 3; ++k)
+        {
           EXPECT_EQ(h[k], hw[k]);
           EXPECT_EQ(p[k], pw[k]);
         }
@@ -187,13 +203,16 @@ TEST(PerceptualColorMap, HSVFusionFailsTheBoundsAsTheIssueMeasured)
 // The library's metrics (what depvr colormap-metrics prints) agree with the independent ones.
 TEST(ColorMapMetrics, AgreeWithTheTestsIndependentMeasurement)
 {
-  for (const auto map : { FusionColorMapEnums::ColorMap::HSV, FusionColorMapEnums::ColorMap::Perceptual }) {
-    const ColorMapMetrics m = MeasureFusionColorMap(
-      [map](double r, double d, bool defined) { return FusionColor(map, r, d, defined, 1.0); });
-    const colortest::Figures f = colortest::Measure([map](double r, double d) {
-      const auto c = FusionColor(map, r, d, true, 1.0);
-      return colortest::Triple{ { c[0], c[1], c[2] } };
-    });
+  for (const auto map : { FusionColorMapEnums::ColorMap::HSV, FusionColorMapEnums::ColorMap::Perceptual })
+  {
+    const ColorMapMetrics m = MeasureFusionColorMap([map](double r, double d, bool defined)
+                                                    { return FusionColor(map, r, d, defined, 1.0); });
+    const colortest::Figures f = colortest::Measure(
+      [map](double r, double d)
+      {
+        const auto c = FusionColor(map, r, d, true, 1.0);
+        return colortest::Triple{ { c[0], c[1], c[2] } };
+      });
     EXPECT_NEAR(m.LightnessLeak, f.LightnessLeak, 0.01) << map;
     EXPECT_NEAR(m.DependentStepCV, f.DependentCV, 1e-3) << map;
     EXPECT_NEAR(m.ReferenceStepCV, f.ReferenceCV, 1e-3) << map;
@@ -206,14 +225,16 @@ TEST(ColorMapMetrics, AgreeWithTheTestsIndependentMeasurement)
 // The grey of the undefined dependent is evenly spaced too (the lightness spacing weighs it in).
 TEST(ColorMapMetrics, PerceptualGreyIsEvenlySpacedAndHSVGreyIsNot)
 {
-  const auto perceptual = MeasureFusionColorMap(
-    [](double r, double d, bool defined) { return PerceptualFusionColor(r, d, defined, 1.0); });
-  const auto hsv = MeasureFusionColorMap(
-    [](double r, double d, bool defined) { return HSVFusionColor(r, d, defined, 1.0); });
+  const auto perceptual = MeasureFusionColorMap([](double r, double d, bool defined)
+                                                { return PerceptualFusionColor(r, d, defined, 1.0); });
+  const auto hsv = MeasureFusionColorMap([](double r, double d, bool defined)
+                                         { return HSVFusionColor(r, d, defined, 1.0); });
   // The undefined grey, independently: CIEDE2000 of steps of 0.1 in r.
   std::vector<double> steps;
-  for (int i = 0; i + 10 <= 100; ++i) {
-    auto grey = [](double r) {
+  for (int i = 0; i + 10 <= 100; ++i)
+  {
+    auto grey = [](double r)
+    {
       const double g = colortest::EightBit(PerceptualFusionColor(r, 0.0, false, 1.0)[0]);
       return colortest::EncodedToLab({ { g, g, g } });
     };

@@ -5,8 +5,10 @@
 // implementation notes, supplementary test data, and mathematical observations", Color Research
 // and Application 30(1), 2005, 21-30, table I: L1, a1, b1, L2, a2, b2 and the CIEDE2000 difference
 // to four decimals. They exercise the hue-angle and mean-hue branches that ordinary colours miss.
-namespace depvr {
-namespace colortest {
+namespace depvr
+{
+namespace colortest
+{
 struct SharmaPair
 {
   double Lab1[3];
