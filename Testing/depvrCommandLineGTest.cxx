@@ -1,7 +1,12 @@
 // The command-line contract of DESIGN.md 3, exercised in-process through RunMain.
 #include "depvrCommandLineTesting.h"
+#include "depvrColorMapMetrics.h"
 #include "depvrCommands.h"
+#include "depvrFusionColorMap.h"
+#include "depvrPerceptualColorMap.h"
+#include "depvrPictures.h"
 #include "depvrVolumeIO.h"
+#include "itkImageFileReader.h"
 #include "nlohmann/json.hpp"
 #include "gtest/gtest.h"
 #include <dirent.h>
@@ -111,7 +116,7 @@ TEST_F(CommandLine, EveryModeFusionAndOutputWorks)
 {
   for (const std::string mode : { "fused", "reference", "dependent", "independent" })
   {
-    for (const std::string fusion : { "hsv", "weighted" })
+    for (const std::string fusion : { "hsv", "weighted", "perceptual" })
     {
       const std::string stem = m_Out + "/" + mode + "_" + fusion;
       auto args = Render({ "-o", stem + ".png", "--mode", mode, "--fusion", fusion, "--output-depth",
@@ -410,4 +415,87 @@ TEST_F(CommandLine, BenchAccuracyTableRowsAgreeWithAndWithoutSkipping)
   // Step 2 mm (rows 0..5) against 0.125 mm (rows 24..29), same threshold.
   EXPECT_GT(rows[0]["reference_rmse"].get<double>(), rows[24]["reference_rmse"].get<double>());
   EXPECT_TRUE(Exists(m_Out + "/acc.csv"));
+}
+
+// --fusion perceptual: each pixel of the picture is the perceptual map of the intermediate images
+// (r = luminance of the reference over the background, d = luminance of the dependent, defined
+// where its opacity > 0), rounded to 8 bits; also in bench's turntable.
+TEST_F(CommandLine, PerceptualFusionPictureIsTheMapOfTheIntermediateImages)
+{
+  const std::string stem = m_Out + "/p";
+  const Result r = RunCommand(Render({ "-o", stem + ".png", "--fusion", "perceptual", "--saturation", "0.8",
+                                       "--background", "0.1,0.2,0.3", "--output-reference", stem + "_ref.nrrd",
+                                       "--output-dependent", stem + "_dep.nrrd" }));
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  auto readRGBA = [](const std::string & path) {
+    auto reader = itk::ImageFileReader<RGBAImageType>::New();
+    reader->SetFileName(path);
+    reader->Update();
+    return RGBAImageType::Pointer(reader->GetOutput());
+  };
+  auto reader = itk::ImageFileReader<PictureType>::New();
+  reader->SetFileName(stem + ".png");
+  reader->Update();
+  const PictureType * picture = reader->GetOutput();
+  const auto ref = readRGBA(stem + "_ref.nrrd");
+  const auto dep = readRGBA(stem + "_dep.nrrd");
+  const double background[3] = { 0.1, 0.2, 0.3 };
+  int coloured = 0, grey = 0;
+  for (std::size_t i = 0; i < 24 * 20; ++i)
+  {
+    const auto & a = ref->GetBufferPointer()[i];
+    const auto & b = dep->GetBufferPointer()[i];
+    const double t = 1.0 - a[3];
+    const double rGrey = Luminance(a[0] + t * background[0], a[1] + t * background[1], a[2] + t * background[2]);
+    const bool defined = b[3] > 0.0f;
+    const auto want = PerceptualFusionColor(rGrey, Luminance(b[0], b[1], b[2]), defined, 0.8);
+    const auto & got = picture->GetBufferPointer()[i];
+    for (int k = 0; k < 3; ++k)
+    {
+      // The intermediate images are floats; the filter computes from the same floats, so the bytes
+      // agree unless a value lies within float rounding of a rounding boundary.
+      EXPECT_NEAR(got[k], ToByte(want[k]), 1) << i << " " << k;
+    }
+    (defined && !(got[0] == got[1] && got[1] == got[2]) ? coloured : grey) += 1;
+  }
+  EXPECT_GT(coloured, 10);
+  EXPECT_GT(grey, 10);
+  std::ifstream in(stem + ".json");
+  EXPECT_EQ(nlohmann::json::parse(in)["parameters"]["fusion"], "perceptual");
+  const Result b = RunCommand({ "bench", "--reference", s_Data + "/reference.nii.gz", "--dependent",
+                                s_Data + "/dependent.nii.gz", "--size", "16x16", "--frames", "2", "--fusion",
+                                "perceptual" });
+  EXPECT_EQ(b.Status, 0) << b.Err;
+}
+
+// depvr colormap-metrics prints both maps' figures in one run: the table, and the same as JSON,
+// equal to the library's measurement; the perceptual map meets the bounds, HSV does not.
+TEST_F(CommandLine, ColorMapMetricsReportsBothMapsAndTheBounds)
+{
+  const Result t = RunCommand({ "colormap-metrics" });
+  ASSERT_EQ(t.Status, 0) << t.Err;
+  EXPECT_NE(t.Out.find("hsv"), std::string::npos);
+  EXPECT_NE(t.Out.find("perceptual"), std::string::npos);
+  EXPECT_NE(t.Out.find("L* leak"), std::string::npos);
+  EXPECT_NE(t.Out.find("deuteranopia"), std::string::npos);
+  const Result r = RunCommand({ "colormap-metrics", "--json" });
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  const auto j = nlohmann::json::parse(r.Out);
+  EXPECT_EQ(j["grid"]["points_per_axis"], 101);
+  const auto & p = j["maps"]["perceptual"];
+  const auto & h = j["maps"]["hsv"];
+  EXPECT_EQ(p["meets_bounds"], true);
+  EXPECT_EQ(h["meets_bounds"], false);
+  EXPECT_LE(p["lightness_leak"].get<double>(), j["bounds"]["lightness_leak"].get<double>());
+  EXPECT_LE(p["dependent_step_cv"].get<double>(), 0.15);
+  EXPECT_LE(p["reference_step_cv"].get<double>(), 0.15);
+  EXPECT_LE(p["max_clip_in_8bit_steps"].get<double>(), 1.0);
+  const ColorMapMetrics m = MeasureFusionColorMap(
+    [](double x, double y, bool defined) { return PerceptualFusionColor(x, y, defined, 1.0); });
+  EXPECT_DOUBLE_EQ(p["dependent_step_cv"].get<double>(), m.DependentStepCV);
+  EXPECT_DOUBLE_EQ(p["deuteranopia_endpoints_min_de00"].get<double>(), m.DeuteranopiaEndpoints);
+  EXPECT_GT(h["lightness_leak"].get<double>(), 60.0);
+  const Result bad = RunCommand({ "colormap-metrics", "--saturation", "1.5" });
+  EXPECT_EQ(bad.Status, 2);
+  EXPECT_EQ(bad.Err.rfind("depvr: error: --saturation", 0), 0u) << bad.Err;
 }

@@ -1,5 +1,7 @@
 // Issue 6 through the command line: pick, cutting and comparison options, the cursor, slices.
 #include "depvrCommands.h"
+#include "depvrFusionColorMap.h"
+#include "depvrPictures.h"
 #include "depvrTestVolumes.h"
 #include "depvrVolumeIO.h"
 #include "itkImageFileReader.h"
@@ -177,7 +179,8 @@ TEST_F(ExploreCommandLine, BadExploreOptionsExitTwoWithOneLineAndNoFile)
     EXPECT_TRUE(r.Out.empty());
   }
   for (const std::vector<std::string> & c : std::vector<std::vector<std::string>>{
-         { "--display", "sideways" }, { "--ref-window", "3,1" }, { "--cursor", "x,y,z" }, { "--spacing", "-1" } })
+         { "--display", "sideways" }, { "--ref-window", "3,1" }, { "--cursor", "x,y,z" }, { "--spacing", "-1" },
+         { "--fusion", "weighted" } })
   {
     std::vector<std::string> args{ "slices", "-r", s_Data + "/slab.nrrd", "-d", s_Data + "/ramp.nrrd", "-o",
                                    m_Out + "/bad.png" };
@@ -357,6 +360,90 @@ TEST_F(ExploreCommandLine, RenderWithSlicesPutsThePanelBesideThePicture)
   const auto p = PictureSize(m_Out + "/panel.png");
   EXPECT_EQ(w[0], 40u + 8u + p[0]);
   EXPECT_EQ(w[1], std::max(30ul, p[1]));
+}
+
+namespace
+{
+PictureType::Pointer
+ReadPicture(const std::string & path)
+{
+  auto reader = itk::ImageFileReader<PictureType>::New();
+  reader->SetFileName(path);
+  reader->Update();
+  return reader->GetOutput();
+}
+} // namespace
+
+// slices --fusion perceptual: the slices and the colour bar in the perceptual map (the bar's rows
+// are the map from d = 1 at the top to 0 at the bottom, at reference grey 1 for HSV and at the
+// perceptual map's most colourful grey); the sidecar says so. The default stays HSV, its sidecar
+// without the key.
+TEST_F(ExploreCommandLine, SlicesDrawTheSlicesAndTheColourBarInTheChosenMap)
+{
+  for (const std::string fusion : { "hsv", "perceptual" })
+  {
+    std::vector<std::string> args{ "slices", "-r", s_Data + "/slab.nrrd", "-d", s_Data + "/ramp.nrrd", "-o",
+                                   m_Out + "/" + fusion + ".png", "--saturation", "0.9" };
+    if (fusion == "perceptual")
+      args.insert(args.end(), { "--fusion", "perceptual" });
+    const Result r = RunDepvr(args);
+    ASSERT_EQ(r.Status, 0) << r.Err;
+    std::ifstream in(m_Out + "/" + fusion + ".json");
+    const Json j = Json::parse(in);
+    EXPECT_EQ(j["parameters"].contains("fusion"), fusion == "perceptual");
+    const auto map = fusion == "perceptual" ? FusionColorMapEnums::ColorMap::Perceptual
+                                            : FusionColorMapEnums::ColorMap::HSV;
+    // The bar starts after the three slices and their gaps of 8 pixels.
+    const Json & s = j["parameters"]["slices"];
+    const long x = s["axial"]["width"].get<long>() + s["coronal"]["width"].get<long>() +
+                   s["sagittal"]["width"].get<long>() + 3 * 8;
+    const auto panel = ReadPicture(m_Out + "/" + fusion + ".png");
+    const auto size = panel->GetLargestPossibleRegion().GetSize();
+    for (unsigned long y = 0; y < size[1]; ++y)
+    {
+      const double grey = 1.0 - static_cast<double>(y) / (size[1] - 1);
+      const auto want = FusionColor(map, ColorBarReferenceGrey(map), grey, true, 0.9);
+      const auto & got = panel->GetBufferPointer()[y * size[0] + x + 5];
+      for (int k = 0; k < 3; ++k)
+        EXPECT_EQ(got[k], ToByte(want[k])) << fusion << " row " << y;
+    }
+  }
+  // The axial slice (9 x 41 pixels at the left) differs wherever it is not a line or a letter.
+  const auto hsv = ReadPicture(m_Out + "/hsv.png"), perceptual = ReadPicture(m_Out + "/perceptual.png");
+  const auto width = hsv->GetLargestPossibleRegion().GetSize(0);
+  int slice = 0, differ = 0;
+  for (unsigned long y = 0; y < 41; ++y)
+    for (unsigned long x = 0; x < 9; ++x)
+    {
+      const auto & h = hsv->GetBufferPointer()[y * width + x];
+      const bool annotation = h[0] == 255 && (h[1] == 255 || h[1] == 220); // white letters, yellow lines
+      slice += !annotation;
+      differ += !annotation && h != perceptual->GetBufferPointer()[y * width + x];
+    }
+  EXPECT_GT(slice, 100);
+  EXPECT_EQ(differ, slice);
+}
+
+// render --with-slices: the panel follows the render's --fusion, pixel for pixel the panel of
+// slices --fusion perceptual of the same volumes.
+TEST_F(ExploreCommandLine, RenderWithSlicesFollowsTheRendersFusion)
+{
+  const Result r = RunDepvr(
+    Command("render", { "--size", "40x30", "-o", m_Out + "/w.png", "--with-slices", "--fusion", "perceptual" }));
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  const Result s = RunDepvr({ "slices", "-r", s_Data + "/slab.nrrd", "-d", s_Data + "/ramp.nrrd", "-o",
+                              m_Out + "/panel.png", "--fusion", "perceptual" });
+  ASSERT_EQ(s.Status, 0) << s.Err;
+  const auto w = ReadPicture(m_Out + "/w.png");
+  const auto p = ReadPicture(m_Out + "/panel.png");
+  const auto ws = w->GetLargestPossibleRegion().GetSize();
+  const auto ps = p->GetLargestPossibleRegion().GetSize();
+  ASSERT_EQ(ws[0], 40u + 8u + ps[0]);
+  for (unsigned long y = 0; y < ps[1]; ++y)
+    for (unsigned long x = 0; x < ps[0]; ++x)
+      ASSERT_EQ(w->GetBufferPointer()[y * ws[0] + 48 + x], p->GetBufferPointer()[y * ps[0] + x]) << x << " " << y;
+  std::ifstream in(m_Out + "/w.json");
+  EXPECT_EQ(Json::parse(in)["parameters"]["slices"]["fusion"], "perceptual");
 }
 
 TEST_F(ExploreCommandLine, FiguresOfBuiltInDataAreWrittenWithSidecars)

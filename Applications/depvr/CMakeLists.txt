@@ -19,6 +19,7 @@ add_library(depvrApp STATIC
   depvrSlicePanel.cxx
   depvrSlicesCommand.cxx
   depvrFiguresCommand.cxx
+  depvrColorMapMetricsCommand.cxx
   )
 target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # One version, the project's, for --version and every sidecar (they drifted apart when spelled out).

@@ -28,6 +28,7 @@ commands:
   pick      print as JSON what the ray of one pixel meets (termination point, voxels, values)
   slices    fused axial, coronal and sagittal slices through a cursor (the 2D viewer)
   figures   regenerate the thesis' figures (pots, spheres, window/level, slices, comparisons)
+  colormap-metrics  measure the fusion colour maps (hsv, perceptual): lightness leak, uniformity, colour blindness
 
 'depvr <command> --help' lists the options of a command with their defaults.
 )";
@@ -198,7 +199,11 @@ RunMain(const std::vector<std::string> & args)
     {
       return RunFigures(rest);
     }
-    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register, simulate-pet, pick, slices or figures (see depvr --help)");
+    if (command == "colormap-metrics")
+    {
+      return RunColorMapMetrics(rest);
+    }
+    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register, simulate-pet, pick, slices, figures or colormap-metrics (see depvr --help)");
   }
   catch (const CLI::CallForHelp &)
   {

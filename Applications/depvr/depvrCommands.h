@@ -36,6 +36,8 @@ int
 RunSlices(const std::vector<std::string> & args);
 int
 RunFigures(const std::vector<std::string> & args);
+int
+RunColorMapMetrics(const std::vector<std::string> & args);
 
 } // namespace depvr
 

@@ -131,9 +131,9 @@ CheckRendering(const RenderOptions & o, const PickRequest * pick, RenderPlan & p
   {
     throw UserError("--view", e.what());
   }
-  if (o.Fusion != "hsv" && o.Fusion != "weighted")
+  if (o.Fusion != "hsv" && o.Fusion != "weighted" && o.Fusion != "perceptual")
   {
-    throw UserError("--fusion", "unknown fusion '" + o.Fusion + "' (expected hsv or weighted)");
+    throw UserError("--fusion", "unknown fusion '" + o.Fusion + "' (expected hsv, weighted or perceptual)");
   }
   if (o.Shading != "on" && o.Shading != "off")
   {

@@ -46,8 +46,12 @@ DeclareRenderOptions(CLI::App & app, RenderOptions & o, BenchOptions * bench, Pi
                  "fused | reference | dependent | independent | intermix | mip | average (the last three: "
                  "comparison renderings of the dependent, in front of the wall)")
     ->capture_default_str();
-  app.add_option("--fusion", o.Fusion, "hsv | weighted (fused mode)")->capture_default_str();
-  app.add_option("--saturation", o.Saturation, "HSV saturation where the dependent is defined, [0,1]")
+  app.add_option("--fusion", o.Fusion,
+                 "hsv | weighted | perceptual (fused mode; perceptual: CIELAB lightness from the reference, "
+                 "the dependent as hue, sRGB picture; also the slice panel's map)")
+    ->capture_default_str();
+  app.add_option("--saturation", o.Saturation,
+                 "where the dependent is defined, [0,1]: HSV saturation (perceptual: fraction of the map's chroma)")
     ->capture_default_str();
   app.add_option("--weights", o.Weights, "WR,WD: weights of the reference and dependent pictures (weighted fusion)")
     ->capture_default_str();

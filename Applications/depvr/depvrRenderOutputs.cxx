@@ -118,6 +118,10 @@ WritePictures(const RenderOptions & o, const RenderPlan & plan, const RGBImageTy
     so.Cursor = { { plan.Cursor[0], plan.Cursor[1], plan.Cursor[2] } };
     so.Radiological = o.Display == "radiological";
     so.Saturation = o.Saturation;
+    // The panel follows the picture's map; weighted fusion has no colour table, so its panel keeps
+    // the HSV one, as before.
+    so.ColorMap =
+      o.Fusion == "perceptual" ? FusionColorMapEnums::ColorMap::Perceptual : FusionColorMapEnums::ColorMap::HSV;
     Json info;
     files.Write(
       SideBySide(ToPicture(picture), SlicePanel(plan.Reference, plan.Dependent, plan.Transform, so, info)),

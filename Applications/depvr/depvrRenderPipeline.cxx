@@ -4,6 +4,7 @@
 
 #include "depvrCLI.h"
 #include "depvrHSVFusionImageFilter.h"
+#include "depvrPerceptualFusionImageFilter.h"
 #include "depvrPictures.h"
 #include "depvrProgressPrinter.h"
 #include "depvrSigmoidTransferFunction.h"
@@ -265,6 +266,16 @@ MakePicture(const RenderOptions & o, const RenderPlan & plan, const RGBAImageTyp
 {
   if (plan.Mode == DependentRenderingEnums::Mode::Fused)
   {
+    if (o.Fusion == "perceptual")
+    {
+      auto fusion = PerceptualFusionImageFilter::New();
+      fusion->SetReferenceImage(referenceImage);
+      fusion->SetDependentImage(dependentImage);
+      fusion->SetSaturation(o.Saturation);
+      fusion->SetBackground(plan.BackgroundColor);
+      fusion->Update();
+      return fusion->GetOutput();
+    }
     if (o.Fusion == "hsv")
     {
       auto fusion = HSVFusionImageFilter::New();

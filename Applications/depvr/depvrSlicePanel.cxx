@@ -2,7 +2,7 @@
 
 #include "depvrBitmapFont.h"
 #include "depvrError.h"
-#include "depvrHSVFusionImageFilter.h"
+#include "depvrFusionColorMap.h"
 #include "depvrPictures.h"
 #include "depvrVolumeStatistics.h"
 #include <cmath>
@@ -68,9 +68,9 @@ Paste(PictureType * canvas, const PictureType * image, int x0, int y0)
 PictureType::Pointer
 AnnotatedSlice(const VolumeType * reference, const VolumeType * dependent,
                const itk::MatrixOffsetTransformBase<double, 3, 3> * transform, const SliceGeometry & g,
-               double saturation)
+               double saturation, FusionColorMapEnums::ColorMap map)
 {
-  PictureType::Pointer picture = ToPicture(FusedSlice(reference, dependent, transform, g, saturation));
+  PictureType::Pointer picture = ToPicture(FusedSlice(reference, dependent, transform, g, saturation, map));
   const long w = g.Width, h = g.Height;
   auto * p = picture->GetBufferPointer();
   auto set = [&](long x, long y) {
@@ -146,7 +146,7 @@ SlicePanel(const VolumeType * reference, const VolumeType * dependent,
   for (SliceOrientation o : { SliceOrientation::Axial, SliceOrientation::Coronal, SliceOrientation::Sagittal })
   {
     const SliceGeometry g = MakeSliceGeometry(o, box, options.Cursor, spacing, options.Radiological);
-    pictures.push_back(AnnotatedSlice(ref, dep, transform, g, options.Saturation));
+    pictures.push_back(AnnotatedSlice(ref, dep, transform, g, options.Saturation, options.ColorMap));
     const auto labels = g.EdgeLabels();
     info["slices"][ToString(o)] = { { "width", g.Width },
                                     { "height", g.Height },
@@ -164,12 +164,14 @@ SlicePanel(const VolumeType * reference, const VolumeType * dependent,
     Paste(canvas, picture, x, 0);
     x += static_cast<int>(picture->GetBufferedRegion().GetSize(0)) + kGap;
   }
-  // The colour bar: the dependent grey level 1 at the top to 0 at the bottom, at full value.
+  // The colour bar: the dependent grey level 1 at the top to 0 at the bottom, in the slices' map,
+  // at full value for HSV and at the perceptual map's most colourful lightness.
+  const double barGrey = ColorBarReferenceGrey(options.ColorMap);
   const auto cs = canvas->GetBufferedRegion().GetSize();
   for (unsigned int y = 0; y < height; ++y)
   {
     const double grey = height > 1 ? 1.0 - static_cast<double>(y) / (height - 1) : 1.0;
-    const auto c = HSVFusionColor(1.0, grey, true, options.Saturation);
+    const auto c = FusionColor(options.ColorMap, barGrey, grey, true, options.Saturation);
     for (int k = 0; k < kBarWidth; ++k)
     {
       auto & p = canvas->GetBufferPointer()[y * cs[0] + x + k];
@@ -180,6 +182,9 @@ SlicePanel(const VolumeType * reference, const VolumeType * dependent,
   DrawText(canvas, x + kBarWidth + 4, 0, hi, kTextColor, 1);
   DrawText(canvas, x + kBarWidth + 4, static_cast<int>(height) - 5, lo, kTextColor, 1);
   info["colour_bar"] = { { "top", depWindow[1] }, { "bottom", depWindow[0] } };
+  // Only when not the default, so that the sidecars of HSV panels stay as they were.
+  if (options.ColorMap != FusionColorMapEnums::ColorMap::HSV)
+    info["fusion"] = ToString(options.ColorMap);
   return canvas;
 }
 

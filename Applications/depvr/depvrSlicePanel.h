@@ -17,6 +17,7 @@ struct SlicePanelOptions
   bool Radiological{ true };
   double Spacing{ 0.0 };                         // mm per pixel; 0: the reference's finest spacing
   double Saturation{ 1.0 };
+  FusionColorMapEnums::ColorMap ColorMap{ FusionColorMapEnums::ColorMap::HSV }; // slices and colour bar
   std::vector<double> ReferenceWindow, DependentWindow; // LOW,HIGH in the volumes' units; empty: P1,P99
   WindowLevelEnums::Mode ReferenceMode{ WindowLevelEnums::Mode::Clamp };
   WindowLevelEnums::Mode DependentMode{ WindowLevelEnums::Mode::Clamp };
@@ -24,7 +25,8 @@ struct SlicePanelOptions
 
 /** Axial, coronal and sagittal fused slices through the cursor side by side, each with the lines
  * of the other two slices (broken around the cursor), L/R/A/P/S/I at its edges and its name, and
- * a colour bar of the dependent window. `info` receives the effective windows and geometries. */
+ * a colour bar of the dependent window drawn with the same map. `info` receives the effective
+ * windows and geometries (and "fusion" when the map is not HSV). */
 PictureType::Pointer
 SlicePanel(const VolumeType * reference, const VolumeType * dependent,
            const itk::MatrixOffsetTransformBase<double, 3, 3> * transform, const SlicePanelOptions & options,

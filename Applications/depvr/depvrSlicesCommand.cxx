@@ -1,5 +1,5 @@
 // depvr slices: the 2D fused ortho viewer (issue 6): axial, coronal and sagittal slices through a
-// cursor, fused by the same colour table as the 3D picture.
+// cursor, fused by the same colour table as the 3D picture (--fusion hsv or perceptual).
 #include "depvrCLI.h"
 #include "depvrCommands.h"
 #include "depvrSlicePanel.h"
@@ -41,11 +41,12 @@ int
 RunSlices(const std::vector<std::string> & args)
 {
   std::string referencePath, dependentPath, transformPath, output, cursorText, display = "radiological";
-  std::string refWindow, depWindow, refMode = "clamp", depMode = "clamp", memory = "8G";
+  std::string refWindow, depWindow, refMode = "clamp", depMode = "clamp", memory = "8G", fusion = "hsv";
   ReadOptions referenceRead, dependentRead;
   double saturation = 1.0, spacing = 0.0;
-  CLI::App app("The 2D fused viewer: axial, coronal and sagittal slices through a cursor, fused by the HSV colour\n"
-               "table of the 3D picture (V: reference, H: dependent, S: where the dependent is above its window).",
+  CLI::App app("The 2D fused viewer: axial, coronal and sagittal slices through a cursor, fused by a colour table\n"
+               "of the 3D picture: hsv (V: reference, H: dependent, S: where the dependent is above its window) or\n"
+               "perceptual (CIELAB lightness: reference, hue: dependent, grey where the dependent is undefined).",
                "depvr slices");
   app.add_option("--reference,-r", referencePath, "reference volume (MRI)")->required();
   app.add_option("--dependent,-d", dependentPath, "dependent volume (PET)")->required();
@@ -58,7 +59,10 @@ RunSlices(const std::vector<std::string> & args)
   app.add_option("--dep-window", depWindow, "LOW,HIGH of the dependent hue scale (default: P1,P99 of non-zero voxels)");
   app.add_option("--ref-window-mode", refMode, "clamp | zero (values outside the window)")->capture_default_str();
   app.add_option("--dep-window-mode", depMode, "clamp | zero (values outside the window)")->capture_default_str();
-  app.add_option("--saturation", saturation, "HSV saturation where the dependent is defined, [0,1]")
+  app.add_option("--fusion", fusion, "hsv | perceptual: the colour table of the slices and of the colour bar")
+    ->capture_default_str();
+  app.add_option("--saturation", saturation,
+                 "where the dependent is defined, [0,1]: HSV saturation (perceptual: fraction of the map's chroma)")
     ->capture_default_str();
   app.add_option("--spacing", spacing, "mm per slice pixel (0: the reference's finest spacing)")
     ->capture_default_str();
@@ -78,6 +82,9 @@ RunSlices(const std::vector<std::string> & args)
   if (!(saturation >= 0.0 && saturation <= 1.0))
     throw UserError("--saturation", "must be in [0, 1]");
   o.Saturation = saturation;
+  if (fusion != "hsv" && fusion != "perceptual")
+    throw UserError("--fusion", "unknown fusion '" + fusion + "' (expected hsv or perceptual)");
+  o.ColorMap = fusion == "perceptual" ? FusionColorMapEnums::ColorMap::Perceptual : FusionColorMapEnums::ColorMap::HSV;
   if (!(spacing >= 0.0) || !std::isfinite(spacing) || (spacing > 0.0 && spacing < 0.01))
     throw UserError("--spacing", "must be 0 or from 0.01 mm");
   o.Spacing = spacing;
