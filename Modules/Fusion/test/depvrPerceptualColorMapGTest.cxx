@@ -244,3 +244,42 @@ TEST(ColorMapMetrics, PerceptualGreyIsEvenlySpacedAndHSVGreyIsNot)
   EXPECT_LE(perceptual.GreyStepCV, 0.15);
   EXPECT_GT(hsv.GreyStepCV, perceptual.GreyStepCV);
 }
+
+// Why there is no weighted fusion with the lightness from the reference (docs/conventions.md): the
+// weighted blend of a grey reference r and a dependent colour, its L* replaced by L(r) (hue and
+// chroma kept, the chroma limited to the gamut), keeps the L* leak and the clip within the bounds
+// for any colours, but its spacing is the dependent colour function's: an HSV rainbow fails both
+// CVs, the perceptual map's own colours pass at weights 0.5,0.5 and fail the r steps at 0,1.
+TEST(PerceptualColorMap, WeightedBlendWithTheReferencesLightnessIsNotWithinTheBounds)
+{
+  auto blend = [](double r, const RGBColorType & dependent, double wr, double wd)
+  {
+    RGBColorType b;
+    for (int k = 0; k < 3; ++k)
+      b[k] = std::min(1.0, wr * r + wd * dependent[k]);
+    LabColorType lab = SRGBToLab(b);
+    const double L = PerceptualLightness(r), C = std::hypot(lab[1], lab[2]);
+    const double largest = MaxSRGBChroma(L, std::atan2(lab[2], lab[1]) * 180.0 / 3.14159265358979323846);
+    if (C > largest)
+    {
+      lab[1] *= largest / C;
+      lab[2] *= largest / C;
+    }
+    lab[0] = L;
+    const auto c = LabToSRGB(lab);
+    return colortest::Triple{ { c[0], c[1], c[2] } };
+  };
+  const auto rainbow = colortest::Measure(
+    [&](double r, double d) { return blend(r, HSVToRGB(240.0 * (1.0 - d), 1.0, 1.0), 0.5, 0.5); });
+  EXPECT_LE(rainbow.LightnessLeak, 2.0);
+  EXPECT_LE(rainbow.Clip, 1.0 / 255.0);
+  EXPECT_GT(rainbow.DependentCV, 0.4);
+  EXPECT_GT(rainbow.ReferenceCV, 0.3);
+  const auto own = colortest::Measure(
+    [&](double r, double d) { return blend(r, PerceptualFusionColor(1.0, d, true, 1.0), 0.5, 0.5); });
+  EXPECT_LE(own.DependentCV, 0.15);
+  EXPECT_LE(own.ReferenceCV, 0.15);
+  const auto alone = colortest::Measure(
+    [&](double r, double d) { return blend(r, PerceptualFusionColor(1.0, d, true, 1.0), 0.0, 1.0); });
+  EXPECT_GT(alone.ReferenceCV, 0.2);
+}
