@@ -42,7 +42,8 @@ constexpr double kPerceptualHueHighDegrees = 35.0;
 double
 PerceptualLightness(double referenceGrey);
 
-/** The map's chroma C* at lightness L* (saturation 1); 0 at L* = 0. */
+/** The map's chroma C* at lightness L* (saturation 1), for L* in [0, kPerceptualLightnessMax] (clamped
+ * to it; NaN as 0); 0 at L* = 0. */
 double
 PerceptualChroma(double lightness);
 
