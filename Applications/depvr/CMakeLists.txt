@@ -10,6 +10,7 @@ add_library(depvrApp STATIC
   depvrSimulatePETCommand.cxx
   depvrSlicesCommand.cxx
   depvrFiguresCommand.cxx
+  depvrColorMapMetricsCommand.cxx
   )
 target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(depvrApp PUBLIC depvrScene depvrRendering depvrFusion depvrIO depvrPhantom

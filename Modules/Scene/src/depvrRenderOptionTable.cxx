@@ -49,8 +49,13 @@ MakeTable()
         "fused | reference | dependent | independent | intermix | mip | average (the last three: "
         "comparison renderings of the dependent, in front of the wall)",
         kAll, kShow),
-    Opt("fusion", &D::Fusion, "", "hsv | weighted (fused mode)", kAll, kShow),
-    Opt("saturation", &D::Saturation, "", "HSV saturation where the dependent is defined, [0,1]", kAll, kShow),
+    Opt("fusion", &D::Fusion, "",
+        "hsv | weighted | perceptual (fused mode; perceptual: CIELAB lightness from the reference, "
+        "the dependent as hue, sRGB picture; also the slice panel's map)",
+        kAll, kShow),
+    Opt("saturation", &D::Saturation, "",
+        "where the dependent is defined, [0,1]: HSV saturation (perceptual: fraction of the map's chroma)", kAll,
+        kShow),
     Opt("weights", &D::Weights, "", "WR,WD: weights of the reference and dependent pictures (weighted fusion)", kAll,
         kShow),
     Opt("view", &D::View, "", "right | left | anterior | posterior | superior | inferior", kAll, kShow),

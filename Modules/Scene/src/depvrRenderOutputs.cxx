@@ -166,6 +166,10 @@ RunPreparedRender(const RenderDescription & o, RenderPlan & plan)
     so.Cursor = { { plan.Cursor[0], plan.Cursor[1], plan.Cursor[2] } };
     so.Radiological = o.Display == "radiological";
     so.Saturation = o.Saturation;
+    // The panel follows the picture's map; weighted fusion has no colour table, so its panel keeps
+    // the HSV one, as before.
+    so.ColorMap =
+      o.Fusion == "perceptual" ? FusionColorMapEnums::ColorMap::Perceptual : FusionColorMapEnums::ColorMap::HSV;
     Json info;
     result.Picture =
       SideBySide(ToPicture(picture), SlicePanel(plan.Reference, plan.Dependent, plan.Transform, so, info));

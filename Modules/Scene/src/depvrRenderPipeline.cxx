@@ -5,6 +5,7 @@
 #include "depvrBackgroundEstimate.h"
 #include "depvrCommandLineParsing.h"
 #include "depvrHSVFusionImageFilter.h"
+#include "depvrPerceptualFusionImageFilter.h"
 #include "depvrPictures.h"
 #include "depvrProgressPrinter.h"
 #include "depvrSigmoidTransferFunction.h"
@@ -309,6 +310,16 @@ MakePicture(const RenderDescription & o, const RenderPlan & plan, const RGBAImag
 {
   if (plan.Mode == DependentRenderingEnums::Mode::Fused)
   {
+    if (o.Fusion == "perceptual")
+    {
+      auto fusion = PerceptualFusionImageFilter::New();
+      fusion->SetReferenceImage(referenceImage);
+      fusion->SetDependentImage(dependentImage);
+      fusion->SetSaturation(o.Saturation);
+      fusion->SetBackground(plan.BackgroundColor);
+      fusion->Update();
+      return fusion->GetOutput();
+    }
     if (o.Fusion == "hsv")
     {
       auto fusion = HSVFusionImageFilter::New();

@@ -130,9 +130,9 @@ CheckRendering(const RenderDescription & o, RenderCommand command, RenderPlan & 
   {
     throw UserError("--view", e.what());
   }
-  if (o.Fusion != "hsv" && o.Fusion != "weighted")
+  if (o.Fusion != "hsv" && o.Fusion != "weighted" && o.Fusion != "perceptual")
   {
-    throw UserError("--fusion", "unknown fusion '" + o.Fusion + "' (expected hsv or weighted)");
+    throw UserError("--fusion", "unknown fusion '" + o.Fusion + "' (expected hsv, weighted or perceptual)");
   }
   if (o.Shading != "on" && o.Shading != "off")
   {
