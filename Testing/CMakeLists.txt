@@ -138,3 +138,13 @@ target_link_libraries(depvrCorpusGTest PRIVATE depvrIO nlohmann_json::nlohmann_j
 target_include_directories(depvrCorpusGTest PRIVATE ${PROJECT_SOURCE_DIR}/Testing)
 target_compile_definitions(depvrCorpusGTest PRIVATE DEPVR_CORPUS_EXPECTED="${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json")
 gtest_discover_tests(depvrCorpusGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED corpus)
+
+# Issue 20, DICOM: depvr against the records of pydicom's and nibabel's DICOM test data (above);
+# the in-process reads, `info` through RunMain, and the executable on the files that aborted it.
+add_executable(depvrDicomCorpusGTest ${PROJECT_SOURCE_DIR}/Testing/depvrDicomCorpusGTest.cxx)
+target_link_libraries(depvrDicomCorpusGTest PRIVATE depvrApp GTest::gtest GTest::gtest_main ZLIB::ZLIB)
+target_include_directories(depvrDicomCorpusGTest PRIVATE ${PROJECT_SOURCE_DIR}/Testing)
+target_compile_definitions(depvrDicomCorpusGTest PRIVATE
+  DEPVR_CORPUS_EXPECTED="${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json" DEPVR_EXECUTABLE="$<TARGET_FILE:depvr>")
+add_dependencies(depvrDicomCorpusGTest depvr)
+gtest_discover_tests(depvrDicomCorpusGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED corpus)

@@ -41,7 +41,7 @@ RunInfo(const std::vector<std::string> & args)
   ReadOptions read;
   std::string memory = "8G";
   CLI::App app("Print a volume's geometry and value range as JSON on stdout.", "depvr info");
-  app.add_option("file", path, "volume (NIfTI, NRRD, MetaImage) or a directory holding a DICOM series")->required();
+  app.add_option("file", path, "volume (NIfTI, NRRD, MetaImage, DICOM) or a directory holding a DICOM series")->required();
   AddFrameOption(app, "--frame", read.Frame, "frame of a 4D image whose value range is reported");
   app.add_option("--series", read.Series, "DICOM series of a directory with several (the error lists them)");
   app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();
@@ -79,6 +79,9 @@ RunInfo(const std::vector<std::string> & args)
   {
     j["series_uid"] = h.SeriesUID;
     j["dicom_files"] = h.DicomFiles;
+    // MONOCHROME1: the values are as stored (not inverted); the file asks for low values bright.
+    j["photometric"] = h.Photometric;
+    j["spacing_source"] = h.SpacingSource;
   }
   if (h.Dimensions >= 3)
   {

@@ -46,6 +46,8 @@ struct VolumeHeader
   double Slope{ 1.0 };     // value = Slope * stored + Intercept, in double
   double Intercept{ 0.0 };
   std::vector<int> SpmOrigin; // Analyze: the 1-based origin field (3 int16) as stored
+  std::string Photometric;    // DICOM: MONOCHROME1 (low values displayed bright) or MONOCHROME2, ...
+  std::string SpacingSource;  // DICOM: "PixelSpacing", "ImagerPixelSpacing" or "none" (1 mm)
 };
 
 /** How a volume is read: which frame of a 4D file, which DICOM series of a directory, and the
@@ -61,13 +63,14 @@ struct ReadOptions
 uint64_t
 ParseMemorySize(const std::string & text, const std::string & option);
 
-/** The DICOM series found in a directory (GDCM series discovery), as identifiers that
- * ReadOptions::Series accepts. */
+/** The DICOM series found in a directory (their SeriesInstanceUIDs), as identifiers that
+ * ReadOptions::Series accepts. Files that the DICOM library cannot parse (or that crash it) are
+ * skipped with a warning on stderr. */
 std::vector<std::string>
 ListDicomSeries(const std::string & directory);
 
-/** Reads and checks the header: a readable file of a known format (or a directory holding a
- * DICOM series), 2 to 4 dimensions, no empty axis, positive finite spacing, finite origin, a
+/** Reads and checks the header: a readable file of a known format (a DICOM file, or a directory
+ * holding a DICOM series), 2 to 4 dimensions, no empty axis, positive finite spacing, finite origin, a
  * non-singular orthonormal direction, and (uncompressed NIfTI) voxel data as long as the header
  * claims. Throws UserError("<path>", why). */
 VolumeHeader
@@ -79,10 +82,12 @@ VolumeType::Pointer
 ReadVolume(const std::string & path, uint64_t memoryLimitBytes = kDefaultMemoryLimitBytes);
 
 /** The one reader of every subcommand: NIfTI-1/2 (.nii, .nii.gz, .hdr/.img) and Analyze 7.5
- * (depvr's own reader, nibabel's rules: DESIGN.md 5), NRRD, MetaImage, or a DICOM series given
- * as a directory; always float with the file's scaling applied (NIfTI scl_slope/scl_inter,
- * SPM2's Analyze scale factor, DICOM rescale slope/intercept); options.Frame of a 4D file.
- * Throws UserError for anything wrong with the input. */
+ * (depvr's own reader, nibabel's rules: DESIGN.md 5), NRRD, MetaImage, a DICOM file or a DICOM
+ * series given as a directory; always float with the file's scaling applied (NIfTI
+ * scl_slope/scl_inter, SPM2's Analyze scale factor; DICOM values as pydicom gives them: Rescale
+ * Slope/Intercept, RT Dose Grid Scaling); options.Frame of a 4D file. The DICOM library runs in a
+ * child process, so no file can abort the caller. Throws UserError for anything wrong with the
+ * input. */
 VolumeType::Pointer
 ReadVolume(const std::string & path, const ReadOptions & options);
 

@@ -1,46 +1,33 @@
-// DICOM: the series of a directory (GDCM discovery), the one chosen, and reading it
-// (depvrIOInternal.h).
+// DICOM in depvr's process (depvrDicomInternal.h): the files of a directory and their series, and
+// reading the voxels. GDCM runs only in child processes (depvrDicomFile.cxx): a file that crashes
+// it is refused, or skipped with a warning in a directory. The geometry: depvrDicomGeometry.cxx.
+#include "depvrChildProcess.h"
+#include "depvrDicomInternal.h"
 #include "depvrIOInternal.h"
 
-#include "itkGDCMImageIO.h"
-#include "itkGDCMSeriesFileNames.h"
-#include "itkImageSeriesReader.h"
 #include "itkMetaDataObject.h"
+#include "itkObjectFactoryBase.h"
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <dirent.h>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace depvr
 {
-using io_detail::Describe;
+using io_detail::BaseName;
+using io_detail::DicomFileInfo;
+using io_detail::DicomPlan;
+using io_detail::IsDirectory;
 
 namespace
 {
-/** DICOM series in a directory: identifiers and their files. */
-itk::GDCMSeriesFileNames::Pointer
-DiscoverSeries(const std::string & directory)
-{
-  if (::access(directory.c_str(), R_OK | X_OK) != 0)
-  {
-    throw UserError(directory, std::strerror(errno));
-  }
-  auto names = itk::GDCMSeriesFileNames::New();
-  // Series details split one SeriesInstanceUID into groups of equal orientation and size, so
-  // that a series is always one regular volume.
-  names->SetUseSeriesDetails(true);
-  names->SetGlobalWarningDisplay(false);
-  try
-  {
-    names->SetDirectory(directory);
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw UserError(directory, Describe(e));
-  }
-  return names;
-}
-
 std::string
 JoinList(const std::vector<std::string> & items)
 {
@@ -52,13 +39,147 @@ JoinList(const std::vector<std::string> & items)
   return all;
 }
 
-/** The series of a directory that options.Series names (exactly, or as the SeriesInstanceUID
- * before GDCM's detail suffix), or the only one. */
+/** One warning line per file and reason in a process (ReadVolumeHeader and ReadVolume both scan). */
+void
+WarnOnce(const std::string & path, const std::string & why)
+{
+  static std::mutex mutex;
+  static std::set<std::string> given;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (given.insert(path + '\n' + why).second)
+  {
+    std::cerr << "depvr: warning: " << path << ": " << why << std::endl;
+  }
+}
+
+/** The DICOM Part 10 files of a directory (regular files, symbolic links followed), by name. */
+std::vector<std::string>
+DicomFilesIn(const std::string & directory)
+{
+  if (::access(directory.c_str(), R_OK | X_OK) != 0)
+  {
+    throw UserError(directory, std::strerror(errno));
+  }
+  DIR * d = ::opendir(directory.c_str());
+  if (!d)
+  {
+    throw UserError(directory, std::strerror(errno));
+  }
+  std::vector<std::string> files;
+  const std::string prefix = directory.back() == '/' ? directory : directory + "/";
+  while (const dirent * e = ::readdir(d))
+  {
+    const std::string path = prefix + e->d_name;
+    struct stat st;
+    if (e->d_name[0] != '.' || (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0))
+    {
+      if (::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && io_detail::IsDicomFile(path))
+      {
+        files.push_back(path);
+      }
+    }
+  }
+  ::closedir(d);
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+/** The headers of the files, parsed by GDCM in a child process. A file during which the child
+ * ends (an assertion, a crash) gets that as its Problem, and a new child goes on after it. */
+std::vector<DicomFileInfo>
+ScanFiles(const std::vector<std::string> & paths)
+{
+  // A header is smaller than its file: more memory than that means a corrupt length field, such as
+  // pydicom's SC_rgb_jpeg.dcm (implicit VR under an explicit transfer syntax), on which GDCM spent
+  // 10 s filling gigabytes before failing.
+  uint64_t largest = 0;
+  for (const auto & p : paths)
+  {
+    struct stat st;
+    if (::stat(p.c_str(), &st) == 0)
+      largest = std::max<uint64_t>(largest, static_cast<uint64_t>(st.st_size));
+  }
+  const uint64_t allowance = (uint64_t{ 512 } << 20) + 2 * largest;
+  std::vector<DicomFileInfo> scanned;
+  while (scanned.size() < paths.size())
+  {
+    const std::size_t first = scanned.size();
+    io_detail::ChildProcess child(
+      [&paths, first](io_detail::ChildProcess::Writer & out) {
+        for (std::size_t i = first; i < paths.size(); ++i)
+        {
+          // Invalid UTF-8 (a Latin-1 attribute) must not stop the message: it is replaced.
+          out.Send('F', nlohmann::json(io_detail::ParseDicomFile(paths[i]))
+                          .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+        }
+      },
+      allowance);
+    char kind = 0;
+    uint64_t length = 0;
+    std::string text;
+    while (scanned.size() < paths.size() && child.ReadHeader(kind, length) && child.ReadPayload(text, length) &&
+           kind == 'F')
+    {
+      DicomFileInfo f;
+      try
+      {
+        f = nlohmann::json::parse(text).get<DicomFileInfo>();
+      }
+      catch (const nlohmann::json::exception &)
+      {
+        f.Problem = "its header could not be passed on from GDCM";
+      }
+      f.Path = paths[scanned.size()];
+      if (f.Problem.empty())
+        f.Problem = io_detail::TakeFrameGeometry(f);
+      scanned.push_back(f);
+    }
+    if (scanned.size() < paths.size())
+    {
+      const std::string how = kind == 'X' ? text : child.Wait();
+      DicomFileInfo f;
+      f.Path = paths[scanned.size()];
+      f.Problem = "the DICOM library (GDCM) crashed parsing it (" + (how.empty() ? std::string("it stopped") : how) +
+                  "): a corrupt or unusual file";
+      scanned.push_back(f);
+    }
+  }
+  return scanned;
+}
+
+DicomFileInfo
+ScanFile(const std::string & path)
+{
+  return ScanFiles({ path }).front();
+}
+
+/** The image files of a directory by SeriesInstanceUID; files GDCM cannot parse are skipped
+ * with a warning (non-image DICOM files, such as a DICOMDIR or a report, silently). */
+std::map<std::string, std::vector<DicomFileInfo>>
+SeriesIn(const std::string & directory)
+{
+  std::map<std::string, std::vector<DicomFileInfo>> series;
+  for (auto & f : ScanFiles(DicomFilesIn(directory)))
+  {
+    if (!f.Problem.empty())
+      WarnOnce(f.Path, "skipped: " + f.Problem);
+    else if (f.Image && f.SeriesUID.empty())
+      WarnOnce(f.Path, "skipped: an image without SeriesInstanceUID (0020,000E)");
+    else if (f.Image)
+      series[f.SeriesUID].push_back(std::move(f));
+  }
+  return series;
+}
+
+/** The series of a directory that `wanted` names (its SeriesInstanceUID, or an identifier
+ * depvr 0.1 listed: the UID followed by GDCM's details), or the only one. */
 std::string
-ChooseSeries(const std::string & directory, const itk::GDCMSeriesFileNames::Pointer & names,
+ChooseSeries(const std::string & directory, const std::map<std::string, std::vector<DicomFileInfo>> & series,
              const std::string & wanted)
 {
-  const std::vector<std::string> uids = names->GetSeriesUIDs();
+  std::vector<std::string> uids;
+  for (const auto & s : series)
+    uids.push_back(s.first);
   if (uids.empty())
   {
     throw UserError(directory, "is a directory without a DICOM series (give a file, or a directory of DICOM slices)");
@@ -74,120 +195,165 @@ ChooseSeries(const std::string & directory, const itk::GDCMSeriesFileNames::Poin
     }
     return uids.front();
   }
-  std::vector<std::string> matches;
+  std::string best;
   for (const auto & u : uids)
   {
     if (u == wanted)
-    {
       return u;
-    }
-    if (u.compare(0, wanted.size() + 1, wanted + ".") == 0)
-    {
-      matches.push_back(u);
-    }
+    if (wanted.compare(0, u.size() + 1, u + ".") == 0 && u.size() > best.size())
+      best = u;
   }
-  if (matches.size() == 1)
+  if (!best.empty())
+    return best;
+  throw UserError(directory, "no DICOM series '" + wanted + "' (series found: " + JoinList(uids) + ")");
+}
+
+DicomPlan
+Plan(const std::string & path, const ReadOptions & options)
+{
+  if (!IsDirectory(path))
   {
-    return matches.front();
+    io_detail::CheckReadableFile(path);
+    return io_detail::PlanDicomFile(path, ScanFile(path));
   }
-  throw UserError(directory, "no single DICOM series '" + wanted + "' (series found: " + JoinList(uids) + ")");
+  const auto series = SeriesIn(path);
+  const std::string uid = ChooseSeries(path, series, options.Series);
+  const auto & files = series.at(uid);
+  // One file of a series in a folder: as that file alone (a multi-frame image, or one slice).
+  return files.size() == 1 ? io_detail::PlanDicomFile(path, files.front())
+                           : io_detail::PlanDicomSeries(path, uid, files);
 }
 } // namespace
 
 namespace io_detail
 {
-VolumeHeader
-ReadDicomHeader(const std::string & directory, const ReadOptions & options, std::vector<std::string> & files)
+bool
+IsDicomInput(const std::string & path)
 {
-  auto names = DiscoverSeries(directory);
-  const std::string uid = ChooseSeries(directory, names, options.Series);
-  files = names->GetFileNames(uid);
-  if (files.empty())
-  {
-    throw UserError(directory, "DICOM series " + uid + " has no files");
-  }
-  auto io = itk::GDCMImageIO::New();
-  auto reader = itk::ImageSeriesReader<VolumeType>::New();
-  reader->SetImageIO(io);
-  reader->SetFileNames(files);
-  try
-  {
-    reader->UpdateOutputInformation();
-  }
-  catch (const itk::ExceptionObject & e)
-  {
-    throw UserError(directory, "DICOM series " + uid + ": " + Describe(e));
-  }
-  const VolumeType * out = reader->GetOutput();
-  VolumeHeader h;
-  h.Path = directory;
-  h.Format = "DICOM";
-  h.SeriesUID = uid;
-  h.DicomFiles = static_cast<unsigned int>(files.size());
-  h.Dimensions = 3;
-  h.Components = io->GetNumberOfComponents();
-  h.PixelType = itk::ImageIOBase::GetComponentTypeAsString(io->GetInternalComponentType());
-  const auto size = out->GetLargestPossibleRegion().GetSize();
-  for (unsigned int d = 0; d < 3; ++d)
-  {
-    h.Size.push_back(size[d]);
-    h.Spacing.push_back(out->GetSpacing()[d]);
-    h.Origin.push_back(out->GetOrigin()[d]);
-    std::vector<double> row;
-    for (unsigned int c = 0; c < 3; ++c)
-    {
-      row.push_back(out->GetDirection()(d, c));
-    }
-    h.Direction.push_back(row);
-  }
-  CheckGeometry(h);
-  return h;
+  return !path.empty() && (IsDirectory(path) || IsDicomFile(path));
+}
+
+VolumeHeader
+ReadDicomHeader(const std::string & path, const ReadOptions & options)
+{
+  return Plan(path, options).Header;
 }
 
 VolumeType::Pointer
 ReadDicomVolume(const std::string & path, const ReadOptions & options)
 {
-  std::vector<std::string> files;
-  const VolumeHeader h = ReadDicomHeader(path, options, files);
+  const DicomPlan plan = Plan(path, options);
+  const VolumeHeader & h = plan.Header;
   if (h.Components != 1)
   {
     throw UserError(path, "has " + std::to_string(h.Components) + " components per voxel, expected a scalar image");
   }
   CheckFrame(h, options.Frame);
   CheckMemory(h, FrameVoxels(h), options.MemoryLimitBytes);
-  auto reader = itk::ImageSeriesReader<VolumeType>::New();
-  reader->SetImageIO(itk::GDCMImageIO::New()); // applies rescale slope and intercept
-  reader->SetFileNames(files);
-  try
+
+  auto image = VolumeType::New();
+  VolumeType::RegionType region;
+  VolumeType::SpacingType spacing;
+  VolumeType::PointType origin;
+  VolumeType::DirectionType direction;
+  for (unsigned int d = 0; d < 3; ++d)
   {
-    reader->Update();
+    region.SetSize(d, h.Size[d]);
+    spacing[d] = h.Spacing[d];
+    origin[d] = h.Origin[d];
+    for (unsigned int c = 0; c < 3; ++c)
+      direction(d, c) = h.Direction[d][c];
   }
-  catch (const itk::ExceptionObject & e)
+  image->SetRegions(region);
+  image->SetSpacing(spacing);
+  image->SetOrigin(origin);
+  image->SetDirection(direction);
+  image->Allocate();
+  // The keys of ITK's GDCMImageIO, so that a consumer of its dictionary finds them where it would.
+  itk::EncapsulateMetaData<std::string>(image->GetMetaDataDictionary(), "0028|0004", h.Photometric);
+  itk::EncapsulateMetaData<std::string>(image->GetMetaDataDictionary(), "0020|000e", h.SeriesUID);
+
+  // GDCM decodes in a child process, which streams each file's floats into the image.
+  const std::vector<DicomFileInfo> & files = plan.Files;
+  // GDCM holds a whole file and its decoded pixels; depvr's copy and floats come on top.
+  uint64_t largest = 0;
+  for (const auto & f : files)
   {
-    throw UserError(path, "DICOM series " + h.SeriesUID + ": " + Describe(e));
+    struct stat st;
+    const uint64_t bytes = ::stat(f.Path.c_str(), &st) == 0 ? static_cast<uint64_t>(st.st_size) : 0;
+    largest = std::max(largest, 4 * bytes + 16 * uint64_t{ f.Rows } * f.Columns * f.Frames);
   }
-  VolumeType::Pointer image = reader->GetOutput();
-  image->DisconnectPipeline();
-  // ITK spaces the slices evenly whatever their positions, and only records the deviation.
-  double deviation = 0.0;
-  if (itk::ExposeMetaData<double>(image->GetMetaDataDictionary(), "ITK_non_uniform_sampling_deviation",
-                                  deviation) &&
-      deviation > 1e-3 * image->GetSpacing()[2])
+  ChildProcess child(
+    [&files](ChildProcess::Writer & out) {
+      std::vector<float> values;
+      for (const auto & f : files)
+      {
+        values.resize(uint64_t{ f.Rows } * f.Columns * f.Frames);
+        try
+        {
+          DecodeDicomFile(f, values.data());
+        }
+        catch (const std::exception & e)
+        {
+          out.Send('E', e.what());
+          return;
+        }
+        out.Send('V', values.data(), values.size() * sizeof(float));
+      }
+    },
+    (uint64_t{ 1 } << 30) + largest);
+  const bool series = IsDirectory(path) && files.size() > 1;
+  auto refuse = [&](const DicomFileInfo & f, const std::string & why) {
+    return series ? UserError(path, "DICOM series " + h.SeriesUID + ": " + BaseName(f.Path) + ": " + why)
+                  : UserError(path, why);
+  };
+  float * out = image->GetBufferPointer();
+  for (const auto & f : files)
   {
-    std::ostringstream msg;
-    msg << "DICOM series " << h.SeriesUID
-        << ": slices are not evenly spaced (a missing slice?): positions deviate by up to " << deviation
-        << " mm";
-    throw UserError(path, msg.str());
+    const uint64_t bytes = uint64_t{ f.Rows } * f.Columns * f.Frames * sizeof(float);
+    char kind = 0;
+    uint64_t length = 0;
+    std::string text;
+    if (!child.ReadHeader(kind, length))
+      throw refuse(f, "the DICOM library (GDCM) crashed decoding its pixel data (" + child.Wait() + ")");
+    if (kind != 'V' || length != bytes)
+    {
+      if (!child.ReadPayload(text, length))
+        text = "its pixel data cannot be decoded";
+      throw refuse(f, text);
+    }
+    if (!child.ReadPayload(out, bytes))
+      throw refuse(f, "the DICOM library (GDCM) crashed decoding its pixel data (" + child.Wait() + ")");
+    out += bytes / sizeof(float);
   }
+  const std::string how = child.Wait();
+  (void)how; // every file came: how the child ended does not matter
   return image;
+}
+
+void
+RemoveGDCMFromImageIOFactory()
+{
+  static std::once_flag once;
+  std::call_once(once, [] {
+    for (itk::ObjectFactoryBase * f : itk::ObjectFactoryBase::GetRegisteredFactories())
+    {
+      if (std::string(f->GetNameOfClass()) == "GDCMImageIOFactory")
+      {
+        itk::ObjectFactoryBase::UnRegisterFactory(f);
+      }
+    }
+  });
 }
 } // namespace io_detail
 
 std::vector<std::string>
 ListDicomSeries(const std::string & directory)
 {
-  return DiscoverSeries(directory)->GetSeriesUIDs();
+  std::vector<std::string> uids;
+  for (const auto & s : SeriesIn(directory))
+    uids.push_back(s.first);
+  return uids;
 }
 
 } // namespace depvr

@@ -7,7 +7,9 @@
 //   depvrNiftiHeader.cxx     NIfTI-1, NIfTI-2 and Analyze 7.5 headers by nibabel's rules (depvr's own)
 //   depvrNiftiReader.cxx     their voxels
 //   depvrFormatChecks.cxx    MetaImage header and length checks made before ITK reads a file
-//   depvrDicomSeries.cxx     DICOM series discovery and choice, and reading a series
+//   depvrDicomSeries.cxx     DICOM: which files form a series, their geometry and checks, reading
+//   depvrDicomFile.cxx       DICOM: GDCM parsing one file and decoding its pixels (child process only)
+//   depvrChildProcess.cxx    running a function in a forked child and reading its messages
 //   depvrTransformIO.cxx     ReadAffineTransform and its parameter-text checks
 //   depvrOutputPaths.cxx     CheckOutputPath, CheckDistinctOutputs, ResolvedPath, the extension tests
 //   depvrAtomicOutputs.cxx   AtomicOutputs
@@ -131,15 +133,24 @@ ReadNiftiHeader(const std::string & path);
 VolumeType::Pointer
 ReadNiftiVolume(const std::string & path, const ReadOptions & options);
 
-// --- depvrDicomSeries.cxx ---
+// --- depvrDicomSeries.cxx (with depvrDicomFile.cxx, depvrChildProcess.cxx) ---
 
-/** The header of the series of a directory that options.Series chooses, and its slice files. */
+/** Whether ReadVolume reads path as DICOM: a directory, or a file with 'DICM' at byte 128. */
+bool
+IsDicomInput(const std::string & path);
+
+/** The header of a DICOM file, or of the series of a directory that options.Series chooses. */
 VolumeHeader
-ReadDicomHeader(const std::string & directory, const ReadOptions & options, std::vector<std::string> & files);
+ReadDicomHeader(const std::string & path, const ReadOptions & options);
 
-/** ReadVolume of a directory: the chosen series as float, rescaled, evenly spaced. */
+/** ReadVolume of a DICOM file or directory: as float, values as pydicom gives them, evenly spaced. */
 VolumeType::Pointer
 ReadDicomVolume(const std::string & path, const ReadOptions & options);
+
+/** Takes GDCM's ImageIO out of ITK's factory (once): ITK would otherwise try it, in depvr's own
+ * process, on every file no other reader claims, and GDCM can abort the process. */
+void
+RemoveGDCMFromImageIOFactory();
 
 } // namespace io_detail
 } // namespace depvr

@@ -1,8 +1,8 @@
 // Reading volumes: ReadVolumeHeader and ReadVolume of a file (NRRD, MetaImage through ITK; NIfTI
-// and Analyze through depvrNiftiReader.cxx) or of a DICOM directory (depvrDicomSeries.cxx), with
-// the checks of geometry, frame and memory before the voxels are read. The rest of
-// depvrVolumeIO.h: depvrTransformIO.cxx, depvrOutputPaths.cxx and depvrAtomicOutputs.cxx; the
-// file-format checks are in depvrFormatChecks.cxx.
+// and Analyze through depvrNiftiReader.cxx) or of DICOM (a file or a directory:
+// depvrDicomSeries.cxx), with the checks of geometry, frame and memory before the voxels are read.
+// The rest of depvrVolumeIO.h: depvrTransformIO.cxx, depvrOutputPaths.cxx and
+// depvrAtomicOutputs.cxx; the file-format checks are in depvrFormatChecks.cxx.
 #include "depvrVolumeIO.h"
 #include "depvrIOInternal.h"
 
@@ -23,7 +23,7 @@ using io_detail::CheckMetaImageHeaderText;
 using io_detail::CheckReadableFile;
 using io_detail::Describe;
 using io_detail::FrameVoxels;
-using io_detail::IsDirectory;
+using io_detail::IsDicomInput;
 using io_detail::IsNiftiFamilyFile;
 using io_detail::Lower;
 using io_detail::QuietStderr;
@@ -164,6 +164,7 @@ OpenFile(const std::string & path, VolumeHeader & h)
 {
   CheckReadableFile(path);
   CheckMetaImageHeaderText(path);
+  io_detail::RemoveGDCMFromImageIOFactory(); // DICOM is read in a child process (depvrDicomSeries.cxx)
   itk::ImageIOBase::Pointer io =
     itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
   // Only the formats depvr documents: ITK's factory also offers its PNG, JPEG, BMP and TIFF
@@ -321,10 +322,9 @@ ParseMemorySize(const std::string & text, const std::string & option)
 VolumeHeader
 ReadVolumeHeader(const std::string & path, const ReadOptions & options)
 {
-  if (!path.empty() && IsDirectory(path))
+  if (IsDicomInput(path)) // a directory, or a file with 'DICM' at byte 128
   {
-    std::vector<std::string> files;
-    return ReadDicomHeader(path, options, files);
+    return ReadDicomHeader(path, options);
   }
   if (IsNiftiFamilyFile(path))
   {
@@ -346,7 +346,7 @@ ReadVolume(const std::string & path, uint64_t memoryLimitBytes)
 VolumeType::Pointer
 ReadVolume(const std::string & path, const ReadOptions & options)
 {
-  if (!path.empty() && IsDirectory(path))
+  if (IsDicomInput(path))
   {
     return ReadDicomVolume(path, options);
   }
