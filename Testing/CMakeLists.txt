@@ -35,9 +35,12 @@ depvr_add_gtest(depvrIOGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrVolumeIOGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrVolumeReaderGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrNiftiReaderGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/IO/test/depvrDicomReaderGTest.cxx
   LIBRARIES depvrIO)
 find_package(ZLIB REQUIRED)
 target_link_libraries(depvrIOGTest PRIVATE ZLIB::ZLIB) # the NIfTI tests write .nii.gz themselves
+# The DICOM tests also drive the child process helper, private to the module.
+target_include_directories(depvrIOGTest PRIVATE ${PROJECT_SOURCE_DIR}/Modules/IO/src)
 
 depvr_add_gtest(depvrCommandLineGTest
   SOURCES ${PROJECT_SOURCE_DIR}/Testing/depvrCommandLineGTest.cxx
