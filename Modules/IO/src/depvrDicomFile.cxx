@@ -15,6 +15,7 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 namespace depvr
 {
@@ -253,19 +254,85 @@ IsNative(const std::string & ts)
          ts == "1.2.840.10008.1.2.1.99";
 }
 
-/** A stored value of `bytes` bytes at p, in the given byte order, signed or not. */
-double
-StoredValue(const unsigned char * p, unsigned int bytes, bool bigEndian, bool isSigned)
+/** How pydicom turns stored values into values: times the slope plus the intercept (only when
+ * the file has both), times the RT dose grid scaling, all in float64; then to float. */
+struct ValueMapping
 {
-  uint32_t u = 0;
-  for (unsigned int b = 0; b < bytes; ++b)
-    u |= static_cast<uint32_t>(p[bigEndian ? b : bytes - 1 - b]) << (8 * (bytes - 1 - b));
-  if (!isSigned)
-    return static_cast<double>(u);
-  const unsigned int bits = 8 * bytes;
-  if (bits < 32 && (u >> (bits - 1)) != 0)
-    return static_cast<double>(static_cast<int64_t>(u) - (int64_t{ 1 } << bits));
-  return bits == 32 ? static_cast<double>(static_cast<int32_t>(u)) : static_cast<double>(u);
+  bool Rescale{ false };
+  double Slope{ 1.0 }, Intercept{ 0.0 };
+  bool Dose{ false };
+  double DoseGridScaling{ 1.0 };
+
+  float
+  operator()(double v) const
+  {
+    if (Rescale)
+    {
+      v = v * Slope;
+      v += Intercept;
+    }
+    if (Dose)
+      v = v * DoseGridScaling;
+    return static_cast<float>(v);
+  }
+};
+
+uint8_t
+Swapped(uint8_t v)
+{
+  return v;
+}
+uint16_t
+Swapped(uint16_t v)
+{
+  return __builtin_bswap16(v);
+}
+uint32_t
+Swapped(uint32_t v)
+{
+  return __builtin_bswap32(v);
+}
+
+template <typename TStored, bool TSwap>
+TStored
+Stored(const unsigned char * bytes, uint64_t i)
+{
+  using Unsigned = std::make_unsigned_t<TStored>;
+  Unsigned u;
+  std::memcpy(&u, bytes + i * sizeof(Unsigned), sizeof(Unsigned));
+  return static_cast<TStored>(TSwap ? Swapped(u) : u);
+}
+
+/** Stored values [begin, end) of a pixel array of TStored, in the machine's byte order or
+ * swapped. The two common mappings have loops of their own, which the compiler vectorises; they
+ * compute what ValueMapping does, operation for operation. */
+template <typename TStored, bool TSwap>
+void
+MapValues(const unsigned char * bytes, uint64_t begin, uint64_t end, const ValueMapping & map, float * out)
+{
+  if (!map.Rescale && !map.Dose)
+  {
+    for (uint64_t i = begin; i < end; ++i)
+      out[i] = static_cast<float>(static_cast<double>(Stored<TStored, TSwap>(bytes, i)));
+  }
+  else if (!map.Dose)
+  {
+    const double slope = map.Slope, intercept = map.Intercept;
+    for (uint64_t i = begin; i < end; ++i)
+      out[i] = static_cast<float>(static_cast<double>(Stored<TStored, TSwap>(bytes, i)) * slope + intercept);
+  }
+  else
+  {
+    for (uint64_t i = begin; i < end; ++i)
+      out[i] = map(static_cast<double>(Stored<TStored, TSwap>(bytes, i)));
+  }
+}
+
+template <typename TStored>
+void
+MapValues(const unsigned char * bytes, uint64_t begin, uint64_t end, bool swap, const ValueMapping & map, float * out)
+{
+  swap ? MapValues<TStored, true>(bytes, begin, end, map, out) : MapValues<TStored, false>(bytes, begin, end, map, out);
 }
 } // namespace
 
@@ -437,14 +504,16 @@ DecodeDicomFile(const DicomFileInfo & f, float * out)
       throw std::runtime_error("pixel data is shorter than the header claims (" + std::to_string(bv->GetLength()) +
                                " of " + std::to_string(expected) + " bytes; a truncated file?)");
     }
-    decoded.assign(bv->GetPointer(), bv->GetPointer() + expected);
+    bytes = reinterpret_cast<const unsigned char *>(bv->GetPointer());
     bigEndian = f.TransferSyntax == "1.2.840.10008.1.2.2";
     if (bigEndian && de.GetVR() == gdcm::VR::OW)
     {
       // GDCM swaps OW data of a big-endian file as 16-bit words; undo it to get the file's byte
       // order, which is then read as words of BitsAllocated (32-bit data came out half-swapped).
+      decoded.assign(bv->GetPointer(), bv->GetPointer() + expected);
       for (std::size_t i = 0; i + 1 < decoded.size(); i += 2)
         std::swap(decoded[i], decoded[i + 1]);
+      bytes = reinterpret_cast<const unsigned char *>(decoded.data());
     }
   }
   else
@@ -463,30 +532,38 @@ DecodeDicomFile(const DicomFileInfo & f, float * out)
     const uint64_t expected = bits == 1 ? (pixels + 7) / 8 : pixels * (bits / 8);
     if (decoded.size() < expected || (bits != 1 && bits != 8 && bits != 16 && bits != 32))
       throw std::runtime_error("GDCM decodes its pixel data to an unexpected format");
+    bytes = reinterpret_cast<const unsigned char *>(decoded.data());
   }
-  bytes = reinterpret_cast<const unsigned char *>(decoded.data());
 
-  const bool dose = f.HasDoseGridScaling && f.Modality == "RTDOSE";
+  const bool swap = bigEndian != (__BYTE_ORDER__ == __ORDER_BIG_ENDIAN__);
   const uint64_t perFrame = uint64_t{ f.Rows } * f.Columns;
   for (uint64_t k = 0; k < f.Frames; ++k)
   {
-    const bool rescale = !f.Slopes.empty();
-    const double slope = rescale ? f.Slopes[f.Slopes.size() == 1 ? 0 : k] : 1.0;
-    const double intercept = rescale ? f.Intercepts[f.Intercepts.size() == 1 ? 0 : k] : 0.0;
-    for (uint64_t i = k * perFrame; i < (k + 1) * perFrame; ++i)
+    ValueMapping map;
+    map.Rescale = !f.Slopes.empty();
+    map.Slope = map.Rescale ? f.Slopes[f.Slopes.size() == 1 ? 0 : k] : 1.0;
+    map.Intercept = map.Rescale ? f.Intercepts[f.Intercepts.size() == 1 ? 0 : k] : 0.0;
+    map.Dose = f.HasDoseGridScaling && f.Modality == "RTDOSE";
+    map.DoseGridScaling = f.DoseGridScaling;
+    const uint64_t begin = k * perFrame, end = begin + perFrame;
+    switch (bits)
     {
-      // As pydicom: the stored value as float64, times the slope plus the intercept, times the
-      // dose grid scaling; then to float.
-      double v = bits == 1 ? static_cast<double>((bytes[i / 8] >> (i % 8)) & 1u)
-                           : StoredValue(bytes + i * (bits / 8), bits / 8, bigEndian, isSigned);
-      if (rescale)
-      {
-        v = v * slope;
-        v += intercept;
-      }
-      if (dose)
-        v = v * f.DoseGridScaling;
-      out[i] = static_cast<float>(v);
+      case 1: // pixel i is bit i % 8 of byte i / 8 (pydicom's unpack_bits)
+        for (uint64_t i = begin; i < end; ++i)
+          out[i] = map(static_cast<double>((bytes[i / 8] >> (i % 8)) & 1u));
+        break;
+      case 8:
+        isSigned ? MapValues<int8_t>(bytes, begin, end, swap, map, out)
+                 : MapValues<uint8_t>(bytes, begin, end, swap, map, out);
+        break;
+      case 16:
+        isSigned ? MapValues<int16_t>(bytes, begin, end, swap, map, out)
+                 : MapValues<uint16_t>(bytes, begin, end, swap, map, out);
+        break;
+      default:
+        isSigned ? MapValues<int32_t>(bytes, begin, end, swap, map, out)
+                 : MapValues<uint32_t>(bytes, begin, end, swap, map, out);
+        break;
     }
   }
 }

@@ -6,6 +6,7 @@
 #include "depvrIOInternal.h"
 
 #include "itkMetaDataObject.h"
+#include "itkImportImageContainer.h"
 #include "itkObjectFactoryBase.h"
 #include <algorithm>
 #include <cerrno>
@@ -16,6 +17,7 @@
 #include <mutex>
 #include <set>
 #include <sstream>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -223,6 +225,43 @@ Plan(const std::string & path, const ReadOptions & options)
   return files.size() == 1 ? io_detail::PlanDicomFile(path, files.front())
                            : io_detail::PlanDicomSeries(path, uid, files);
 }
+/** \class SharedFloats
+ * \brief An image buffer in memory shared with the child processes forked after it (mmap
+ * MAP_SHARED | MAP_ANONYMOUS): the decoding child writes the voxels, depvr's image keeps them. */
+class SharedFloats : public itk::ImportImageContainer<itk::SizeValueType, float>
+{
+public:
+  ITK_DISALLOW_COPY_AND_MOVE(SharedFloats);
+  using Self = SharedFloats;
+  using Superclass = itk::ImportImageContainer<itk::SizeValueType, float>;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  itkTypeMacro(SharedFloats, ImportImageContainer);
+
+  /** Maps n floats (zeros); throws std::bad_alloc when the system has no room. */
+  void
+  Map(uint64_t n)
+  {
+    void * p = ::mmap(nullptr, n * sizeof(float), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED)
+      throw std::bad_alloc();
+    m_Mapping = p;
+    m_Bytes = n * sizeof(float);
+    this->SetImportPointer(static_cast<float *>(p), n, false); // the container must not free() it
+  }
+
+protected:
+  SharedFloats() = default;
+  ~SharedFloats() override
+  {
+    if (m_Mapping)
+      ::munmap(m_Mapping, m_Bytes);
+  }
+
+private:
+  void * m_Mapping{ nullptr };
+  std::size_t m_Bytes{ 0 };
+};
 } // namespace
 
 namespace io_detail
@@ -251,6 +290,57 @@ ReadDicomVolume(const std::string & path, const ReadOptions & options)
   CheckFrame(h, options.Frame);
   CheckMemory(h, FrameVoxels(h), options.MemoryLimitBytes);
 
+  // The child decodes straight into memory shared with this process, which becomes the image's
+  // buffer: no copy through a pipe (a 512 x 512 x 300 CT: 300 MB of floats).
+  const uint64_t voxels = FrameVoxels(h);
+  SharedFloats::Pointer shared = SharedFloats::New();
+  shared->Map(voxels);
+  const std::vector<DicomFileInfo> & files = plan.Files;
+  // GDCM holds a whole file and its decoded pixels, depvr a copy of them.
+  uint64_t largest = 0;
+  for (const auto & f : files)
+  {
+    struct stat st;
+    const uint64_t bytes = ::stat(f.Path.c_str(), &st) == 0 ? static_cast<uint64_t>(st.st_size) : 0;
+    largest = std::max(largest, 4 * bytes + 8 * uint64_t{ f.Rows } * f.Columns * f.Frames);
+  }
+  float * const buffer = shared->GetBufferPointer();
+  ChildProcess child(
+    [&files, buffer](ChildProcess::Writer & out) {
+      float * values = buffer;
+      for (const auto & f : files)
+      {
+        try
+        {
+          DecodeDicomFile(f, values);
+        }
+        catch (const std::exception & e)
+        {
+          out.Send('E', e.what());
+          return;
+        }
+        values += uint64_t{ f.Rows } * f.Columns * f.Frames;
+        out.Send('D', "");
+      }
+    },
+    (uint64_t{ 1 } << 30) + largest);
+  const bool series = IsDirectory(path) && files.size() > 1;
+  auto refuse = [&](const DicomFileInfo & f, const std::string & why) {
+    return series ? UserError(path, "DICOM series " + h.SeriesUID + ": " + BaseName(f.Path) + ": " + why)
+                  : UserError(path, why);
+  };
+  for (const auto & f : files)
+  {
+    char kind = 0;
+    uint64_t length = 0;
+    std::string text;
+    if (!child.ReadHeader(kind, length) || !child.ReadPayload(text, length))
+      throw refuse(f, "the DICOM library (GDCM) crashed decoding its pixel data (" + child.Wait() + ")");
+    if (kind != 'D')
+      throw refuse(f, kind == 'E' ? text : "its pixel data cannot be decoded (" + text + ")");
+  }
+  (void)child.Wait(); // every file came: how the child ended does not matter
+
   auto image = VolumeType::New();
   VolumeType::RegionType region;
   VolumeType::SpacingType spacing;
@@ -268,66 +358,10 @@ ReadDicomVolume(const std::string & path, const ReadOptions & options)
   image->SetSpacing(spacing);
   image->SetOrigin(origin);
   image->SetDirection(direction);
-  image->Allocate();
+  image->SetPixelContainer(shared);
   // The keys of ITK's GDCMImageIO, so that a consumer of its dictionary finds them where it would.
   itk::EncapsulateMetaData<std::string>(image->GetMetaDataDictionary(), "0028|0004", h.Photometric);
   itk::EncapsulateMetaData<std::string>(image->GetMetaDataDictionary(), "0020|000e", h.SeriesUID);
-
-  // GDCM decodes in a child process, which streams each file's floats into the image.
-  const std::vector<DicomFileInfo> & files = plan.Files;
-  // GDCM holds a whole file and its decoded pixels; depvr's copy and floats come on top.
-  uint64_t largest = 0;
-  for (const auto & f : files)
-  {
-    struct stat st;
-    const uint64_t bytes = ::stat(f.Path.c_str(), &st) == 0 ? static_cast<uint64_t>(st.st_size) : 0;
-    largest = std::max(largest, 4 * bytes + 16 * uint64_t{ f.Rows } * f.Columns * f.Frames);
-  }
-  ChildProcess child(
-    [&files](ChildProcess::Writer & out) {
-      std::vector<float> values;
-      for (const auto & f : files)
-      {
-        values.resize(uint64_t{ f.Rows } * f.Columns * f.Frames);
-        try
-        {
-          DecodeDicomFile(f, values.data());
-        }
-        catch (const std::exception & e)
-        {
-          out.Send('E', e.what());
-          return;
-        }
-        out.Send('V', values.data(), values.size() * sizeof(float));
-      }
-    },
-    (uint64_t{ 1 } << 30) + largest);
-  const bool series = IsDirectory(path) && files.size() > 1;
-  auto refuse = [&](const DicomFileInfo & f, const std::string & why) {
-    return series ? UserError(path, "DICOM series " + h.SeriesUID + ": " + BaseName(f.Path) + ": " + why)
-                  : UserError(path, why);
-  };
-  float * out = image->GetBufferPointer();
-  for (const auto & f : files)
-  {
-    const uint64_t bytes = uint64_t{ f.Rows } * f.Columns * f.Frames * sizeof(float);
-    char kind = 0;
-    uint64_t length = 0;
-    std::string text;
-    if (!child.ReadHeader(kind, length))
-      throw refuse(f, "the DICOM library (GDCM) crashed decoding its pixel data (" + child.Wait() + ")");
-    if (kind != 'V' || length != bytes)
-    {
-      if (!child.ReadPayload(text, length))
-        text = "its pixel data cannot be decoded";
-      throw refuse(f, text);
-    }
-    if (!child.ReadPayload(out, bytes))
-      throw refuse(f, "the DICOM library (GDCM) crashed decoding its pixel data (" + child.Wait() + ")");
-    out += bytes / sizeof(float);
-  }
-  const std::string how = child.Wait();
-  (void)how; // every file came: how the child ended does not matter
   return image;
 }
 
