@@ -78,10 +78,13 @@ Near(double got, double expected, double relative)
   return std::abs(got - expected) <= relative * std::max(1.0, std::abs(expected));
 }
 
-/** What differs between a record (status "image") and the volume read; empty when nothing. */
+/** What differs between a record (status "image") and the volume read; empty when nothing.
+ * Geometry where the record has it (pydicom places a DICOM slice only with position, orientation
+ * and pixel spacing; a secondary capture may have the pixel spacing alone), values when
+ * withValues (not for a file the reference cannot decode). */
 inline std::vector<std::string>
 CompareWithRecord(const nlohmann::json & r, const VolumeHeader & h, const VolumeType * v,
-                  const CorpusTolerance & tolerance = CorpusTolerance())
+                  const CorpusTolerance & tolerance = CorpusTolerance(), bool withValues = true)
 {
   std::vector<std::string> diffs;
   auto say = [&diffs](const std::string & what, double got, double expected) {
@@ -98,11 +101,23 @@ CompareWithRecord(const nlohmann::json & r, const VolumeHeader & h, const Volume
     if (static_cast<double>(size[d]) != expected)
       say("size[" + std::to_string(d) + "]", static_cast<double>(size[d]), expected);
   }
-  if (r.contains("frames") && static_cast<double>(h.Frames) != r["frames"].get<double>())
+  // A DICOM file's frames are the slices of its volume (the third axis, compared above).
+  const bool dicom = r.at("kind").get<std::string>().rfind("dicom", 0) == 0;
+  if (!dicom && r.contains("frames") && static_cast<double>(h.Frames) != r["frames"].get<double>())
     say("frames", static_cast<double>(h.Frames), r["frames"].get<double>());
   if (!diffs.empty())
     return diffs; // the rest would only repeat it
-  for (unsigned int d = 0; d < 3; ++d)
+  const nlohmann::json pixelSpacing = r.value("pixel_spacing", nlohmann::json::array());
+  if (!r.contains("spacing") && pixelSpacing.size() == 2) // (between rows, between columns)
+  {
+    for (unsigned int d = 0; d < 2; ++d)
+    {
+      if (std::abs(v->GetSpacing()[d] - pixelSpacing[1 - d].get<double>()) > tolerance.Geometry)
+        say("spacing[" + std::to_string(d) + "] (PixelSpacing)", v->GetSpacing()[d],
+            pixelSpacing[1 - d].get<double>());
+    }
+  }
+  for (unsigned int d = 0; d < 3 && r.contains("spacing"); ++d)
   {
     const std::string axis = "[" + std::to_string(d) + "]";
     const double spacing = CorpusNumber(r.at("spacing")[d]);
@@ -118,6 +133,8 @@ CompareWithRecord(const nlohmann::json & r, const VolumeHeader & h, const Volume
         say("direction" + axis + "[" + std::to_string(c) + "]", v->GetDirection()(d, c), cosine);
     }
   }
+  if (!withValues)
+    return diffs;
   const auto & values = r.at("values");
   const float * data = v->GetBufferPointer();
   const std::size_t n = v->GetLargestPossibleRegion().GetNumberOfPixels();
@@ -172,6 +189,8 @@ struct CorpusCounts
   int Identical{ 0 };        // status "image", read with the same geometry and values
   int RefusedAsExpected{ 0 }; // status "skip" (the reference cannot read it either), refused in one line
   int RefusedWithReason{ 0 }; // status "image", refused in one line where refusalAllowed says it may be
+  int ReadWithoutValues{ 0 }; // status "skip" where readAllowed says depvr may read it (the reference
+                              // lacks a decoder): read with the record's shape and geometry
   std::vector<std::string> Failures; // "path: what"
 };
 
@@ -185,11 +204,14 @@ ShortName(const nlohmann::json & r)
 
 /** Reads every record whose kind `select` accepts with `read` (ReadVolume, or what a DICOM case
  * needs), and compares. refusalAllowed returns why a record of status "image" may be refused
- * (empty: it may not). A refusal must be a UserError of one line; anything else thrown fails. */
+ * (empty: it may not); readAllowed, whether a record of status "skip" may be read (then its
+ * shape and geometry must agree). A refusal must be a UserError of one line; anything else thrown
+ * fails. */
 inline CorpusCounts
 RunCorpus(const nlohmann::json & corpus, const std::function<bool(const nlohmann::json &)> & select,
           const std::function<VolumeType::Pointer(const nlohmann::json &, VolumeHeader &)> & read,
           const std::function<std::string(const nlohmann::json &)> & refusalAllowed,
+          const std::function<bool(const nlohmann::json &)> & readAllowed = nullptr,
           const CorpusTolerance & tolerance = CorpusTolerance())
 {
   CorpusCounts counts;
@@ -218,6 +240,18 @@ RunCorpus(const nlohmann::json & corpus, const std::function<bool(const nlohmann
     catch (const std::exception & e)
     {
       counts.Failures.push_back(name + ": not a UserError: " + e.what());
+      continue;
+    }
+    if (!image && refusal.empty() && readAllowed && readAllowed(r))
+    {
+      const std::vector<std::string> diffs = CompareWithRecord(r, h, v, tolerance, false);
+      std::string all;
+      for (const auto & d : diffs)
+        all += (all.empty() ? "" : "; ") + d;
+      if (diffs.empty())
+        ++counts.ReadWithoutValues;
+      else
+        counts.Failures.push_back(name + ": " + all);
       continue;
     }
     if (!image)
@@ -256,8 +290,10 @@ Summary(const std::string & kind, const CorpusCounts & c)
 {
   std::ostringstream s;
   s << kind << ": read identically " << c.Identical << ", refused as the reference is (skip) "
-    << c.RefusedAsExpected << ", refused with a reason " << c.RefusedWithReason << ", failed "
-    << c.Failures.size();
+    << c.RefusedAsExpected << ", refused with a reason " << c.RefusedWithReason;
+  if (c.ReadWithoutValues > 0)
+    s << ", read with the same shape and geometry where the reference has no decoder " << c.ReadWithoutValues;
+  s << ", failed " << c.Failures.size();
   return s.str();
 }
 
