@@ -88,7 +88,8 @@ Decimals(const gdcm::DataSet & ds, const gdcm::Tag & tag, const char * name, std
     const auto r = std::from_chars(first, item.data() + item.size(), v);
     if (item.empty() || r.ec != std::errc() || r.ptr != item.data() + item.size())
     {
-      throw std::invalid_argument(std::string(name) + " " + TagName(tag) + " '" + text + "' is not a list of numbers");
+      throw std::invalid_argument(std::string(name) + " " + TagName(tag) + " '" + text +
+                                  "' is not a list of numbers");
     }
     out.push_back(v);
     start = end + 1;
@@ -121,8 +122,8 @@ FirstItem(const gdcm::DataSet & ds, const gdcm::Tag & tag, gdcm::SmartPointer<gd
 /** An enhanced image's attribute for one frame: in the frame's functional group (sequence
  * `macro` of the frame's item), else in the shared functional groups (pydicom's order). */
 bool
-FrameDecimals(const gdcm::DataSet * frame, const gdcm::DataSet * shared, const gdcm::Tag & macro, const gdcm::Tag & tag,
-              const char * name, std::vector<double> & out)
+FrameDecimals(const gdcm::DataSet * frame, const gdcm::DataSet * shared, const gdcm::Tag & macro,
+              const gdcm::Tag & tag, const char * name, std::vector<double> & out)
 {
   for (const gdcm::DataSet * group : { frame, shared })
   {
@@ -147,7 +148,8 @@ ParseHeader(const gdcm::File & file, DicomFileInfo & f)
   std::string imageType;
   if (Text(ds, gdcm::Tag(0x0008, 0x0008), imageType))
     f.Mosaic = ("\\" + imageType + "\\").find("\\MOSAIC\\") != std::string::npos;
-  f.Image = Unsigned16(ds, gdcm::Tag(0x0028, 0x0010), f.Rows) && Unsigned16(ds, gdcm::Tag(0x0028, 0x0011), f.Columns);
+  f.Image =
+    Unsigned16(ds, gdcm::Tag(0x0028, 0x0010), f.Rows) && Unsigned16(ds, gdcm::Tag(0x0028, 0x0011), f.Columns);
   Unsigned16(ds, gdcm::Tag(0x0028, 0x0002), f.Samples);
   Unsigned16(ds, gdcm::Tag(0x0028, 0x0100), f.BitsAllocated);
   Unsigned16(ds, gdcm::Tag(0x0028, 0x0101), f.BitsStored);
@@ -192,8 +194,9 @@ ParseHeader(const gdcm::File & file, DicomFileInfo & f)
     return;
   if (perFrame->GetNumberOfItems() < f.Frames) // more items than frames: the first ones, as pydicom
   {
-    throw std::invalid_argument("PerFrameFunctionalGroupsSequence has " + std::to_string(perFrame->GetNumberOfItems()) +
-                                " items for " + std::to_string(f.Frames) + " frames");
+    throw std::invalid_argument("PerFrameFunctionalGroupsSequence has " +
+                                std::to_string(perFrame->GetNumberOfItems()) + " items for " +
+                                std::to_string(f.Frames) + " frames");
   }
   const bool topRescale = !f.Slopes.empty();
   std::vector<double> slopes, intercepts;
@@ -201,25 +204,30 @@ ParseHeader(const gdcm::File & file, DicomFileInfo & f)
   {
     const gdcm::DataSet * frame = &perFrame->GetItem(k + 1).GetNestedDataSet();
     std::vector<double> v;
-    if (FrameDecimals(frame, shared, gdcm::Tag(0x0020, 0x9113), gdcm::Tag(0x0020, 0x0032), "ImagePositionPatient", v) &&
+    if (FrameDecimals(frame, shared, gdcm::Tag(0x0020, 0x9113), gdcm::Tag(0x0020, 0x0032),
+                      "ImagePositionPatient", v) &&
         v.size() == 3)
       f.FramePositions.insert(f.FramePositions.end(), v.begin(), v.end());
-    if (FrameDecimals(frame, shared, gdcm::Tag(0x0020, 0x9116), gdcm::Tag(0x0020, 0x0037), "ImageOrientationPatient",
-                      v) &&
+    if (FrameDecimals(frame, shared, gdcm::Tag(0x0020, 0x9116), gdcm::Tag(0x0020, 0x0037),
+                      "ImageOrientationPatient", v) &&
         v.size() == 6)
       f.FrameOrientations.insert(f.FrameOrientations.end(), v.begin(), v.end());
-    if (FrameDecimals(frame, shared, gdcm::Tag(0x0028, 0x9110), gdcm::Tag(0x0028, 0x0030), "PixelSpacing", v) &&
+    if (FrameDecimals(frame, shared, gdcm::Tag(0x0028, 0x9110), gdcm::Tag(0x0028, 0x0030), "PixelSpacing",
+                      v) &&
         v.size() == 2)
       f.FrameSpacings.insert(f.FrameSpacings.end(), v.begin(), v.end());
     if (k == 0 && f.SliceSpacing == 0.0 &&
-        (FrameDecimals(frame, shared, gdcm::Tag(0x0028, 0x9110), gdcm::Tag(0x0018, 0x0088), "SpacingBetweenSlices",
-                       v) ||
-         FrameDecimals(frame, shared, gdcm::Tag(0x0028, 0x9110), gdcm::Tag(0x0018, 0x0050), "SliceThickness", v)))
+        (FrameDecimals(frame, shared, gdcm::Tag(0x0028, 0x9110), gdcm::Tag(0x0018, 0x0088),
+                       "SpacingBetweenSlices", v) ||
+         FrameDecimals(frame, shared, gdcm::Tag(0x0028, 0x9110), gdcm::Tag(0x0018, 0x0050), "SliceThickness",
+                       v)))
       f.SliceSpacing = v.front();
     std::vector<double> s, i;
     if (!topRescale &&
-        FrameDecimals(frame, shared, gdcm::Tag(0x0028, 0x9145), gdcm::Tag(0x0028, 0x1053), "RescaleSlope", s) &&
-        FrameDecimals(frame, shared, gdcm::Tag(0x0028, 0x9145), gdcm::Tag(0x0028, 0x1052), "RescaleIntercept", i))
+        FrameDecimals(frame, shared, gdcm::Tag(0x0028, 0x9145), gdcm::Tag(0x0028, 0x1053), "RescaleSlope",
+                      s) &&
+        FrameDecimals(frame, shared, gdcm::Tag(0x0028, 0x9145), gdcm::Tag(0x0028, 0x1052), "RescaleIntercept",
+                      i))
     {
       slopes.push_back(s.front());
       intercepts.push_back(i.front());
@@ -330,9 +338,11 @@ MapValues(const unsigned char * bytes, uint64_t begin, uint64_t end, const Value
 
 template <typename TStored>
 void
-MapValues(const unsigned char * bytes, uint64_t begin, uint64_t end, bool swap, const ValueMapping & map, float * out)
+MapValues(const unsigned char * bytes, uint64_t begin, uint64_t end, bool swap, const ValueMapping & map,
+          float * out)
 {
-  swap ? MapValues<TStored, true>(bytes, begin, end, map, out) : MapValues<TStored, false>(bytes, begin, end, map, out);
+  swap ? MapValues<TStored, true>(bytes, begin, end, map, out)
+       : MapValues<TStored, false>(bytes, begin, end, map, out);
 }
 } // namespace
 
@@ -432,8 +442,9 @@ ParseDicomFile(const std::string & path)
   }
   catch (const std::bad_alloc &) // the child's memory is capped (ScanFiles)
   {
-    f.Problem = "GDCM cannot parse it: an element claims more bytes than a header can hold (a corrupt length, or a "
-                "data set encoded otherwise than its transfer syntax says)";
+    f.Problem =
+      "GDCM cannot parse it: an element claims more bytes than a header can hold (a corrupt length, or a "
+      "data set encoded otherwise than its transfer syntax says)";
     return f;
   }
   catch (const std::exception & e)
@@ -501,8 +512,9 @@ DecodeDicomFile(const DicomFileInfo & f, float * out)
     // pydicom's rule: the data may lack only the padding byte of an odd length.
     if (bv->GetLength() < expected)
     {
-      throw std::runtime_error("pixel data is shorter than the header claims (" + std::to_string(bv->GetLength()) +
-                               " of " + std::to_string(expected) + " bytes; a truncated file?)");
+      throw std::runtime_error("pixel data is shorter than the header claims (" +
+                               std::to_string(bv->GetLength()) + " of " + std::to_string(expected) +
+                               " bytes; a truncated file?)");
     }
     bytes = reinterpret_cast<const unsigned char *>(bv->GetPointer());
     bigEndian = f.TransferSyntax == "1.2.840.10008.1.2.2";

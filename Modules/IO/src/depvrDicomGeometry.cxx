@@ -75,19 +75,22 @@ IsNativeSyntax(const std::string & ts)
 std::string
 Unreadable(const DicomFileInfo & f)
 {
-  static const std::set<std::string> encapsulated{ "1.2.840.10008.1.2.5",      // RLE
-                                                   "1.2.840.10008.1.2.4.50",   // JPEG baseline
-                                                   "1.2.840.10008.1.2.4.51",   // JPEG extended
-                                                   "1.2.840.10008.1.2.4.57",   // JPEG lossless
-                                                   "1.2.840.10008.1.2.4.70",   // JPEG lossless, first-order prediction
-                                                   "1.2.840.10008.1.2.4.80",   // JPEG-LS lossless
-                                                   "1.2.840.10008.1.2.4.81",   // JPEG-LS near-lossless
-                                                   "1.2.840.10008.1.2.4.90",   // JPEG 2000 lossless
-                                                   "1.2.840.10008.1.2.4.91" }; // JPEG 2000
+  static const std::set<std::string> encapsulated{
+    "1.2.840.10008.1.2.5",    // RLE
+    "1.2.840.10008.1.2.4.50", // JPEG baseline
+    "1.2.840.10008.1.2.4.51", // JPEG extended
+    "1.2.840.10008.1.2.4.57", // JPEG lossless
+    "1.2.840.10008.1.2.4.70", // JPEG lossless, first-order prediction
+    "1.2.840.10008.1.2.4.80", // JPEG-LS lossless
+    "1.2.840.10008.1.2.4.81", // JPEG-LS near-lossless
+    "1.2.840.10008.1.2.4.90", // JPEG 2000 lossless
+    "1.2.840.10008.1.2.4.91"
+  }; // JPEG 2000
   if (!f.Problem.empty())
     return f.Problem;
   if (!f.Image)
-    return "is not an image (no Rows and Columns; SOP class " + (f.SOPClassUID.empty() ? "none" : f.SOPClassUID) + ")";
+    return "is not an image (no Rows and Columns; SOP class " +
+           (f.SOPClassUID.empty() ? "none" : f.SOPClassUID) + ")";
   if (f.TransferSyntax.empty())
     return "its file meta information has no Transfer Syntax UID (0002,0010)";
   if (!IsNativeSyntax(f.TransferSyntax) && encapsulated.count(f.TransferSyntax) == 0)
@@ -175,7 +178,8 @@ StackStep(const std::vector<Vec3> & positions, const Vec3 & normal, const std::s
   {
     deviation = std::max(deviation, std::abs(along[k] - static_cast<double>(k) * step));
     const Vec3 d = Sub(positions[k], positions[0]);
-    shift = std::max(shift, Norm(Sub(d, { along[k] * normal[0], along[k] * normal[1], along[k] * normal[2] })));
+    shift =
+      std::max(shift, Norm(Sub(d, { along[k] * normal[0], along[k] * normal[1], along[k] * normal[2] })));
   }
   if (deviation > kStackTolerance * std::abs(step))
   {
@@ -184,7 +188,8 @@ StackStep(const std::vector<Vec3> & positions, const Vec3 & normal, const std::s
   }
   if (shift > kStackTolerance * std::abs(step))
   {
-    throw std::runtime_error(what + " are not stacked along their normal (a tilted gantry?): they shift by up to " +
+    throw std::runtime_error(what +
+                             " are not stacked along their normal (a tilted gantry?): they shift by up to " +
                              Num(shift) + " mm within the slice plane");
   }
   return step;
@@ -221,7 +226,8 @@ CommonHeader(const std::string & path, const DicomFileInfo & f, uint64_t slices)
   h.SpacingSource = f.SpacingSource.empty() ? "none" : f.SpacingSource;
   // ITK's spacing is (between columns, between rows); PixelSpacing is (between rows, between columns).
   h.Spacing = { f.PixelSpacing.size() == 2 ? f.PixelSpacing[1] : 1.0,
-                f.PixelSpacing.size() == 2 ? f.PixelSpacing[0] : 1.0, f.SliceSpacing > 0.0 ? f.SliceSpacing : 1.0 };
+                f.PixelSpacing.size() == 2 ? f.PixelSpacing[0] : 1.0,
+                f.SliceSpacing > 0.0 ? f.SliceSpacing : 1.0 };
   return h;
 }
 
@@ -236,7 +242,8 @@ TakeFrameGeometry(DicomFileInfo & f)
   for (std::size_t k = 1; 2 * k + 1 < f.FrameSpacings.size(); ++k)
   {
     if (std::abs(f.FrameSpacings[2 * k] - f.FrameSpacings[0]) > kPixelSpacingTolerance * f.FrameSpacings[0] ||
-        std::abs(f.FrameSpacings[2 * k + 1] - f.FrameSpacings[1]) > kPixelSpacingTolerance * f.FrameSpacings[1])
+        std::abs(f.FrameSpacings[2 * k + 1] - f.FrameSpacings[1]) >
+          kPixelSpacingTolerance * f.FrameSpacings[1])
       return "frames of different pixel spacings (frame " + std::to_string(k) + ") are not one volume";
   }
   for (std::size_t k = 1; 6 * k + 5 < f.FrameOrientations.size(); ++k)
@@ -345,19 +352,21 @@ PlanDicomSeries(const std::string & directory, const std::string & uid, std::vec
       throw UserError(directory, what + ": " + BaseName(f.Path) + " holds " + std::to_string(f.Frames) +
                                    " frames; a series of multi-frame files is not one volume");
     if (f.Mosaic)
-      throw UserError(directory, what + ": its files are Siemens mosaics (each tiles many slices), which depvr does "
-                                        "not unpack");
+      throw UserError(directory,
+                      what + ": its files are Siemens mosaics (each tiles many slices), which depvr does "
+                             "not unpack");
     if (f.Position.size() != 3 || f.Orientation.size() != 6)
-      throw UserError(directory, what + ": " + BaseName(f.Path) +
-                                   " has no ImagePositionPatient and ImageOrientationPatient, so its slices cannot be "
-                                   "placed");
+      throw UserError(directory,
+                      what + ": " + BaseName(f.Path) +
+                        " has no ImagePositionPatient and ImageOrientationPatient, so its slices cannot be "
+                        "placed");
   }
   const DicomFileInfo & a = files.front();
   for (const auto & f : files)
   {
     auto clash = [&](const std::string & which) {
-      return UserError(directory, what + ": slices of different " + which + " (" + BaseName(a.Path) + " and " +
-                                    BaseName(f.Path) + ") are not one volume");
+      return UserError(directory, what + ": slices of different " + which + " (" + BaseName(a.Path) +
+                                    " and " + BaseName(f.Path) + ") are not one volume");
     };
     if (f.Rows != a.Rows || f.Columns != a.Columns)
       throw clash("sizes");
@@ -372,7 +381,8 @@ PlanDicomSeries(const std::string & directory, const std::string & uid, std::vec
       throw clash("pixel spacings");
     for (std::size_t i = 0; i < f.PixelSpacing.size(); ++i)
     {
-      if (std::abs(f.PixelSpacing[i] - a.PixelSpacing[i]) > kPixelSpacingTolerance * std::abs(a.PixelSpacing[i]))
+      if (std::abs(f.PixelSpacing[i] - a.PixelSpacing[i]) >
+          kPixelSpacingTolerance * std::abs(a.PixelSpacing[i]))
         throw clash("pixel spacings");
     }
   }
@@ -400,7 +410,8 @@ PlanDicomSeries(const std::string & directory, const std::string & uid, std::vec
   h.Origin = files.front().Position;
   try
   {
-    h.Spacing[2] = StackStep(positions, normal, "slices", [&files](std::size_t k) { return BaseName(files[k].Path); });
+    h.Spacing[2] =
+      StackStep(positions, normal, "slices", [&files](std::size_t k) { return BaseName(files[k].Path); });
   }
   catch (const std::runtime_error & e)
   {

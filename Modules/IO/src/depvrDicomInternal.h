@@ -31,7 +31,8 @@ struct DicomFileInfo
   bool Image{ false };        // has Rows and Columns: an image (not a DICOMDIR, report, plan, ...)
   std::string TransferSyntax; // (0002,0010); empty when the file meta information lacks it
   std::string SOPClassUID, Modality, SeriesUID, Photometric;
-  unsigned int Rows{ 0 }, Columns{ 0 }, Samples{ 1 }, BitsAllocated{ 0 }, BitsStored{ 0 }, PixelRepresentation{ 0 };
+  unsigned int Rows{ 0 }, Columns{ 0 }, Samples{ 1 }, BitsAllocated{ 0 }, BitsStored{ 0 },
+    PixelRepresentation{ 0 };
   uint64_t Frames{ 1 };             // NumberOfFrames (1 when absent or empty)
   std::vector<double> Position;     // ImagePositionPatient (x, y, z)
   std::vector<double> Orientation;  // ImageOrientationPatient (row direction, column direction)

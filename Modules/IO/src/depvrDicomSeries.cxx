@@ -119,8 +119,8 @@ ScanFiles(const std::vector<std::string> & paths)
     char kind = 0;
     uint64_t length = 0;
     std::string text;
-    while (scanned.size() < paths.size() && child.ReadHeader(kind, length) && child.ReadPayload(text, length) &&
-           kind == 'F')
+    while (scanned.size() < paths.size() && child.ReadHeader(kind, length) &&
+           child.ReadPayload(text, length) && kind == 'F')
     {
       DicomFileInfo f;
       try
@@ -141,8 +141,8 @@ ScanFiles(const std::vector<std::string> & paths)
       const std::string how = kind == 'X' ? text : child.Wait();
       DicomFileInfo f;
       f.Path = paths[scanned.size()];
-      f.Problem = "the DICOM library (GDCM) crashed parsing it (" + (how.empty() ? std::string("it stopped") : how) +
-                  "): a corrupt or unusual file";
+      f.Problem = "the DICOM library (GDCM) crashed parsing it (" +
+                  (how.empty() ? std::string("it stopped") : how) + "): a corrupt or unusual file";
       scanned.push_back(f);
     }
   }
@@ -184,7 +184,8 @@ ChooseSeries(const std::string & directory, const std::map<std::string, std::vec
     uids.push_back(s.first);
   if (uids.empty())
   {
-    throw UserError(directory, "is a directory without a DICOM series (give a file, or a directory of DICOM slices)");
+    throw UserError(directory,
+                    "is a directory without a DICOM series (give a file, or a directory of DICOM slices)");
   }
   if (wanted.empty())
   {
@@ -285,7 +286,8 @@ ReadDicomVolume(const std::string & path, const ReadOptions & options)
   const VolumeHeader & h = plan.Header;
   if (h.Components != 1)
   {
-    throw UserError(path, "has " + std::to_string(h.Components) + " components per voxel, expected a scalar image");
+    throw UserError(path,
+                    "has " + std::to_string(h.Components) + " components per voxel, expected a scalar image");
   }
   CheckFrame(h, options.Frame);
   CheckMemory(h, FrameVoxels(h), options.MemoryLimitBytes);

@@ -70,7 +70,8 @@ public:
    * syntax's byte order; value(i) gives stored value i (frames one after the other). */
   template <typename TValue>
   void
-  Pixels(unsigned int rows, unsigned int columns, unsigned int frames, unsigned int bits, bool isSigned, TValue value)
+  Pixels(unsigned int rows, unsigned int columns, unsigned int frames, unsigned int bits, bool isSigned,
+         TValue value)
   {
     Us(0x0028, 0x0010, static_cast<uint16_t>(rows));
     Us(0x0028, 0x0011, static_cast<uint16_t>(columns));
@@ -133,8 +134,8 @@ public:
     AppendExplicitLittle(file, 0x0002, 0x0000, "UL", length);
     file += meta;
     for (const auto & e : m_Elements)
-      Append(file, static_cast<uint16_t>(e.first >> 16), static_cast<uint16_t>(e.first & 0xffff), e.second.first,
-             e.second.second);
+      Append(file, static_cast<uint16_t>(e.first >> 16), static_cast<uint16_t>(e.first & 0xffff),
+             e.second.first, e.second.second);
     std::ofstream(path, std::ios::binary).write(file.data(), static_cast<std::streamsize>(file.size()));
   }
 
@@ -175,13 +176,14 @@ private:
     AppendWith(out, group, element, vr, value, false, true);
   }
   void
-  Append(std::string & out, uint16_t group, uint16_t element, const std::string & vr, const std::string & value) const
+  Append(std::string & out, uint16_t group, uint16_t element, const std::string & vr,
+         const std::string & value) const
   {
     AppendWith(out, group, element, vr, value, Big(), m_Syntax != kImplicitLittle);
   }
   static void
-  AppendWith(std::string & out, uint16_t group, uint16_t element, const std::string & vr, const std::string & value,
-             bool big, bool explicitVR)
+  AppendWith(std::string & out, uint16_t group, uint16_t element, const std::string & vr,
+             const std::string & value, bool big, bool explicitVR)
   {
     Put16(out, group, big);
     Put16(out, element, big);
@@ -470,7 +472,8 @@ TEST(DicomReader, SeriesShiftedWithinItsPlaneIsRefused)
 {
   // A tilted gantry: each slice moves 1 mm along y as it moves 2 mm along its normal z.
   const std::string dir = TempDir();
-  WriteSeries(dir, 4, [](unsigned int k) { return "0\\" + std::to_string(k) + "\\" + std::to_string(2 * k); });
+  WriteSeries(dir, 4,
+              [](unsigned int k) { return "0\\" + std::to_string(k) + "\\" + std::to_string(2 * k); });
   EXPECT_NE(RefusalOf(dir).find("not stacked along their normal"), std::string::npos) << RefusalOf(dir);
 }
 
@@ -481,7 +484,8 @@ TEST(DicomReader, DirectorySkipsAFileTheLibraryCannotParseWithAWarning)
   std::string junk(128, '\0');
   junk += "DICM";
   junk += std::string("\x02\x00\x10\x00UI\xff\xff", 8) + std::string(40, 'x');
-  std::ofstream(dir + "/junk.dcm", std::ios::binary).write(junk.data(), static_cast<std::streamsize>(junk.size()));
+  std::ofstream(dir + "/junk.dcm", std::ios::binary)
+    .write(junk.data(), static_cast<std::streamsize>(junk.size()));
   std::ofstream(dir + "/README").write("not DICOM\n", 10);
   ::testing::internal::CaptureStderr();
   const auto v = ReadVolume(dir, ReadOptions());
@@ -511,7 +515,8 @@ TEST(DicomReader, ChildThatAbortsIsDescribedAndTheCallerGoesOn)
 TEST(DicomReader, ChildThatThrowsSendsTheExceptionAndAChildStillWritingIsEndedByItsOwner)
 {
   {
-    io_detail::ChildProcess child([](io_detail::ChildProcess::Writer &) { throw std::runtime_error("no such thing"); });
+    io_detail::ChildProcess child(
+      [](io_detail::ChildProcess::Writer &) { throw std::runtime_error("no such thing"); });
     char kind = 0;
     uint64_t length = 0;
     std::string text;
