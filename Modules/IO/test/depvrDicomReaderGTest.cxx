@@ -4,6 +4,7 @@
 // child process that isolates GDCM (depvrChildProcess.h).
 #include "depvrChildProcess.h"
 #include "depvrVolumeIO.h"
+#include "itkMetaDataObject.h"
 #include "gtest/gtest.h"
 #include <cmath>
 #include <csignal>
@@ -321,6 +322,9 @@ TEST(DicomReader, Monochrome1KeepsItsValuesAndSaysSo)
     EXPECT_EQ(v->GetBufferPointer()[i], static_cast<float>(1000.0 * i * 0.684 + 200.0)) << i;
   const VolumeHeader h = ReadVolumeHeader(path);
   EXPECT_EQ(h.Photometric, "MONOCHROME1");
+  std::string photometric; // where the render sidecar finds it (ITK GDCMImageIO's key)
+  EXPECT_TRUE(itk::ExposeMetaData<std::string>(v->GetMetaDataDictionary(), "0028|0004", photometric));
+  EXPECT_EQ(photometric, "MONOCHROME1");
   EXPECT_EQ(h.SpacingSource, "ImagerPixelSpacing");
   EXPECT_DOUBLE_EQ(v->GetSpacing()[0], 0.125); // between columns
   EXPECT_DOUBLE_EQ(v->GetSpacing()[1], 0.1);   // between rows

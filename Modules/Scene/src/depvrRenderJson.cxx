@@ -2,6 +2,7 @@
 #include "depvrRenderScene.h"
 
 #include "itkLinearInterpolateImageFunction.h"
+#include "itkMetaDataObject.h"
 #include <cmath>
 
 namespace depvr
@@ -50,6 +51,11 @@ GeometryJson(const VolumeType * image, const std::string & path)
     d.push_back({ image->GetDirection()(r, 0), image->GetDirection()(r, 1), image->GetDirection()(r, 2) });
   }
   j["direction"] = d;
+  // DICOM (the reader's key, as ITK's GDCMImageIO names it): MONOCHROME1 asks for low values
+  // displayed bright; depvr keeps the values as stored and says so here.
+  std::string photometric;
+  if (itk::ExposeMetaData<std::string>(image->GetMetaDataDictionary(), "0028|0004", photometric))
+    j["photometric"] = photometric;
   return j;
 }
 
