@@ -68,6 +68,19 @@ ChildProcess::Writer::Send(char kind, const void * data, uint64_t length)
 
 namespace
 {
+// AddressSanitizer reserves its own address space: no cap on it.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#  if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#  else
+constexpr bool kAddressSanitizer = false;
+#  endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 /** Caps the address space at its present size plus allowance (Linux: /proc/self/statm). */
 void
 LimitAddressSpace(uint64_t allowance)
@@ -117,13 +130,16 @@ ChildProcess::ChildProcess(const std::function<void(Writer &)> & work, uint64_t 
       ::dup2(null, STDOUT_FILENO);
       ::dup2(null, STDERR_FILENO);
     }
-    ::signal(SIGPIPE, SIG_DFL);
-#if !defined(__SANITIZE_ADDRESS__) // AddressSanitizer's allocator reserves its own address space
-    if (memoryAllowanceBytes > 0)
+    // A crash ends the child with its signal: not through handlers inherited from the parent
+    // (libFuzzer's would save the input as a crash of the parent, a sanitizer's would report it).
+    for (int s : { SIGPIPE, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT })
+    {
+      ::signal(s, SIG_DFL);
+    }
+    if (memoryAllowanceBytes > 0 && !kAddressSanitizer)
     {
       LimitAddressSpace(memoryAllowanceBytes);
     }
-#endif
     Writer writer(fds[1]);
     try
     {

@@ -298,13 +298,14 @@ ReadDicomVolume(const std::string & path, const ReadOptions & options)
   SharedFloats::Pointer shared = SharedFloats::New();
   shared->Map(voxels);
   const std::vector<DicomFileInfo> & files = plan.Files;
-  // GDCM holds a whole file and its decoded pixels, depvr a copy of them.
+  // GDCM holds a whole file and its decoded pixels (a JPEG 2000 decoder, 4 bytes a pixel more),
+  // depvr a copy of them.
   uint64_t largest = 0;
   for (const auto & f : files)
   {
     struct stat st;
     const uint64_t bytes = ::stat(f.Path.c_str(), &st) == 0 ? static_cast<uint64_t>(st.st_size) : 0;
-    largest = std::max(largest, 4 * bytes + 8 * uint64_t{ f.Rows } * f.Columns * f.Frames);
+    largest = std::max(largest, 4 * bytes + 16 * uint64_t{ f.Rows } * f.Columns * f.Frames);
   }
   float * const buffer = shared->GetBufferPointer();
   ChildProcess child(

@@ -7,7 +7,8 @@
 //   depvrNiftiHeader.cxx     NIfTI-1, NIfTI-2 and Analyze 7.5 headers by nibabel's rules (depvr's own)
 //   depvrNiftiReader.cxx     their voxels
 //   depvrFormatChecks.cxx    MetaImage header and length checks made before ITK reads a file
-//   depvrDicomSeries.cxx     DICOM: which files form a series, their geometry and checks, reading
+//   depvrDicomSeries.cxx     DICOM: a directory's files and series, reading (depvrDicomInternal.h)
+//   depvrDicomGeometry.cxx   DICOM: what makes files one regular volume, and its header
 //   depvrDicomFile.cxx       DICOM: GDCM parsing one file and decoding its pixels (child process only)
 //   depvrChildProcess.cxx    running a function in a forked child and reading its messages
 //   depvrTransformIO.cxx     ReadAffineTransform and its parameter-text checks
@@ -133,7 +134,7 @@ ReadNiftiHeader(const std::string & path);
 VolumeType::Pointer
 ReadNiftiVolume(const std::string & path, const ReadOptions & options);
 
-// --- depvrDicomSeries.cxx (with depvrDicomFile.cxx, depvrChildProcess.cxx) ---
+// --- depvrDicomSeries.cxx (with depvrDicomGeometry.cxx, depvrDicomFile.cxx, depvrChildProcess.cxx) ---
 
 /** Whether ReadVolume reads path as DICOM: a directory, or a file with 'DICM' at byte 128. */
 bool
