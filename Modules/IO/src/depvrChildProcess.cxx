@@ -72,11 +72,11 @@ namespace
 #if defined(__SANITIZE_ADDRESS__)
 constexpr bool kAddressSanitizer = true;
 #elif defined(__has_feature)
-#  if __has_feature(address_sanitizer)
+#if __has_feature(address_sanitizer)
 constexpr bool kAddressSanitizer = true;
-#  else
+#else
 constexpr bool kAddressSanitizer = false;
-#  endif
+#endif
 #else
 constexpr bool kAddressSanitizer = false;
 #endif

@@ -12,7 +12,6 @@
 #include <charconv>
 #include <cstring>
 #include <fstream>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -255,13 +254,6 @@ QuietGDCM()
   gdcm::Trace::SetDebug(false);
 }
 
-bool
-IsNative(const std::string & ts)
-{
-  return ts == "1.2.840.10008.1.2" || ts == "1.2.840.10008.1.2.1" || ts == "1.2.840.10008.1.2.2" ||
-         ts == "1.2.840.10008.1.2.1.99";
-}
-
 /** How pydicom turns stored values into values: times the slope plus the intercept (only when
  * the file has both), times the RT dose grid scaling, all in float64; then to float. */
 struct ValueMapping
@@ -417,6 +409,13 @@ from_json(const nlohmann::json & j, DicomFileInfo & f)
 }
 
 bool
+IsNativeTransferSyntax(const std::string & uid)
+{
+  return uid == "1.2.840.10008.1.2" || uid == "1.2.840.10008.1.2.1" || uid == "1.2.840.10008.1.2.2" ||
+         uid == "1.2.840.10008.1.2.1.99";
+}
+
+bool
 IsDicomFile(const std::string & path)
 {
   std::ifstream in(path, std::ios::binary);
@@ -474,7 +473,7 @@ DecodeDicomFile(const DicomFileInfo & f, float * out)
     throw std::runtime_error("pixel format not decoded (" + std::to_string(f.Samples) + " samples of " +
                              std::to_string(f.BitsAllocated) + " bits)");
   }
-  const bool native = IsNative(f.TransferSyntax);
+  const bool native = IsNativeTransferSyntax(f.TransferSyntax);
   // Native pixel data as stored (gdcm::Reader); encapsulated (RLE, JPEG, ...) through GDCM's codecs.
   gdcm::PixmapReader reader;
   reader.SetFileName(f.Path.c_str());

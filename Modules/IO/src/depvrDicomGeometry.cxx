@@ -64,13 +64,6 @@ Num(double v)
   return s.str();
 }
 
-bool
-IsNativeSyntax(const std::string & ts)
-{
-  return ts == "1.2.840.10008.1.2" || ts == "1.2.840.10008.1.2.1" || ts == "1.2.840.10008.1.2.2" ||
-         ts == "1.2.840.10008.1.2.1.99";
-}
-
 /** Why depvr does not read this file's image, or "" when it does. */
 std::string
 Unreadable(const DicomFileInfo & f)
@@ -84,8 +77,8 @@ Unreadable(const DicomFileInfo & f)
     "1.2.840.10008.1.2.4.80", // JPEG-LS lossless
     "1.2.840.10008.1.2.4.81", // JPEG-LS near-lossless
     "1.2.840.10008.1.2.4.90", // JPEG 2000 lossless
-    "1.2.840.10008.1.2.4.91"
-  }; // JPEG 2000
+    "1.2.840.10008.1.2.4.91", // JPEG 2000
+  };
   if (!f.Problem.empty())
     return f.Problem;
   if (!f.Image)
@@ -93,12 +86,14 @@ Unreadable(const DicomFileInfo & f)
            (f.SOPClassUID.empty() ? "none" : f.SOPClassUID) + ")";
   if (f.TransferSyntax.empty())
     return "its file meta information has no Transfer Syntax UID (0002,0010)";
-  if (!IsNativeSyntax(f.TransferSyntax) && encapsulated.count(f.TransferSyntax) == 0)
+  if (!IsNativeTransferSyntax(f.TransferSyntax) && encapsulated.count(f.TransferSyntax) == 0)
     return "transfer syntax " + f.TransferSyntax + " is not one depvr decodes";
   if (f.Rows == 0 || f.Columns == 0)
     return "has no pixels (" + std::to_string(f.Columns) + " x " + std::to_string(f.Rows) + ")";
   if (f.BitsAllocated != 1 && f.BitsAllocated != 8 && f.BitsAllocated != 16 && f.BitsAllocated != 32)
     return "Bits Allocated " + std::to_string(f.BitsAllocated) + " is not 1, 8, 16 or 32";
+  if (f.Photometric.empty())
+    return "has no Photometric Interpretation (0028,0004)";
   if (f.Samples == 1 && f.Photometric != "MONOCHROME1" && f.Photometric != "MONOCHROME2")
     return "photometric interpretation '" + f.Photometric +
            "' is not a grey-level image (its values are not intensities: MONOCHROME1 or MONOCHROME2 "
@@ -144,6 +139,10 @@ InPlaneAxes(const std::vector<double> & o, Vec3 & row, Vec3 & column)
   {
     row[i] /= r;
     column[i] /= c;
+  }
+  if (std::abs(Dot(row, column)) > 1e-3) // CheckGeometry's tolerance of orthonormal columns
+  {
+    throw std::runtime_error("ImageOrientationPatient's row and column directions are not perpendicular");
   }
 }
 
@@ -347,7 +346,7 @@ PlanDicomSeries(const std::string & directory, const std::string & uid, std::vec
   {
     const std::string why = Unreadable(f);
     if (!why.empty())
-      throw UserError(directory, what + ": " + BaseName(f.Path) + " " + why);
+      throw UserError(directory, what + ": " + BaseName(f.Path) + ": " + why);
     if (f.Frames != 1)
       throw UserError(directory, what + ": " + BaseName(f.Path) + " holds " + std::to_string(f.Frames) +
                                    " frames; a series of multi-frame files is not one volume");
@@ -393,7 +392,7 @@ PlanDicomSeries(const std::string & directory, const std::string & uid, std::vec
   }
   catch (const std::runtime_error & e)
   {
-    throw UserError(directory, what + ": " + BaseName(a.Path) + " " + e.what());
+    throw UserError(directory, what + ": " + BaseName(a.Path) + ": " + e.what());
   }
   Vec3 normal = Cross(row, column);
   const double n = Norm(normal);

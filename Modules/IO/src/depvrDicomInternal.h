@@ -61,6 +61,11 @@ from_json(const nlohmann::json & j, DicomFileInfo & f);
 bool
 IsDicomFile(const std::string & path);
 
+/** Implicit or explicit VR little endian, explicit big endian, deflated: the pixel data as
+ * stored, not encapsulated. */
+bool
+IsNativeTransferSyntax(const std::string & uid);
+
 /** A volume: its header and its files in slice order. */
 struct DicomPlan
 {

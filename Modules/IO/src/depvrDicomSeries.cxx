@@ -226,6 +226,7 @@ Plan(const std::string & path, const ReadOptions & options)
   return files.size() == 1 ? io_detail::PlanDicomFile(path, files.front())
                            : io_detail::PlanDicomSeries(path, uid, files);
 }
+
 /** \class SharedFloats
  * \brief An image buffer in memory shared with the child processes forked after it (mmap
  * MAP_SHARED | MAP_ANONYMOUS): the decoding child writes the voxels, depvr's image keeps them. */

@@ -390,6 +390,16 @@ TEST(DicomReader, FramesUnevenlyPlacedAreRefused)
   EXPECT_NE(RefusalOf(path).find("frames are not evenly spaced"), std::string::npos) << RefusalOf(path);
 }
 
+TEST(DicomReader, OrientationWhoseDirectionsAreNotPerpendicularIsRefused)
+{
+  const std::string path = TempDir() + "/sheared.dcm";
+  DicomWriter w;
+  w.Plane("0\\0\\0", "1\\0\\0\\0.1\\1\\0");
+  w.Pixels(2, 2, 1, 16, false, [](std::size_t i) { return i; });
+  w.Write(path);
+  EXPECT_NE(RefusalOf(path).find("not perpendicular"), std::string::npos) << RefusalOf(path);
+}
+
 TEST(DicomReader, NumberOfFramesThatIsNotANumberIsRefused)
 {
   const std::string path = TempDir() + "/bad.dcm";
