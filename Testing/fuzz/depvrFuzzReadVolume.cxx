@@ -1,5 +1,7 @@
 // libFuzzer target: ReadVolume (the header checks, the memory limit and ITK's readers) on
-// fuzzed bytes written to a temporary file; the first byte picks the extension.
+// fuzzed bytes written to a temporary file; the first byte picks the extension. A file with
+// 'DICM' at byte 128 is read as DICOM whatever its name (seeds dicom*): GDCM runs in child
+// processes, whose crashes are refusals, so the fuzzer sees depvr's own DICOM code crash only.
 #include "depvrFuzzPath.h"
 #include "depvrVolumeIO.h"
 #include <cstdio>
