@@ -7,10 +7,12 @@
 #include "depvrPictures.h"
 #include "depvrVolumeIO.h"
 #include "itkImageFileReader.h"
+#include "itkImageRegionIteratorWithIndex.h"
 #include "nlohmann/json.hpp"
 #include "gtest/gtest.h"
 #include <dirent.h>
 #include <fstream>
+#include <random>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -376,6 +378,38 @@ TEST_F(CommandLine, InfoPrintsGeometryAndValueRange)
   EXPECT_EQ(j["orientation"], "LPS");
   EXPECT_EQ(j["pixel_type"], "float");
   EXPECT_EQ(j["value_range"][1], 1.0);
+}
+
+TEST_F(CommandLine, InfoReportsTheBackgroundTheDefaultsLeaveOut)
+{
+  // Noise of 0.5 about 0 everywhere around a cube of 10: a PET as scanners write it.
+  auto v = VolumeType::New();
+  VolumeType::RegionType region;
+  region.SetSize({ { 32, 32, 32 } });
+  v->SetRegions(region);
+  v->Allocate();
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  for (itk::ImageRegionIteratorWithIndex<VolumeType> it(v, region); !it.IsAtEnd(); ++it)
+  {
+    const auto i = it.GetIndex();
+    const bool inside = i[0] >= 10 && i[0] < 22 && i[1] >= 10 && i[1] < 22 && i[2] >= 10 && i[2] < 22;
+    it.Set(static_cast<float>((inside ? 10.0 : 0.0) + noise(rng)));
+  }
+  AtomicOutputs files;
+  files.Write(v.GetPointer(), m_Out + "/noisy.nrrd");
+  files.Commit();
+  const Result noisy = RunCommand({ "info", m_Out + "/noisy.nrrd" });
+  ASSERT_EQ(noisy.Status, 0) << noisy.Err;
+  const auto b = nlohmann::json::parse(noisy.Out)["background"];
+  EXPECT_TRUE(b["noisy"].get<bool>());
+  EXPECT_NEAR(b["level"].get<double>(), 0.0, 0.15);
+  EXPECT_NEAR(b["noise"].get<double>(), 0.5, 0.06);
+  EXPECT_NEAR(b["threshold"].get<double>(), b["level"].get<double>() + 5.0 * b["noise"].get<double>(), 1e-9);
+  // The phantom's dependent is exactly 0 outside: no noisy background.
+  const Result exact = RunCommand({ "info", s_Data + "/dependent.nii.gz" });
+  ASSERT_EQ(exact.Status, 0) << exact.Err;
+  EXPECT_FALSE(nlohmann::json::parse(exact.Out)["background"]["noisy"].get<bool>());
 }
 
 TEST_F(CommandLine, BenchReportsTheTurntableAsJson)

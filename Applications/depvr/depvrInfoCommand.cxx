@@ -1,3 +1,4 @@
+#include "depvrBackgroundEstimate.h"
 #include "depvrCLI.h"
 #include "depvrCommands.h"
 #include "depvrVolumeIO.h"
@@ -114,6 +115,13 @@ RunInfo(const std::vector<std::string> & args)
   }
   j["value_range"] = { std::isnan(lo) ? nlohmann::json(nullptr) : nlohmann::json(lo + 0.0),
                        std::isnan(hi) ? nlohmann::json(nullptr) : nlohmann::json(hi + 0.0) };
+  // What the default transfer functions take for the background (docs/conventions.md, Defaults).
+  const BackgroundEstimate background = EstimateBackground(image);
+  j["background"] = { { "level", background.Level + 0.0 },
+                      { "noise", background.Noise + 0.0 },
+                      { "threshold", background.Threshold + 0.0 },
+                      { "fraction", background.Fraction },
+                      { "noisy", background.Noisy } };
   std::cout << j.dump(2) << std::endl;
   return kExitSuccess;
 }
