@@ -37,6 +37,28 @@ IsPicturePath(const std::string & path)
   return EndsWith(Lower(path), ".png");
 }
 
+namespace
+{
+void
+CheckWritable(const std::string & path, const std::string & option)
+{
+  struct stat st;
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+  {
+    throw UserError(option, "'" + path + "' is a directory");
+  }
+  const std::string dir = DirectoryOf(path);
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+  {
+    throw UserError(option, "directory '" + dir + "' does not exist");
+  }
+  if (::access(dir.c_str(), W_OK) != 0)
+  {
+    throw UserError(option, "directory '" + dir + "' is not writable");
+  }
+}
+} // namespace
+
 void
 CheckOutputPath(const std::string & path, const std::string & option, bool allowPicture, bool allowMap)
 {
@@ -52,20 +74,7 @@ CheckOutputPath(const std::string & path, const std::string & option, bool allow
                                                     : (allowPicture ? ".png" : ".nrrd, .mha, .nii or .nii.gz");
     throw UserError(option, "'" + path + "' has an unsupported extension, expected " + expected);
   }
-  struct stat st;
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-  {
-    throw UserError(option, "'" + path + "' is a directory");
-  }
-  const std::string dir = DirectoryOf(path);
-  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-  {
-    throw UserError(option, "directory '" + dir + "' does not exist");
-  }
-  if (::access(dir.c_str(), W_OK) != 0)
-  {
-    throw UserError(option, "directory '" + dir + "' is not writable");
-  }
+  CheckWritable(path, option);
 }
 
 std::string
@@ -118,27 +127,6 @@ CheckDistinctOutputs(const std::vector<NamedOutput> & outputs, const std::vector
   }
 }
 
-namespace
-{
-void
-CheckWritable(const std::string & path, const std::string & option)
-{
-  struct stat st;
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-  {
-    throw UserError(option, "'" + path + "' is a directory");
-  }
-  const std::string dir = DirectoryOf(path);
-  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-  {
-    throw UserError(option, "directory '" + dir + "' does not exist");
-  }
-  if (::access(dir.c_str(), W_OK) != 0)
-  {
-    throw UserError(option, "directory '" + dir + "' is not writable");
-  }
-}
-} // namespace
 
 void
 CheckTransformOutputPath(const std::string & path, const std::string & option)
