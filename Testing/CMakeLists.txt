@@ -154,3 +154,12 @@ target_compile_definitions(depvrDicomCorpusGTest PRIVATE
   DEPVR_CORPUS_EXPECTED="${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json" DEPVR_EXECUTABLE="$<TARGET_FILE:depvr>")
 add_dependencies(depvrDicomCorpusGTest depvr)
 gtest_discover_tests(depvrDicomCorpusGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED corpus)
+
+# Issue 23: the Python package (Applications/Python/test, pytest) against the executable beside it.
+if(TARGET _depvr)
+  add_test(NAME depvr.python.Bindings
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/Applications/Python/test)
+  set_tests_properties(depvr.python.Bindings PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;DEPVR_EXECUTABLE=$<TARGET_FILE:depvr>"
+    TIMEOUT 300)
+endif()

@@ -283,6 +283,17 @@ public:
   itkGetConstMacro(Vectorized, bool);
   itkBooleanMacro(Vectorized);
 
+  /** Asks a running update to stop (from another thread, or from a progress observer): the pieces
+   * of the picture not yet started are skipped, and Update throws itk::ProcessAborted once every
+   * started piece has finished (ITK's own AbortGenerateData is checked by its progress reporter
+   * while pieces may still be queued, so the renderer keeps its own flag). Python's Ctrl-C. The
+   * cancelled update clears it. */
+  void
+  Cancel()
+  {
+    m_Cancelled = true;
+  }
+
   /** The world points whose projection frames the picture: the reference domain's corners. */
   static std::vector<Vector3d>
   DomainCorners(const VolumeType * image);
@@ -354,6 +365,7 @@ private:
   bool m_Vectorized{ true };
   double m_ReferencePassMilliseconds{ 0.0 };
   double m_DependentPassMilliseconds{ 0.0 };
+  std::atomic<bool> m_Cancelled{ false };
   bool m_UsedSinglePass{ false };
   bool m_UsedVectorized{ false };
   double m_ReferenceEmptyFraction{ 0.0 };

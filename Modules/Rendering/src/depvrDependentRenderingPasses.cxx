@@ -330,6 +330,8 @@ DependentRenderingImageFilter::GenerateData()
   };
   const PixelRay missed{};
   auto referencePass = [&](const itk::ImageRegion<2> & region) {
+    if (m_Cancelled)
+      return; // Cancel(): the pieces not yet started are skipped
     uint64_t samples = 0;
     uint64_t depSamples = 0;
     const long i0 = region.GetIndex(0), j0 = region.GetIndex(1);
@@ -378,6 +380,8 @@ DependentRenderingImageFilter::GenerateData()
   // As meetsNothing, for the dependent's own pass: "over" composites only visible blocks.
   const bool dependentOver = c.DependentFootprint && m_DependentCompositing == DependentCompositingEnum::Over;
   auto dependentPass = [&](const itk::ImageRegion<2> & region) {
+    if (m_Cancelled)
+      return; // Cancel(): the pieces not yet started are skipped
     uint64_t samples = 0;
     const long i0 = region.GetIndex(0), j0 = region.GetIndex(1);
     const long i1 = i0 + static_cast<long>(region.GetSize(0)), j1 = j0 + static_cast<long>(region.GetSize(1));
@@ -446,6 +450,11 @@ DependentRenderingImageFilter::GenerateData()
     const auto startDependent = std::chrono::steady_clock::now();
     this->GetMultiThreader()->ParallelizeImageRegion<2>(region, dependentPass, this);
     m_DependentPassMilliseconds = Milliseconds(startDependent);
+  }
+  if (m_Cancelled)
+  {
+    m_Cancelled = false;
+    throw itk::ProcessAborted(__FILE__, __LINE__); // every started piece has finished
   }
 }
 

@@ -43,6 +43,9 @@ struct RenderCommandChecks
   /** Checks the command's own options where the outputs are checked and returns its output
    * files (option, path; they get no sidecar). */
   std::function<std::vector<std::pair<std::string, std::string>>()> CheckOptions;
+  /** A front end that keeps the picture in memory (Python's render, whose Result.save writes it
+   * later): an empty --output of `render` is then no error. */
+  bool OutputOptional = false;
 };
 
 /** \class RenderPlan

@@ -306,7 +306,7 @@ CheckOutputs(const RenderDescription & o, RenderCommand command, const RenderCom
         plan.Outputs.push_back(out);
     }
   }
-  if (command == RenderCommand::Render)
+  if (command == RenderCommand::Render && !(checks.OutputOptional && o.Output.empty()))
   {
     CheckOutputPath(o.Output, "--output", true, false);
     plan.Outputs.emplace_back("--output", o.Output);
