@@ -11,6 +11,7 @@
 #include "depvrRenderScene.h"
 #include "depvrSceneFile.h"
 #include "itkCommand.h"
+#include "itkImageFileReader.h"
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -413,16 +414,16 @@ Read(const std::string & path, uint64_t frame, const std::string & series, const
   return py::make_tuple(ArrayOfVolume(image), origin, spacing, direction, h);
 }
 
-/** depvr register as the command line runs it (its options, checks and files). */
+/** A command as the command line runs it (its options, checks and files): register, slices. */
 void
-Register(const std::vector<std::string> & args)
+RunCommand(int (*command)(const std::vector<std::string> &), const std::vector<std::string> & args)
 {
   Failure failure;
   {
     py::gil_scoped_release release;
     try
     {
-      RunRegister(args);
+      command(args);
     }
     catch (const std::exception & e)
     {
@@ -441,6 +442,48 @@ ReadTransform(const std::string & path)
   try
   {
     return MatrixOfTransform(ReadAffineTransform(path));
+  }
+  catch (const std::exception & e)
+  {
+    Raise(Classify(e, true));
+  }
+}
+
+/** A picture file (PNG) as an H x W x 3 uint8 array: what `depvr slices` wrote. */
+py::array_t<uint8_t>
+ReadPicture(const std::string & path)
+{
+  PictureType::Pointer picture;
+  Failure failure;
+  {
+    py::gil_scoped_release release;
+    try
+    {
+      auto reader = itk::ImageFileReader<PictureType>::New();
+      reader->SetFileName(path);
+      reader->Update();
+      picture = reader->GetOutput();
+    }
+    catch (const std::exception & e)
+    {
+      failure = { PyExc_OSError, path + ": " + e.what() };
+    }
+  }
+  if (failure.Type)
+    Raise(failure);
+  return PictureArray<uint8_t>(picture.GetPointer(), 3);
+}
+
+/** A 4x4 LPS matrix (16 numbers) as an ITK transform file, for the commands that read one. */
+void
+WriteTransformFile(const py::sequence & matrix, const std::string & path)
+{
+  const auto transform = TransformFromMatrix(matrix);
+  try
+  {
+    AtomicOutputs files;
+    files.WriteTransform(transform, path);
+    files.Commit();
   }
   catch (const std::exception & e)
   {
@@ -495,7 +538,11 @@ PYBIND11_MODULE(_depvr, m)
   m.def("pick", &Pick, py::arg("options"), py::arg("reference"), py::arg("reference_name"), py::arg("dependent"),
         py::arg("dependent_name"), py::arg("transform"), py::arg("scene"));
   m.def("read", &Read, py::arg("path"), py::arg("frame") = 0, py::arg("series") = "", py::arg("memory_limit") = "8G");
-  m.def("register", &Register, py::arg("args"));
+  m.def("register", [](const std::vector<std::string> & args) { RunCommand(&depvr::RunRegister, args); },
+        py::arg("args"));
   m.def("read_transform", &ReadTransform, py::arg("path"));
   m.def("write_volume", &WriteVolume, py::arg("volume"), py::arg("path"));
+  m.def("write_transform", &WriteTransformFile, py::arg("matrix"), py::arg("path"));
+  m.def("read_picture", &ReadPicture, py::arg("path"));
+  m.def("slices", [](const std::vector<std::string> & args) { RunCommand(&depvr::RunSlices, args); }, py::arg("args"));
 }

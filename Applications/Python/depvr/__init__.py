@@ -28,7 +28,7 @@ import numpy as np
 from . import _depvr
 
 __version__ = _depvr.version
-__all__ = ["render", "pick", "register", "read", "Result", "render_options"]
+__all__ = ["render", "pick", "register", "slices", "read", "Result", "render_options"]
 
 # nibabel's RAS+ world and ITK's LPS world differ by the sign of their first two axes.
 _FLIP = np.diag([-1.0, -1.0, 1.0, 1.0])
@@ -315,6 +315,20 @@ class Result:
         return "<depvr.Result %dx%d mode=%s>" % (w, h, self.sidecar["parameters"]["mode"])
 
 
+def _frame(options_json, key):
+    try:
+        return max(0, int(json.loads(options_json).get(key, 0)))
+    except (TypeError, ValueError):
+        return 0  # negative or not a whole number: the option parser says so in the command line's words
+
+
+def _native_pair(reference, dependent, options_json):
+    """The two volumes for the native module, 4D ones at the frame of the options (or scene)."""
+    ref, ref_name = _native_volume(reference, "reference", _frame(options_json, "reference-frame"))
+    dep, dep_name = _native_volume(dependent, "dependent", _frame(options_json, "dependent-frame"))
+    return ref, ref_name, dep, dep_name
+
+
 def render(reference, dependent=None, *, transform=None, scene=None, progress=None, **options):
     """Renders a reference volume (and a dependent one) as ``depvr render`` does; returns a Result.
 
@@ -335,8 +349,7 @@ def render(reference, dependent=None, *, transform=None, scene=None, progress=No
     text, scene_path = _options_json("render", "render", scene, options)
     if progress is True:  # the command line's --progress flag
         text = json.dumps(dict(json.loads(text), progress=True))
-    ref, ref_name = _native_volume(reference, "reference", int(options.get("reference_frame") or 0))
-    dep, dep_name = _native_volume(dependent, "dependent", int(options.get("dependent_frame") or 0))
+    ref, ref_name, dep, dep_name = _native_pair(reference, dependent, text)
     handle = _depvr.render(
         text, ref, ref_name, dep, dep_name, _native_transform(transform), scene_path, callback
     )
@@ -350,8 +363,7 @@ def pick(reference, dependent=None, *, pixel, transform=None, scene=None, **opti
     options = dict(options)
     options["pixel"] = list(pixel) if not isinstance(pixel, str) else pixel
     text, scene_path = _options_json("pick", "pick", scene, options)
-    ref, ref_name = _native_volume(reference, "reference", int(options.get("reference_frame") or 0))
-    dep, dep_name = _native_volume(dependent, "dependent", int(options.get("dependent_frame") or 0))
+    ref, ref_name, dep, dep_name = _native_pair(reference, dependent, text)
     result = json.loads(_depvr.pick(text, ref, ref_name, dep, dep_name, _native_transform(transform), scene_path))
     p = result.get("termination_point_lps_mm")
     result["termination_point_ras_mm"] = None if p is None else [-p[0], -p[1], p[2]]
@@ -403,33 +415,63 @@ def _ras_from_lps_matrix(m):
     return _FLIP @ np.asarray(m) @ _FLIP
 
 
-def register(fixed, moving, *, output=None, progress=None, **options):
+def _command_arguments(tmp, volumes, transform, options):
+    """A command's arguments: each volume as its path (in-memory ones written to temporary NRRD
+    files, their frame taken here), the transform as its path (a matrix written to a temporary
+    .tfm), then the options (``a_b=v`` as ``--a-b v``; lists joined by commas)."""
+    args = []
+    for option, role, volume in volumes:
+        frame = int(options.get(role + "_frame") or 0)
+        native, _ = _native_volume(volume, role, frame)
+        if not isinstance(native, str):
+            path = os.path.join(tmp, role + ".nrrd")
+            _depvr.write_volume(native, path)
+            options.pop(role + "_frame", None)
+            native = path
+        args += [option, native]
+    native = _native_transform(transform)
+    if native is not None:
+        if not isinstance(native, str):
+            path = os.path.join(tmp, "transform.tfm")
+            _depvr.write_transform(native, path)
+            native = path
+        args += ["--transform", native]
+    for key, value in options.items():
+        if value is None or value is False:
+            continue
+        if value is True:
+            args.append("--" + key.replace("_", "-"))
+            continue
+        if isinstance(value, (tuple, list, np.ndarray)):
+            value = ",".join(repr(float(v)) if isinstance(v, float) else str(v) for v in value)
+        args += ["--" + key.replace("_", "-"), os.fspath(value) if isinstance(value, os.PathLike) else str(value)]
+    return args
+
+
+def register(fixed, moving, *, output=None, **options):
     """Rigid Mattes-MI registration of ``moving`` (PET) to ``fixed`` (MRI), as ``depvr register``:
     returns the 4x4 RAS+ matrix mapping fixed points to moving points (what ``render(fixed, moving,
     transform=...)`` takes). output: also write the ITK transform file there (and its .json report
     beside it). Other keyword arguments are the command's options (``bins``, ``samples``, ``seed``,
     ``iterations``, ``shrink``, ``sigmas``, ``learning_rate``, ``threads``, ``resampled``, ...).
-    In-memory volumes are passed to the command as temporary NRRD files."""
-    del progress  # the registration reports its levels on stderr
+    In-memory volumes are passed to the command as temporary NRRD files. Its levels are reported
+    on stderr; Ctrl-C is seen when it returns."""
     with tempfile.TemporaryDirectory(prefix="depvr-register-") as tmp:
-        args = ["register"]
-        for role, volume in (("fixed", fixed), ("moving", moving)):
-            frame = int(options.get(role + "_frame") or 0)
-            native, _ = _native_volume(volume, role, frame)
-            if isinstance(native, str):
-                args += ["--" + role, native]
-            else:
-                path = os.path.join(tmp, role + ".nrrd")
-                _depvr.write_volume(native, path)
-                options.pop(role + "_frame", None)
-                args += ["--" + role, path]
+        args = _command_arguments(tmp, [("--fixed", "fixed", fixed), ("--moving", "moving", moving)], None, options)
         out = os.fspath(output) if output is not None else os.path.join(tmp, "transform.tfm")
-        args += ["--output", out]
-        for key, value in options.items():
-            if value is None:
-                continue
-            if isinstance(value, (tuple, list)):
-                value = ",".join(str(v) for v in value)
-            args += ["--" + key.replace("_", "-"), os.fspath(value) if isinstance(value, os.PathLike) else str(value)]
-        _depvr.register(args[1:])
+        _depvr.register(args + ["--output", out])
         return _ras_from_lps_matrix(_depvr.read_transform(out))
+
+
+def slices(reference, dependent, *, transform=None, output=None, **options):
+    """The 2D fused viewer, as ``depvr slices``: the axial, coronal and sagittal slices through a
+    cursor, returned as an H x W x 3 uint8 panel. output: also write it (and its sidecar) there.
+    Other keyword arguments are the command's options (``cursor`` in LPS mm as on the command
+    line, ``display``, ``ref_window``, ``dep_window``, ``fusion``, ``spacing``, ...)."""
+    with tempfile.TemporaryDirectory(prefix="depvr-slices-") as tmp:
+        args = _command_arguments(
+            tmp, [("--reference", "reference", reference), ("--dependent", "dependent", dependent)], transform, options
+        )
+        out = os.fspath(output) if output is not None else os.path.join(tmp, "slices.png")
+        _depvr.slices(args + ["--output", out])
+        return _depvr.read_picture(out)

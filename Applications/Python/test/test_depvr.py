@@ -454,3 +454,44 @@ def test_register_recovers_a_known_shift_of_an_array(pots):
     # A fixed point x is the moving point x + shift.
     assert np.allclose(matrix[:3, :3], np.eye(3), atol=0.02)
     assert np.allclose(matrix[:3, 3], [4.0, -3.0, 2.0], atol=0.5), matrix[:3, 3]
+
+
+def test_ras_transform_matrix_is_the_command_lines_lps_transform_file(pots, tmp_path):
+    # The RAS shift (3, 2, 1) mm is (-3, -2, 1) in LPS: the transform file, written here by hand in
+    # ITK's text format (not by depvr).
+    tfm = tmp_path / "shift.tfm"
+    tfm.write_text("#Insight Transform File V1.0\n#Transform 0\nTransform: AffineTransform_double_3_3\n"
+                   "Parameters: 1 0 0 0 1 0 0 0 1 -3 -2 1\nFixedParameters: 0 0 0\n")
+    run_cli("render", "-r", pots[0], "-d", pots[1], "-o", str(tmp_path / "cli.png"), "--transform", str(tfm),
+            *VIEW_ARGS)
+    shift = np.eye(4)
+    shift[:3, 3] = [3.0, 2.0, 1.0]
+    result = depvr.render(pots[0], pots[1], transform=shift, **VIEW)
+    with open(str(tmp_path / "cli.png"), "rb") as f:
+        assert np.array_equal(result.picture, decode_png(f.read()))
+    assert not np.array_equal(result.picture, depvr.render(pots[0], pots[1], **VIEW).picture)
+    by_file = depvr.render(pots[0], pots[1], transform=str(tfm), **VIEW)
+    assert np.array_equal(by_file.picture, result.picture)
+
+
+def test_slices_panel_is_the_command_lines(pots, tmp_path):
+    run_cli("slices", "-r", pots[0], "-d", pots[1], "-o", str(tmp_path / "cli.png"), "--cursor", "4,-8,2")
+    with open(str(tmp_path / "cli.png"), "rb") as f:
+        expected = decode_png(f.read())
+    images = [nib.load(p) for p in pots]
+    panel = depvr.slices(images[0], images[1], cursor="4,-8,2")
+    assert panel.shape == expected.shape and np.array_equal(panel, expected)
+    with pytest.raises(ValueError, match="--display"):
+        depvr.slices(pots[0], pots[1], display="sideways")
+
+
+def test_four_d_arrays_give_the_frame_asked_for(pots):
+    img = nib.load(pots[1])
+    data = np.asanyarray(img.dataobj)
+    frames = np.stack([np.zeros_like(data), data], axis=3)
+    picture = depvr.render((frames, img.affine), mode="reference", reference_frame=1, **VIEW).picture
+    assert np.array_equal(picture, depvr.render(pots[1], mode="reference", **VIEW).picture)
+    with pytest.raises(ValueError, match="--reference-frame"):
+        depvr.render((frames, img.affine), mode="reference", reference_frame=2)
+    with pytest.raises(ValueError, match="--reference-frame"):
+        depvr.render((frames, img.affine), mode="reference", reference_frame=-1)
