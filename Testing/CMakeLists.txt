@@ -22,6 +22,7 @@ depvr_add_gtest(depvrRenderingGTest
     ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrDependentRenderingSkippingGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrEmptySpaceGridGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrRayKernelGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/Rendering/test/depvrDependentRenderingCancelGTest.cxx
   LIBRARIES depvrRendering depvrPhantom)
 
 depvr_add_gtest(depvrFusionGTest

@@ -394,12 +394,17 @@ def test_two_hundred_calls_leak_nothing(pots):
     arrays = [(np.asanyarray(i.dataobj), i.affine) for i in images]
     small = dict(size=(32, 32), threads=2)
 
+    def interrupt(fraction):
+        raise KeyboardInterrupt
+
     def calls(n):
         for k in range(n):
             r = depvr.render(arrays[0], arrays[1], azimuth=float(k), **small)
             r.picture, r.reference, r.termination, r.sidecar  # noqa: B018 (make every array)
             with pytest.raises(ValueError):
                 depvr.render(arrays[0], arrays[1], step=-1.0)
+            with pytest.raises(KeyboardInterrupt):
+                depvr.render(arrays[0], arrays[1], progress=interrupt, **small)
 
     calls(20)  # warm up ITK's factories and caches
     gc.collect()
@@ -414,7 +419,7 @@ def test_two_hundred_calls_leak_nothing(pots):
     tracemalloc.stop()
     grown = sum(s.size_diff for s in after_py.compare_to(before_py, "filename"))
     assert grown < 256 * 1024, grown
-    # One leaked picture set per call would be 200 x (32*32*(3+16+16+4+12)) bytes = 10 MB.
+    # One leaked picture set per render would be 400 x (32*32*(3+16+16+4+12)) bytes = 20 MB.
     assert after_rss - before_rss < 8 * 1024 * 1024, after_rss - before_rss
     assert [sys.getrefcount(arrays[0][0]), sys.getrefcount(arrays[1][0])] == references  # no array kept
 
@@ -495,3 +500,20 @@ def test_four_d_arrays_give_the_frame_asked_for(pots):
         depvr.render((frames, img.affine), mode="reference", reference_frame=2)
     with pytest.raises(ValueError, match="--reference-frame"):
         depvr.render((frames, img.affine), mode="reference", reference_frame=-1)
+
+
+def test_scaled_int16_nifti_gives_the_command_lines_bytes(pots, tmp_path):
+    # As many scanners write MRI: int16 with scl_slope and scl_inter (nibabel scales to float64).
+    paths = []
+    for p in pots:
+        img = nib.load(p)
+        data = np.asanyarray(img.dataobj)
+        scaled = nib.Nifti1Image(np.round(data / data.max() * 30000).astype(np.int16), img.affine)
+        scaled.header.set_slope_inter(float(data.max()) / 30000, 0.25)
+        paths.append(str(tmp_path / os.path.basename(p)))
+        nib.save(scaled, paths[-1])
+    run_cli("render", "-r", paths[0], "-d", paths[1], "-o", str(tmp_path / "cli.png"), *VIEW_ARGS)
+    result = depvr.render(nib.load(paths[0]), nib.load(paths[1]), **VIEW)
+    result.save(str(tmp_path / "py.png"))
+    with open(str(tmp_path / "cli.png"), "rb") as f, open(str(tmp_path / "py.png"), "rb") as g:
+        assert f.read() == g.read()
