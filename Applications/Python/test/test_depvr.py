@@ -442,7 +442,7 @@ def test_register_gives_the_command_lines_transform_in_ras(pots, tmp_path):
     run_cli("register", "-f", pots[0], "-m", pots[1], "-o", cli_out, "--shrink", "2,1", "--sigmas", "1,0",
             "--iterations", "30", "--threads", "2")
     flip = np.diag([-1.0, -1.0, 1.0, 1.0])
-    cli_lps = flip @ depvr.register.__globals__["_depvr"].read_transform(cli_out) @ flip
+    cli_lps = flip @ depvr._depvr.read_transform(cli_out) @ flip
     # ITK's multi-threaded metric changes the last bits from run to run (docs/architecture.md).
     assert np.allclose(matrix, cli_lps, rtol=0, atol=1e-4)
     assert os.path.exists(str(tmp_path / "py.json"))
@@ -517,3 +517,12 @@ def test_scaled_int16_nifti_gives_the_command_lines_bytes(pots, tmp_path):
     result.save(str(tmp_path / "py.png"))
     with open(str(tmp_path / "cli.png"), "rb") as f, open(str(tmp_path / "py.png"), "rb") as g:
         assert f.read() == g.read()
+
+
+def test_repeatable_and_flag_options_are_the_command_lines(pots, tmp_path):
+    run_cli("render", "-r", pots[0], "-d", pots[1], "-o", str(tmp_path / "cli.png"), "--clip-plane", "x<10",
+            "--clip-plane", "z>-20", "--cursor", "0,0,0", "--with-slices", *VIEW_ARGS)
+    result = depvr.render(pots[0], pots[1], clip_plane=["x<10", "z>-20"], cursor=(0, 0, 0), with_slices=True, **VIEW)
+    with open(str(tmp_path / "cli.png"), "rb") as f:
+        assert np.array_equal(result.picture, decode_png(f.read()))
+    assert result.picture.shape[1] > 72  # the slices beside the picture
