@@ -157,10 +157,12 @@ add_dependencies(depvrDicomCorpusGTest depvr)
 gtest_discover_tests(depvrDicomCorpusGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED corpus)
 
 # Issue 23: the Python package (Applications/Python/test, pytest) against the executable beside it.
+# Its temporary files stay in the build tree: other tests clean /tmp.
 if(TARGET _depvr)
   add_test(NAME depvr.python.Bindings
-    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/Applications/Python/test)
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python-tmp
+            ${PROJECT_SOURCE_DIR}/Applications/Python/test)
   set_tests_properties(depvr.python.Bindings PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;DEPVR_EXECUTABLE=$<TARGET_FILE:depvr>"
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;DEPVR_EXECUTABLE=$<TARGET_FILE:depvr>;TMPDIR=${CMAKE_CURRENT_BINARY_DIR}"
     TIMEOUT 300)
 endif()

@@ -269,7 +269,7 @@ def test_every_render_option_is_a_keyword_with_the_command_lines_default():
 )
 def test_bad_options_raise_value_error_with_the_command_lines_message(pots, keyword, value, flag):
     text = "nan" if isinstance(value, float) else str(value)
-    cli = run_cli("render", "-r", pots[0], "-d", pots[1], "-o", "/tmp/never-written.png", flag, text, check=False)
+    cli = run_cli("render", "-r", pots[0], "-d", pots[1], "-o", "never-written.png", flag, text, check=False)
     assert cli.returncode == 2
     with pytest.raises(ValueError) as e:
         depvr.render(pots[0], pots[1], **{keyword: value})
