@@ -11,6 +11,7 @@ add_library(depvrApp STATIC
   depvrSlicesCommand.cxx
   depvrFiguresCommand.cxx
   depvrColorMapMetricsCommand.cxx
+  depvrCohortCommand.cxx
   )
 target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(depvrApp PUBLIC depvrScene depvrRendering depvrFusion depvrIO depvrPhantom
@@ -23,3 +24,6 @@ target_link_libraries(depvr PRIVATE depvrApp)
 if(TARGET depvrVTKComparison)
   target_link_libraries(depvrApp PUBLIC depvrVTKComparison)
 endif()
+
+# Issue 25: 'depvr cohort' finds the Snakemake workflow in the source tree when it is not installed.
+target_compile_definitions(depvrApp PRIVATE DEPVR_COHORT_SOURCE_DIR="${PROJECT_SOURCE_DIR}/Applications/Cohort")

@@ -38,6 +38,8 @@ int
 RunFigures(const std::vector<std::string> & args);
 int
 RunColorMapMetrics(const std::vector<std::string> & args);
+int
+RunCohort(const std::vector<std::string> & args);
 
 } // namespace depvr
 

@@ -16,6 +16,7 @@ RunSimulatePET(const std::vector<std::string> & args)
   std::string memory = "8G", noiseModel = "counts", orientation = "LPS", units = "uptake";
   double fwhm = 6.0, voxel = 2.0, noise = 0.08, factor = 0.55, backgroundNoise = 0.3, oblique = 0.0, axialFov = 0.0;
   unsigned int seed = 1;
+  std::vector<std::string> spheres; // issue 25: per-subject hypometabolism patterns
   CLI::App app("Build a simulated FDG-PET from a brain-extracted T1 MRI and the AAL atlas on the same grid\n"
                "(Debian's mricron-data: /usr/share/mricron/templates/ch2bet.nii.gz and aal.nii.gz): grey matter\n"
                "high, white matter low, one temporal lobe hypometabolic, a deep and a superficial hot spot, blurred,\n"
@@ -54,6 +55,10 @@ RunSimulatePET(const std::vector<std::string> & args)
     ->capture_default_str();
   app.add_option("--units", units, "uptake | bqml | suv: grey matter 10, 10000 Bq/ml or SUV 8")
     ->capture_default_str();
+  app.add_option("--hypometabolism", spheres,
+                 "X,Y,Z,R,F: grey-matter uptake times F within R mm of (X,Y,Z) (LPS mm, MRI space); repeatable")
+    ->expected(1)
+    ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();
   if (!ParseArguments(app, args))
   {
@@ -87,6 +92,25 @@ RunSimulatePET(const std::vector<std::string> & args)
   for (double x : t)
     if (std::abs(x) > 500.0)
       throw UserError("--translation", "shifts must be within +-500 mm");
+  std::vector<SimulatedPET::HypometabolicSphere> hypometabolic;
+  for (const auto & text : spheres)
+  {
+    const auto v = ParseNumberList(text, 5, "--hypometabolism");
+    SimulatedPET::HypometabolicSphere sphere;
+    for (int a = 0; a < 3; ++a)
+    {
+      if (std::abs(v[a]) > 500.0)
+        throw UserError("--hypometabolism", "'" + text + "': the centre must be within +-500 mm");
+      sphere.CentreMm[a] = v[a];
+    }
+    sphere.RadiusMm = v[3];
+    sphere.Fraction = v[4];
+    if (!(sphere.RadiusMm > 0.0 && sphere.RadiusMm <= 200.0))
+      throw UserError("--hypometabolism", "'" + text + "': the radius must be in (0, 200] mm");
+    if (!(sphere.Fraction >= 0.0 && sphere.Fraction <= 1.0))
+      throw UserError("--hypometabolism", "'" + text + "': the fraction must be in [0, 1]");
+    hypometabolic.push_back(sphere);
+  }
   CheckOutputPath(output, "--output", false, true);
   CheckTransformOutputPath(truePath, "--true-transform");
   CheckDistinctOutputs({ { "--output", output }, { "--true-transform", truePath } }, { mriPath, atlasPath });
@@ -118,6 +142,8 @@ RunSimulatePET(const std::vector<std::string> & args)
                                            : (units == "suv" ? SimulatedPET::kSUVPerUptake : 1.0));
   simulation->SetHypometabolismFactor(factor);
   simulation->SetHypometabolismSide(side == "left" ? SimulatedPETEnums::Side::Left : SimulatedPETEnums::Side::Right);
+  for (const auto & sphere : hypometabolic)
+    simulation->AddHypometabolicSphere(sphere);
   simulation->SetRotationDegrees({ { r[0], r[1], r[2] } });
   simulation->SetTranslationMm({ { t[0], t[1], t[2] } });
   try

@@ -159,6 +159,33 @@ public:
     return m_TranslationMm;
   }
 
+  /** A hypometabolic sphere (issue 25, the cohort's patterns): grey-matter uptake multiplied by
+   * Fraction within RadiusMm of CentreMm (LPS mm, MRI space), after the temporal lobe's factor.
+   * Spheres are applied in the order added; none by default. */
+  struct HypometabolicSphere
+  {
+    itk::Point<double, 3> CentreMm;
+    double RadiusMm;
+    double Fraction;
+  };
+  void
+  AddHypometabolicSphere(const HypometabolicSphere & sphere)
+  {
+    m_HypometabolicSpheres.push_back(sphere);
+    this->Modified();
+  }
+  void
+  ClearHypometabolicSpheres()
+  {
+    m_HypometabolicSpheres.clear();
+    this->Modified();
+  }
+  const std::vector<HypometabolicSphere> &
+  GetHypometabolicSpheres() const
+  {
+    return m_HypometabolicSpheres;
+  }
+
   /** Builds the PET; throws itk::ExceptionObject when the inputs do not share a grid or the MRI
    * has no brain. */
   void
@@ -241,6 +268,7 @@ private:
   SideEnum m_HypometabolismSide{ SideEnum::Left };
   std::array<double, 3> m_RotationDegrees{ { 3.0, -4.0, 5.0 } };
   std::array<double, 3> m_TranslationMm{ { 6.0, -5.0, 4.0 } };
+  std::vector<HypometabolicSphere> m_HypometabolicSpheres;
 
   VolumeType::Pointer m_PET;
   VolumeType::Pointer m_Uptake;

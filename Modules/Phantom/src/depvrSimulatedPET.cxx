@@ -143,11 +143,16 @@ SimulatedPET::Generate()
         greyUptake = kCerebellumUptake;
       if (IsLateralTemporal(label) && IsOnSide(label, m_HypometabolismSide))
         greyUptake *= m_HypometabolismFactor;
+      VolumeType::PointType x;
+      m_MRI->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+      for (const auto & sphere : m_HypometabolicSpheres)
+      {
+        if (x.EuclideanDistanceTo(sphere.CentreMm) <= sphere.RadiusMm)
+          greyUptake *= sphere.Fraction;
+      }
       double fCSF, fGrey, fWhite;
       TissueFractions(t1, csf, grey, white, fCSF, fGrey, fWhite);
       v = fCSF * kCSFUptake + fGrey * greyUptake + fWhite * kWhiteMatterUptake;
-      VolumeType::PointType x;
-      m_MRI->TransformIndexToPhysicalPoint(it.GetIndex(), x);
       for (const auto & spot : { m_DeepHotSpot, m_SuperficialHotSpot })
       {
         if (x.EuclideanDistanceTo(spot) <= kHotSpotRadiusMm)
@@ -343,6 +348,7 @@ SimulatedPET::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "Seed: " << m_Seed << "\n";
   os << indent << "HypometabolismFactor: " << m_HypometabolismFactor << "\n";
   os << indent << "HypometabolismSide: " << m_HypometabolismSide << "\n";
+  os << indent << "HypometabolicSpheres: " << m_HypometabolicSpheres.size() << "\n";
 }
 
 } // namespace depvr

@@ -195,3 +195,52 @@ TEST_F(SimulatedPETOnCh2, ScannerLikePETHasNoiseEverywhereItsOwnGridAndUnits)
     off += std::abs(bq[k] - 1000.0 * uptake[k]) > 1e-4 * std::max(1.0, std::abs(1000.0 * uptake[k]));
   EXPECT_EQ(off, 0u);
 }
+
+// Issue 25: a hypometabolic sphere changes the uptake inside it only, and there linearly in its
+// fraction (the tissue mixture is fixed by the T1: v = c + fGrey * g * F), with F = 1 the baseline.
+TEST_F(SimulatedPETOnCh2, HypometabolicSphereScalesUptakeInsideItOnly)
+{
+  itk::Point<double, 3> centre;
+  centre[0] = 40.0; // left frontal cortex, away from both hot spots
+  centre[1] = -30.0;
+  centre[2] = 30.0;
+  const double radius = 15.0;
+  std::vector<VolumeType::Pointer> uptakes;
+  for (double fraction : { 1.0, 0.0, 0.5 })
+  {
+    auto s = SimulatedPET::New();
+    s->SetMRI(s_MRI);
+    s->SetAtlas(s_Atlas);
+    s->SetFWHMMm(0.0);
+    s->SetVoxelSizeMm(6.0);
+    s->SetNoiseLevel(0.0);
+    if (fraction < 1.0)
+      s->AddHypometabolicSphere({ centre, radius, fraction });
+    s->Generate();
+    uptakes.push_back(s->GetUptake());
+  }
+  const float *base = s_Simulation->GetUptake()->GetBufferPointer(), *one = uptakes[0]->GetBufferPointer();
+  const float *zero = uptakes[1]->GetBufferPointer(), *half = uptakes[2]->GetBufferPointer();
+  std::size_t inside = 0, lowered = 0, outsideChanged = 0, notLinear = 0, baselineChanged = 0;
+  for (itk::ImageRegionConstIteratorWithIndex<VolumeType> it(s_MRI, s_MRI->GetLargestPossibleRegion()); !it.IsAtEnd();
+       ++it)
+  {
+    const auto k = s_MRI->ComputeOffset(it.GetIndex());
+    baselineChanged += one[k] != base[k];
+    VolumeType::PointType x;
+    s_MRI->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+    if (x.EuclideanDistanceTo(centre) > radius)
+    {
+      outsideChanged += zero[k] != one[k] || half[k] != one[k];
+      continue;
+    }
+    ++inside;
+    lowered += half[k] < one[k] - 0.5f;
+    notLinear += std::abs(half[k] - 0.5 * (zero[k] + one[k])) > 1e-4 * std::max(1.0f, one[k]);
+  }
+  EXPECT_EQ(baselineChanged, 0u);
+  EXPECT_EQ(outsideChanged, 0u);
+  EXPECT_EQ(notLinear, 0u);
+  ASSERT_GT(inside, 10000u);
+  EXPECT_GT(lowered, inside / 3) << "of " << inside;
+}
