@@ -44,7 +44,7 @@ FUZZ_RUNS ?= 0
 FUZZ_BOUND = $(if $(filter-out 0,$(FUZZ_RUNS)),-runs=$(FUZZ_RUNS) -seed=1,-max_total_time=$(FUZZ_SECONDS))
 # VTK's OpenGL ray caster under Xvfb and the valgrind leak check run in the Release build; under
 # ASan the first only adds Mesa's own leaks and the second cannot run.
-SANITIZE_CTEST_ARGS ?= -E "VTKRunsSideBySide|TwoHundredFramesLeakNothing"
+SANITIZE_CTEST_ARGS ?= -E "VTKRunsSideBySide|TwoHundredFramesLeakNothing|depvr\.cohort\."
 FUZZ_TARGETS = Options TransferFunction Scene ReadVolume
 
 .PHONY: build-sanitize test-sanitize fuzz
@@ -90,3 +90,13 @@ fuzz-ci: build-sanitize
 .PHONY: figures
 figures: build
 	$(BUILD_DIR)/bin/depvr figures --output-dir out/figures --templates "$$(bash Data/mricron-data.sh)"
+
+# Issue 25: a 4-subject synthetic cohort (2 mm T1, 3 mm PET) through the Snakemake workflow:
+# out/cohort-demo/derivatives/depvr/report.html.
+.PHONY: cohort-demo
+cohort-demo: build
+	$(BUILD_DIR)/bin/depvr cohort simulate 4 out/cohort-demo/data --factor 2 --pet-voxel 3 \
+	  --templates "$$(bash Data/mricron-data.sh)"
+	$(BUILD_DIR)/bin/depvr cohort run out/cohort-demo/data --out out/cohort-demo --cores $(JOBS) \
+	  --scene Applications/Cohort/scenes/demo.json
+	@echo "out/cohort-demo/derivatives/depvr/report.html"

@@ -1,1 +1,2 @@
 add_subdirectory(depvr)
+add_subdirectory(Cohort)

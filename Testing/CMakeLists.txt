@@ -154,3 +154,6 @@ target_compile_definitions(depvrDicomCorpusGTest PRIVATE
   DEPVR_CORPUS_EXPECTED="${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json" DEPVR_EXECUTABLE="$<TARGET_FILE:depvr>")
 add_dependencies(depvrDicomCorpusGTest depvr)
 gtest_discover_tests(depvrDicomCorpusGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED corpus)
+
+# Issue 25: the cohort workflow (Snakemake, Chromium, Slurm); see Testing/cohort/.
+include(${PROJECT_SOURCE_DIR}/Testing/cohort/depvrCohortTests.cmake)

@@ -5,7 +5,7 @@
 # Usage: scripts/cli-reference.sh DEPVR > docs/cli.md
 set -euo pipefail
 depvr=${1:?usage: cli-reference.sh DEPVR}
-commands=(render pick bench slices register simulate-pet info phantom figures colormap-metrics)
+commands=(render pick bench slices register simulate-pet info phantom figures colormap-metrics cohort)
 cat <<'TXT'
 # depvr command reference
 

@@ -209,13 +209,18 @@ RunCohortRun(const std::vector<std::string> & args)
   const std::string snakemake = FindOnPath(snakemakeEnv && *snakemakeEnv ? snakemakeEnv : "snakemake");
   if (snakemake.empty())
     throw UserError("cohort run", "snakemake not found on PATH (Debian: apt-get install snakemake)");
-  // The subjects, checked before Snakemake starts: one line and exit 2 for none.
+  // The subjects and the study scene, checked before Snakemake starts: one line and exit 2.
   std::vector<std::string> check{ Python(), workflow + "/scripts/cohort_dataset.py", "--check",
                                   dataset.empty() ? std::string() : Absolute(dataset) };
   if (!manifest.empty())
   {
     check.push_back("--manifest");
     check.push_back(Absolute(manifest));
+  }
+  if (!scene.empty())
+  {
+    check.push_back("--scene");
+    check.push_back(Absolute(scene));
   }
   if (RunChild(check) != 0)
     return kExitUsage;

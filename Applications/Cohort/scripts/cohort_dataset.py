@@ -8,7 +8,7 @@ Manifest: a CSV with a header naming at least subject, reference, dependent; opt
 (use it instead of registering) and true_transform; relative paths are relative to the manifest.
 
 Used by the Snakefile (import) and by 'depvr cohort run' to check a dataset before Snakemake
-starts ('python3 cohort_dataset.py --check DATASET [--manifest M]': one line, exit 2 on error).
+starts ('python3 cohort_dataset.py --check DATASET [--manifest M] [--scene S]': one line, exit 2 on error).
 """
 import csv
 import glob
@@ -104,13 +104,18 @@ def find_subjects(dataset, manifest=""):
 
 def main(argv):
     if len(argv) < 2 or argv[0] != "--check":
-        print("usage: cohort_dataset.py --check DATASET [--manifest M]", file=sys.stderr)
+        print("usage: cohort_dataset.py --check DATASET [--manifest M] [--scene S]", file=sys.stderr)
         return 2
-    dataset, manifest = argv[1], ""
-    if len(argv) >= 4 and argv[2] == "--manifest":
-        manifest = argv[3]
+    dataset, options = argv[1], dict(zip(argv[2::2], argv[3::2]))
     try:
-        subjects = find_subjects(dataset, manifest)
+        subjects = find_subjects(dataset, options.get("--manifest", ""))
+        if options.get("--scene"):
+            sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+            import cohort_scene
+            try:
+                cohort_scene.read_plan(options["--scene"])
+            except cohort_scene.SceneError as e:
+                raise DatasetError(str(e))
     except DatasetError as e:
         print("depvr: error: " + str(e), file=sys.stderr)
         return 2

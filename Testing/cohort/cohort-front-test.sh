@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# depvr cohort's front refuses bad input with one 'depvr: error:' line and exit 2, before Snakemake
+# starts: a missing dataset, a folder without subjects, a manifest row without its files' columns,
+# a missing or broken study scene, snakemake absent, an unknown profile, a missing --out.
+# Usage: cohort-front-test.sh DEPVR WORK
+set -uo pipefail
+depvr=${1:?}; work=${2:?}
+rm -rf "$work"; mkdir -p "$work/empty" "$work/one/sub-01/anat" "$work/one/sub-01/pet" "$work/nosnake"
+touch "$work/one/sub-01/anat/sub-01_T1w.nii.gz" "$work/one/sub-01/pet/sub-01_pet.nii.gz"
+printf 'subject,reference\n01,a.nii.gz\n' >"$work/bad.csv"
+echo '{"size": "128x128", "cohort": {"views": ["sideways"]}}' >"$work/badscene.json"
+ln -s "$(command -v python3)" "$work/nosnake/python3"
+failures=0
+expect() { # expect WHAT TEXT -- command...
+  local what=$1 text=$2; shift 3
+  local err status
+  err=$("$@" 2>&1 >/dev/null); status=$?
+  local lines; lines=$(grep -c . <<<"$err")
+  if [[ $status -ne 2 || $lines -ne 1 || $err != "depvr: error: "*"$text"* ]]; then
+    echo "FAIL: $what: exit $status, stderr: $err (expected exit 2 and one line with '$text')"
+    failures=$((failures + 1))
+  else
+    echo "ok: $what: $err"
+  fi
+}
+expect "missing dataset" "no such dataset folder" -- "$depvr" cohort run "$work/nowhere" --out "$work/o"
+expect "no subjects" "no subjects found" -- "$depvr" cohort run "$work/empty" --out "$work/o"
+expect "bad manifest" "no dependent" -- "$depvr" cohort run --manifest "$work/bad.csv" --out "$work/o"
+expect "missing scene" "no such file" -- "$depvr" cohort run "$work/one" --scene "$work/none.json" --out "$work/o"
+expect "snakemake absent" "snakemake not found" -- env PATH="$work/nosnake" "$depvr" cohort run "$work/one" --out "$work/o"
+expect "unknown profile" "no such profile" -- "$depvr" cohort run "$work/one" --profile nosuch --out "$work/o"
+expect "no --out" "--out is required" -- "$depvr" cohort run "$work/one"
+expect "unknown subcommand" "unknown subcommand" -- "$depvr" cohort frob
+expect "simulate without OUT" "needs N and OUT" -- "$depvr" cohort simulate 3
+expect "broken scene" "cohort.views must be a list" -- "$depvr" cohort run "$work/one" --scene "$work/badscene.json" --out "$work/o2"
+[[ -e $work/o2/derivatives ]] && { echo "FAIL: broken scene: outputs written"; failures=$((failures + 1)); }
+[[ $failures -eq 0 ]]
