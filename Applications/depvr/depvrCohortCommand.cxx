@@ -35,7 +35,7 @@ views, slices at a cursor, picks at landmarks; per cohort DERIV/derivatives/depv
   -- ...            the rest goes to snakemake as is (e.g. -- --dry-run)
 simulate: a synthetic BIDS cohort of N subjects from Debian's mricron templates (T1 block-averaged
 by F, simulated FDG-PET with its own seed, misalignment and hypometabolism; true transforms).
-Environment: DEPVR_COHORT_WORKFLOW (the workflow folder), SNAKEMAKE (the executable).
+Environment: DEPVR_COHORT_WORKFLOW (the workflow folder), SNAKEMAKE, DEPVR_PYTHON (executables).
 )";
 
 bool
@@ -161,9 +161,16 @@ Exec(const std::vector<std::string> & argv)
   throw UserError("cohort", std::string("cannot run ") + argv[0] + ": " + std::strerror(errno));
 }
 
+/** The helpers' interpreter: $DEPVR_PYTHON, else Debian's /usr/bin/python3 (the one Snakemake
+ * runs on), else python3 on PATH; the helpers use the standard library only. */
 std::string
 Python()
 {
+  if (const char * env = std::getenv("DEPVR_PYTHON"))
+    if (*env)
+      return env;
+  if (::access("/usr/bin/python3", X_OK) == 0)
+    return "/usr/bin/python3";
   const std::string python = FindOnPath("python3");
   if (python.empty())
     throw UserError("cohort", "python3 not found on PATH (the workflow's helpers need it)");

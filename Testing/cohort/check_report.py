@@ -108,8 +108,15 @@ def png_pixels(path):
     return width, height, rows
 
 
-def four_digits(v):
-    return "%.4g" % float("%.4g" % v) if v is not None else ""
+def with_sort(report, key, clicks=2):
+    """A copy of the report beside it whose last script clicks KEY's header CLICKS times (a new
+    key sorts ascending, a second click descending; the page opens sorted by subject)."""
+    with open(report) as f:
+        page = f.read()
+    path = os.path.join(os.path.dirname(report), ".report-sorted-check.html")
+    with open(path, "w") as f:
+        f.write(page.replace("</body>", "<script>%s</script></body>" % ("depvrSortBy('%s');" % key * clicks)))
+    return path
 
 
 def main():
@@ -118,7 +125,8 @@ def main():
     p.add_argument("--subjects", required=True)
     p.add_argument("--failed", default="", help="sub=expected text in its error, comma-separated")
     p.add_argument("--shot", default="")
-    p.add_argument("--quick", action="store_true", help="the table only (no sorting, no screenshot)")
+    p.add_argument("--quick", action="store_true",
+                   help="one Chromium start: the table sorted by subject, descending (no TRE sort, no screenshot)")
     a = p.parse_args()
     report = os.path.abspath(a.report)
     root = os.path.dirname(report)
@@ -127,9 +135,19 @@ def main():
     failed = dict(x.split("=", 1) for x in a.failed.split(",") if x)
     problems = []
 
+    # --quick: one Chromium start; the page sorted by subject, descending, by its own script.
+    page = url
+    if a.quick:
+        page = with_sort(report, "subject", clicks=1)
     parser = Rows()
-    parser.feed(chromium(["--dump-dom", url]))
+    try:
+        parser.feed(chromium(["--dump-dom", "file://" + page if a.quick else url]))
+    finally:
+        if a.quick:
+            os.remove(page)
     rows = {r.get("subject"): r for r in parser.rows}
+    if a.quick and [r.get("subject") for r in parser.rows] != sorted(subjects, reverse=True):
+        problems.append("sorting by subject (descending) gave %s" % [r.get("subject") for r in parser.rows])
     if sorted(rows) != sorted(subjects) or len(parser.rows) != len(subjects):
         problems.append("table rows %s, expected one per subject %s" % ([r.get("subject") for r in parser.rows],
                                                                           subjects))
@@ -172,11 +190,7 @@ def main():
 
     # Sorting: the page's own sort, run by a tiny page that loads the report in a frame would need
     # a server; instead a copy of the report whose script ends by sorting by TRE, descending.
-    with open(report) as f:
-        page = f.read()
-    sorted_page = os.path.join(root, ".report-sorted-check.html")
-    with open(sorted_page, "w") as f:
-        f.write(page.replace("</body>", "<script>depvrSortBy('tre_max_mm');depvrSortBy('tre_max_mm');</script></body>"))
+    sorted_page = with_sort(report, "tre_max_mm")
     try:
         parser = Rows()
         parser.feed(chromium(["--dump-dom", "file://" + sorted_page]))

@@ -109,6 +109,8 @@ rule pick:
         D + "/pick/{sub}_landmark-{landmark}_pick.json",
     log:
         D + "/logs/{sub}_landmark-{landmark}_pick.log",
+    benchmark:
+        D + "/logs/{sub}_landmark-{landmark}_pick.benchmark.tsv"
     params:
         view=lambda w: LANDMARKS[w.landmark]["view"],
         pixel=lambda w: LANDMARKS[w.landmark]["pixel"],
