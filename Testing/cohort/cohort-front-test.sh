@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # depvr cohort's front refuses bad input with one 'depvr: error:' line and exit 2, before Snakemake
 # starts: a missing dataset, a folder without subjects, a manifest row without its files' columns,
-# a missing or broken study scene, snakemake absent, an unknown profile, a missing --out.
+# a missing or broken study scene, snakemake absent, an unknown profile, a missing --out; and an
+# installed workflow (bin/../share/depvr/cohort) is preferred to the source tree's.
 # Usage: cohort-front-test.sh DEPVR WORK
 set -uo pipefail
 depvr=${1:?}; work=${2:?}
@@ -34,4 +35,16 @@ expect "unknown subcommand" "unknown subcommand" -- "$depvr" cohort frob
 expect "simulate without OUT" "needs N and OUT" -- "$depvr" cohort simulate 3
 expect "broken scene" "cohort.views must be a list" -- "$depvr" cohort run "$work/one" --scene "$work/badscene.json" --out "$work/o2"
 [[ -e $work/o2/derivatives ]] && { echo "FAIL: broken scene: outputs written"; failures=$((failures + 1)); }
+# Installed beside bin/ (bin/../share/depvr/cohort), the workflow there is the one run, before the
+# source tree's: a copy whose Snakefile only says where it is.
+mkdir -p "$work/prefix/bin" "$work/prefix/share/depvr/cohort"
+cp "$depvr" "$work/prefix/bin/depvr"
+cp -r "$(dirname "$0")/../../Applications/Cohort/scripts" "$work/prefix/share/depvr/cohort/"
+echo 'print("INSTALLED WORKFLOW " + workflow.basedir)' >"$work/prefix/share/depvr/cohort/Snakefile"
+out=$("$work/prefix/bin/depvr" cohort run "$work/one" --out "$work/o3" -- --dry-run 2>&1) || true
+if [[ $out != *"INSTALLED WORKFLOW "*"/prefix/share/depvr/cohort"* ]]; then
+  echo "FAIL: the installed workflow was not the one run: $out"; failures=$((failures + 1))
+else
+  echo "ok: the installed workflow is found beside bin/"
+fi
 [[ $failures -eq 0 ]]

@@ -101,7 +101,9 @@ def block_mean(h, values, factor):
 
 
 def block_centre(h, values, factor):
-    """The value at each factor^3 block's centre voxel (labels: no averaging) and the new srow."""
+    """The value at each factor^3 block's centre voxel (labels: no averaging) and the new srow,
+    the same grid as block_mean's (for an even factor the voxel read is the one before the
+    block's centre, half an old voxel off)."""
     nx, ny, nz = h["dim"][:3]
     mx, my, mz = nx // factor, ny // factor, nz // factor
     c = (factor - 1) // 2
@@ -113,13 +115,12 @@ def block_centre(h, values, factor):
             for x in range(mx):
                 out[o] = values[base + x * factor]
                 o += 1
-    return (mx, my, mz), out, _scaled_srow(h, factor, centre=c)
+    return (mx, my, mz), out, _scaled_srow(h, factor)
 
 
-def _scaled_srow(h, factor, centre=None):
-    # The block's centre in voxel coordinates of the old grid: (factor - 1) / 2 for a mean,
-    # the centre voxel for block_centre; both are the same point for odd factors.
-    offset = (factor - 1) / 2.0 if centre is None else float(centre)
+def _scaled_srow(h, factor):
+    # The block's centre in voxel coordinates of the old grid.
+    offset = (factor - 1) / 2.0
     srow = []
     for r in range(3):
         a = h["srow"][r]
