@@ -35,6 +35,36 @@ expect "unknown subcommand" "unknown subcommand" -- "$depvr" cohort frob
 expect "simulate without OUT" "needs N and OUT" -- "$depvr" cohort simulate 3
 expect "broken scene" "cohort.views must be a list" -- "$depvr" cohort run "$work/one" --scene "$work/badscene.json" --out "$work/o2"
 [[ -e $work/o2/derivatives ]] && { echo "FAIL: broken scene: outputs written"; failures=$((failures + 1)); }
+# Discovery: sessions give one entry each, .nii and .nii.gz both count, a subject without a PET
+# is left out, *_desc-true_xfm.tfm is the true transform and another *_xfm.tfm a given one; a
+# manifest's relative paths are relative to the manifest.
+b=$work/bids
+mkdir -p "$b/sub-01/ses-1/anat" "$b/sub-01/ses-1/pet" "$b/sub-01/ses-2/anat" "$b/sub-01/ses-2/pet" \
+  "$b/sub-02/anat" "$b/sub-02/pet" "$b/sub-03/anat" "$b/m/data"
+touch "$b/sub-01/ses-1/anat/sub-01_ses-1_T1w.nii.gz" "$b/sub-01/ses-1/pet/sub-01_ses-1_pet.nii.gz" \
+  "$b/sub-01/ses-2/anat/sub-01_ses-2_T1w.nii" "$b/sub-01/ses-2/pet/sub-01_ses-2_pet.nii" \
+  "$b/sub-02/anat/sub-02_T1w.nii.gz" "$b/sub-02/pet/sub-02_pet.nii.gz" "$b/sub-03/anat/sub-03_T1w.nii.gz" \
+  "$b/sub-02/pet/sub-02_desc-true_xfm.tfm" "$b/sub-02/pet/sub-02_xfm.tfm"
+printf 'subject,reference,dependent,true_transform\nA1,data/t1.nii.gz,data/pet.nii.gz,data/T.tfm\n' >"$b/m/m.csv"
+if ! python3 - "$(dirname "$0")/../../Applications/Cohort/scripts" "$b" <<'PY'
+import os, sys
+sys.path.insert(0, sys.argv[1])
+import cohort_dataset
+b = sys.argv[2]
+s = cohort_dataset.find_subjects(b)
+assert list(s) == ["sub-01_ses-1", "sub-01_ses-2", "sub-02"], list(s)
+assert s["sub-01_ses-2"]["reference"].endswith("sub-01_ses-2_T1w.nii"), s
+assert s["sub-02"]["true_transform"].endswith("_desc-true_xfm.tfm") and s["sub-02"]["transform"].endswith("sub-02_xfm.tfm"), s
+assert "transform" not in s["sub-01_ses-1"] and "true_transform" not in s["sub-01_ses-1"], s
+m = cohort_dataset.find_subjects("", b + "/m/m.csv")
+assert list(m) == ["sub-A1"] and m["sub-A1"]["dependent"] == os.path.join(b, "m", "data", "pet.nii.gz"), m
+assert m["sub-A1"]["true_transform"] == os.path.join(b, "m", "data", "T.tfm") and "transform" not in m["sub-A1"], m
+PY
+then
+  echo "FAIL: discovery"; failures=$((failures + 1))
+else
+  echo "ok: BIDS discovery (sessions, .nii, transforms) and manifest paths"
+fi
 # Installed beside bin/ (bin/../share/depvr/cohort), the workflow there is the one run, before the
 # source tree's: a copy whose Snakefile only says where it is.
 mkdir -p "$work/prefix/bin" "$work/prefix/share/depvr/cohort"

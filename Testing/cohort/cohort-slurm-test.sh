@@ -19,8 +19,9 @@ done
 rm -rf "$work"; mkdir -p "$work"
 cluster=$work/cluster
 # Socket paths are limited to 108 bytes: a long build path gets a short temporary folder.
-if [[ ${#cluster} -gt 70 ]]; then cluster=$(mktemp -d /tmp/depvr-slurm.XXXXXX); fi
-trap 'bash "$here/slurm-cluster.sh" stop "$cluster"' EXIT
+scratch=
+if [[ ${#cluster} -gt 70 ]]; then cluster=$(mktemp -d /tmp/depvr-slurm.XXXXXX); scratch=$cluster; fi
+trap 'bash "$here/slurm-cluster.sh" stop "$cluster"; [[ -z $scratch ]] || rm -rf "$scratch"' EXIT
 # Eight CPUs declared on the 2-core machine: the test's jobs are tiny and mostly wait.
 SLURM_TEST_CPUS=8 bash "$here/slurm-cluster.sh" start "$cluster"
 source "$cluster/env"
