@@ -4,7 +4,8 @@
   - each ok subject's metric and TRE are the ones in its register sidecar (depvr register's own
     JSON, read here independently of the report code), to the 4 significant digits shown;
   - each expected failure shows status failed and its one-line 'depvr: error:' message;
-  - clicking a header sorts (depvrSortBy run in the page: a dump after sorting by TRE);
+  - clicking a header sorts (depvrSortBy, the headers' click handler, run in the page before
+    the dump: by TRE max descending, or by subject descending with --quick);
   - the screenshot is not blank: a decoded PNG (zlib + struct here) with many colours.
 usage: check_report.py REPORT.html --subjects a,b,c [--failed sub=text,...] [--shot OUT.png]
 """
@@ -135,22 +136,28 @@ def main():
     failed = dict(x.split("=", 1) for x in a.failed.split(",") if x)
     problems = []
 
-    # --quick: one Chromium start; the page sorted by subject, descending, by its own script.
-    page = url
-    if a.quick:
-        page = with_sort(report, "subject", clicks=1)
+    # One Chromium start for the table: the page as its script builds it, then sorted by the
+    # page's own sort function (as a click on a header): by TRE max, descending, or with --quick
+    # by subject, descending.
+    key, clicks = ("subject", 1) if a.quick else ("tre_max_mm", 2)
+    page = with_sort(report, key, clicks)
     parser = Rows()
     try:
-        parser.feed(chromium(["--dump-dom", "file://" + page if a.quick else url]))
+        parser.feed(chromium(["--dump-dom", "file://" + page]))
     finally:
-        if a.quick:
-            os.remove(page)
+        os.remove(page)
     rows = {r.get("subject"): r for r in parser.rows}
-    if a.quick and [r.get("subject") for r in parser.rows] != sorted(subjects, reverse=True):
-        problems.append("sorting by subject (descending) gave %s" % [r.get("subject") for r in parser.rows])
     if sorted(rows) != sorted(subjects) or len(parser.rows) != len(subjects):
         problems.append("table rows %s, expected one per subject %s" % ([r.get("subject") for r in parser.rows],
                                                                           subjects))
+    if a.quick:
+        order = [r.get("subject") for r in parser.rows]
+        if order != sorted(subjects, reverse=True):
+            problems.append("sorting by subject (descending) gave %s" % order)
+    else:
+        tre = [float(r["tre_max_mm"]) for r in parser.rows if r.get("tre_max_mm")]
+        if tre != sorted(tre, reverse=True) or len(tre) != len(parser.rows):
+            problems.append("sorting by TRE max (descending) gave %s" % tre)
     for sub in subjects:
         r = rows.get(sub)
         if r is None:
@@ -187,18 +194,6 @@ def main():
             print("check_report: FAIL: " + problem, file=sys.stderr)
         print("check_report: %d rows checked" % len(rows))
         return 1 if problems else 0
-
-    # Sorting: the page's own sort, run by a tiny page that loads the report in a frame would need
-    # a server; instead a copy of the report whose script ends by sorting by TRE, descending.
-    sorted_page = with_sort(report, "tre_max_mm")
-    try:
-        parser = Rows()
-        parser.feed(chromium(["--dump-dom", "file://" + sorted_page]))
-    finally:
-        os.remove(sorted_page)
-    tre = [float(r["tre_max_mm"]) for r in parser.rows if r.get("tre_max_mm")]
-    if tre != sorted(tre, reverse=True) or len(parser.rows) != len(subjects):
-        problems.append("sorting by TRE max (descending) gave %s" % tre)
 
     shot = a.shot or os.path.join(tempfile.mkdtemp(), "report.png")
     chromium(["--screenshot=" + shot, "--window-size=1000,800", "--hide-scrollbars", url])
