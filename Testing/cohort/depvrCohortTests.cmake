@@ -1,5 +1,5 @@
 # Issue 25: the cohort workflow end to end (Snakemake, the report in headless Chromium, Slurm).
-# Cost here (2 cores at load average 12): front 17 s, simulate 9 s, local 122 s, Slurm 80 s.
+# Cost here (2 cores at load average 12): front 9 s, simulate 5 s, local 79 s, Slurm 71 s.
 set(_cohort ${PROJECT_SOURCE_DIR}/Testing/cohort)
 set(_cohort_data ${CMAKE_CURRENT_BINARY_DIR}/cohort-data)
 set(_cohort_local ${CMAKE_CURRENT_BINARY_DIR}/cohort-local)
