@@ -2,7 +2,8 @@
 """Opens a cohort report in headless Chromium and checks what a reader sees (issue 25):
   - the table, as the page's script builds it (--dump-dom), has one row per subject;
   - each ok subject's metric and TRE are the ones in its register sidecar (depvr register's own
-    JSON, read here independently of the report code), to the 4 significant digits shown;
+    JSON, read here independently of the report code), to the 4 significant digits shown, and
+    each landmark's PET value the one in its pick JSON;
   - each expected failure shows status failed and its one-line 'depvr: error:' message;
   - clicking a header sorts (depvrSortBy, the headers' click handler, run in the page before
     the dump: by TRE max descending, or by subject descending with --quick);
@@ -186,6 +187,15 @@ def main():
             # The simulation's misalignment is known: the registration recovers it to a voxel.
             if not want["tre_mean_mm"] < 3.0:
                 problems.append("%s: TRE mean %.3f mm, expected below one 3 mm voxel" % (sub, want["tre_mean_mm"]))
+        # Each landmark's PET value is the one of its pick JSON (depvr pick's output).
+        picks = os.path.join(root, sub, "pick")
+        for name in sorted(os.listdir(picks)) if os.path.isdir(picks) else []:
+            landmark = name[len(sub + "_landmark-"):-len("_pick.json")]
+            with open(os.path.join(picks, name)) as f:
+                value = json.load(f)["dependent"]["value"]
+            shown = r.get("pick_" + landmark, "")
+            if not shown or abs(float(shown) - value) > 1e-3 * max(abs(value), 1e-3):
+                problems.append("%s: PET at %s shows %r, the pick has %r" % (sub, landmark, shown, value))
         if not r.get("register_s") or not r.get("render_s"):
             problems.append("%s: no timings shown (%r, %r)" % (sub, r.get("register_s"), r.get("render_s")))
 

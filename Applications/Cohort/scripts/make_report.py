@@ -103,6 +103,11 @@ def subject_row(out, sub, views, landmarks):
     renders = [_seconds(os.path.join(logs, "%s_view-%s_render.benchmark.tsv" % (sub, v))) for v in views]
     row["render_s"] = sum(renders) if renders and None not in renders else None
     row["slices_s"] = _seconds(os.path.join(logs, sub + "_slices.benchmark.tsv"))
+    # What each landmark's ray meets: the dependent (PET) value at its termination point.
+    for name in landmarks:
+        pick = _json(os.path.join(out, sub, "pick", "%s_landmark-%s_pick.json" % (sub, name)))
+        dependent = (pick or {}).get("dependent") or {}
+        row["pick_" + name] = dependent.get("value") if dependent.get("inside") else None
     return row
 
 
@@ -110,12 +115,13 @@ def _number(v, fmt="%.6g"):
     return "" if v is None else fmt % v
 
 
-def _table_tsv(rows):
-    lines = ["subject\tstatus\tfinal_metric\titerations\ttre_mean_mm\ttre_max_mm\terror"]
+def _table_tsv(rows, landmarks):
+    lines = ["\t".join(["subject", "status", "final_metric", "iterations", "tre_mean_mm", "tre_max_mm"] +
+                       ["pick_%s_dependent" % l for l in landmarks] + ["error"])]
     for r in rows:
         lines.append("\t".join([r["subject"], r["status"], _number(r["metric"]), _number(r["iterations"], "%d"),
-                                _number(r["tre_mean_mm"], "%.4f"), _number(r["tre_max_mm"], "%.4f"),
-                                r["error"].replace("\t", " ")]))
+                                _number(r["tre_mean_mm"], "%.4f"), _number(r["tre_max_mm"], "%.4f")] +
+                               [_number(r["pick_" + l]) for l in landmarks] + [r["error"].replace("\t", " ")]))
     return "\n".join(lines) + "\n"
 
 
@@ -134,11 +140,13 @@ tr.failed td{background:#fde2e2} tr.notrun td{background:#fff3d6}
 
 SCRIPT = """
 (function(){
-  var rows = JSON.parse(document.getElementById('cohort-data').textContent);
+  var data = JSON.parse(document.getElementById('cohort-data').textContent);
+  var rows = data.rows;
   var cols = [['subject','subject','t'],['status','status','t'],['metric','final metric (MI, lower is better)',''],
-              ['iterations','iterations',''],['tre_mean_mm','TRE mean (mm)',''],['tre_max_mm','TRE max (mm)',''],
-              ['register_s','register (s)',''],['render_s','renders (s)',''],['slices_s','slices (s)',''],
-              ['error','error','t']];
+              ['iterations','iterations',''],['tre_mean_mm','TRE mean (mm)',''],['tre_max_mm','TRE max (mm)','']];
+  data.landmarks.forEach(function(l){ cols.push(['pick_' + l, 'PET at ' + l, '']); });
+  cols = cols.concat([['register_s','register (s)',''],['render_s','renders (s)',''],['slices_s','slices (s)',''],
+                      ['error','error','t']]);
   var table = document.getElementById('cohort-table');
   var head = table.createTHead().insertRow();
   cols.forEach(function(c, i){
@@ -182,7 +190,7 @@ SCRIPT = """
 
 def write_report(out, subjects, views, landmarks, version):
     rows = [subject_row(out, sub, views, landmarks) for sub in subjects]
-    _write(os.path.join(out, "cohort.tsv"), _table_tsv(rows))
+    _write(os.path.join(out, "cohort.tsv"), _table_tsv(rows, landmarks))
     e = html.escape
     parts = ["<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>depvr cohort report</title>",
              "<style>%s</style></head><body>" % STYLE,
@@ -214,7 +222,7 @@ def write_report(out, subjects, views, landmarks, version):
         links.append("<a href=\"%s/logs/\">logs</a>" % e(sub))
         parts.append("<div class=\"files\">%s</div></div>" % "<br>".join(links))
     parts.append("</div>")
-    data = json.dumps(rows, sort_keys=True).replace("</", "<\\/")
+    data = json.dumps({"rows": rows, "landmarks": list(landmarks)}, sort_keys=True).replace("</", "<\\/")
     parts.append("<script type=\"application/json\" id=\"cohort-data\">%s</script>" % data)
     parts.append("<script>%s</script></body></html>\n" % SCRIPT)
     _write(os.path.join(out, "report.html"), "\n".join(parts))
