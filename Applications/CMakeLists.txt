@@ -32,3 +32,4 @@ option(DEPVR_BUILD_PYTHON "Build the Python package depvr (pybind11)" ${_depvr_p
 if(DEPVR_BUILD_PYTHON)
   add_subdirectory(Python)
 endif()
+add_subdirectory(Cohort)

@@ -166,3 +166,5 @@ if(TARGET _depvr)
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;DEPVR_EXECUTABLE=$<TARGET_FILE:depvr>;TMPDIR=${CMAKE_CURRENT_BINARY_DIR}"
     TIMEOUT 300)
 endif()
+# Issue 25: the cohort workflow (Snakemake, Chromium, Slurm); see Testing/cohort/.
+include(${PROJECT_SOURCE_DIR}/Testing/cohort/depvrCohortTests.cmake)
