@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.16)
 # C is enabled because ITK's HDF5 and VTK's MPI targets need it.
-project(depvr VERSION 0.1.10 LANGUAGES C CXX)
+project(depvr VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,9 +13,14 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(DEPVR_BUILD_TESTING "Build the GoogleTest suites" ON)
+# Issue 22: the modules are shared libraries that other applications link (an installed package,
+# CMake/depvrInstall.cmake); the sanitizer build keeps them static (instrumented shared libraries
+# would need the sanitizer runtimes and the fuzzers' coverage symbols at load time).
+option(DEPVR_SHARED_LIBS "Build the exported modules as shared libraries" ON)
+option(DEPVR_BUILD_INSTALL_TESTS "Test the installed package with the examples (Applications/Examples)" ON)
 
 # Only the ITK components depvr uses: each one costs configure and link time.
-find_package(ITK 5.2 REQUIRED COMPONENTS
+set(DEPVR_ITK_COMPONENTS
   ITKCommon
   ITKIOImageBase
   ITKIONIFTI
@@ -38,7 +43,10 @@ find_package(ITK 5.2 REQUIRED COMPONENTS
   ITKImageStatistics
   ITKStatistics
   ITKTransformFactory
+  ITKVTK
   )
+# The package's config finds ITK with the same list (CMake/depvrConfig.cmake.in).
+find_package(ITK 5.2 REQUIRED COMPONENTS ${DEPVR_ITK_COMPONENTS})
 include(${ITK_USE_FILE})
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -47,6 +55,7 @@ find_package(nlohmann_json 3 REQUIRED)
 # code; the single- and two-pass renderers must agree bit for bit, so it is off everywhere.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 
+include(CMake/depvrLibrary.cmake)
 add_subdirectory(Modules)
 add_subdirectory(Applications)
 if(DEPVR_BUILD_TESTING)
@@ -55,3 +64,9 @@ if(DEPVR_BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(Testing)
 endif()
+
+# Issue 22: install rules and the CMake package (depvrConfig.cmake, exported depvr:: targets).
+include(CMake/depvrInstall.cmake)
+
+# Issue 22: the API reference (make docs) and its completeness test.
+include(CMake/depvrDocs.cmake)

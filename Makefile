@@ -44,14 +44,14 @@ FUZZ_RUNS ?= 0
 FUZZ_BOUND = $(if $(filter-out 0,$(FUZZ_RUNS)),-runs=$(FUZZ_RUNS) -seed=1,-max_total_time=$(FUZZ_SECONDS))
 # VTK's OpenGL ray caster under Xvfb and the valgrind leak check run in the Release build; under
 # ASan the first only adds Mesa's own leaks and the second cannot run.
-SANITIZE_CTEST_ARGS ?= -E "VTKRunsSideBySide|TwoHundredFramesLeakNothing"
+SANITIZE_CTEST_ARGS ?= -E "VTKRunsSideBySide|TwoHundredFramesLeakNothing|VTKBridgeInRenderWindow"
 FUZZ_TARGETS = Options TransferFunction Scene ReadVolume
 
 .PHONY: build-sanitize test-sanitize fuzz
 
 build-sanitize: deps
 	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
-	  -DCMAKE_CXX_COMPILER=clang++ -DDEPVR_BUILD_FUZZERS=ON "-DCMAKE_C_FLAGS=$(SANITIZE_FLAGS)" \
+	  -DCMAKE_CXX_COMPILER=clang++ -DDEPVR_BUILD_FUZZERS=ON -DDEPVR_SHARED_LIBS=OFF -DDEPVR_BUILD_INSTALL_TESTS=OFF "-DCMAKE_C_FLAGS=$(SANITIZE_FLAGS)" \
 	  "-DCMAKE_CXX_FLAGS=$(SANITIZE_FLAGS) -include $(CURDIR)/Testing/fuzz/depvrClangITKShim.h" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 
@@ -90,3 +90,13 @@ fuzz-ci: build-sanitize
 .PHONY: figures
 figures: build
 	$(BUILD_DIR)/bin/depvr figures --output-dir out/figures --templates "$$(bash Data/mricron-data.sh)"
+
+# Issue 22: the library, its headers, the executable and the CMake package (docs/library.md);
+# the API reference (Doxygen) in $(BUILD_DIR)/docs.
+PREFIX ?= /usr/local
+.PHONY: install docs
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
+
+docs: $(BUILD_DIR)/CMakeCache.txt
+	cmake --build $(BUILD_DIR) --target docs

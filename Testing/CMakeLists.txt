@@ -154,3 +154,38 @@ target_compile_definitions(depvrDicomCorpusGTest PRIVATE
   DEPVR_CORPUS_EXPECTED="${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json" DEPVR_EXECUTABLE="$<TARGET_FILE:depvr>")
 add_dependencies(depvrDicomCorpusGTest depvr)
 gtest_discover_tests(depvrDicomCorpusGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED corpus)
+
+# Issue 22: the VTK bridge: the conversions and the camera (unit cases), and the bridge inside a
+# render window under Xvfb against the executable (one case, three cameras).
+if(TARGET depvrVTKBridge)
+  find_package(VTK 9 COMPONENTS IOImage RenderingCore RenderingOpenGL2 InteractionStyle)
+  add_executable(depvrVTKBridgeGTest ${PROJECT_SOURCE_DIR}/Modules/VTKBridge/test/depvrVTKBridgeGTest.cxx)
+  target_link_libraries(depvrVTKBridgeGTest PRIVATE depvrVTKBridge depvrIO VTK::IOImage VTK::RenderingCore
+    VTK::RenderingOpenGL2 VTK::InteractionStyle GTest::gtest GTest::gtest_main)
+  vtk_module_autoinit(TARGETS depvrVTKBridgeGTest MODULES VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::IOImage)
+  target_compile_definitions(depvrVTKBridgeGTest PRIVATE DEPVR_EXECUTABLE="$<TARGET_FILE:depvr>"
+    DEPVR_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(depvrVTKBridgeGTest depvr)
+  gtest_discover_tests(depvrVTKBridgeGTest TEST_FILTER "VTKImageConversion.*:VTKCameraPose.*"
+    DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  add_test(NAME depvr.vtkbridge.VTKBridgeInRenderWindowMatchesCommandLine
+    COMMAND xvfb-run -a $<TARGET_FILE:depvrVTKBridgeGTest> --gtest_filter=VTKBridgeInRenderWindow.*)
+  set_tests_properties(depvr.vtkbridge.VTKBridgeInRenderWindowMatchesCommandLine PROPERTIES TIMEOUT 300)
+endif()
+
+# Issue 22: every installed header includes only installed headers, ITK's, VTK's and its
+# dependencies' (none under a module's src/ or test/).
+get_property(_depvr_headers GLOBAL PROPERTY DEPVR_INSTALLED_HEADERS)
+string(REPLACE ";" "|" _depvr_headers "${_depvr_headers}")
+add_test(NAME depvr.install.PublicHeadersIncludeOnlyPublicHeaders
+  COMMAND ${CMAKE_COMMAND} "-DHEADERS=${_depvr_headers}" -P ${PROJECT_SOURCE_DIR}/Testing/depvrPublicHeaders.cmake)
+
+# Issue 22: install into a prefix under the build tree, build the examples against it alone, run
+# them against the command line (label install; a few minutes: it compiles three ITK programs).
+if(DEPVR_BUILD_INSTALL_TESTS AND DEPVR_SHARED_LIBS AND TARGET depvrVTKBridge)
+  add_test(NAME depvr.install.ExamplesBuildAgainstInstalledPackage
+    COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR} "-DGENERATOR=${CMAKE_GENERATOR}"
+            -P ${PROJECT_SOURCE_DIR}/Testing/depvrInstallExamples.cmake)
+  set_tests_properties(depvr.install.ExamplesBuildAgainstInstalledPackage PROPERTIES LABELS install TIMEOUT 1200)
+endif()

@@ -1,4 +1,4 @@
-add_library(depvrCore STATIC
+depvr_add_library(Core SOURCES
   src/depvrCamera.cxx
   src/depvrPiecewiseLinearTransferFunction.cxx
   src/depvrSigmoidTransferFunction.cxx
@@ -6,5 +6,4 @@ add_library(depvrCore STATIC
   src/depvrVolumeStatistics.cxx
   src/depvrBackgroundEstimate.cxx
   )
-target_include_directories(depvrCore PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrCore PUBLIC ${ITK_LIBRARIES})

@@ -1,4 +1,4 @@
-add_library(depvrFusion STATIC
+depvr_add_library(Fusion SOURCES
   src/depvrFusionImageFilter.cxx
   src/depvrHSVFusionImageFilter.cxx
   src/depvrWeightedFusionImageFilter.cxx
@@ -10,5 +10,4 @@ add_library(depvrFusion STATIC
   src/depvrFusionColorMap.cxx
   src/depvrColorMapMetrics.cxx
   )
-target_include_directories(depvrFusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrFusion PUBLIC depvrCore)

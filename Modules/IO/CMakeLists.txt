@@ -1,4 +1,4 @@
-add_library(depvrIO STATIC
+depvr_add_library(IO SOURCES
   src/depvrIOInternal.cxx
   src/depvrVolumeIO.cxx
   src/depvrFormatChecks.cxx
@@ -12,7 +12,6 @@ add_library(depvrIO STATIC
   src/depvrOutputPaths.cxx
   src/depvrAtomicOutputs.cxx
   )
-target_include_directories(depvrIO PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrIO PUBLIC depvrCore)
 # zlib: depvr reads .nii.gz and .hdr/.img.gz itself (depvrNiftiReader.cxx).
 find_package(ZLIB REQUIRED)

@@ -1,4 +1,3 @@
-add_library(depvrPhantom STATIC src/depvrPotsPhantom.cxx)
-target_include_directories(depvrPhantom PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+depvr_add_library(Phantom INTERNAL SOURCES src/depvrPotsPhantom.cxx)
 target_link_libraries(depvrPhantom PUBLIC depvrCore)
 target_sources(depvrPhantom PRIVATE src/depvrSimulatedPET.cxx)

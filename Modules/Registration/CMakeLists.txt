@@ -1,7 +1,6 @@
-add_library(depvrRegistration STATIC
+depvr_add_library(Registration SOURCES
   src/depvrRigidRegistration.cxx
   src/depvrResampleVolume.cxx
   src/depvrTargetRegistrationError.cxx
   )
-target_include_directories(depvrRegistration PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrRegistration PUBLIC depvrCore)

@@ -1,4 +1,4 @@
-add_library(depvrRendering STATIC
+depvr_add_library(Rendering SOURCES
   src/depvrDependentRenderingImageFilter.cxx
   src/depvrDependentRenderingPasses.cxx
   src/depvrSinglePassTraversal.cxx
@@ -11,5 +11,4 @@ add_library(depvrRendering STATIC
   src/depvrGroundTruthRenderer.cxx
   src/depvrCursorOverlay.cxx
   )
-target_include_directories(depvrRendering PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrRendering PUBLIC depvrCore)

@@ -1,6 +1,6 @@
 # The description of a render shared by every front end (DESIGN.md 4): the option table, its
 # validation, the scene files, and running it (read, preprocess, render, fuse, annotate, write).
-add_library(depvrScene STATIC
+depvr_add_library(Scene SOURCES
   src/depvrCommandLineParsing.cxx
   src/depvrRenderOptionTable.cxx
   src/depvrSceneFile.cxx
@@ -10,7 +10,6 @@ add_library(depvrScene STATIC
   src/depvrRenderOutputs.cxx
   src/depvrRenderJson.cxx
   )
-target_include_directories(depvrScene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # One version, the project's, for --version and every sidecar (they drifted apart when spelled out).
 target_compile_definitions(depvrScene PUBLIC DEPVR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(depvrScene PUBLIC depvrRendering depvrFusion depvrIO depvrPreprocessing depvrAnnotation

@@ -92,6 +92,11 @@ public:
   /** Degrees. */
   itkSetMacro(Elevation, double);
   itkGetConstMacro(Elevation, double);
+  /** Degrees, about the view direction after azimuth and elevation (right-handed about the
+   * direction the camera looks along); default 0. The command line has no roll; the VTK bridge
+   * (vtkDependentRenderingFilter) takes it from a vtkCamera's view up. */
+  itkSetMacro(Roll, double);
+  itkGetConstMacro(Roll, double);
   /** Must be > 0. */
   itkSetMacro(Zoom, double);
   itkGetConstMacro(Zoom, double);
@@ -135,6 +140,7 @@ private:
   CameraEnums::View m_View{ CameraEnums::View::Anterior };
   double m_Azimuth{ 0.0 };
   double m_Elevation{ 0.0 };
+  double m_Roll{ 0.0 };
   double m_Zoom{ 1.0 };
   Vector3d m_FixedCenter{ { 0, 0, 0 } };
   double m_FixedPixelSpacing{ 0.0 };

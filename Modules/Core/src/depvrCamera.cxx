@@ -131,6 +131,11 @@ Camera::GetAxes(Vector3d & direction, Vector3d & up, Vector3d & right) const
   const Vector3d axis{ { -right[0], -right[1], -right[2] } };
   direction = Normalized(Rotate(direction, axis, el));
   up = Normalized(Rotate(up, axis, el));
+  if (m_Roll != 0.0)
+  {
+    // Only when asked for: a camera without roll keeps the command line's axes bit for bit.
+    up = Normalized(Rotate(up, direction, m_Roll * kPi / 180.0));
+  }
   right = Normalized(Cross(direction, up));
 }
 
@@ -198,6 +203,7 @@ Camera::PrintSelf(std::ostream & os, itk::Indent indent) const
   Superclass::PrintSelf(os, indent);
   os << indent << "View: " << m_View << '\n'
      << indent << "Azimuth: " << m_Azimuth << '\n'
+     << indent << "Roll: " << m_Roll << '\n'
      << indent << "Elevation: " << m_Elevation << '\n'
      << indent << "Zoom: " << m_Zoom << '\n';
 }

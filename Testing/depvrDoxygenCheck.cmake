@@ -1,0 +1,11 @@
+# Doxygen over the documented public headers with WARN_IF_UNDOCUMENTED: any warning fails.
+file(REMOVE_RECURSE ${OUTPUT})
+file(MAKE_DIRECTORY ${OUTPUT})
+execute_process(COMMAND ${DOXYGEN} ${DOXYFILE} RESULT_VARIABLE status OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT status EQUAL 0)
+  message(FATAL_ERROR "doxygen failed (${status}): ${err}")
+endif()
+file(READ ${OUTPUT}/warnings.log warnings)
+if(NOT warnings STREQUAL "")
+  message(FATAL_ERROR "undocumented or badly documented API:\n${warnings}")
+endif()
