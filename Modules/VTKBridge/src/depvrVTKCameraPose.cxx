@@ -13,7 +13,10 @@ constexpr double kPi = 3.14159265358979323846;
 double
 Quantized(double degrees)
 {
-  const double q = std::round(degrees / VTKCameraPose::kAngleQuantumDegrees) * VTKCameraPose::kAngleQuantumDegrees;
+  // Divided by the (exact) number of quanta per degree, not multiplied by the (inexact) quantum:
+  // round(30e9) / 1e9 is 30 exactly, the double "30" parses to, and so for any decimal angle.
+  const double perDegree = std::round(1.0 / VTKCameraPose::kAngleQuantumDegrees);
+  const double q = std::round(degrees * perDegree) / perDegree;
   // round() of a value below half a quantum is +-0: no roll is exactly 0.
   return q == 0.0 ? 0.0 : q;
 }
