@@ -11,8 +11,8 @@ if(DOXYGEN_EXECUTABLE)
     COMMAND ${DOXYGEN_EXECUTABLE} ${PROJECT_BINARY_DIR}/Doxyfile
     COMMENT "API reference in ${DOXYGEN_OUTPUT}/html" VERBATIM)
   # The strict check covers the modules whose headers are documented member by member (the VTK
-  # bridge so far); DEPVR_DOCUMENTED_MODULES grows as the others are.
-  set(DEPVR_DOCUMENTED_MODULES VTKBridge)
+  # bridge and Preprocessing so far); DEPVR_DOCUMENTED_MODULES grows as the others are.
+  set(DEPVR_DOCUMENTED_MODULES VTKBridge Preprocessing)
   set(DOXYGEN_INPUT "")
   foreach(m IN LISTS DEPVR_DOCUMENTED_MODULES)
     string(APPEND DOXYGEN_INPUT " ${PROJECT_SOURCE_DIR}/Modules/${m}/include")

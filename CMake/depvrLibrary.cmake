@@ -21,6 +21,9 @@ function(depvr_add_library module)
   endif()
   if(DEPVR_SHARED_LIBS)
     add_library(${target} SHARED ${L_SOURCES})
+    # Every symbol resolved when the library is linked: a dependency missing from the target's
+    # link line (the VTK bridge once lacked VTK::IOImage) fails here, not in an application.
+    target_link_options(${target} PRIVATE -Wl,--no-undefined)
   else()
     add_library(${target} STATIC ${L_SOURCES})
   endif()

@@ -17,6 +17,15 @@ namespace depvr
  * the gradient before the window removes white matter. The output lies in [0, 1], on the
  * reference's grid. Float 3D.
  *
+ * Inputs: SetReferenceImage (input 0, required), SetValueImage (input 1, optional). Output: the
+ * weighted volume (GetOutput()). Parameters: Weight (default 0.5), SigmaMm (default 1 mm).
+ * \code
+ * auto weighting = depvr::GradientWeightingImageFilter::New();
+ * weighting->SetReferenceImage(mri);
+ * weighting->SetWeight(0.5);
+ * weighting->Update();
+ * \endcode
+ * \ingroup depvrPreprocessing
  * \sa WindowLevelImageFilter
  */
 class GradientWeightingImageFilter : public itk::ImageToImageFilter<VolumeType, VolumeType>
@@ -30,6 +39,7 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(GradientWeightingImageFilter, itk::ImageToImageFilter);
 
+  /** Default Gaussian scale of the gradient, mm. */
   static constexpr double kSigmaDefaultMm = 1.0;
 
   /** The reference whose gradient is taken (input 0). */
@@ -45,9 +55,13 @@ public:
     this->SetNthInput(1, const_cast<VolumeType *>(image));
   }
 
+  /** w, the gradient term's share in [0, 1] (clamped; default 0.5; `--gradient-weight`). */
   itkSetClampMacro(Weight, double, 0.0, 1.0);
+  /** w. */
   itkGetConstMacro(Weight, double);
+  /** The Gaussian's sigma in mm (default kSigmaDefaultMm; 0: central differences). */
   itkSetMacro(SigmaMm, double);
+  /** The Gaussian's sigma in mm. */
   itkGetConstMacro(SigmaMm, double);
 
   /** N(x) bounds found in the last update (for the sidecar and tests). */
@@ -56,8 +70,10 @@ public:
 protected:
   GradientWeightingImageFilter();
   ~GradientWeightingImageFilter() override = default;
+  /** The whole inputs: the gradient and the normalisation see every voxel. */
   void
   GenerateInputRequestedRegion() override;
+  /** Gradient magnitude, the two normalisations and their mix. */
   void
   GenerateData() override;
   void

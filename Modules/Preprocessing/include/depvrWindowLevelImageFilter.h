@@ -12,6 +12,7 @@ namespace depvr
 class WindowLevelEnums
 {
 public:
+  /** How values outside the window map. */
   enum class Mode
   {
     /** Fig. 5.12: values below the window map to 0, above it to 1. */
@@ -20,6 +21,7 @@ public:
     ZeroOutside
   };
 };
+/** "clamp" or "zero". */
 std::ostream &
 operator<<(std::ostream & os, WindowLevelEnums::Mode mode);
 /** "clamp" or "zero"; throws std::invalid_argument. */
@@ -35,6 +37,15 @@ WindowLevelModeFromString(const std::string & name);
  * One filter for the 3D reference and dependent volumes and the 2D slice views; instantiated for
  * float images of 2 and 3 dimensions.
  *
+ * Input: the image (SetInput). Output: the windowed image, same grid (GetOutput()). Parameters:
+ * Lower (default 0), Upper (default 1), Mode (default Clamp); `depvr render --ref-window L,U`.
+ * \code
+ * auto window = depvr::WindowLevelImageFilter<depvr::VolumeType>::New();
+ * window->SetInput(mri);
+ * window->SetWindowLevel(400.0, 200.0);
+ * window->Update();
+ * \endcode
+ * \ingroup depvrPreprocessing
  * \sa GradientWeightingImageFilter
  */
 template <typename TImage>
@@ -49,15 +60,24 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(WindowLevelImageFilter, itk::ImageToImageFilter);
 
+  /** The input and output image type (float, 2 or 3 dimensions). */
   using ImageType = TImage;
+  /** A region of the image. */
   using RegionType = typename TImage::RegionType;
+  /** Clamp or ZeroOutside. */
   using ModeEnum = WindowLevelEnums::Mode;
 
+  /** The window's low end, in the input's units (default 0). */
   itkSetMacro(Lower, double);
+  /** The window's low end. */
   itkGetConstMacro(Lower, double);
+  /** The window's high end, in the input's units, above Lower (default 1). */
   itkSetMacro(Upper, double);
+  /** The window's high end. */
   itkGetConstMacro(Upper, double);
+  /** What values outside the window become (default Clamp). */
   itkSetEnumMacro(Mode, ModeEnum);
+  /** What values outside the window become. */
   itkGetEnumMacro(Mode, ModeEnum);
 
   /** Window (width) and level (centre), the radiologists' parametrisation. */
@@ -75,8 +95,10 @@ public:
 protected:
   WindowLevelImageFilter();
   ~WindowLevelImageFilter() override = default;
+  /** Checks the window (Upper > Lower, both finite). */
   void
   BeforeThreadedGenerateData() override;
+  /** Maps one region of the output. */
   void
   DynamicThreadedGenerateData(const RegionType & region) override;
   void
