@@ -52,17 +52,20 @@ foreach(request 0.1 0.2 0.3 1.0)
   endif()
 endforeach()
 
-# The examples, configured from copies outside the source tree, against the prefix only.
+# The examples, configured from copies outside the source tree, against the prefix only: one
+# configure for the three (each is also a project of its own, as docs/library.md builds them).
+file(WRITE ${work}/src/CMakeLists.txt "cmake_minimum_required(VERSION 3.16)\nproject(depvrExamples LANGUAGES C CXX)\n")
 foreach(example ITKPipeline PreprocessingPipeline VTKViewer)
   file(COPY ${SOURCE}/Applications/Examples/${example} DESTINATION ${work}/src)
-  run(${CMAKE_COMMAND} -S ${work}/src/${example} -B ${work}/build-${example} -G ${GENERATOR}
-      -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
-  file(STRINGS ${work}/build-${example}/CMakeCache.txt cache REGEX "^depvr_DIR")
-  if(NOT cache MATCHES "${prefix}/")
-    message(FATAL_ERROR "example ${example} found depvr elsewhere: ${cache}")
-  endif()
-  run(${CMAKE_COMMAND} --build ${work}/build-${example})
+  file(APPEND ${work}/src/CMakeLists.txt "add_subdirectory(${example})\n")
 endforeach()
+run(${CMAKE_COMMAND} -S ${work}/src -B ${work}/build -G ${GENERATOR} -DCMAKE_BUILD_TYPE=Release
+    -DCMAKE_PREFIX_PATH=${prefix})
+file(STRINGS ${work}/build/CMakeCache.txt cache REGEX "^depvr_DIR")
+if(NOT cache MATCHES "${prefix}/")
+  message(FATAL_ERROR "the examples found depvr elsewhere: ${cache}")
+endif()
+run(${CMAKE_COMMAND} --build ${work}/build -j 2)
 
 set(depvr ${prefix}/bin/depvr)
 run(${depvr} phantom pots --output-dir ${work}/pots --size 32)
@@ -70,8 +73,11 @@ set(ref ${work}/pots/reference.nii.gz)
 set(dep ${work}/pots/dependent.nii.gz)
 
 # 1: read, register, render, fuse, against `depvr register` + `depvr render --transform`.
-run(${work}/build-ITKPipeline/depvrITKPipeline ${ref} ${dep} ${work}/ex1.png ${work}/ex1-depth.nrrd)
-run(${depvr} register --fixed ${ref} --moving ${dep} -o ${work}/cli1.tfm)
+# One thread for both registrations: with several, Mattes MI's sums are added in a varying order and
+# two runs of `depvr register` differ in the last digits of the transform (and in a few pixels).
+run(${CMAKE_COMMAND} -E env ITK_GLOBAL_DEFAULT_NUMBER_OF_THREADS=1
+    ${work}/build/ITKPipeline/depvrITKPipeline ${ref} ${dep} ${work}/ex1.png ${work}/ex1-depth.nrrd)
+run(${depvr} register --fixed ${ref} --moving ${dep} -o ${work}/cli1.tfm --threads 1)
 run(${depvr} render --reference ${ref} --dependent ${dep} --transform ${work}/cli1.tfm -o ${work}/cli1.png
     --output-depth ${work}/cli1-depth.nrrd --size 256x256 --azimuth 30 --elevation 15)
 foreach(pair "ex1.png;cli1.png" "ex1-depth.nrrd;cli1-depth.nrrd")
@@ -84,7 +90,7 @@ foreach(pair "ex1.png;cli1.png" "ex1-depth.nrrd;cli1-depth.nrrd")
 endforeach()
 
 # 3: window/level and gradient weighting as ITK stages before the renderer.
-run(${work}/build-PreprocessingPipeline/depvrPreprocessingPipeline ${ref} ${dep} ${work}/ex3.png)
+run(${work}/build/PreprocessingPipeline/depvrPreprocessingPipeline ${ref} ${dep} ${work}/ex3.png)
 run(${depvr} render --reference ${ref} --dependent ${dep} -o ${work}/cli3.png --size 200x160 --elevation 25
     --ref-window 0.2,1 --gradient-weight 0.5)
 execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${work}/ex3.png ${work}/cli3.png RESULT_VARIABLE differ)
@@ -93,5 +99,5 @@ if(differ)
 endif()
 
 # 2: the interactive window, closed by its timer after a second, under Xvfb.
-run(xvfb-run -a ${work}/build-VTKViewer/depvrVTKViewer ${ref} ${dep} 1)
+run(xvfb-run -a ${work}/build/VTKViewer/depvrVTKViewer ${ref} ${dep} 1)
 message(STATUS "installed package, examples 1 and 3 equal the command line, example 2 ran")

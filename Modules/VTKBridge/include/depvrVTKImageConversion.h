@@ -24,8 +24,8 @@ VolumeToVTK(const VolumeType * volume);
 
 /** \brief A vtkImageData of one scalar component as a float volume with the same origin, spacing
  * and direction (written on vtkImageExport and ITK's itk::VTKImageImport; voxels of another
- * scalar type are cast to float; one copy). The image's extent start becomes the volume's
- * origin (the ITK region starts at index 0). Throws std::invalid_argument for an image that is
+ * scalar type are cast to float; one copy). An extent that does not start at 0 gives a volume
+ * whose region starts at index 0 and whose origin is the extent's first voxel. Throws std::invalid_argument for an image that is
  * empty or has more than one component.
  * \ingroup depvrVTKBridge
  * \sa VolumeToVTK */

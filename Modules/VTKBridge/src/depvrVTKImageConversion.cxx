@@ -115,6 +115,17 @@ VolumeFromVTK(vtkImageData * image)
   duplicator->SetInputImage(importer->GetOutput());
   duplicator->Update();
   VolumeType::Pointer volume = duplicator->GetOutput();
+  // depvr's volumes start at index 0 (as every reader's): an extent that starts elsewhere moves
+  // the origin to its first voxel instead (rounded once; the geometry is otherwise exact).
+  const VolumeType::IndexType start = volume->GetLargestPossibleRegion().GetIndex();
+  if (start != VolumeType::IndexType{ { 0, 0, 0 } })
+  {
+    VolumeType::PointType first;
+    volume->TransformIndexToPhysicalPoint(start, first);
+    volume->SetOrigin(first);
+    VolumeType::RegionType region(volume->GetLargestPossibleRegion().GetSize());
+    volume->SetRegions(region);
+  }
   return volume;
 }
 

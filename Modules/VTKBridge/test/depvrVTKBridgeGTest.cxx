@@ -126,6 +126,25 @@ TEST(VTKImageConversion, OtherScalarTypesAreCastToFloat)
   EXPECT_EQ(volume->GetPixel(index), 200.0f);
 }
 
+TEST(VTKImageConversion, AnExtentNotAtZeroMovesTheOriginToItsFirstVoxel)
+{
+  vtkNew<vtkImageData> image;
+  image->SetExtent(2, 4, 3, 4, 1, 2);
+  image->SetOrigin(10.0, 20.0, 30.0);
+  image->SetSpacing(0.5, 2.0, 4.0);
+  image->SetDirectionMatrix(0, -1, 0, 1, 0, 0, 0, 0, 1); // 90 degrees about z
+  image->AllocateScalars(VTK_FLOAT, 1);
+  static_cast<float *>(image->GetScalarPointer())[0] = 42.0f;
+  const auto volume = depvr::VolumeFromVTK(image);
+  EXPECT_EQ(volume->GetLargestPossibleRegion().GetIndex(), (VolumeType::IndexType{ { 0, 0, 0 } }));
+  EXPECT_EQ(volume->GetLargestPossibleRegion().GetSize(), (VolumeType::SizeType{ { 3, 2, 2 } }));
+  // Voxel (2, 3, 1) of VTK: origin + D (0.5 * 2, 2 * 3, 4 * 1) = (10 - 6, 20 + 1, 30 + 4).
+  EXPECT_NEAR(volume->GetOrigin()[0], 4.0, 1e-12);
+  EXPECT_NEAR(volume->GetOrigin()[1], 21.0, 1e-12);
+  EXPECT_NEAR(volume->GetOrigin()[2], 34.0, 1e-12);
+  EXPECT_EQ(volume->GetPixel({ { 0, 0, 0 } }), 42.0f);
+}
+
 TEST(VTKImageConversion, ImagesOfSeveralComponentsAreRefused)
 {
   vtkNew<vtkImageData> image;
