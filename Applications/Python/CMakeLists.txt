@@ -25,6 +25,9 @@ if(NOT DEFINED DEPVR_PYTHON_INSTALL_DIR)
   endif()
   set(DEPVR_PYTHON_INSTALL_DIR ${_depvr_site} CACHE STRING "Python package directory, relative to the install prefix")
 endif()
+# The installed extension finds the installed module libraries (shared since 0.2) from where it lies.
+file(RELATIVE_PATH _depvr_py_to_lib /P/${DEPVR_PYTHON_INSTALL_DIR}/depvr /P/${CMAKE_INSTALL_LIBDIR})
+set_target_properties(_depvr PROPERTIES INSTALL_RPATH "$ORIGIN/${_depvr_py_to_lib}")
 install(TARGETS _depvr LIBRARY DESTINATION ${DEPVR_PYTHON_INSTALL_DIR}/depvr COMPONENT python)
 install(FILES depvr/__init__.py DESTINATION ${DEPVR_PYTHON_INSTALL_DIR}/depvr COMPONENT python)
 
