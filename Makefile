@@ -44,7 +44,7 @@ FUZZ_RUNS ?= 0
 FUZZ_BOUND = $(if $(filter-out 0,$(FUZZ_RUNS)),-runs=$(FUZZ_RUNS) -seed=1,-max_total_time=$(FUZZ_SECONDS))
 # VTK's OpenGL ray caster under Xvfb and the valgrind leak check run in the Release build; under
 # ASan the first only adds Mesa's own leaks and the second cannot run.
-SANITIZE_CTEST_ARGS ?= -E "VTKRunsSideBySide|TwoHundredFramesLeakNothing"
+SANITIZE_CTEST_ARGS ?= -E "VTKRunsSideBySide|TwoHundredFramesLeakNothing|RegistrationBenchmarkCases"
 FUZZ_TARGETS = Options TransferFunction Scene ReadVolume
 
 .PHONY: build-sanitize test-sanitize fuzz

@@ -154,3 +154,11 @@ target_compile_definitions(depvrDicomCorpusGTest PRIVATE
   DEPVR_CORPUS_EXPECTED="${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json" DEPVR_EXECUTABLE="$<TARGET_FILE:depvr>")
 add_dependencies(depvrDicomCorpusGTest depvr)
 gtest_discover_tests(depvrDicomCorpusGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED corpus)
+
+# Issue 19: the registration benchmark's first cases (the zero case and two random scanner-like
+# PETs of ch2bet), depvr only, its TRE computed by the script from the known transform (about a
+# minute); the whole table against elastix is scripts/benchmark-registration.py.
+add_test(NAME depvr.register.RegistrationBenchmarkCasesWithinThreeTenthsOfAMillimetre
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/benchmark-registration.py --depvr $<TARGET_FILE:depvr>
+          --cases 2 --skip-elastix --max-tre 0.3 --threads 2 --work ${CMAKE_CURRENT_BINARY_DIR}/registration-benchmark)
+set_tests_properties(depvr.register.RegistrationBenchmarkCasesWithinThreeTenthsOfAMillimetre PROPERTIES TIMEOUT 900)

@@ -1,30 +1,37 @@
 #ifndef depvrRigidRegistration_h
 #define depvrRigidRegistration_h
 
+#include "depvrForegroundMask.h"
 #include "depvrImageTypes.h"
 #include "itkObject.h"
 #include "itkObjectFactory.h"
 #include "itkVersorRigid3DTransform.h"
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
 
-namespace depvr
-{
+namespace depvr {
 /** \class RigidRegistration
  * \brief Rigid multi-modal registration of a moving volume (PET) to a fixed volume (MRI) by
  * Mattes mutual information, with ITK's registration v4 framework.
  *
  * The transform T maps fixed points to moving points (ITK's resampling convention, the
  * reference point -> dependent point transform of `depvr render --transform`). It is a
- * VersorRigid3DTransform about the fixed volume's centre, initialised from the images' geometry
- * (centres of the two domains) and then from their moments (centres of mass, when both images
- * have mass). The optimisation is a RegularStepGradientDescentOptimizerv4 over a multi-resolution
- * pyramid (default shrink factors 4, 2, 1 with Gaussian smoothing sigmas 2, 1, 0 mm), with
- * parameter scales from physical shifts (a unit step moves voxels by about a millimetre), so
- * rotations and translations are balanced. The metric samples a fixed random subset of the fixed
- * voxels with a fixed seed: the same inputs give the same transform on every run (for a given
- * number of threads; the per-thread joint histograms are summed in a fixed order).
+ * VersorRigid3DTransform about the centre of mass of the fixed foreground. Masks (ForegroundMask):
+ * the foreground of each volume above its background estimate (EstimateBackground), dilated by a
+ * cell of about 4 mm, or a mask given; the metric samples only the fixed mask. The initialisation
+ * matches the centres of mass of the two foregrounds (background noise, which covers most of a
+ * reconstructed PET's field of view, cannot pull them), then a coarse search evaluates the metric
+ * at 26 rotations of 20 degrees about each axis and takes the best when it beats the start by 2%.
+ * The optimisation is a RegularStepGradientDescentOptimizerv4 over a multi-resolution pyramid
+ * (default shrink factors 4, 2, 1 with Gaussian smoothing sigmas 2, 1, 0 mm), with parameter
+ * scales from physical shifts (a unit step moves voxels by about a millimetre); each level stops
+ * when it has converged (the step, halved at every reversal of the gradient, falls below
+ * MinimumStepLength) or at NumberOfIterations. The metric samples a fixed random subset of the
+ * fixed mask with a fixed seed: the same inputs give the same transform, bit for bit, on every
+ * run with one thread; with more, its last digits (about 1e-13 mm) vary from run to run (ITK's
+ * Mattes metric sums its per-thread derivative buffers in the order the threads finish).
  *
  * \sa ResampleVolume, ComputeTargetRegistrationError
  */
@@ -50,6 +57,11 @@ public:
   static constexpr double kMinimumStepLengthDefault = 1e-3;
   /** Fixed-image samples per level at most (the rest of the voxels are not visited). */
   static constexpr unsigned int kSamplesPerLevelDefault = 60000;
+  /** The coarse rotation search: 26 rotations of -1, 0 or 1 steps about each axis, on this many
+   * points of the fixed mask; taken when its metric beats the start's by this fraction. */
+  static constexpr unsigned int kRotationSearchSamples = 20000;
+  static constexpr double kRotationSearchStepDegrees = 20.0;
+  static constexpr double kRotationSearchMargin = 0.02;
 
   struct LevelReport
   {
@@ -80,54 +92,48 @@ public:
   itkSetMacro(SamplesPerLevel, unsigned int);
   itkGetConstMacro(SamplesPerLevel, unsigned int);
 
+  /** Masks (voxels above 0, on any grid): the fixed one is where the metric samples, the moving
+   * one drops the samples mapped outside it; both bound the centres of mass of the
+   * initialisation. Unset: the automatic foreground masks (ComputeForegroundMask), the moving one
+   * for the initialisation only. */
+  itkSetConstObjectMacro(FixedMaskImage, VolumeType);
+  itkSetConstObjectMacro(MovingMaskImage, VolumeType);
+  /** Search 26 coarse rotations about the start (default on). */
+  itkSetMacro(RotationSearch, bool);
+  itkGetConstMacro(RotationSearch, bool);
+
   /** Shrink factors, coarse to fine, and the Gaussian sigma (mm) of each level; equal lengths. */
-  void
-  SetShrinkFactors(const std::vector<unsigned int> & factors)
+  void SetShrinkFactors(const std::vector<unsigned int> & factors)
   {
     m_ShrinkFactors = factors;
     this->Modified();
   }
-  const std::vector<unsigned int> &
-  GetShrinkFactors() const
-  {
-    return m_ShrinkFactors;
-  }
-  void
-  SetSmoothingSigmasMm(const std::vector<double> & sigmas)
+  const std::vector<unsigned int> & GetShrinkFactors() const { return m_ShrinkFactors; }
+  void SetSmoothingSigmasMm(const std::vector<double> & sigmas)
   {
     m_SmoothingSigmasMm = sigmas;
     this->Modified();
   }
-  const std::vector<double> &
-  GetSmoothingSigmasMm() const
-  {
-    return m_SmoothingSigmasMm;
-  }
+  const std::vector<double> & GetSmoothingSigmasMm() const { return m_SmoothingSigmasMm; }
 
   /** Receives one line per event (initialisation, each level, the end): progress for stderr. */
-  void
-  SetLogger(std::function<void(const std::string &)> logger)
-  {
-    m_Logger = std::move(logger);
-  }
+  void SetLogger(std::function<void(const std::string &)> logger) { m_Logger = std::move(logger); }
 
   /** Runs the registration; throws itk::ExceptionObject for missing or unusable inputs. */
-  void
-  Update();
+  void Update();
 
   /** The result (fixed point -> moving point). */
-  const TransformType *
-  GetTransform() const
-  {
-    return m_Transform;
-  }
+  const TransformType * GetTransform() const { return m_Transform; }
   /** The transform after initialisation, before optimisation. */
-  const TransformType *
-  GetInitialTransform() const
-  {
-    return m_InitialTransform;
-  }
-  /** "geometry" or "moments": which initialisation was kept. */
+  const TransformType * GetInitialTransform() const { return m_InitialTransform; }
+  const ForegroundMask & GetFixedMask() const { return m_FixedMask; }
+  const ForegroundMask & GetMovingMask() const { return m_MovingMask; }
+  /** The metric at the initialisation (rotation search points) and the search's result. */
+  itkGetConstMacro(InitialMetricValue, double);
+  itkGetConstMacro(RotationSearchBestValue, double);
+  itkGetConstMacro(RotationSearchUsed, bool);
+  const std::array<double, 3> & GetRotationSearchDegrees() const { return m_RotationSearchDegrees; }
+  /** "foreground moments", then " + rotation search" when that was taken. */
   itkGetStringMacro(Initialization);
   /** Mattes mutual information (negated, lower is better) at the end of the finest level. */
   itkGetConstMacro(FinalMetricValue, double);
@@ -135,27 +141,32 @@ public:
    * value (its background, usually), since the metric and the moments cannot take them. */
   itkGetConstMacro(FixedNonFiniteVoxels, std::size_t);
   itkGetConstMacro(MovingNonFiniteVoxels, std::size_t);
-  const std::vector<LevelReport> &
-  GetLevelReports() const
-  {
-    return m_LevelReports;
-  }
+  const std::vector<LevelReport> & GetLevelReports() const { return m_LevelReports; }
 
 protected:
   RigidRegistration();
   ~RigidRegistration() override = default;
-  void
-  PrintSelf(std::ostream & os, itk::Indent indent) const override;
+  void PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  void
-  Log(const std::string & line) const
+  void Log(const std::string & line) const
   {
     if (m_Logger)
       m_Logger(line);
   }
 
+  void SearchRotations(const VolumeType * fixedImage, const VolumeType * movingImage);
+
   VolumeType::ConstPointer m_FixedImage;
+  VolumeType::ConstPointer m_FixedMaskImage;
+  VolumeType::ConstPointer m_MovingMaskImage;
+  bool m_RotationSearch{ true };
+  ForegroundMask m_FixedMask;
+  ForegroundMask m_MovingMask;
+  double m_InitialMetricValue{ 0.0 };
+  double m_RotationSearchBestValue{ 0.0 };
+  bool m_RotationSearchUsed{ false };
+  std::array<double, 3> m_RotationSearchDegrees{ { 0.0, 0.0, 0.0 } };
   VolumeType::ConstPointer m_MovingImage;
   unsigned int m_NumberOfHistogramBins{ kHistogramBinsDefault };
   int m_RandomSeed{ kRandomSeedDefault };

@@ -1,6 +1,7 @@
 #include "depvrRigidRegistration.h"
 
-#include "itkCenteredTransformInitializer.h"
+#include "itkPointSet.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkCommand.h"
 #include "itkImageRegistrationMethodv4.h"
 #include "itkLinearInterpolateImageFunction.h"
@@ -12,20 +13,20 @@
 #include <limits>
 #include <chrono>
 #include <iomanip>
+#include <random>
 #include <sstream>
+#include <tuple>
 
-namespace depvr
-{
-namespace
-{
+namespace depvr {
+namespace {
 using TransformType = RigidRegistration::TransformType;
-using MetricType = itk::MattesMutualInformationImageToImageMetricv4<VolumeType, VolumeType, VolumeType, double>;
+using MetricType =
+  itk::MattesMutualInformationImageToImageMetricv4<VolumeType, VolumeType, VolumeType, double>;
 using OptimizerType = itk::RegularStepGradientDescentOptimizerv4<double>;
 using RegistrationType = itk::ImageRegistrationMethodv4<VolumeType, VolumeType, TransformType, VolumeType>;
 using Clock = std::chrono::steady_clock;
 
-std::string
-Vector3(const itk::Vector<double, 3> & v)
+std::string Vector3(const itk::Vector<double, 3> & v)
 {
   std::ostringstream s;
   s << std::fixed << std::setprecision(2) << "(" << v[0] << ", " << v[1] << ", " << v[2] << ")";
@@ -41,11 +42,8 @@ public:
   using Pointer = itk::SmartPointer<Self>;
   itkNewMacro(Self);
 
-  void
-  Execute(const itk::Object *, const itk::EventObject &) override
-  {}
-  void
-  Execute(itk::Object * caller, const itk::EventObject & event) override
+  void Execute(const itk::Object *, const itk::EventObject &) override {}
+  void Execute(itk::Object * caller, const itk::EventObject & event) override
   {
     if (!itk::MultiResolutionIterationEvent().CheckEvent(&event))
       return;
@@ -65,8 +63,7 @@ public:
     Logger(s.str());
   }
 
-  void
-  CloseLevel()
+  void CloseLevel()
   {
     if (Reports->empty() || Reports->back().Iterations > 0 || Reports->back().Seconds > 0.0)
       return;
@@ -97,26 +94,22 @@ protected:
 
 RigidRegistration::RigidRegistration() = default;
 
-namespace
-{
+namespace {
 /** image itself when all its voxels are finite; else a copy in which NaN and +-Inf read as the
  * smallest finite value (0 when there is none). count: the voxels replaced. */
-VolumeType::ConstPointer
-FiniteImage(const VolumeType * image, std::size_t & count)
+VolumeType::ConstPointer FiniteImage(const VolumeType * image, std::size_t & count)
 {
   const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
   const float * in = image->GetBufferPointer();
   count = 0;
   float lowest = std::numeric_limits<float>::infinity();
-  for (std::size_t i = 0; i < n; ++i)
-  {
+  for (std::size_t i = 0; i < n; ++i) {
     if (std::isfinite(in[i]))
       lowest = std::min(lowest, in[i]);
     else
       ++count;
   }
-  if (count == 0)
-  {
+  if (count == 0) {
     return image;
   }
   const float fill = std::isfinite(lowest) ? lowest : 0.0f;
@@ -125,70 +118,62 @@ FiniteImage(const VolumeType * image, std::size_t & count)
   copy->SetRegions(image->GetBufferedRegion());
   copy->Allocate();
   float * out = copy->GetBufferPointer();
-  for (std::size_t i = 0; i < n; ++i)
-  {
+  for (std::size_t i = 0; i < n; ++i) {
     out[i] = std::isfinite(in[i]) ? in[i] : fill;
   }
   return copy;
 }
 } // namespace
 
-void
-RigidRegistration::Update()
+void RigidRegistration::Update()
 {
-  if (!m_FixedImage || !m_MovingImage)
-  {
+  if (!m_FixedImage || !m_MovingImage) {
     itkExceptionMacro("RigidRegistration needs a fixed and a moving image");
   }
-  if (m_ShrinkFactors.empty() || m_ShrinkFactors.size() != m_SmoothingSigmasMm.size())
-  {
+  if (m_ShrinkFactors.empty() || m_ShrinkFactors.size() != m_SmoothingSigmasMm.size()) {
     itkExceptionMacro("RigidRegistration needs as many smoothing sigmas as shrink factors");
   }
   m_LevelReports.clear();
   // VNL aborts the process on a non-finite moment, and the metric's histogram has no bin for NaN.
   const VolumeType::ConstPointer fixedImage = FiniteImage(m_FixedImage, m_FixedNonFiniteVoxels);
   const VolumeType::ConstPointer movingImage = FiniteImage(m_MovingImage, m_MovingNonFiniteVoxels);
-  for (const auto & c : { std::make_pair("fixed", m_FixedNonFiniteVoxels), std::make_pair("moving", m_MovingNonFiniteVoxels) })
-  {
-    if (c.second > 0)
-    {
+  for (const auto & c : { std::make_pair("fixed", m_FixedNonFiniteVoxels),
+                          std::make_pair("moving", m_MovingNonFiniteVoxels) }) {
+    if (c.second > 0) {
       this->Log("register: " + std::to_string(c.second) + " NaN or infinite voxels of the " + c.first +
                 " image read as its smallest finite value");
     }
   }
 
-  // Initialisation: the centres of the two domains, then the centres of mass.
-  using InitializerType = itk::CenteredTransformInitializer<TransformType, VolumeType, VolumeType>;
-  m_InitialTransform = TransformType::New();
-  {
-    auto initializer = InitializerType::New();
-    initializer->SetTransform(m_InitialTransform);
-    initializer->SetFixedImage(fixedImage);
-    initializer->SetMovingImage(movingImage);
-    initializer->GeometryOn();
-    initializer->InitializeTransform();
-    m_Initialization = "geometry";
-    this->Log("register: geometry initialisation, translation " + Vector3(m_InitialTransform->GetTranslation()) +
-              " mm");
+  // Masks: the foreground of each image (automatic) or the user's. The fixed mask is where the
+  // metric samples; a moving mask drops the samples that map outside it.
+  m_FixedMask =
+    m_FixedMaskImage ? MaskFromVolume(m_FixedMaskImage, fixedImage) : ComputeForegroundMask(fixedImage);
+  m_MovingMask =
+    m_MovingMaskImage ? MaskFromVolume(m_MovingMaskImage, movingImage) : ComputeForegroundMask(movingImage);
+  for (const auto & c : { std::make_tuple("fixed", &m_FixedMask, m_FixedMaskImage.IsNotNull()),
+                          std::make_tuple("moving", &m_MovingMask, m_MovingMaskImage.IsNotNull()) }) {
+    std::ostringstream s;
+    s << "register: " << std::get<0>(c) << " mask " << (std::get<2>(c) ? "given" : "automatic") << ", "
+      << std::get<1>(c)->ForegroundVoxels << " foreground voxels above " << std::setprecision(4)
+      << std::get<1>(c)->Threshold << ", " << std::fixed << std::setprecision(1)
+      << 100.0 * std::get<1>(c)->InsideFraction << "% of the volume inside";
+    this->Log(s.str());
   }
-  {
-    auto moments = TransformType::New();
-    auto initializer = InitializerType::New();
-    initializer->SetTransform(moments);
-    initializer->SetFixedImage(fixedImage);
-    initializer->SetMovingImage(movingImage);
-    initializer->MomentsOn();
-    try
-    {
-      initializer->InitializeTransform();
-      m_InitialTransform = moments;
-      m_Initialization = "moments";
-      this->Log("register: moments initialisation, translation " + Vector3(moments->GetTranslation()) + " mm");
-    }
-    catch (const itk::ExceptionObject &)
-    {
-      this->Log("register: moments initialisation impossible (an image without mass), geometry kept");
-    }
+  if (m_FixedMask.InsideFraction <= 0.0) {
+    itkExceptionMacro("the fixed mask holds no voxel of the fixed image");
+  }
+
+  // Initialisation: the centres of mass of the two foregrounds (background noise, which covers
+  // most of a PET's field of view, would pull the centres of mass of the whole images).
+  m_InitialTransform = TransformType::New();
+  m_InitialTransform->SetCenter(m_FixedMask.CentreOfMass);
+  m_InitialTransform->SetTranslation(m_MovingMask.CentreOfMass - m_FixedMask.CentreOfMass);
+  m_Initialization = "foreground moments";
+  this->Log("register: foreground moments initialisation, translation " +
+            Vector3(m_InitialTransform->GetTranslation()) + " mm");
+  if (m_RotationSearch) {
+    this->SearchRotations(fixedImage, movingImage);
   }
   auto transform = TransformType::New();
   transform->SetFixedParameters(m_InitialTransform->GetFixedParameters());
@@ -199,6 +184,9 @@ RigidRegistration::Update()
   metric->SetUseMovingImageGradientFilter(false);
   metric->SetUseFixedImageGradientFilter(false);
   metric->SetMovingInterpolator(itk::LinearInterpolateImageFunction<VolumeType, double>::New());
+  metric->SetFixedImageMask(m_FixedMask.Object);
+  if (m_MovingMaskImage)
+    metric->SetMovingImageMask(m_MovingMask.Object);
 
   auto scales = itk::RegistrationParameterScalesFromPhysicalShift<MetricType>::New();
   scales->SetMetric(metric);
@@ -228,12 +216,15 @@ RigidRegistration::Update()
   RegistrationType::MetricSamplingPercentageArrayType percentages(levels);
   std::vector<double> percentList;
   const double voxels = static_cast<double>(m_FixedImage->GetLargestPossibleRegion().GetNumberOfPixels());
-  for (unsigned int l = 0; l < levels; ++l)
-  {
+  for (unsigned int l = 0; l < levels; ++l) {
     shrink[l] = std::max(1u, m_ShrinkFactors[l]);
     sigmas[l] = m_SmoothingSigmasMm[l];
     const double f = static_cast<double>(shrink[l]);
-    percentages[l] = std::min(1.0, static_cast<double>(m_SamplesPerLevel) / std::max(1.0, voxels / (f * f * f)));
+    // The random points are drawn over the whole (shrunk) fixed domain and those outside the
+    // fixed mask dropped: draw enough for SamplesPerLevel inside.
+    percentages[l] = std::min(1.0,
+                              static_cast<double>(m_SamplesPerLevel) /
+                                std::max(1.0, m_FixedMask.InsideFraction * voxels / (f * f * f)));
     percentList.push_back(percentages[l]);
   }
   registration->SetNumberOfLevels(levels);
@@ -263,8 +254,92 @@ RigidRegistration::Update()
   m_FinalMetricValue = m_LevelReports.empty() ? optimizer->GetValue() : m_LevelReports.back().Metric;
 }
 
-void
-RigidRegistration::PrintSelf(std::ostream & os, itk::Indent indent) const
+void RigidRegistration::SearchRotations(const VolumeType * fixedImage, const VolumeType * movingImage)
+{
+  // The metric on a fixed set of points of the fixed mask (random, seeded), at full resolution
+  // (the PET is smooth already; the points are what makes the metric cheap).
+  auto metric = MetricType::New();
+  metric->SetNumberOfHistogramBins(m_NumberOfHistogramBins);
+  metric->SetUseMovingImageGradientFilter(false);
+  metric->SetUseFixedImageGradientFilter(false);
+  metric->SetMovingInterpolator(itk::LinearInterpolateImageFunction<VolumeType, double>::New());
+  metric->SetFixedImage(fixedImage);
+  metric->SetMovingImage(movingImage);
+  metric->SetFixedImageMask(m_FixedMask.Object);
+  using PointSetType = MetricType::FixedSampledPointSetType;
+  auto points = PointSetType::New();
+  {
+    std::mt19937 random(static_cast<std::mt19937::result_type>(m_RandomSeed));
+    const auto region = fixedImage->GetLargestPossibleRegion();
+    std::uniform_int_distribution<long> axis[3] = {
+      std::uniform_int_distribution<long>(0, static_cast<long>(region.GetSize(0)) - 1),
+      std::uniform_int_distribution<long>(0, static_cast<long>(region.GetSize(1)) - 1),
+      std::uniform_int_distribution<long>(0, static_cast<long>(region.GetSize(2)) - 1)
+    };
+    unsigned long n = 0;
+    for (unsigned long tries = 0; n < kRotationSearchSamples && tries < 100 * kRotationSearchSamples;
+         ++tries) {
+      VolumeType::IndexType i;
+      for (unsigned int a = 0; a < 3; ++a)
+        i[a] = region.GetIndex(a) + axis[a](random);
+      VolumeType::PointType x;
+      fixedImage->TransformIndexToPhysicalPoint(i, x);
+      if (m_FixedMask.Object->IsInsideInWorldSpace(x))
+        points->SetPoint(n++, x);
+    }
+  }
+  metric->SetFixedSampledPointSet(points);
+  metric->SetUseSampledPointSet(true);
+  auto candidate = TransformType::New();
+  candidate->SetFixedParameters(m_InitialTransform->GetFixedParameters());
+  candidate->SetParameters(m_InitialTransform->GetParameters());
+  metric->SetMovingTransform(candidate);
+  metric->Initialize();
+  m_InitialMetricValue = metric->GetValue();
+
+  const double step = kRotationSearchStepDegrees * std::acos(-1.0) / 180.0;
+  double best = m_InitialMetricValue;
+  TransformType::VersorType bestVersor = m_InitialTransform->GetVersor();
+  m_RotationSearchDegrees = { 0.0, 0.0, 0.0 };
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z) {
+        if (x == 0 && y == 0 && z == 0)
+          continue;
+        TransformType::VersorType vx, vy, vz;
+        vx.SetRotationAroundX(x * step);
+        vy.SetRotationAroundY(y * step);
+        vz.SetRotationAroundZ(z * step);
+        const auto v = vz * vy * vx * m_InitialTransform->GetVersor();
+        candidate->SetRotation(v);
+        const double value = metric->GetValue();
+        if (value < best) {
+          best = value;
+          bestVersor = v;
+          m_RotationSearchDegrees = { x * kRotationSearchStepDegrees,
+                                      y * kRotationSearchStepDegrees,
+                                      z * kRotationSearchStepDegrees };
+        }
+      }
+  // Kept only when clearly better: the start, from the foreground moments, is right for the
+  // small misalignments of a scan pair and the optimiser takes it from there.
+  m_RotationSearchUsed = best < m_InitialMetricValue - kRotationSearchMargin * std::abs(m_InitialMetricValue);
+  m_RotationSearchBestValue = best;
+  std::ostringstream s;
+  s << std::setprecision(5) << "register: rotation search (26 rotations of " << kRotationSearchStepDegrees
+    << " deg steps, " << points->GetNumberOfPoints() << " points): start " << m_InitialMetricValue
+    << ", best " << best << " at (" << m_RotationSearchDegrees[0] << ", " << m_RotationSearchDegrees[1]
+    << ", " << m_RotationSearchDegrees[2] << ") deg, " << (m_RotationSearchUsed ? "taken" : "start kept");
+  this->Log(s.str());
+  if (m_RotationSearchUsed) {
+    m_InitialTransform->SetRotation(bestVersor);
+    m_Initialization += " + rotation search";
+  } else {
+    m_RotationSearchDegrees = { 0.0, 0.0, 0.0 };
+  }
+}
+
+void RigidRegistration::PrintSelf(std::ostream & os, itk::Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfHistogramBins: " << m_NumberOfHistogramBins << "\n";

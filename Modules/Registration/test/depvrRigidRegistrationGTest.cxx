@@ -13,15 +13,14 @@
 #include "gtest/gtest.h"
 #include <cmath>
 #include <limits>
+#include <random>
 
 using namespace depvr;
 
-namespace
-{
+namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-double
-Smoothstep(double d, double width) // 1 inside (d < 0), 0 outside, smooth over width mm
+double Smoothstep(double d, double width) // 1 inside (d < 0), 0 outside, smooth over width mm
 {
   const double t = std::min(1.0, std::max(0.0, 0.5 - d / width));
   return t * t * (3.0 - 2.0 * t);
@@ -36,8 +35,7 @@ Ellipsoid(const itk::Point<double, 3> & x, double cx, double cy, double cz, doub
 }
 
 /** A "head": a soft ellipsoid with three inner structures of different intensities. */
-double
-Anatomy(const itk::Point<double, 3> & x)
+double Anatomy(const itk::Point<double, 3> & x)
 {
   const double head = Smoothstep(Ellipsoid(x, 0, 0, 0, 50, 60, 45), 3.0);
   double v = 0.3 * head;
@@ -48,15 +46,16 @@ Anatomy(const itk::Point<double, 3> & x)
 }
 
 /** The other modality: inverted contrast inside the head, dark outside. */
-double
-OtherModality(const itk::Point<double, 3> & x)
+double OtherModality(const itk::Point<double, 3> & x)
 {
   const double head = Smoothstep(Ellipsoid(x, 0, 0, 0, 50, 60, 45), 3.0);
   return head * (1.3 - Anatomy(x));
 }
 
-VolumeType::Pointer
-Grid(std::array<unsigned long, 3> size, double spacing, double angleZ, std::array<double, 3> origin)
+VolumeType::Pointer Grid(std::array<unsigned long, 3> size,
+                         double spacing,
+                         double angleZ,
+                         std::array<double, 3> origin)
 {
   auto v = VolumeType::New();
   VolumeType::RegionType region;
@@ -78,13 +77,11 @@ Grid(std::array<unsigned long, 3> size, double spacing, double angleZ, std::arra
   return v;
 }
 
-template <typename F>
-void
-Fill(VolumeType * v, F f)
+template<typename F>
+void Fill(VolumeType * v, F f)
 {
   itk::ImageRegionIteratorWithIndex<VolumeType> it(v, v->GetLargestPossibleRegion());
-  for (; !it.IsAtEnd(); ++it)
-  {
+  for (; !it.IsAtEnd(); ++it) {
     VolumeType::PointType x;
     v->TransformIndexToPhysicalPoint(it.GetIndex(), x);
     it.Set(static_cast<float>(f(x)));
@@ -93,8 +90,7 @@ Fill(VolumeType * v, F f)
 
 using EulerType = itk::Euler3DTransform<double>;
 
-EulerType::Pointer
-KnownTransform()
+EulerType::Pointer KnownTransform()
 {
   auto t = EulerType::New();
   t->SetRotation(5 * kPi / 180, -3 * kPi / 180, 8 * kPi / 180);
@@ -113,8 +109,7 @@ struct Pair
 /** Fixed: the anatomy on a 2 mm grid. Moving: the other modality seen through T (moving(q) =
  * other(T^-1(q))), on a rotated 3 mm grid, blurred by a 3 mm Gaussian (isotropic, so blurring
  * after the rigid motion equals blurring before it). */
-Pair
-MultiModalPair()
+Pair MultiModalPair()
 {
   Pair p;
   p.Truth = KnownTransform();
@@ -141,7 +136,8 @@ TEST(RigidRegistration, RecoversAKnownTransformOfAMultiModalPairWithinHalfAMilli
   registration->SetMovingImage(p.Moving);
   registration->Update();
   const auto tre = ComputeTargetRegistrationError(registration->GetTransform(), p.Truth, p.Fixed, 2);
-  const auto before = ComputeTargetRegistrationError(registration->GetInitialTransform(), p.Truth, p.Fixed, 2);
+  const auto before =
+    ComputeTargetRegistrationError(registration->GetInitialTransform(), p.Truth, p.Fixed, 2);
   ASSERT_GT(tre.Points, 5000u);
   EXPECT_GT(before.Mean, 3.0); // the problem is not solved by the initialisation alone
   EXPECT_LE(tre.Mean, 0.5) << "max " << tre.Maximum << ", before " << before.Mean;
@@ -165,8 +161,7 @@ TEST(RigidRegistration, NaNAndInfiniteVoxelsReadAsBackgroundAndTheTransformIsSti
     const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
     const std::size_t slices = 2 * size[0] * size[1];
     std::size_t holes = 0;
-    for (std::size_t i = 0; i < n; ++i)
-    {
+    for (std::size_t i = 0; i < n; ++i) {
       float v = image->GetBufferPointer()[i];
       if (i < slices)
         v = std::numeric_limits<float>::quiet_NaN();
@@ -195,8 +190,7 @@ TEST(RigidRegistration, SameInputsGiveTheSameTransform)
 {
   const Pair p = MultiModalPair();
   std::vector<double> parameters[2];
-  for (auto & result : parameters)
-  {
+  for (auto & result : parameters) {
     auto registration = RigidRegistration::New();
     registration->SetFixedImage(p.Fixed);
     registration->SetMovingImage(p.Moving);
@@ -210,6 +204,98 @@ TEST(RigidRegistration, SameInputsGiveTheSameTransform)
   ASSERT_EQ(parameters[0].size(), parameters[1].size());
   for (std::size_t k = 0; k < parameters[0].size(); ++k)
     EXPECT_NEAR(parameters[0][k], parameters[1][k], 1e-9) << k;
+}
+
+// Issue 19: background noise over the whole field of view (a reconstructed PET) neither pulls
+// the centre of mass the initialisation starts from nor enters the metric.
+TEST(ForegroundMask, CentreOfMassIsTheObjectsDespiteANoisyBackgroundThatPullsTheWholeImages)
+{
+  auto v = Grid({ { 60, 60, 60 } }, 2.0, 0.0, { { -59, -59, -59 } });
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0.0, 0.03);
+  const itk::Point<double, 3> centre(std::array<double, 3>{ { 15.0, -10.0, 5.0 } }.data());
+  // An object of 5% of the voxels (the background estimate needs its values above the background's).
+  Fill(v, [&](const itk::Point<double, 3> & x) {
+    return (x.EuclideanDistanceTo(centre) <= 28.0 ? 1.0 : 0.1) + noise(random);
+  });
+  // The naive reference: the intensity centroid of the whole image, near the grid's centre.
+  double sum[3] = { 0, 0, 0 }, weight = 0;
+  itk::ImageRegionIteratorWithIndex<VolumeType> it(v, v->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it) {
+    VolumeType::PointType x;
+    v->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+    for (int a = 0; a < 3; ++a)
+      sum[a] += it.Get() * x[a];
+    weight += it.Get();
+  }
+  itk::Point<double, 3> naive;
+  for (int a = 0; a < 3; ++a)
+    naive[a] = sum[a] / weight;
+  ASSERT_GT(naive.EuclideanDistanceTo(centre), 10.0); // what the whole image's moments would start from
+
+  const ForegroundMask m = ComputeForegroundMask(v);
+  EXPECT_LT(m.CentreOfMass.EuclideanDistanceTo(centre), 0.5);
+  const double sphereVoxels = 4.0 / 3.0 * kPi * 28.0 * 28.0 * 28.0 / 8.0;
+  EXPECT_NEAR(static_cast<double>(m.ForegroundVoxels), sphereVoxels, 0.1 * sphereVoxels);
+  EXPECT_TRUE(m.Object->IsInsideInWorldSpace(centre));
+  itk::Point<double, 3> edge = centre; // just outside the sphere: inside the dilated mask
+  edge[0] += 30.0;
+  EXPECT_TRUE(m.Object->IsInsideInWorldSpace(edge));
+  itk::Point<double, 3> far(std::array<double, 3>{ { -50.0, 50.0, -50.0 } }.data());
+  EXPECT_FALSE(m.Object->IsInsideInWorldSpace(far));
+  EXPECT_LT(m.InsideFraction, 0.2);
+}
+
+/** The multi-modal pair's moving volume on a field of view 60 mm longer towards -z, with a
+ * background level and Gaussian noise over all of it (negative values allowed). */
+VolumeType::Pointer NoisyExtendedMoving(const EulerType * truth)
+{
+  auto inverse = EulerType::New();
+  truth->GetInverse(inverse);
+  auto moving = Grid({ { 46, 52, 60 } }, 3.0, 0.15, { { -62, -80, -118 } });
+  Fill(moving, [&](const itk::Point<double, 3> & q) { return OtherModality(inverse->TransformPoint(q)); });
+  auto blur = itk::SmoothingRecursiveGaussianImageFilter<VolumeType, VolumeType>::New();
+  blur->SetInput(moving);
+  blur->SetSigma(3.0);
+  blur->Update();
+  VolumeType::Pointer out = blur->GetOutput();
+  std::mt19937 random(11);
+  std::normal_distribution<float> noise(0.0f, 0.04f);
+  itk::ImageRegionIteratorWithIndex<VolumeType> it(out, out->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it)
+    it.Set(it.Get() + 0.1f + noise(random));
+  return out;
+}
+
+TEST(RigidRegistration, RecoversTheTransformOfAPairWithANoisyBackgroundOverALongerFieldOfView)
+{
+  const Pair p = MultiModalPair();
+  auto registration = RigidRegistration::New();
+  registration->SetFixedImage(p.Fixed);
+  registration->SetMovingImage(NoisyExtendedMoving(p.Truth));
+  registration->Update();
+  const auto tre = ComputeTargetRegistrationError(registration->GetTransform(), p.Truth, p.Fixed, 2);
+  EXPECT_LE(tre.Mean, 0.5) << "max " << tre.Maximum;
+  EXPECT_EQ(std::string(registration->GetInitialization()).rfind("foreground moments", 0), 0u);
+  EXPECT_GT(registration->GetMovingMask().Threshold, 0.2); // above the background level 0.1 and its noise
+}
+
+TEST(RigidRegistration, TheRotationSearchRecoversAThirtyDegreeRotation)
+{
+  Pair p = MultiModalPair();
+  p.Truth->SetRotation(4 * kPi / 180, -3 * kPi / 180, 32 * kPi / 180);
+  p.Moving = NoisyExtendedMoving(p.Truth);
+  auto registration = RigidRegistration::New();
+  registration->SetFixedImage(p.Fixed);
+  registration->SetMovingImage(p.Moving);
+  registration->Update();
+  const auto tre = ComputeTargetRegistrationError(registration->GetTransform(), p.Truth, p.Fixed, 2);
+  EXPECT_TRUE(registration->GetRotationSearchUsed())
+    << registration->GetInitialMetricValue() << " " << registration->GetRotationSearchBestValue();
+  EXPECT_DOUBLE_EQ(registration->GetRotationSearchDegrees()[2], 20.0);
+  EXPECT_LE(tre.Mean, 0.5) << "max " << tre.Maximum;
+  for (const auto & level : registration->GetLevelReports())
+    EXPECT_GT(level.Iterations, 0u);
 }
 
 TEST(TargetRegistrationError, IsTheLengthOfATranslationAndZeroForEqualTransforms)
@@ -239,9 +325,9 @@ TEST(ResampleVolume, ATranslationByOneVoxelShiftsTheValues)
   itk::AffineTransform<double, 3>::OutputVectorType t;
   t[0] = 2.0, t[1] = 0.0, t[2] = 0.0;
   shift->SetTranslation(t);
-  for (auto interpolator : { InterpolationEnums::Interpolator::Linear, InterpolationEnums::Interpolator::Nearest,
-                             InterpolationEnums::Interpolator::BSpline })
-  {
+  for (auto interpolator : { InterpolationEnums::Interpolator::Linear,
+                             InterpolationEnums::Interpolator::Nearest,
+                             InterpolationEnums::Interpolator::BSpline }) {
     const auto out = ResampleVolume(v, v, shift, interpolator);
     VolumeType::IndexType i{ { 2, 3, 1 } }, j{ { 3, 3, 1 } }, last{ { 5, 0, 0 } };
     EXPECT_NEAR(out->GetPixel(i), v->GetPixel(j), 1e-3) << interpolator;
@@ -264,7 +350,8 @@ TEST(DependentOnItsOwnGrid, RendersLikeTheDependentResampledOntoTheReferenceGrid
   Fill(dependent, [](const itk::Point<double, 3> & q) {
     return 0.5 + 0.4 * std::sin(q[0] / 17.0) * std::cos(q[1] / 23.0) + 0.1 * std::sin(q[2] / 13.0);
   });
-  const auto resampled = ResampleVolume(dependent, reference, affine, InterpolationEnums::Interpolator::Linear);
+  const auto resampled =
+    ResampleVolume(dependent, reference, affine, InterpolationEnums::Interpolator::Linear);
 
   auto render = [&](const VolumeType * dep, const DependentRenderingImageFilter::TransformType * t) {
     auto camera = Camera::New();
@@ -299,8 +386,7 @@ TEST(DependentOnItsOwnGrid, RendersLikeTheDependentResampledOntoTheReferenceGrid
   double worst = 0.0, sum = 0.0;
   std::size_t covered = 0;
   const std::size_t n = own->GetLargestPossibleRegion().GetNumberOfPixels();
-  for (std::size_t i = 0; i < n; ++i)
-  {
+  for (std::size_t i = 0; i < n; ++i) {
     const auto & a = own->GetBufferPointer()[i];
     const auto & b = onReference->GetBufferPointer()[i];
     for (unsigned int c = 0; c < 4; ++c)
