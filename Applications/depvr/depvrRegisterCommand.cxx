@@ -17,14 +17,18 @@
 #include <sstream>
 #include <thread>
 
-namespace depvr {
-namespace {
+namespace depvr
+{
+namespace
+{
 constexpr std::size_t kMinimumRegistrationVoxels = 4; // per axis: ITK's B-spline sampling
 constexpr double kUnevaluatedMetric = 1e300;          // ITK reports an unevaluated metric as DBL_MAX
 } // namespace
 
-namespace {
-std::string SidecarOf(const std::string & path)
+namespace
+{
+std::string
+SidecarOf(const std::string & path)
 {
   const auto slash = path.find_last_of('/');
   const auto dot = path.find_last_of('.');
@@ -33,13 +37,15 @@ std::string SidecarOf(const std::string & path)
   return path.substr(0, dot) + ".json";
 }
 
-template<typename T>
-std::vector<T> ParseLevels(const std::string & text, const char * option)
+template <typename T>
+std::vector<T>
+ParseLevels(const std::string & text, const char * option)
 {
   std::vector<T> out;
   std::stringstream stream(text);
   std::string item;
-  while (std::getline(stream, item, ',')) {
+  while (std::getline(stream, item, ','))
+  {
     char * end = nullptr;
     const double v = std::strtod(item.c_str(), &end);
     if (item.empty() || *end != '\0' || !std::isfinite(v) || v < 0.0)
@@ -53,7 +59,8 @@ std::vector<T> ParseLevels(const std::string & text, const char * option)
   return out;
 }
 
-nlohmann::json MatrixJson(const itk::Matrix<double, 3, 3> & m)
+nlohmann::json
+MatrixJson(const itk::Matrix<double, 3, 3> & m)
 {
   nlohmann::json rows = nlohmann::json::array();
   for (unsigned int r = 0; r < 3; ++r)
@@ -62,7 +69,8 @@ nlohmann::json MatrixJson(const itk::Matrix<double, 3, 3> & m)
 }
 } // namespace
 
-int RunRegister(const std::vector<std::string> & args)
+int
+RunRegister(const std::vector<std::string> & args)
 {
   std::string fixedPath, movingPath, output, resampled, interpolation = "linear", truePath, json;
   std::string fixedMaskPath, movingMaskPath;
@@ -76,65 +84,46 @@ int RunRegister(const std::vector<std::string> & args)
   int seed = RigidRegistration::kRandomSeedDefault;
   double learningRate = RigidRegistration::kLearningRateDefault;
 
-  CLI::App app(
-    "Rigid registration of a moving volume (PET) to a fixed volume (MRI) by Mattes mutual information.\n"
-    "Writes the fixed point -> moving point transform, i.e. what 'depvr render --transform' reads with\n"
-    "the fixed volume as reference and the moving one as dependent.",
-    "depvr register");
-  app
-    .add_option(
-      "--fixed,-f", fixedPath, "fixed volume (the reference, e.g. the MRI), file or DICOM directory")
+  CLI::App app("Rigid registration of a moving volume (PET) to a fixed volume (MRI) by Mattes mutual information.\n"
+               "Writes the fixed point -> moving point transform, i.e. what 'depvr render --transform' reads with\n"
+               "the fixed volume as reference and the moving one as dependent.",
+               "depvr register");
+  app.add_option("--fixed,-f", fixedPath, "fixed volume (the reference, e.g. the MRI), file or DICOM directory")
     ->required();
-  app
-    .add_option(
-      "--moving,-m", movingPath, "moving volume (the dependent, e.g. the PET), file or DICOM directory")
+  app.add_option("--moving,-m", movingPath, "moving volume (the dependent, e.g. the PET), file or DICOM directory")
     ->required();
-  app
-    .add_option(
-      "--output,-o", output, "ITK transform file to write (.tfm or .txt); a .json report goes beside it")
+  app.add_option("--output,-o", output, "ITK transform file to write (.tfm or .txt); a .json report goes beside it")
     ->required();
-  app.add_option(
-    "--resampled", resampled, "also write the moving volume resampled on the fixed grid (.nii.gz, ...)");
-  app.add_option("--interpolation", interpolation, "linear | bspline | nearest, for --resampled")
-    ->capture_default_str();
-  app.add_option(
-    "--true-transform",
-    truePath,
-    "known fixed -> moving transform: report the target registration error over the fixed volume's "
-    "non-zero voxels");
+  app.add_option("--resampled", resampled, "also write the moving volume resampled on the fixed grid (.nii.gz, ...)");
+  app.add_option("--interpolation", interpolation, "linear | bspline | nearest, for --resampled")->capture_default_str();
+  app.add_option("--true-transform", truePath,
+                 "known fixed -> moving transform: report the target registration error over the fixed volume's "
+                 "non-zero voxels");
   AddFrameOption(app, "--fixed-frame", fixedRead.Frame, "frame of a 4D fixed image");
   AddFrameOption(app, "--moving-frame", movingRead.Frame, "frame of a 4D moving image");
   app.add_option("--fixed-series", fixedRead.Series, "DICOM series of the fixed directory");
   app.add_option("--moving-series", movingRead.Series, "DICOM series of the moving directory");
-  app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")
-    ->capture_default_str();
+  app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();
   app.add_option("--bins", bins, "histogram bins of the mutual information")->capture_default_str();
-  app.add_option("--samples", samples, "fixed-image samples per level (random, fixed seed)")
-    ->capture_default_str();
+  app.add_option("--samples", samples, "fixed-image samples per level (random, fixed seed)")->capture_default_str();
   app.add_option("--seed", seed, "seed of the metric's random sampling")->capture_default_str();
   app.add_option("--iterations", iterations, "maximum optimiser iterations per level")->capture_default_str();
   app.add_option("--shrink", shrinkText, "shrink factors per level, coarse to fine")->capture_default_str();
   app.add_option("--sigmas", sigmaText, "Gaussian smoothing sigma per level, mm")->capture_default_str();
-  app
-    .add_option(
-      "--learning-rate", learningRate, "initial step at the coarsest level (about mm), halved per level")
+  app.add_option("--learning-rate", learningRate, "initial step at the coarsest level (about mm), halved per level")
     ->capture_default_str();
   app.add_option("--threads", threads, "worker threads (0: all cores; 1: the same bits on every run)")
     ->capture_default_str();
-  app.add_option(
-    "--fixed-mask",
-    fixedMaskPath,
-    "where the metric samples: voxels above 0 of this volume (any grid; default: the fixed volume's "
-    "foreground above its background estimate, dilated by 4 to 8 mm)");
-  app.add_option(
-    "--moving-mask",
-    movingMaskPath,
-    "samples mapped outside its voxels above 0 are dropped (default: none; the moving foreground "
-    "only initialises)");
-  app.add_flag("--no-rotation-search",
-               noRotationSearch,
+  app.add_option("--fixed-mask", fixedMaskPath,
+                 "where the metric samples: voxels above 0 of this volume (any grid; default: the fixed volume's "
+                 "foreground above its background estimate, dilated by 4 to 8 mm)");
+  app.add_option("--moving-mask", movingMaskPath,
+                 "samples mapped outside its voxels above 0 are dropped (default: none; the moving foreground "
+                 "only initialises)");
+  app.add_flag("--no-rotation-search", noRotationSearch,
                "start from the foreground moments only, without the coarse search over 26 rotations");
-  if (!ParseArguments(app, args)) {
+  if (!ParseArguments(app, args))
+  {
     return kExitSuccess;
   }
   const auto start = std::chrono::steady_clock::now();
@@ -142,9 +131,12 @@ int RunRegister(const std::vector<std::string> & args)
   const uint64_t limit = ParseMemorySize(memory, "--memory-limit");
   fixedRead.MemoryLimitBytes = movingRead.MemoryLimitBytes = limit;
   InterpolationEnums::Interpolator interpolator;
-  try {
+  try
+  {
     interpolator = InterpolatorFromString(interpolation);
-  } catch (const std::invalid_argument & e) {
+  }
+  catch (const std::invalid_argument & e)
+  {
     throw UserError("--interpolation", e.what());
   }
   const auto shrink = ParseLevels<unsigned int>(shrinkText, "--shrink");
@@ -175,13 +167,14 @@ int RunRegister(const std::vector<std::string> & args)
 
   const VolumeType::Pointer fixed = ReadVolume(fixedPath, fixedRead);
   const VolumeType::Pointer moving = ReadVolume(movingPath, movingRead);
-  for (const auto & in :
-       { std::make_pair(&fixedPath, fixed.GetPointer()), std::make_pair(&movingPath, moving.GetPointer()) }) {
+  for (const auto & in : { std::make_pair(&fixedPath, fixed.GetPointer()), std::make_pair(&movingPath, moving.GetPointer()) })
+  {
     double lo, hi;
     FiniteRange(in.second, lo, hi); // NaN when no voxel is finite
     if (std::isnan(lo))
       throw UserError(*in.first, "has no finite voxel to register");
-    if (!(hi > lo)) {
+    if (!(hi > lo))
+    {
       // Mutual information of a constant image is undefined; ITK failed with "A spacing of 0
       // is not allowed" from its joint histogram.
       std::ostringstream msg;
@@ -196,14 +189,13 @@ int RunRegister(const std::vector<std::string> & args)
     const auto size = in.second->GetLargestPossibleRegion().GetSize();
     for (unsigned a = 0; a < 3; ++a)
       if (size[a] < needed)
-        throw UserError(*in.first,
-                        "has " + std::to_string(size[a]) + " voxel(s) along axis " + std::to_string(a) +
-                          "; registration with --shrink up to " + std::to_string(coarsest) +
-                          " needs at least " + std::to_string(needed) + " along each axis");
+        throw UserError(*in.first, "has " + std::to_string(size[a]) + " voxel(s) along axis " + std::to_string(a) +
+                                     "; registration with --shrink up to " + std::to_string(coarsest) +
+                                     " needs at least " + std::to_string(needed) + " along each axis");
   }
   VolumeType::Pointer fixedMask, movingMask;
-  for (const auto & m :
-       { std::make_pair(&fixedMaskPath, &fixedMask), std::make_pair(&movingMaskPath, &movingMask) }) {
+  for (const auto & m : { std::make_pair(&fixedMaskPath, &fixedMask), std::make_pair(&movingMaskPath, &movingMask) })
+  {
     if (m.first->empty())
       continue;
     ReadOptions read;
@@ -232,17 +224,20 @@ int RunRegister(const std::vector<std::string> & args)
   registration->SetMovingMaskImage(movingMask);
   registration->SetRotationSearch(!noRotationSearch);
   registration->SetLogger([](const std::string & line) { std::cerr << line << std::endl; });
-  try {
+  try
+  {
     registration->Update();
-  } catch (const itk::ExceptionObject & e) {
+  }
+  catch (const itk::ExceptionObject & e)
+  {
     // The metric fails when the images do not overlap at all (no valid samples).
     std::string d = e.GetDescription();
-    throw UserError("register",
-                    "registration failed, do the volumes overlap? (" + d.substr(0, d.find('\n')) + ")");
+    throw UserError("register", "registration failed, do the volumes overlap? (" + d.substr(0, d.find('\n')) + ")");
   }
   // ITK reports a metric it could not evaluate (no valid sample pairs, a volume without
   // contrast) as the largest double and stops after one iteration: that is no registration.
-  if (!(std::abs(registration->GetFinalMetricValue()) < kUnevaluatedMetric)) {
+  if (!(std::abs(registration->GetFinalMetricValue()) < kUnevaluatedMetric))
+  {
     std::ostringstream msg;
     msg << "registration failed: the metric could not be evaluated (final value "
         << registration->GetFinalMetricValue() << "; do the volumes overlap, and do both have contrast?)";
@@ -267,9 +262,7 @@ int RunRegister(const std::vector<std::string> & args)
   j["type"] = "rigid (VersorRigid3DTransform), written as AffineTransform_double_3_3";
   j["center_mm"] = { rigid->GetCenter()[0], rigid->GetCenter()[1], rigid->GetCenter()[2] };
   j["matrix"] = MatrixJson(rigid->GetMatrix());
-  j["translation_mm"] = { rigid->GetTranslation()[0],
-                          rigid->GetTranslation()[1],
-                          rigid->GetTranslation()[2] };
+  j["translation_mm"] = { rigid->GetTranslation()[0], rigid->GetTranslation()[1], rigid->GetTranslation()[2] };
   j["versor_parameters"] = std::vector<double>(rigid->GetParameters().begin(), rigid->GetParameters().end());
   j["initialization"] = registration->GetInitialization();
   j["non_finite_voxels"] = { { "fixed", registration->GetFixedNonFiniteVoxels() },
@@ -277,13 +270,12 @@ int RunRegister(const std::vector<std::string> & args)
                              { "read_as", "the image's smallest finite value" } };
   {
     auto maskJson = [](const ForegroundMask & m, const std::string & path) {
-      return nlohmann::json{
-        { "source", path.empty() ? "automatic (foreground above the background threshold, dilated)" : path },
-        { "threshold", m.Threshold },
-        { "foreground_voxels", m.ForegroundVoxels },
-        { "inside_fraction", m.InsideFraction },
-        { "centre_of_mass_mm", { m.CentreOfMass[0], m.CentreOfMass[1], m.CentreOfMass[2] } }
-      };
+      return nlohmann::json{ { "source", path.empty() ? "automatic (foreground above the background threshold, dilated)"
+                                                      : path },
+                             { "threshold", m.Threshold },
+                             { "foreground_voxels", m.ForegroundVoxels },
+                             { "inside_fraction", m.InsideFraction },
+                             { "centre_of_mass_mm", { m.CentreOfMass[0], m.CentreOfMass[1], m.CentreOfMass[2] } } };
     };
     j["fixed_mask"] = maskJson(registration->GetFixedMask(), fixedMaskPath);
     j["moving_mask"] = maskJson(registration->GetMovingMask(), movingMaskPath);
@@ -299,20 +291,11 @@ int RunRegister(const std::vector<std::string> & args)
   j["final_metric"] = registration->GetFinalMetricValue();
   nlohmann::json levels = nlohmann::json::array();
   for (const auto & l : registration->GetLevelReports())
-    levels.push_back({ { "shrink", l.ShrinkFactor },
-                       { "sigma_mm", l.SmoothingSigmaMm },
-                       { "iterations", l.Iterations },
-                       { "metric", l.Metric },
-                       { "stop", l.StopCondition },
-                       { "seconds", l.Seconds } });
+    levels.push_back({ { "shrink", l.ShrinkFactor }, { "sigma_mm", l.SmoothingSigmaMm }, { "iterations", l.Iterations },
+                       { "metric", l.Metric }, { "stop", l.StopCondition }, { "seconds", l.Seconds } });
   j["levels"] = levels;
-  j["parameters"] = { { "bins", bins },
-                      { "samples_per_level", samples },
-                      { "seed", seed },
-                      { "iterations", iterations },
-                      { "shrink", shrink },
-                      { "sigmas_mm", sigmas },
-                      { "learning_rate", learningRate },
+  j["parameters"] = { { "bins", bins }, { "samples_per_level", samples }, { "seed", seed }, { "iterations", iterations },
+                      { "shrink", shrink }, { "sigmas_mm", sigmas }, { "learning_rate", learningRate },
                       { "minimum_step", registration->GetMinimumStepLength() } };
   j["iterations_total"] = [&] {
     unsigned int n = 0;
@@ -322,13 +305,13 @@ int RunRegister(const std::vector<std::string> & args)
   }();
   j["seconds"] = seconds;
   std::ostringstream summary;
-  summary << std::setprecision(6) << "register: final metric " << registration->GetFinalMetricValue()
-          << " in " << std::fixed << std::setprecision(1) << seconds << " s";
-  if (truth) {
+  summary << std::setprecision(6) << "register: final metric " << registration->GetFinalMetricValue() << " in "
+          << std::fixed << std::setprecision(1) << seconds << " s";
+  if (truth)
+  {
     const auto tre = ComputeTargetRegistrationError(rigid, truth, fixed, 2);
-    j["target_registration_error_mm"] = {
-      { "mean", tre.Mean }, { "max", tre.Maximum }, { "points", tre.Points }, { "true_transform", truePath }
-    };
+    j["target_registration_error_mm"] = { { "mean", tre.Mean }, { "max", tre.Maximum }, { "points", tre.Points },
+                                          { "true_transform", truePath } };
     summary << std::setprecision(3) << "; TRE over " << tre.Points << " fixed voxels: mean " << tre.Mean
             << " mm, max " << tre.Maximum << " mm";
   }

@@ -11,7 +11,8 @@
 #include <string>
 #include <vector>
 
-namespace depvr {
+namespace depvr
+{
 /** \class RigidRegistration
  * \brief Rigid multi-modal registration of a moving volume (PET) to a fixed volume (MRI) by
  * Mattes mutual information, with ITK's registration v4 framework.
@@ -103,36 +104,71 @@ public:
   itkGetConstMacro(RotationSearch, bool);
 
   /** Shrink factors, coarse to fine, and the Gaussian sigma (mm) of each level; equal lengths. */
-  void SetShrinkFactors(const std::vector<unsigned int> & factors)
+  void
+  SetShrinkFactors(const std::vector<unsigned int> & factors)
   {
     m_ShrinkFactors = factors;
     this->Modified();
   }
-  const std::vector<unsigned int> & GetShrinkFactors() const { return m_ShrinkFactors; }
-  void SetSmoothingSigmasMm(const std::vector<double> & sigmas)
+  const std::vector<unsigned int> &
+  GetShrinkFactors() const
+  {
+    return m_ShrinkFactors;
+  }
+  void
+  SetSmoothingSigmasMm(const std::vector<double> & sigmas)
   {
     m_SmoothingSigmasMm = sigmas;
     this->Modified();
   }
-  const std::vector<double> & GetSmoothingSigmasMm() const { return m_SmoothingSigmasMm; }
+  const std::vector<double> &
+  GetSmoothingSigmasMm() const
+  {
+    return m_SmoothingSigmasMm;
+  }
 
   /** Receives one line per event (initialisation, each level, the end): progress for stderr. */
-  void SetLogger(std::function<void(const std::string &)> logger) { m_Logger = std::move(logger); }
+  void
+  SetLogger(std::function<void(const std::string &)> logger)
+  {
+    m_Logger = std::move(logger);
+  }
 
   /** Runs the registration; throws itk::ExceptionObject for missing or unusable inputs. */
-  void Update();
+  void
+  Update();
 
   /** The result (fixed point -> moving point). */
-  const TransformType * GetTransform() const { return m_Transform; }
+  const TransformType *
+  GetTransform() const
+  {
+    return m_Transform;
+  }
   /** The transform after initialisation, before optimisation. */
-  const TransformType * GetInitialTransform() const { return m_InitialTransform; }
-  const ForegroundMask & GetFixedMask() const { return m_FixedMask; }
-  const ForegroundMask & GetMovingMask() const { return m_MovingMask; }
+  const TransformType *
+  GetInitialTransform() const
+  {
+    return m_InitialTransform;
+  }
+  const ForegroundMask &
+  GetFixedMask() const
+  {
+    return m_FixedMask;
+  }
+  const ForegroundMask &
+  GetMovingMask() const
+  {
+    return m_MovingMask;
+  }
   /** The metric at the initialisation (rotation search points) and the search's result. */
   itkGetConstMacro(InitialMetricValue, double);
   itkGetConstMacro(RotationSearchBestValue, double);
   itkGetConstMacro(RotationSearchUsed, bool);
-  const std::array<double, 3> & GetRotationSearchDegrees() const { return m_RotationSearchDegrees; }
+  const std::array<double, 3> &
+  GetRotationSearchDegrees() const
+  {
+    return m_RotationSearchDegrees;
+  }
   /** "foreground moments", then " + rotation search" when that was taken. */
   itkGetStringMacro(Initialization);
   /** Mattes mutual information (negated, lower is better) at the end of the finest level. */
@@ -141,21 +177,28 @@ public:
    * value (its background, usually), since the metric and the moments cannot take them. */
   itkGetConstMacro(FixedNonFiniteVoxels, std::size_t);
   itkGetConstMacro(MovingNonFiniteVoxels, std::size_t);
-  const std::vector<LevelReport> & GetLevelReports() const { return m_LevelReports; }
+  const std::vector<LevelReport> &
+  GetLevelReports() const
+  {
+    return m_LevelReports;
+  }
 
 protected:
   RigidRegistration();
   ~RigidRegistration() override = default;
-  void PrintSelf(std::ostream & os, itk::Indent indent) const override;
+  void
+  PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
 private:
-  void Log(const std::string & line) const
+  void
+  Log(const std::string & line) const
   {
     if (m_Logger)
       m_Logger(line);
   }
 
-  void SearchRotations(const VolumeType * fixedImage, const VolumeType * movingImage);
+  void
+  SearchRotations(const VolumeType * fixedImage, const VolumeType * movingImage);
 
   VolumeType::ConstPointer m_FixedImage;
   VolumeType::ConstPointer m_FixedMaskImage;

@@ -1,11 +1,11 @@
 #include "depvrRigidRegistration.h"
 
-#include "itkPointSet.h"
-#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkCommand.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegistrationMethodv4.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkMattesMutualInformationImageToImageMetricv4.h"
+#include "itkPointSet.h"
 #include "itkRegistrationParameterScalesFromPhysicalShift.h"
 #include "itkRegularStepGradientDescentOptimizerv4.h"
 #include <algorithm>
@@ -17,16 +17,18 @@
 #include <sstream>
 #include <tuple>
 
-namespace depvr {
-namespace {
+namespace depvr
+{
+namespace
+{
 using TransformType = RigidRegistration::TransformType;
-using MetricType =
-  itk::MattesMutualInformationImageToImageMetricv4<VolumeType, VolumeType, VolumeType, double>;
+using MetricType = itk::MattesMutualInformationImageToImageMetricv4<VolumeType, VolumeType, VolumeType, double>;
 using OptimizerType = itk::RegularStepGradientDescentOptimizerv4<double>;
 using RegistrationType = itk::ImageRegistrationMethodv4<VolumeType, VolumeType, TransformType, VolumeType>;
 using Clock = std::chrono::steady_clock;
 
-std::string Vector3(const itk::Vector<double, 3> & v)
+std::string
+Vector3(const itk::Vector<double, 3> & v)
 {
   std::ostringstream s;
   s << std::fixed << std::setprecision(2) << "(" << v[0] << ", " << v[1] << ", " << v[2] << ")";
@@ -42,8 +44,11 @@ public:
   using Pointer = itk::SmartPointer<Self>;
   itkNewMacro(Self);
 
-  void Execute(const itk::Object *, const itk::EventObject &) override {}
-  void Execute(itk::Object * caller, const itk::EventObject & event) override
+  void
+  Execute(const itk::Object *, const itk::EventObject &) override
+  {}
+  void
+  Execute(itk::Object * caller, const itk::EventObject & event) override
   {
     if (!itk::MultiResolutionIterationEvent().CheckEvent(&event))
       return;
@@ -63,7 +68,8 @@ public:
     Logger(s.str());
   }
 
-  void CloseLevel()
+  void
+  CloseLevel()
   {
     if (Reports->empty() || Reports->back().Iterations > 0 || Reports->back().Seconds > 0.0)
       return;
@@ -94,22 +100,26 @@ protected:
 
 RigidRegistration::RigidRegistration() = default;
 
-namespace {
+namespace
+{
 /** image itself when all its voxels are finite; else a copy in which NaN and +-Inf read as the
  * smallest finite value (0 when there is none). count: the voxels replaced. */
-VolumeType::ConstPointer FiniteImage(const VolumeType * image, std::size_t & count)
+VolumeType::ConstPointer
+FiniteImage(const VolumeType * image, std::size_t & count)
 {
   const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
   const float * in = image->GetBufferPointer();
   count = 0;
   float lowest = std::numeric_limits<float>::infinity();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i)
+  {
     if (std::isfinite(in[i]))
       lowest = std::min(lowest, in[i]);
     else
       ++count;
   }
-  if (count == 0) {
+  if (count == 0)
+  {
     return image;
   }
   const float fill = std::isfinite(lowest) ? lowest : 0.0f;
@@ -118,28 +128,33 @@ VolumeType::ConstPointer FiniteImage(const VolumeType * image, std::size_t & cou
   copy->SetRegions(image->GetBufferedRegion());
   copy->Allocate();
   float * out = copy->GetBufferPointer();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i)
+  {
     out[i] = std::isfinite(in[i]) ? in[i] : fill;
   }
   return copy;
 }
 } // namespace
 
-void RigidRegistration::Update()
+void
+RigidRegistration::Update()
 {
-  if (!m_FixedImage || !m_MovingImage) {
+  if (!m_FixedImage || !m_MovingImage)
+  {
     itkExceptionMacro("RigidRegistration needs a fixed and a moving image");
   }
-  if (m_ShrinkFactors.empty() || m_ShrinkFactors.size() != m_SmoothingSigmasMm.size()) {
+  if (m_ShrinkFactors.empty() || m_ShrinkFactors.size() != m_SmoothingSigmasMm.size())
+  {
     itkExceptionMacro("RigidRegistration needs as many smoothing sigmas as shrink factors");
   }
   m_LevelReports.clear();
   // VNL aborts the process on a non-finite moment, and the metric's histogram has no bin for NaN.
   const VolumeType::ConstPointer fixedImage = FiniteImage(m_FixedImage, m_FixedNonFiniteVoxels);
   const VolumeType::ConstPointer movingImage = FiniteImage(m_MovingImage, m_MovingNonFiniteVoxels);
-  for (const auto & c : { std::make_pair("fixed", m_FixedNonFiniteVoxels),
-                          std::make_pair("moving", m_MovingNonFiniteVoxels) }) {
-    if (c.second > 0) {
+  for (const auto & c : { std::make_pair("fixed", m_FixedNonFiniteVoxels), std::make_pair("moving", m_MovingNonFiniteVoxels) })
+  {
+    if (c.second > 0)
+    {
       this->Log("register: " + std::to_string(c.second) + " NaN or infinite voxels of the " + c.first +
                 " image read as its smallest finite value");
     }
@@ -147,12 +162,12 @@ void RigidRegistration::Update()
 
   // Masks: the foreground of each image (automatic) or the user's. The fixed mask is where the
   // metric samples; a moving mask drops the samples that map outside it.
-  m_FixedMask =
-    m_FixedMaskImage ? MaskFromVolume(m_FixedMaskImage, fixedImage) : ComputeForegroundMask(fixedImage);
+  m_FixedMask = m_FixedMaskImage ? MaskFromVolume(m_FixedMaskImage, fixedImage) : ComputeForegroundMask(fixedImage);
   m_MovingMask =
     m_MovingMaskImage ? MaskFromVolume(m_MovingMaskImage, movingImage) : ComputeForegroundMask(movingImage);
   for (const auto & c : { std::make_tuple("fixed", &m_FixedMask, m_FixedMaskImage.IsNotNull()),
-                          std::make_tuple("moving", &m_MovingMask, m_MovingMaskImage.IsNotNull()) }) {
+                          std::make_tuple("moving", &m_MovingMask, m_MovingMaskImage.IsNotNull()) })
+  {
     std::ostringstream s;
     s << "register: " << std::get<0>(c) << " mask " << (std::get<2>(c) ? "given" : "automatic") << ", "
       << std::get<1>(c)->ForegroundVoxels << " foreground voxels above " << std::setprecision(4)
@@ -160,7 +175,8 @@ void RigidRegistration::Update()
       << 100.0 * std::get<1>(c)->InsideFraction << "% of the volume inside";
     this->Log(s.str());
   }
-  if (m_FixedMask.InsideFraction <= 0.0) {
+  if (m_FixedMask.InsideFraction <= 0.0)
+  {
     itkExceptionMacro("the fixed mask holds no voxel of the fixed image");
   }
 
@@ -172,7 +188,8 @@ void RigidRegistration::Update()
   m_Initialization = "foreground moments";
   this->Log("register: foreground moments initialisation, translation " +
             Vector3(m_InitialTransform->GetTranslation()) + " mm");
-  if (m_RotationSearch) {
+  if (m_RotationSearch)
+  {
     this->SearchRotations(fixedImage, movingImage);
   }
   auto transform = TransformType::New();
@@ -216,15 +233,15 @@ void RigidRegistration::Update()
   RegistrationType::MetricSamplingPercentageArrayType percentages(levels);
   std::vector<double> percentList;
   const double voxels = static_cast<double>(m_FixedImage->GetLargestPossibleRegion().GetNumberOfPixels());
-  for (unsigned int l = 0; l < levels; ++l) {
+  for (unsigned int l = 0; l < levels; ++l)
+  {
     shrink[l] = std::max(1u, m_ShrinkFactors[l]);
     sigmas[l] = m_SmoothingSigmasMm[l];
     const double f = static_cast<double>(shrink[l]);
     // The random points are drawn over the whole (shrunk) fixed domain and those outside the
     // fixed mask dropped: draw enough for SamplesPerLevel inside.
-    percentages[l] = std::min(1.0,
-                              static_cast<double>(m_SamplesPerLevel) /
-                                std::max(1.0, m_FixedMask.InsideFraction * voxels / (f * f * f)));
+    percentages[l] = std::min(
+      1.0, static_cast<double>(m_SamplesPerLevel) / std::max(1.0, m_FixedMask.InsideFraction * voxels / (f * f * f)));
     percentList.push_back(percentages[l]);
   }
   registration->SetNumberOfLevels(levels);
@@ -254,7 +271,8 @@ void RigidRegistration::Update()
   m_FinalMetricValue = m_LevelReports.empty() ? optimizer->GetValue() : m_LevelReports.back().Metric;
 }
 
-void RigidRegistration::SearchRotations(const VolumeType * fixedImage, const VolumeType * movingImage)
+void
+RigidRegistration::SearchRotations(const VolumeType * fixedImage, const VolumeType * movingImage)
 {
   // The metric on a fixed set of points of the fixed mask (random, seeded), at full resolution
   // (the PET is smooth already; the points are what makes the metric cheap).
@@ -277,8 +295,8 @@ void RigidRegistration::SearchRotations(const VolumeType * fixedImage, const Vol
       std::uniform_int_distribution<long>(0, static_cast<long>(region.GetSize(2)) - 1)
     };
     unsigned long n = 0;
-    for (unsigned long tries = 0; n < kRotationSearchSamples && tries < 100 * kRotationSearchSamples;
-         ++tries) {
+    for (unsigned long tries = 0; n < kRotationSearchSamples && tries < 100 * kRotationSearchSamples; ++tries)
+    {
       VolumeType::IndexType i;
       for (unsigned int a = 0; a < 3; ++a)
         i[a] = region.GetIndex(a) + axis[a](random);
@@ -303,7 +321,8 @@ void RigidRegistration::SearchRotations(const VolumeType * fixedImage, const Vol
   m_RotationSearchDegrees = { 0.0, 0.0, 0.0 };
   for (int x = -1; x <= 1; ++x)
     for (int y = -1; y <= 1; ++y)
-      for (int z = -1; z <= 1; ++z) {
+      for (int z = -1; z <= 1; ++z)
+      {
         if (x == 0 && y == 0 && z == 0)
           continue;
         TransformType::VersorType vx, vy, vz;
@@ -313,7 +332,8 @@ void RigidRegistration::SearchRotations(const VolumeType * fixedImage, const Vol
         const auto v = vz * vy * vx * m_InitialTransform->GetVersor();
         candidate->SetRotation(v);
         const double value = metric->GetValue();
-        if (value < best) {
+        if (value < best)
+        {
           best = value;
           bestVersor = v;
           m_RotationSearchDegrees = { x * kRotationSearchStepDegrees,
@@ -331,15 +351,19 @@ void RigidRegistration::SearchRotations(const VolumeType * fixedImage, const Vol
     << ", best " << best << " at (" << m_RotationSearchDegrees[0] << ", " << m_RotationSearchDegrees[1]
     << ", " << m_RotationSearchDegrees[2] << ") deg, " << (m_RotationSearchUsed ? "taken" : "start kept");
   this->Log(s.str());
-  if (m_RotationSearchUsed) {
+  if (m_RotationSearchUsed)
+  {
     m_InitialTransform->SetRotation(bestVersor);
     m_Initialization += " + rotation search";
-  } else {
+  }
+  else
+  {
     m_RotationSearchDegrees = { 0.0, 0.0, 0.0 };
   }
 }
 
-void RigidRegistration::PrintSelf(std::ostream & os, itk::Indent indent) const
+void
+RigidRegistration::PrintSelf(std::ostream & os, itk::Indent indent) const
 {
   Superclass::PrintSelf(os, indent);
   os << indent << "NumberOfHistogramBins: " << m_NumberOfHistogramBins << "\n";

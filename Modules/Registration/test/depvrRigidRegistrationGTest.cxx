@@ -17,10 +17,12 @@
 
 using namespace depvr;
 
-namespace {
+namespace
+{
 constexpr double kPi = 3.14159265358979323846;
 
-double Smoothstep(double d, double width) // 1 inside (d < 0), 0 outside, smooth over width mm
+double
+Smoothstep(double d, double width) // 1 inside (d < 0), 0 outside, smooth over width mm
 {
   const double t = std::min(1.0, std::max(0.0, 0.5 - d / width));
   return t * t * (3.0 - 2.0 * t);
@@ -35,7 +37,8 @@ Ellipsoid(const itk::Point<double, 3> & x, double cx, double cy, double cz, doub
 }
 
 /** A "head": a soft ellipsoid with three inner structures of different intensities. */
-double Anatomy(const itk::Point<double, 3> & x)
+double
+Anatomy(const itk::Point<double, 3> & x)
 {
   const double head = Smoothstep(Ellipsoid(x, 0, 0, 0, 50, 60, 45), 3.0);
   double v = 0.3 * head;
@@ -46,16 +49,15 @@ double Anatomy(const itk::Point<double, 3> & x)
 }
 
 /** The other modality: inverted contrast inside the head, dark outside. */
-double OtherModality(const itk::Point<double, 3> & x)
+double
+OtherModality(const itk::Point<double, 3> & x)
 {
   const double head = Smoothstep(Ellipsoid(x, 0, 0, 0, 50, 60, 45), 3.0);
   return head * (1.3 - Anatomy(x));
 }
 
-VolumeType::Pointer Grid(std::array<unsigned long, 3> size,
-                         double spacing,
-                         double angleZ,
-                         std::array<double, 3> origin)
+VolumeType::Pointer
+Grid(std::array<unsigned long, 3> size, double spacing, double angleZ, std::array<double, 3> origin)
 {
   auto v = VolumeType::New();
   VolumeType::RegionType region;
@@ -77,11 +79,13 @@ VolumeType::Pointer Grid(std::array<unsigned long, 3> size,
   return v;
 }
 
-template<typename F>
-void Fill(VolumeType * v, F f)
+template <typename F>
+void
+Fill(VolumeType * v, F f)
 {
   itk::ImageRegionIteratorWithIndex<VolumeType> it(v, v->GetLargestPossibleRegion());
-  for (; !it.IsAtEnd(); ++it) {
+  for (; !it.IsAtEnd(); ++it)
+  {
     VolumeType::PointType x;
     v->TransformIndexToPhysicalPoint(it.GetIndex(), x);
     it.Set(static_cast<float>(f(x)));
@@ -90,7 +94,8 @@ void Fill(VolumeType * v, F f)
 
 using EulerType = itk::Euler3DTransform<double>;
 
-EulerType::Pointer KnownTransform()
+EulerType::Pointer
+KnownTransform()
 {
   auto t = EulerType::New();
   t->SetRotation(5 * kPi / 180, -3 * kPi / 180, 8 * kPi / 180);
@@ -109,7 +114,8 @@ struct Pair
 /** Fixed: the anatomy on a 2 mm grid. Moving: the other modality seen through T (moving(q) =
  * other(T^-1(q))), on a rotated 3 mm grid, blurred by a 3 mm Gaussian (isotropic, so blurring
  * after the rigid motion equals blurring before it). */
-Pair MultiModalPair()
+Pair
+MultiModalPair()
 {
   Pair p;
   p.Truth = KnownTransform();
@@ -136,8 +142,7 @@ TEST(RigidRegistration, RecoversAKnownTransformOfAMultiModalPairWithinHalfAMilli
   registration->SetMovingImage(p.Moving);
   registration->Update();
   const auto tre = ComputeTargetRegistrationError(registration->GetTransform(), p.Truth, p.Fixed, 2);
-  const auto before =
-    ComputeTargetRegistrationError(registration->GetInitialTransform(), p.Truth, p.Fixed, 2);
+  const auto before = ComputeTargetRegistrationError(registration->GetInitialTransform(), p.Truth, p.Fixed, 2);
   ASSERT_GT(tre.Points, 5000u);
   EXPECT_GT(before.Mean, 3.0); // the problem is not solved by the initialisation alone
   EXPECT_LE(tre.Mean, 0.5) << "max " << tre.Maximum << ", before " << before.Mean;
@@ -161,7 +166,8 @@ TEST(RigidRegistration, NaNAndInfiniteVoxelsReadAsBackgroundAndTheTransformIsSti
     const std::size_t n = image->GetBufferedRegion().GetNumberOfPixels();
     const std::size_t slices = 2 * size[0] * size[1];
     std::size_t holes = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < n; ++i)
+    {
       float v = image->GetBufferPointer()[i];
       if (i < slices)
         v = std::numeric_limits<float>::quiet_NaN();
@@ -190,7 +196,8 @@ TEST(RigidRegistration, SameInputsGiveTheSameTransform)
 {
   const Pair p = MultiModalPair();
   std::vector<double> parameters[2];
-  for (auto & result : parameters) {
+  for (auto & result : parameters)
+  {
     auto registration = RigidRegistration::New();
     registration->SetFixedImage(p.Fixed);
     registration->SetMovingImage(p.Moving);
@@ -248,7 +255,8 @@ TEST(ForegroundMask, CentreOfMassIsTheObjectsDespiteANoisyBackgroundThatPullsThe
 
 /** The multi-modal pair's moving volume on a field of view 60 mm longer towards -z, with a
  * background level and Gaussian noise over all of it (negative values allowed). */
-VolumeType::Pointer NoisyExtendedMoving(const EulerType * truth)
+VolumeType::Pointer
+NoisyExtendedMoving(const EulerType * truth)
 {
   auto inverse = EulerType::New();
   truth->GetInverse(inverse);
@@ -325,9 +333,9 @@ TEST(ResampleVolume, ATranslationByOneVoxelShiftsTheValues)
   itk::AffineTransform<double, 3>::OutputVectorType t;
   t[0] = 2.0, t[1] = 0.0, t[2] = 0.0;
   shift->SetTranslation(t);
-  for (auto interpolator : { InterpolationEnums::Interpolator::Linear,
-                             InterpolationEnums::Interpolator::Nearest,
-                             InterpolationEnums::Interpolator::BSpline }) {
+  for (auto interpolator : { InterpolationEnums::Interpolator::Linear, InterpolationEnums::Interpolator::Nearest,
+                             InterpolationEnums::Interpolator::BSpline })
+  {
     const auto out = ResampleVolume(v, v, shift, interpolator);
     VolumeType::IndexType i{ { 2, 3, 1 } }, j{ { 3, 3, 1 } }, last{ { 5, 0, 0 } };
     EXPECT_NEAR(out->GetPixel(i), v->GetPixel(j), 1e-3) << interpolator;
@@ -350,8 +358,7 @@ TEST(DependentOnItsOwnGrid, RendersLikeTheDependentResampledOntoTheReferenceGrid
   Fill(dependent, [](const itk::Point<double, 3> & q) {
     return 0.5 + 0.4 * std::sin(q[0] / 17.0) * std::cos(q[1] / 23.0) + 0.1 * std::sin(q[2] / 13.0);
   });
-  const auto resampled =
-    ResampleVolume(dependent, reference, affine, InterpolationEnums::Interpolator::Linear);
+  const auto resampled = ResampleVolume(dependent, reference, affine, InterpolationEnums::Interpolator::Linear);
 
   auto render = [&](const VolumeType * dep, const DependentRenderingImageFilter::TransformType * t) {
     auto camera = Camera::New();
@@ -386,7 +393,8 @@ TEST(DependentOnItsOwnGrid, RendersLikeTheDependentResampledOntoTheReferenceGrid
   double worst = 0.0, sum = 0.0;
   std::size_t covered = 0;
   const std::size_t n = own->GetLargestPossibleRegion().GetNumberOfPixels();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i)
+  {
     const auto & a = own->GetBufferPointer()[i];
     const auto & b = onReference->GetBufferPointer()[i];
     for (unsigned int c = 0; c < 4; ++c)
