@@ -94,9 +94,9 @@ public:
   itkGetConstMacro(SamplesPerLevel, unsigned int);
 
   /** Masks (voxels above 0, on any grid): the fixed one is where the metric samples, the moving
-   * one drops the samples mapped outside it; both bound the centres of mass of the
-   * initialisation. Unset: the automatic foreground masks (ComputeForegroundMask), the moving one
-   * for the initialisation only. */
+   * one drops the samples mapped outside it; when both are given, their centres of mass
+   * initialise (else those of the automatic foregrounds do). Unset: the automatic foreground
+   * masks (ComputeForegroundMask), the moving one for the initialisation only. */
   itkSetConstObjectMacro(FixedMaskImage, VolumeType);
   itkSetConstObjectMacro(MovingMaskImage, VolumeType);
   /** Search 26 coarse rotations about the start (default on). */

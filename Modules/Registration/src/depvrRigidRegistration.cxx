@@ -162,9 +162,10 @@ RigidRegistration::Update()
 
   // Masks: the foreground of each image (automatic) or the user's. The fixed mask is where the
   // metric samples; a moving mask drops the samples that map outside it.
-  m_FixedMask = m_FixedMaskImage ? MaskFromVolume(m_FixedMaskImage, fixedImage) : ComputeForegroundMask(fixedImage);
-  m_MovingMask =
-    m_MovingMaskImage ? MaskFromVolume(m_MovingMaskImage, movingImage) : ComputeForegroundMask(movingImage);
+  const ForegroundMask fixedForeground = ComputeForegroundMask(fixedImage);
+  const ForegroundMask movingForeground = ComputeForegroundMask(movingImage);
+  m_FixedMask = m_FixedMaskImage ? MaskFromVolume(m_FixedMaskImage, fixedImage) : fixedForeground;
+  m_MovingMask = m_MovingMaskImage ? MaskFromVolume(m_MovingMaskImage, movingImage) : movingForeground;
   for (const auto & c : { std::make_tuple("fixed", &m_FixedMask, m_FixedMaskImage.IsNotNull()),
                           std::make_tuple("moving", &m_MovingMask, m_MovingMaskImage.IsNotNull()) })
   {
@@ -181,10 +182,15 @@ RigidRegistration::Update()
   }
 
   // Initialisation: the centres of mass of the two foregrounds (background noise, which covers
-  // most of a PET's field of view, would pull the centres of mass of the whole images).
+  // most of a PET's field of view, would pull the centres of mass of the whole images). Those of
+  // the given masks only when both are given: a mask of one image alone (a region of the brain)
+  // has a centre of mass that the other image's whole foreground does not share.
+  const bool bothGiven = m_FixedMaskImage && m_MovingMaskImage;
+  const auto & fixedCentre = bothGiven ? m_FixedMask.CentreOfMass : fixedForeground.CentreOfMass;
+  const auto & movingCentre = bothGiven ? m_MovingMask.CentreOfMass : movingForeground.CentreOfMass;
   m_InitialTransform = TransformType::New();
-  m_InitialTransform->SetCenter(m_FixedMask.CentreOfMass);
-  m_InitialTransform->SetTranslation(m_MovingMask.CentreOfMass - m_FixedMask.CentreOfMass);
+  m_InitialTransform->SetCenter(fixedCentre);
+  m_InitialTransform->SetTranslation(movingCentre - fixedCentre);
   m_Initialization = "foreground moments";
   this->Log("register: foreground moments initialisation, translation " +
             Vector3(m_InitialTransform->GetTranslation()) + " mm");
