@@ -202,3 +202,10 @@ if(DEPVR_BUILD_INSTALL_TESTS AND DEPVR_SHARED_LIBS AND TARGET depvrVTKBridge)
             -P ${PROJECT_SOURCE_DIR}/Testing/depvrInstallExamples.cmake)
   set_tests_properties(depvr.install.ExamplesBuildAgainstInstalledPackage PROPERTIES LABELS install TIMEOUT 1200)
 endif()
+# Issue 19: the registration benchmark's first cases (the zero case and two random scanner-like
+# PETs of ch2bet), depvr only, its TRE computed by the script from the known transform (about a
+# minute); the whole table against elastix is scripts/benchmark-registration.py.
+add_test(NAME depvr.register.RegistrationBenchmarkCasesWithinThreeTenthsOfAMillimetre
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/benchmark-registration.py --depvr $<TARGET_FILE:depvr>
+          --cases 2 --skip-elastix --max-tre 0.3 --threads 2 --work ${CMAKE_CURRENT_BINARY_DIR}/registration-benchmark)
+set_tests_properties(depvr.register.RegistrationBenchmarkCasesWithinThreeTenthsOfAMillimetre PROPERTIES TIMEOUT 900)

@@ -73,6 +73,8 @@ int
 RunRegister(const std::vector<std::string> & args)
 {
   std::string fixedPath, movingPath, output, resampled, interpolation = "linear", truePath, json;
+  std::string fixedMaskPath, movingMaskPath;
+  bool noRotationSearch = false;
   std::string memory = "8G", shrinkText = "4,2,1", sigmaText = "2,1,0";
   ReadOptions fixedRead, movingRead;
   unsigned int bins = RigidRegistration::kHistogramBinsDefault;
@@ -110,7 +112,16 @@ RunRegister(const std::vector<std::string> & args)
   app.add_option("--sigmas", sigmaText, "Gaussian smoothing sigma per level, mm")->capture_default_str();
   app.add_option("--learning-rate", learningRate, "initial step at the coarsest level (about mm), halved per level")
     ->capture_default_str();
-  app.add_option("--threads", threads, "worker threads (0: all cores)")->capture_default_str();
+  app.add_option("--threads", threads, "worker threads (0: all cores; 1: the same bits on every run)")
+    ->capture_default_str();
+  app.add_option("--fixed-mask", fixedMaskPath,
+                 "where the metric samples: voxels above 0 of this volume (any grid; default: the fixed volume's "
+                 "foreground above its background estimate, dilated by 4 to 8 mm)");
+  app.add_option("--moving-mask", movingMaskPath,
+                 "samples mapped outside its voxels above 0 are dropped (default: none; the moving foreground "
+                 "only initialises)");
+  app.add_flag("--no-rotation-search", noRotationSearch,
+               "start from the foreground moments only, without the coarse search over 26 rotations");
   if (!ParseArguments(app, args))
   {
     return kExitSuccess;
@@ -148,7 +159,7 @@ RunRegister(const std::vector<std::string> & args)
     std::vector<NamedOutput> files{ { "--output", output }, { "--output sidecar", sidecar } };
     if (!resampled.empty())
       files.push_back({ "--resampled", resampled });
-    CheckDistinctOutputs(files, { fixedPath, movingPath, truePath });
+    CheckDistinctOutputs(files, { fixedPath, movingPath, truePath, fixedMaskPath, movingMaskPath });
   }
 
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(
@@ -182,6 +193,19 @@ RunRegister(const std::vector<std::string> & args)
                                      "; registration with --shrink up to " + std::to_string(coarsest) +
                                      " needs at least " + std::to_string(needed) + " along each axis");
   }
+  VolumeType::Pointer fixedMask, movingMask;
+  for (const auto & m : { std::make_pair(&fixedMaskPath, &fixedMask), std::make_pair(&movingMaskPath, &movingMask) })
+  {
+    if (m.first->empty())
+      continue;
+    ReadOptions read;
+    read.MemoryLimitBytes = limit;
+    *m.second = ReadVolume(*m.first, read);
+    double lo, hi;
+    FiniteRange(*m.second, lo, hi);
+    if (!(hi > 0.0))
+      throw UserError(*m.first, "has no voxel above 0: a mask is the voxels above 0");
+  }
   AffineTransformType::ConstPointer truth;
   if (!truePath.empty())
     truth = ReadAffineTransform(truePath);
@@ -196,6 +220,9 @@ RunRegister(const std::vector<std::string> & args)
   registration->SetShrinkFactors(shrink);
   registration->SetSmoothingSigmasMm(sigmas);
   registration->SetLearningRate(learningRate);
+  registration->SetFixedMaskImage(fixedMask);
+  registration->SetMovingMaskImage(movingMask);
+  registration->SetRotationSearch(!noRotationSearch);
   registration->SetLogger([](const std::string & line) { std::cerr << line << std::endl; });
   try
   {
@@ -241,6 +268,25 @@ RunRegister(const std::vector<std::string> & args)
   j["non_finite_voxels"] = { { "fixed", registration->GetFixedNonFiniteVoxels() },
                              { "moving", registration->GetMovingNonFiniteVoxels() },
                              { "read_as", "the image's smallest finite value" } };
+  {
+    auto maskJson = [](const ForegroundMask & m, const std::string & path) {
+      return nlohmann::json{ { "source", path.empty() ? "automatic (foreground above the background threshold, dilated)"
+                                                      : path },
+                             { "threshold", m.Threshold },
+                             { "foreground_voxels", m.ForegroundVoxels },
+                             { "inside_fraction", m.InsideFraction },
+                             { "centre_of_mass_mm", { m.CentreOfMass[0], m.CentreOfMass[1], m.CentreOfMass[2] } } };
+    };
+    j["fixed_mask"] = maskJson(registration->GetFixedMask(), fixedMaskPath);
+    j["moving_mask"] = maskJson(registration->GetMovingMask(), movingMaskPath);
+    j["moving_mask"]["used_by_metric"] = !movingMaskPath.empty();
+  }
+  j["rotation_search"] = { { "enabled", !noRotationSearch },
+                           { "start_metric", registration->GetInitialMetricValue() },
+                           { "best_metric", registration->GetRotationSearchBestValue() },
+                           { "taken", registration->GetRotationSearchUsed() },
+                           { "rotation_deg", registration->GetRotationSearchDegrees() } };
+  j["threads"] = itk::MultiThreaderBase::GetGlobalDefaultNumberOfThreads();
   j["metric"] = "Mattes mutual information (negated: lower is better)";
   j["final_metric"] = registration->GetFinalMetricValue();
   nlohmann::json levels = nlohmann::json::array();
@@ -249,7 +295,14 @@ RunRegister(const std::vector<std::string> & args)
                        { "metric", l.Metric }, { "stop", l.StopCondition }, { "seconds", l.Seconds } });
   j["levels"] = levels;
   j["parameters"] = { { "bins", bins }, { "samples_per_level", samples }, { "seed", seed }, { "iterations", iterations },
-                      { "shrink", shrink }, { "sigmas_mm", sigmas }, { "learning_rate", learningRate } };
+                      { "shrink", shrink }, { "sigmas_mm", sigmas }, { "learning_rate", learningRate },
+                      { "minimum_step", registration->GetMinimumStepLength() } };
+  j["iterations_total"] = [&] {
+    unsigned int n = 0;
+    for (const auto & l : registration->GetLevelReports())
+      n += l.Iterations;
+    return n;
+  }();
   j["seconds"] = seconds;
   std::ostringstream summary;
   summary << std::setprecision(6) << "register: final metric " << registration->GetFinalMetricValue() << " in "

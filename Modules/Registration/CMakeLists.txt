@@ -2,5 +2,6 @@ depvr_add_library(Registration SOURCES
   src/depvrRigidRegistration.cxx
   src/depvrResampleVolume.cxx
   src/depvrTargetRegistrationError.cxx
+  src/depvrForegroundMask.cxx
   )
 target_link_libraries(depvrRegistration PUBLIC depvrCore)

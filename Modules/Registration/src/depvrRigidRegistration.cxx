@@ -1,10 +1,11 @@
 #include "depvrRigidRegistration.h"
 
-#include "itkCenteredTransformInitializer.h"
 #include "itkCommand.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegistrationMethodv4.h"
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkMattesMutualInformationImageToImageMetricv4.h"
+#include "itkPointSet.h"
 #include "itkRegistrationParameterScalesFromPhysicalShift.h"
 #include "itkRegularStepGradientDescentOptimizerv4.h"
 #include <algorithm>
@@ -12,7 +13,9 @@
 #include <limits>
 #include <chrono>
 #include <iomanip>
+#include <random>
 #include <sstream>
+#include <tuple>
 
 namespace depvr
 {
@@ -157,38 +160,43 @@ RigidRegistration::Update()
     }
   }
 
-  // Initialisation: the centres of the two domains, then the centres of mass.
-  using InitializerType = itk::CenteredTransformInitializer<TransformType, VolumeType, VolumeType>;
-  m_InitialTransform = TransformType::New();
+  // Masks: the foreground of each image (automatic) or the user's. The fixed mask is where the
+  // metric samples; a moving mask drops the samples that map outside it.
+  const ForegroundMask fixedForeground = ComputeForegroundMask(fixedImage);
+  const ForegroundMask movingForeground = ComputeForegroundMask(movingImage);
+  m_FixedMask = m_FixedMaskImage ? MaskFromVolume(m_FixedMaskImage, fixedImage) : fixedForeground;
+  m_MovingMask = m_MovingMaskImage ? MaskFromVolume(m_MovingMaskImage, movingImage) : movingForeground;
+  for (const auto & c : { std::make_tuple("fixed", &m_FixedMask, m_FixedMaskImage.IsNotNull()),
+                          std::make_tuple("moving", &m_MovingMask, m_MovingMaskImage.IsNotNull()) })
   {
-    auto initializer = InitializerType::New();
-    initializer->SetTransform(m_InitialTransform);
-    initializer->SetFixedImage(fixedImage);
-    initializer->SetMovingImage(movingImage);
-    initializer->GeometryOn();
-    initializer->InitializeTransform();
-    m_Initialization = "geometry";
-    this->Log("register: geometry initialisation, translation " + Vector3(m_InitialTransform->GetTranslation()) +
-              " mm");
+    std::ostringstream s;
+    s << "register: " << std::get<0>(c) << " mask " << (std::get<2>(c) ? "given" : "automatic") << ", "
+      << std::get<1>(c)->ForegroundVoxels << " foreground voxels above " << std::setprecision(4)
+      << std::get<1>(c)->Threshold << ", " << std::fixed << std::setprecision(1)
+      << 100.0 * std::get<1>(c)->InsideFraction << "% of the volume inside";
+    this->Log(s.str());
   }
+  if (m_FixedMask.InsideFraction <= 0.0)
   {
-    auto moments = TransformType::New();
-    auto initializer = InitializerType::New();
-    initializer->SetTransform(moments);
-    initializer->SetFixedImage(fixedImage);
-    initializer->SetMovingImage(movingImage);
-    initializer->MomentsOn();
-    try
-    {
-      initializer->InitializeTransform();
-      m_InitialTransform = moments;
-      m_Initialization = "moments";
-      this->Log("register: moments initialisation, translation " + Vector3(moments->GetTranslation()) + " mm");
-    }
-    catch (const itk::ExceptionObject &)
-    {
-      this->Log("register: moments initialisation impossible (an image without mass), geometry kept");
-    }
+    itkExceptionMacro("the fixed mask holds no voxel of the fixed image");
+  }
+
+  // Initialisation: the centres of mass of the two foregrounds (background noise, which covers
+  // most of a PET's field of view, would pull the centres of mass of the whole images). Those of
+  // the given masks only when both are given: a mask of one image alone (a region of the brain)
+  // has a centre of mass that the other image's whole foreground does not share.
+  const bool bothGiven = m_FixedMaskImage && m_MovingMaskImage;
+  const auto & fixedCentre = bothGiven ? m_FixedMask.CentreOfMass : fixedForeground.CentreOfMass;
+  const auto & movingCentre = bothGiven ? m_MovingMask.CentreOfMass : movingForeground.CentreOfMass;
+  m_InitialTransform = TransformType::New();
+  m_InitialTransform->SetCenter(fixedCentre);
+  m_InitialTransform->SetTranslation(movingCentre - fixedCentre);
+  m_Initialization = "foreground moments";
+  this->Log("register: foreground moments initialisation, translation " +
+            Vector3(m_InitialTransform->GetTranslation()) + " mm");
+  if (m_RotationSearch)
+  {
+    this->SearchRotations(fixedImage, movingImage);
   }
   auto transform = TransformType::New();
   transform->SetFixedParameters(m_InitialTransform->GetFixedParameters());
@@ -199,6 +207,9 @@ RigidRegistration::Update()
   metric->SetUseMovingImageGradientFilter(false);
   metric->SetUseFixedImageGradientFilter(false);
   metric->SetMovingInterpolator(itk::LinearInterpolateImageFunction<VolumeType, double>::New());
+  metric->SetFixedImageMask(m_FixedMask.Object);
+  if (m_MovingMaskImage)
+    metric->SetMovingImageMask(m_MovingMask.Object);
 
   auto scales = itk::RegistrationParameterScalesFromPhysicalShift<MetricType>::New();
   scales->SetMetric(metric);
@@ -233,7 +244,10 @@ RigidRegistration::Update()
     shrink[l] = std::max(1u, m_ShrinkFactors[l]);
     sigmas[l] = m_SmoothingSigmasMm[l];
     const double f = static_cast<double>(shrink[l]);
-    percentages[l] = std::min(1.0, static_cast<double>(m_SamplesPerLevel) / std::max(1.0, voxels / (f * f * f)));
+    // The random points are drawn over the whole (shrunk) fixed domain and those outside the
+    // fixed mask dropped: draw enough for SamplesPerLevel inside.
+    percentages[l] = std::min(
+      1.0, static_cast<double>(m_SamplesPerLevel) / std::max(1.0, m_FixedMask.InsideFraction * voxels / (f * f * f)));
     percentList.push_back(percentages[l]);
   }
   registration->SetNumberOfLevels(levels);
@@ -261,6 +275,97 @@ RigidRegistration::Update()
   m_Transform->SetFixedParameters(registration->GetTransform()->GetFixedParameters());
   m_Transform->SetParameters(registration->GetTransform()->GetParameters());
   m_FinalMetricValue = m_LevelReports.empty() ? optimizer->GetValue() : m_LevelReports.back().Metric;
+}
+
+void
+RigidRegistration::SearchRotations(const VolumeType * fixedImage, const VolumeType * movingImage)
+{
+  // The metric on a fixed set of points of the fixed mask (random, seeded), at full resolution
+  // (the PET is smooth already; the points are what makes the metric cheap).
+  auto metric = MetricType::New();
+  metric->SetNumberOfHistogramBins(m_NumberOfHistogramBins);
+  metric->SetUseMovingImageGradientFilter(false);
+  metric->SetUseFixedImageGradientFilter(false);
+  metric->SetMovingInterpolator(itk::LinearInterpolateImageFunction<VolumeType, double>::New());
+  metric->SetFixedImage(fixedImage);
+  metric->SetMovingImage(movingImage);
+  metric->SetFixedImageMask(m_FixedMask.Object);
+  using PointSetType = MetricType::FixedSampledPointSetType;
+  auto points = PointSetType::New();
+  {
+    std::mt19937 random(static_cast<std::mt19937::result_type>(m_RandomSeed));
+    const auto region = fixedImage->GetLargestPossibleRegion();
+    std::uniform_int_distribution<long> axis[3] = {
+      std::uniform_int_distribution<long>(0, static_cast<long>(region.GetSize(0)) - 1),
+      std::uniform_int_distribution<long>(0, static_cast<long>(region.GetSize(1)) - 1),
+      std::uniform_int_distribution<long>(0, static_cast<long>(region.GetSize(2)) - 1)
+    };
+    unsigned long n = 0;
+    for (unsigned long tries = 0; n < kRotationSearchSamples && tries < 100 * kRotationSearchSamples; ++tries)
+    {
+      VolumeType::IndexType i;
+      for (unsigned int a = 0; a < 3; ++a)
+        i[a] = region.GetIndex(a) + axis[a](random);
+      VolumeType::PointType x;
+      fixedImage->TransformIndexToPhysicalPoint(i, x);
+      if (m_FixedMask.Object->IsInsideInWorldSpace(x))
+        points->SetPoint(n++, x);
+    }
+  }
+  metric->SetFixedSampledPointSet(points);
+  metric->SetUseSampledPointSet(true);
+  auto candidate = TransformType::New();
+  candidate->SetFixedParameters(m_InitialTransform->GetFixedParameters());
+  candidate->SetParameters(m_InitialTransform->GetParameters());
+  metric->SetMovingTransform(candidate);
+  metric->Initialize();
+  m_InitialMetricValue = metric->GetValue();
+
+  const double step = kRotationSearchStepDegrees * std::acos(-1.0) / 180.0;
+  double best = m_InitialMetricValue;
+  TransformType::VersorType bestVersor = m_InitialTransform->GetVersor();
+  m_RotationSearchDegrees = { 0.0, 0.0, 0.0 };
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z)
+      {
+        if (x == 0 && y == 0 && z == 0)
+          continue;
+        TransformType::VersorType vx, vy, vz;
+        vx.SetRotationAroundX(x * step);
+        vy.SetRotationAroundY(y * step);
+        vz.SetRotationAroundZ(z * step);
+        const auto v = vz * vy * vx * m_InitialTransform->GetVersor();
+        candidate->SetRotation(v);
+        const double value = metric->GetValue();
+        if (value < best)
+        {
+          best = value;
+          bestVersor = v;
+          m_RotationSearchDegrees = { x * kRotationSearchStepDegrees,
+                                      y * kRotationSearchStepDegrees,
+                                      z * kRotationSearchStepDegrees };
+        }
+      }
+  // Kept only when clearly better: the start, from the foreground moments, is right for the
+  // small misalignments of a scan pair and the optimiser takes it from there.
+  m_RotationSearchUsed = best < m_InitialMetricValue - kRotationSearchMargin * std::abs(m_InitialMetricValue);
+  m_RotationSearchBestValue = best;
+  std::ostringstream s;
+  s << std::setprecision(5) << "register: rotation search (26 rotations of " << kRotationSearchStepDegrees
+    << " deg steps, " << points->GetNumberOfPoints() << " points): start " << m_InitialMetricValue
+    << ", best " << best << " at (" << m_RotationSearchDegrees[0] << ", " << m_RotationSearchDegrees[1]
+    << ", " << m_RotationSearchDegrees[2] << ") deg, " << (m_RotationSearchUsed ? "taken" : "start kept");
+  this->Log(s.str());
+  if (m_RotationSearchUsed)
+  {
+    m_InitialTransform->SetRotation(bestVersor);
+    m_Initialization += " + rotation search";
+  }
+  else
+  {
+    m_RotationSearchDegrees = { 0.0, 0.0, 0.0 };
+  }
 }
 
 void

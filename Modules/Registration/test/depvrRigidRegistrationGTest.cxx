@@ -13,6 +13,7 @@
 #include "gtest/gtest.h"
 #include <cmath>
 #include <limits>
+#include <random>
 
 using namespace depvr;
 
@@ -210,6 +211,99 @@ TEST(RigidRegistration, SameInputsGiveTheSameTransform)
   ASSERT_EQ(parameters[0].size(), parameters[1].size());
   for (std::size_t k = 0; k < parameters[0].size(); ++k)
     EXPECT_NEAR(parameters[0][k], parameters[1][k], 1e-9) << k;
+}
+
+// Issue 19: background noise over the whole field of view (a reconstructed PET) neither pulls
+// the centre of mass the initialisation starts from nor enters the metric.
+TEST(ForegroundMask, CentreOfMassIsTheObjectsDespiteANoisyBackgroundThatPullsTheWholeImages)
+{
+  auto v = Grid({ { 60, 60, 60 } }, 2.0, 0.0, { { -59, -59, -59 } });
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0.0, 0.03);
+  const itk::Point<double, 3> centre(std::array<double, 3>{ { 15.0, -10.0, 5.0 } }.data());
+  // An object of 5% of the voxels (the background estimate needs its values above the background's).
+  Fill(v, [&](const itk::Point<double, 3> & x) {
+    return (x.EuclideanDistanceTo(centre) <= 28.0 ? 1.0 : 0.1) + noise(random);
+  });
+  // The naive reference: the intensity centroid of the whole image, near the grid's centre.
+  double sum[3] = { 0, 0, 0 }, weight = 0;
+  itk::ImageRegionIteratorWithIndex<VolumeType> it(v, v->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it) {
+    VolumeType::PointType x;
+    v->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+    for (int a = 0; a < 3; ++a)
+      sum[a] += it.Get() * x[a];
+    weight += it.Get();
+  }
+  itk::Point<double, 3> naive;
+  for (int a = 0; a < 3; ++a)
+    naive[a] = sum[a] / weight;
+  ASSERT_GT(naive.EuclideanDistanceTo(centre), 10.0); // what the whole image's moments would start from
+
+  const ForegroundMask m = ComputeForegroundMask(v);
+  EXPECT_LT(m.CentreOfMass.EuclideanDistanceTo(centre), 0.5);
+  const double sphereVoxels = 4.0 / 3.0 * kPi * 28.0 * 28.0 * 28.0 / 8.0;
+  EXPECT_NEAR(static_cast<double>(m.ForegroundVoxels), sphereVoxels, 0.1 * sphereVoxels);
+  EXPECT_TRUE(m.Object->IsInsideInWorldSpace(centre));
+  itk::Point<double, 3> edge = centre; // just outside the sphere: inside the dilated mask
+  edge[0] += 30.0;
+  EXPECT_TRUE(m.Object->IsInsideInWorldSpace(edge));
+  itk::Point<double, 3> far(std::array<double, 3>{ { -50.0, 50.0, -50.0 } }.data());
+  EXPECT_FALSE(m.Object->IsInsideInWorldSpace(far));
+  EXPECT_LT(m.InsideFraction, 0.2);
+}
+
+/** The multi-modal pair's moving volume on a field of view 60 mm longer towards -z, with a
+ * background level and Gaussian noise over all of it (negative values allowed). */
+VolumeType::Pointer
+NoisyExtendedMoving(const EulerType * truth)
+{
+  auto inverse = EulerType::New();
+  truth->GetInverse(inverse);
+  auto moving = Grid({ { 46, 52, 60 } }, 3.0, 0.15, { { -62, -80, -118 } });
+  Fill(moving, [&](const itk::Point<double, 3> & q) { return OtherModality(inverse->TransformPoint(q)); });
+  auto blur = itk::SmoothingRecursiveGaussianImageFilter<VolumeType, VolumeType>::New();
+  blur->SetInput(moving);
+  blur->SetSigma(3.0);
+  blur->Update();
+  VolumeType::Pointer out = blur->GetOutput();
+  std::mt19937 random(11);
+  std::normal_distribution<float> noise(0.0f, 0.04f);
+  itk::ImageRegionIteratorWithIndex<VolumeType> it(out, out->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it)
+    it.Set(it.Get() + 0.1f + noise(random));
+  return out;
+}
+
+TEST(RigidRegistration, RecoversTheTransformOfAPairWithANoisyBackgroundOverALongerFieldOfView)
+{
+  const Pair p = MultiModalPair();
+  auto registration = RigidRegistration::New();
+  registration->SetFixedImage(p.Fixed);
+  registration->SetMovingImage(NoisyExtendedMoving(p.Truth));
+  registration->Update();
+  const auto tre = ComputeTargetRegistrationError(registration->GetTransform(), p.Truth, p.Fixed, 2);
+  EXPECT_LE(tre.Mean, 0.5) << "max " << tre.Maximum;
+  EXPECT_EQ(std::string(registration->GetInitialization()).rfind("foreground moments", 0), 0u);
+  EXPECT_GT(registration->GetMovingMask().Threshold, 0.2); // above the background level 0.1 and its noise
+}
+
+TEST(RigidRegistration, TheRotationSearchRecoversAThirtyDegreeRotation)
+{
+  Pair p = MultiModalPair();
+  p.Truth->SetRotation(4 * kPi / 180, -3 * kPi / 180, 32 * kPi / 180);
+  p.Moving = NoisyExtendedMoving(p.Truth);
+  auto registration = RigidRegistration::New();
+  registration->SetFixedImage(p.Fixed);
+  registration->SetMovingImage(p.Moving);
+  registration->Update();
+  const auto tre = ComputeTargetRegistrationError(registration->GetTransform(), p.Truth, p.Fixed, 2);
+  EXPECT_TRUE(registration->GetRotationSearchUsed())
+    << registration->GetInitialMetricValue() << " " << registration->GetRotationSearchBestValue();
+  EXPECT_DOUBLE_EQ(registration->GetRotationSearchDegrees()[2], 20.0);
+  EXPECT_LE(tre.Mean, 0.5) << "max " << tre.Maximum;
+  for (const auto & level : registration->GetLevelReports())
+    EXPECT_GT(level.Iterations, 0u);
 }
 
 TEST(TargetRegistrationError, IsTheLengthOfATranslationAndZeroForEqualTransforms)
