@@ -47,6 +47,18 @@ find_package(nlohmann_json 3 REQUIRED)
 # code; the single- and two-pass renderers must agree bit for bit, so it is off everywhere.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 
+# depvr view (issue 24): the Qt 5 viewer, built when Qt 5 Widgets is found (off in build-sanitize).
+find_package(Qt5 5.11 QUIET COMPONENTS Widgets Test)
+if(Qt5Widgets_FOUND)
+  set(DEPVR_BUILD_VIEWER_DEFAULT ON)
+else()
+  set(DEPVR_BUILD_VIEWER_DEFAULT OFF)
+endif()
+option(DEPVR_BUILD_VIEWER "Build depvr-view, the interactive Qt 5 viewer (depvr view)" ${DEPVR_BUILD_VIEWER_DEFAULT})
+if(DEPVR_BUILD_VIEWER)
+  find_package(Qt5 5.11 REQUIRED COMPONENTS Widgets Test)
+endif()
+
 add_subdirectory(Modules)
 add_subdirectory(Applications)
 if(DEPVR_BUILD_TESTING)

@@ -51,7 +51,7 @@ FUZZ_TARGETS = Options TransferFunction Scene ReadVolume
 
 build-sanitize: deps
 	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
-	  -DCMAKE_CXX_COMPILER=clang++ -DDEPVR_BUILD_FUZZERS=ON "-DCMAKE_C_FLAGS=$(SANITIZE_FLAGS)" \
+	  -DCMAKE_CXX_COMPILER=clang++ -DDEPVR_BUILD_FUZZERS=ON -DDEPVR_BUILD_VIEWER=OFF "-DCMAKE_C_FLAGS=$(SANITIZE_FLAGS)" \
 	  "-DCMAKE_CXX_FLAGS=$(SANITIZE_FLAGS) -include $(CURDIR)/Testing/fuzz/depvrClangITKShim.h" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
 	cmake --build $(SANITIZE_DIR) -j $(JOBS)
 

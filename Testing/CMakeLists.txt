@@ -154,3 +154,24 @@ target_compile_definitions(depvrDicomCorpusGTest PRIVATE
   DEPVR_CORPUS_EXPECTED="${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json" DEPVR_EXECUTABLE="$<TARGET_FILE:depvr>")
 add_dependencies(depvrDicomCorpusGTest depvr)
 gtest_discover_tests(depvrDicomCorpusGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED corpus)
+
+# depvr view (issue 24)
+if(DEPVR_BUILD_VIEWER)
+  # Under Xvfb (xvfb-run -a, the xcb platform): the window, scripted input, the command line.
+  find_program(DEPVR_XVFB_RUN xvfb-run)
+  add_executable(depvrViewerGTest ${PROJECT_SOURCE_DIR}/Applications/Viewer/test/depvrViewerGTest.cxx)
+  target_link_libraries(depvrViewerGTest PRIVATE depvrViewerLib depvrApp Qt5::Test GTest::gtest)
+  target_compile_definitions(depvrViewerGTest PRIVATE DEPVR_VIEWER_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+    DEPVR_VIEW_EXECUTABLE="$<TARGET_FILE:depvr-view>" DEPVR_EXECUTABLE="$<TARGET_FILE:depvr>")
+  add_dependencies(depvrViewerGTest depvr depvr-view)
+  if(DEPVR_XVFB_RUN)
+    set_target_properties(depvrViewerGTest PROPERTIES CROSSCOMPILING_EMULATOR "${DEPVR_XVFB_RUN};-a")
+    set(DEPVR_VIEWER_PLATFORM xcb)
+  else()
+    set(DEPVR_VIEWER_PLATFORM offscreen)
+  endif()
+  gtest_discover_tests(depvrViewerGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120
+    ENVIRONMENT "QT_QPA_PLATFORM=${DEPVR_VIEWER_PLATFORM};XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}/xdg-runtime")
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/xdg-runtime)
+  file(CHMOD ${CMAKE_CURRENT_BINARY_DIR}/xdg-runtime PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
+endif()

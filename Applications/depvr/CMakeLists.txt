@@ -11,6 +11,7 @@ add_library(depvrApp STATIC
   depvrSlicesCommand.cxx
   depvrFiguresCommand.cxx
   depvrColorMapMetricsCommand.cxx
+  depvrViewCommand.cxx
   )
 target_include_directories(depvrApp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(depvrApp PUBLIC depvrScene depvrRendering depvrFusion depvrIO depvrPhantom

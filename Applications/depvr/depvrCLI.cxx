@@ -29,6 +29,7 @@ commands:
   slices    fused axial, coronal and sagittal slices through a cursor (the 2D viewer)
   figures   regenerate the thesis' figures (pots, spheres, window/level, slices, comparisons)
   colormap-metrics  measure the fusion colour maps (hsv, perceptual): lightness leak, uniformity, colour blindness
+  view      the interactive viewer: 3D view and fused slices with a linked cursor (depvr-view, Qt 5)
 
 'depvr <command> --help' lists the options of a command with their defaults.
 )";
@@ -115,7 +116,11 @@ RunMain(const std::vector<std::string> & args)
     {
       return RunColorMapMetrics(rest);
     }
-    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register, simulate-pet, pick, slices, figures or colormap-metrics (see depvr --help)");
+    if (command == "view")
+    {
+      return RunView(rest);
+    }
+    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register, simulate-pet, pick, slices, figures, colormap-metrics or view (see depvr --help)");
   }
   catch (const CLI::CallForHelp &)
   {

@@ -34,6 +34,9 @@ int
 RunPick(const std::vector<std::string> & args);
 int
 RunSlices(const std::vector<std::string> & args);
+/** depvr view: replaces the process by depvr-view (beside this executable) with the same arguments. */
+int
+RunView(const std::vector<std::string> & args);
 int
 RunFigures(const std::vector<std::string> & args);
 int

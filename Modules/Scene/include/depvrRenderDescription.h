@@ -12,13 +12,15 @@
 namespace depvr
 {
 /** The front ends that render: `depvr render` (a picture and its files), `depvr bench` (a
- * turntable, no outputs of the description's), `depvr pick` (one pixel's ray). An option of the
- * table (depvrRenderOptionTable.h) belongs to some of them. */
+ * turntable, no outputs of the description's), `depvr pick` (one pixel's ray), `depvr view` (the
+ * interactive viewer: every option of render but its output files). An option of the table
+ * (depvrRenderOptionTable.h) belongs to some of them. */
 enum class RenderCommand : unsigned int
 {
   Render = 1u,
   Bench = 2u,
-  Pick = 4u
+  Pick = 4u,
+  View = 8u
 };
 
 /** Defaults derived from the data (documented in `depvr render --help` and docs/conventions.md):

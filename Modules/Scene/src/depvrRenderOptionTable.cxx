@@ -27,7 +27,8 @@ using D = RenderDescription;
 constexpr unsigned int kRender = static_cast<unsigned int>(RenderCommand::Render);
 constexpr unsigned int kBench = static_cast<unsigned int>(RenderCommand::Bench);
 constexpr unsigned int kPick = static_cast<unsigned int>(RenderCommand::Pick);
-constexpr unsigned int kAll = kRender | kBench | kPick;
+constexpr unsigned int kView = static_cast<unsigned int>(RenderCommand::View);
+constexpr unsigned int kAll = kRender | kBench | kPick | kView;
 constexpr bool kShow = true; // --help shows the default
 
 RenderOption
@@ -116,12 +117,12 @@ MakeTable()
     Opt("dep-composite", &D::DepComposite, "",
         "over | intermix | mip | average: how the dependent image is made (also in fused mode)", kAll, kShow),
     Opt("cursor", &D::Cursor, "mm", "X,Y,Z (LPS mm): draw the 3D cursor; dashed and dimmed where hidden",
-        kRender | kPick),
+        kRender | kPick | kView),
     Opt("cursor-length", &D::CursorLength, "mm", "half length of the cursor lines, mm (0: 8% of the picture)",
-        kRender | kPick, kShow),
+        kRender | kPick | kView, kShow),
     Opt("with-slices", &D::WithSlices, "",
         "put the fused axial, coronal and sagittal slices through the cursor beside the picture", kRender),
-    Opt("display", &D::Display, "", "radiological | neurological: left-right of the slices", kRender, kShow),
+    Opt("display", &D::Display, "", "radiological | neurological: left-right of the slices", kRender | kView, kShow),
   };
   return t;
 }

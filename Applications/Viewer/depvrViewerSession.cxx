@@ -1,0 +1,325 @@
+// The viewer's state without Qt (depvrViewerSession.h).
+#include "depvrViewerSession.h"
+
+#include "depvrError.h"
+#include "depvrPictures.h"
+#include "depvrSceneFile.h"
+#include "depvrVolumeStatistics.h"
+#include "depvrWindowLevelImageFilter.h"
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace depvr
+{
+namespace
+{
+/** The options whose change needs new transfer functions (BuildTransferFunctions reads them, or
+ * the volumes they are computed from). */
+const std::set<std::string> kTransferFunctionKeys = {
+  "ref-opacity", "ref-color",     "ref-materials",   "dep-opacity",     "dep-color",       "dep-sigmoid",
+  "dep-sigmoid-max", "ambient",   "diffuse",         "specular",        "exponent",        "ref-window",
+  "ref-window-mode", "dep-window", "dep-window-mode", "gradient-weight", "gradient-sigma"
+};
+/** The options that name what is read: a change opens the pair again. */
+const std::set<std::string> kInputKeys = { "reference",        "dependent",        "transform",       "reference-frame",
+                                           "dependent-frame",  "reference-series", "dependent-series", "memory-limit" };
+
+nlohmann::json
+Without(nlohmann::json scene, const std::set<std::string> & keys, bool keep)
+{
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto & item : scene.items())
+    if ((keys.count(item.key()) != 0) == keep)
+      out[item.key()] = item.value();
+  return out;
+}
+
+std::array<double, 2>
+DefaultSliceWindow(const VolumeType * image)
+{
+  // As `depvr slices` (SlicePanel): P1, P99 of the non-zero voxels.
+  const auto p = NonZeroPercentiles(image, { 1.0, 99.0 });
+  const auto range = DefaultRampRange(image, p[0], p[1], 1.0);
+  return { { range[0], range[1] } };
+}
+} // namespace
+
+bool
+IsCameraKey(const std::string & key)
+{
+  return key == "azimuth" || key == "elevation" || key == "zoom" || key == "size" || key == "step" || key == "view";
+}
+
+void
+ViewerSession::Prepare(const RenderDescription & d, RenderPlan & plan, const RenderPlan * previous) const
+{
+  ValidateRenderDescription(d, RenderCommand::View, plan);
+  RenderDescription m = d;
+  m.ReferenceImage = m_Reference;
+  m.DependentImage = m_Dependent;
+  m.TransformObject = m_Transform;
+  ReadRenderInputs(m, plan);
+  bool sameFunctions = false;
+  if (previous)
+  {
+    std::set<std::string> keys = kTransferFunctionKeys;
+    sameFunctions = Without(ToSceneJson(d, RenderCommand::View), keys, true) ==
+                    Without(ToSceneJson(m_Description, RenderCommand::View), keys, true);
+  }
+  if (sameFunctions)
+  {
+    // Data-derived defaults take percentiles of the whole volumes: hundreds of milliseconds that
+    // a change of mode or threshold does not need.
+    plan.RefFunction = previous->RefFunction;
+    plan.DepFunction = previous->DepFunction;
+    plan.TransferFunctionJson = previous->TransferFunctionJson;
+  }
+  else
+  {
+    BuildTransferFunctions(m, plan);
+  }
+  ConfigureRenderer(m, plan);
+}
+
+void
+ViewerSession::Open(const RenderDescription & d)
+{
+  if (d.Dependent.empty() && !d.DependentImage)
+    throw UserError("--dependent", "the viewer needs a dependent volume (the slices fuse the pair)");
+  RenderPlan checked;
+  ValidateRenderDescription(d, RenderCommand::View, checked);
+  VolumeType::Pointer reference = d.ReferenceImage ? VolumeType::Pointer(const_cast<VolumeType *>(d.ReferenceImage.GetPointer()))
+                                                  : ReadVolume(d.Reference, checked.ReferenceRead);
+  VolumeType::Pointer dependent = d.DependentImage ? VolumeType::Pointer(const_cast<VolumeType *>(d.DependentImage.GetPointer()))
+                                                  : ReadVolume(d.Dependent, checked.DependentRead);
+  AffineTransformType::ConstPointer transform = d.TransformObject;
+  if (!transform && !d.Transform.empty())
+    transform = ReadAffineTransform(d.Transform);
+
+  ViewerSession next; // everything built aside, so that a failure leaves this session as it was
+  next.m_Reference = reference;
+  next.m_Dependent = dependent;
+  next.m_Transform = transform;
+  RenderDescription kept = d;
+  kept.ReferenceImage = nullptr;
+  kept.DependentImage = nullptr;
+  kept.TransformObject = nullptr;
+  next.Prepare(kept, next.m_Plan, nullptr);
+  next.m_Description = kept;
+  next.SetSliceWindows(DefaultSliceWindow(reference), DefaultSliceWindow(dependent));
+
+  std::lock_guard<std::mutex> lock(m_Mutex);
+  m_Reference = next.m_Reference;
+  m_Dependent = next.m_Dependent;
+  m_Transform = next.m_Transform;
+  m_Plan = next.m_Plan;
+  m_Description = next.m_Description;
+  m_SliceReference = next.m_SliceReference;
+  m_SliceDependent = next.m_SliceDependent;
+  m_ReferenceWindow = next.m_ReferenceWindow;
+  m_DependentWindow = next.m_DependentWindow;
+}
+
+void
+ViewerSession::Apply(const RenderDescription & d)
+{
+  const nlohmann::json now = ToSceneJson(d, RenderCommand::View);
+  nlohmann::json before;
+  {
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    before = ToSceneJson(m_Description, RenderCommand::View);
+  }
+  if (Without(now, kInputKeys, true) != Without(before, kInputKeys, true))
+  {
+    Open(d);
+    return;
+  }
+  std::set<std::string> camera;
+  for (const auto & item : now.items())
+    if (IsCameraKey(item.key()))
+      camera.insert(item.key());
+  for (const auto & item : before.items())
+    if (IsCameraKey(item.key()))
+      camera.insert(item.key());
+  camera.insert("cursor");
+  const bool cursorInPlanes = std::any_of(d.ClipPlanes.begin(), d.ClipPlanes.end(),
+                                          [](const std::string & p) { return p.find("cursor") != std::string::npos; });
+  if (Without(now, camera, false) == Without(before, camera, false) && !cursorInPlanes)
+  {
+    // The camera and the cursor only: the prepared renderer stays (its block grids and tables).
+    RenderPlan checked;
+    ValidateRenderDescription(d, RenderCommand::View, checked);
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    m_Plan.Cursor = checked.Cursor;
+    m_Plan.View = checked.View;
+    m_Description = d;
+    return;
+  }
+  RenderPlan plan;
+  {
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    Prepare(d, plan, &m_Plan);
+  }
+  std::lock_guard<std::mutex> lock(m_Mutex);
+  m_Plan = plan;
+  m_Description = d;
+}
+
+RenderDescription
+ViewerSession::Description() const
+{
+  std::lock_guard<std::mutex> lock(m_Mutex);
+  return m_Description;
+}
+
+namespace
+{
+/** The camera, size and step of a request on the prepared renderer, as ConfigureRenderer sets them. */
+void
+SetFrame(RenderPlan & plan, RenderDescription & d, const ViewerFrameRequest & r)
+{
+  d.Azimuth = r.Azimuth;
+  d.Elevation = r.Elevation;
+  d.Zoom = r.Zoom;
+  d.Step = r.Step;
+  d.Size = std::to_string(r.Width) + "x" + std::to_string(r.Height);
+  plan.RenderCamera->SetView(plan.View);
+  plan.RenderCamera->SetAzimuth(r.Azimuth);
+  plan.RenderCamera->SetElevation(r.Elevation);
+  plan.RenderCamera->SetZoom(r.Zoom);
+  plan.PictureSize[0] = r.Width;
+  plan.PictureSize[1] = r.Height;
+  plan.Renderer->SetSize(plan.PictureSize);
+  plan.Renderer->SetStep(r.Step);
+  plan.Renderer->SetNumberOfWorkUnits(
+    plan.Threads == 1 ? 1u : std::min<unsigned int>(plan.Threads * 32, static_cast<unsigned int>(r.Height)));
+}
+} // namespace
+
+ViewerFrame
+ViewerSession::RenderFrame(const ViewerFrameRequest & request)
+{
+  std::lock_guard<std::mutex> lock(m_Mutex);
+  ViewerFrame frame;
+  frame.Request = request;
+  RenderDescription d = m_Description;
+  SetFrame(m_Plan, d, request);
+  const auto start = SceneClock::now();
+  {
+    std::lock_guard<std::mutex> running(m_RunningMutex);
+    m_Running = m_Plan.Renderer;
+  }
+  try
+  {
+    RenderResult result = RunPreparedRender(d, m_Plan);
+    frame.Picture = result.Picture;
+  }
+  catch (const itk::ProcessAborted &)
+  {
+    // A stale frame: the next one re-renders (the filter's outputs are out of date).
+    m_Plan.Renderer->Modified();
+  }
+  {
+    std::lock_guard<std::mutex> running(m_RunningMutex);
+    m_Running = nullptr;
+    m_Plan.Renderer->SetAbortGenerateData(false); // a request that came as the frame ended
+  }
+  frame.Milliseconds = MillisecondsSince(start);
+  frame.Frame = m_Plan.Renderer->GetCameraFrame();
+  return frame;
+}
+
+void
+ViewerSession::AbortRunningFrame()
+{
+  // ITK's threader reads the flag between pieces of the picture and throws ProcessAborted.
+  std::lock_guard<std::mutex> running(m_RunningMutex);
+  if (m_Running)
+    m_Running->SetAbortGenerateData(true);
+}
+
+DependentRenderingImageFilter::PickResult
+ViewerSession::Pick(const ViewerFrameRequest & request, unsigned int u, unsigned int v)
+{
+  std::lock_guard<std::mutex> lock(m_Mutex);
+  RenderDescription d = m_Description;
+  SetFrame(m_Plan, d, request);
+  return m_Plan.Renderer->Pick(u, v);
+}
+
+void
+ViewerSession::SetSliceWindows(const std::array<double, 2> & reference, const std::array<double, 2> & dependent)
+{
+  if (!(reference[1] > reference[0]) || !(dependent[1] > dependent[0]))
+    throw UserError("window", "LOW must be below HIGH");
+  if (!m_SliceReference || reference != m_ReferenceWindow)
+    m_SliceReference = ApplyWindowLevel(m_Reference, reference[0], reference[1], WindowLevelEnums::Mode::Clamp);
+  if (!m_SliceDependent || dependent != m_DependentWindow)
+    m_SliceDependent = ApplyWindowLevel(m_Dependent, dependent[0], dependent[1], WindowLevelEnums::Mode::Clamp);
+  m_ReferenceWindow = reference;
+  m_DependentWindow = dependent;
+}
+
+FusionColorMapEnums::ColorMap
+ViewerSession::SliceColorMap() const
+{
+  // As render --with-slices: weighted fusion has no colour table, its slices keep the HSV one.
+  std::lock_guard<std::mutex> lock(m_Mutex);
+  return m_Description.Fusion == "perceptual" ? FusionColorMapEnums::ColorMap::Perceptual
+                                              : FusionColorMapEnums::ColorMap::HSV;
+}
+
+PictureType::Pointer
+ViewerSession::Slice(SliceOrientation orientation, const std::array<double, 3> & cursor, bool radiological,
+                     SliceGeometry & geometry)
+{
+  const auto s = m_Reference->GetSpacing();
+  const double spacing = std::min(s[0], std::min(s[1], s[2]));
+  geometry = MakeSliceGeometry(orientation, DomainBox(m_Reference), cursor, spacing, radiological);
+  double saturation;
+  {
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    saturation = m_Description.Saturation;
+  }
+  return ToPicture(FusedSlice(m_SliceReference, m_SliceDependent, m_Transform, geometry, saturation, SliceColorMap()));
+}
+
+CursorReport
+ViewerSession::ReportAt(const std::array<double, 3> & lps) const
+{
+  CursorReport r;
+  r.LPS = lps;
+  r.RAS = { { -lps[0], -lps[1], lps[2] } };
+  auto index = [](const VolumeType * image, const itk::Point<double, 3> & p, std::array<long, 3> & out) {
+    itk::ContinuousIndex<double, 3> c;
+    image->TransformPhysicalPointToContinuousIndex(p, c);
+    const auto size = image->GetLargestPossibleRegion().GetSize();
+    bool inside = true;
+    for (unsigned a = 0; a < 3; ++a)
+    {
+      out[a] = std::lround(c[a]);
+      inside = inside && out[a] >= 0 && out[a] < static_cast<long>(size[a]);
+    }
+    return inside;
+  };
+  itk::Point<double, 3> p;
+  for (unsigned a = 0; a < 3; ++a)
+    p[a] = lps[a];
+  r.InsideReference = index(m_Reference, p, r.ReferenceIndex);
+  r.ReferenceValue = SampleVolume(m_Reference, lps);
+  const itk::Point<double, 3> q = m_Transform ? m_Transform->TransformPoint(p) : p;
+  r.InsideDependent = index(m_Dependent, q, r.DependentIndex);
+  r.DependentValue = SampleVolume(m_Dependent, { { q[0], q[1], q[2] } });
+  return r;
+}
+
+std::array<double, 3>
+ViewerSession::DomainCentre() const
+{
+  const auto box = DomainBox(m_Reference);
+  return { { 0.5 * (box[0] + box[1]), 0.5 * (box[2] + box[3]), 0.5 * (box[4] + box[5]) } };
+}
+
+} // namespace depvr

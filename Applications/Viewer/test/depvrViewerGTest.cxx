@@ -1,0 +1,396 @@
+// depvr view under a display server (Xvfb, Mesa-free: the viewer paints depvr's own pictures):
+// scripted mouse and key events (QTest) on the window, checked against the geometry of a
+// synthetic pair, the camera's formulas, `depvr render --scene` and the command line's contract.
+#include "depvrCommands.h"
+#include "depvrViewerWindow.h"
+#include "depvrVolumeIO.h"
+#include "itkImageFileReader.h"
+#include <QApplication>
+#include <QElapsedTimer>
+#include <QMessageBox>
+#include <QTest>
+#include <gtest/gtest.h>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <thread>
+
+namespace depvr
+{
+namespace
+{
+// The reference: a ball of radius kRadius mm (value 100 inside, 0 outside) centred at the origin,
+// on a grid of kSize voxels of kSpacing mm from kOrigin; the dependent: 10 within 6 mm of the
+// centre, 2 elsewhere in the ball, on the same grid.
+constexpr unsigned int kSize[3] = { 41, 33, 25 };
+constexpr double kSpacing[3] = { 1.0, 1.5, 2.0 };
+constexpr double kOrigin[3] = { -20.0, -24.0, -24.0 };
+constexpr double kRadius = 12.0;
+
+std::string
+Dir()
+{
+  const std::string dir = std::string(DEPVR_VIEWER_TEST_DIR) + "/viewer-test-" + std::to_string(::getpid());
+  ::mkdir(dir.c_str(), 0755);
+  return dir;
+}
+
+struct Pair
+{
+  std::string Reference, Dependent;
+};
+
+const Pair &
+TestPair()
+{
+  static Pair pair = [] {
+    Pair p;
+    p.Reference = Dir() + "/reference.nrrd";
+    p.Dependent = Dir() + "/dependent.nrrd";
+    for (int which = 0; which < 2; ++which)
+    {
+      auto image = VolumeType::New();
+      VolumeType::RegionType region;
+      region.SetSize({ { kSize[0], kSize[1], kSize[2] } });
+      image->SetRegions(region);
+      VolumeType::SpacingType spacing;
+      VolumeType::PointType origin;
+      for (int a = 0; a < 3; ++a)
+      {
+        spacing[a] = kSpacing[a];
+        origin[a] = kOrigin[a];
+      }
+      image->SetSpacing(spacing);
+      image->SetOrigin(origin);
+      image->Allocate();
+      for (unsigned k = 0; k < kSize[2]; ++k)
+        for (unsigned j = 0; j < kSize[1]; ++j)
+          for (unsigned i = 0; i < kSize[0]; ++i)
+          {
+            const double x = kOrigin[0] + i * kSpacing[0], y = kOrigin[1] + j * kSpacing[1], z = kOrigin[2] + k * kSpacing[2];
+            const double r = std::sqrt(x * x + y * y + z * z);
+            const float v = which == 0 ? (r <= kRadius ? 100.f : 0.f) : (r <= 6.0 ? 10.f : (r <= kRadius ? 2.f : 0.f));
+            image->SetPixel({ { i, j, k } }, v);
+          }
+      AtomicOutputs files;
+      files.Write(image.GetPointer(), which == 0 ? p.Reference : p.Dependent);
+      files.Commit();
+    }
+    return p;
+  }();
+  return pair;
+}
+
+RenderDescription
+TestDescription()
+{
+  RenderDescription d;
+  d.Reference = TestPair().Reference;
+  d.Dependent = TestPair().Dependent;
+  // Opaque from 55 on: the reference terminates at the first sample past the ball's interpolated
+  // surface (its value crosses 55 between the last outside and the first inside voxel).
+  d.RefOpacity = "0:0,54:0,55:1";
+  d.Threads = 2;
+  return d;
+}
+
+template <typename P>
+bool
+WaitFor(P pred, int ms = 20000)
+{
+  QElapsedTimer t;
+  t.start();
+  while (!pred())
+  {
+    QApplication::processEvents(QEventLoop::AllEvents, 5);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (t.elapsed() > ms)
+      return false;
+  }
+  return true;
+}
+
+/** A shown window on the test pair, its 3D view at a fixed size, refined. */
+std::unique_ptr<ViewerWindow>
+OpenWindow(const RenderDescription & d = TestDescription())
+{
+  auto w = std::make_unique<ViewerWindow>(std::make_unique<ViewerSession>());
+  w->View3D()->setFixedSize(240, 200);
+  w->resize(900, 800);
+  w->show();
+  EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
+  EXPECT_TRUE(w->OpenPair(d));
+  EXPECT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+  return w;
+}
+
+/** The widget point at the centre of slice pixel (column, row). */
+QPoint
+WidgetPoint(const SliceView * s, long column, long row)
+{
+  const QPointF o = s->Origin();
+  const double scale = s->Scale();
+  return QPoint(static_cast<int>(std::floor(o.x() + scale * (column + 0.5))),
+                static_cast<int>(std::floor(o.y() + scale * (row + 0.5))));
+}
+
+/** A mouse move with the left button held (QTest::mouseMove carries no buttons in Qt 5). */
+void
+DragTo(QWidget * w, QPoint p)
+{
+  QMouseEvent e(QEvent::MouseMove, p, w->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(w, &e);
+}
+
+int
+RunCapturing(const std::string & command, std::string & output)
+{
+  output.clear();
+  FILE * p = ::popen((command + " 2>&1").c_str(), "r");
+  char buffer[4096];
+  std::size_t n;
+  while ((n = std::fread(buffer, 1, sizeof(buffer), p)) > 0)
+    output.append(buffer, n);
+  const int status = ::pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::vector<QString> gMessages;
+void
+CaptureMessages(QtMsgType type, const QMessageLogContext &, const QString & text)
+{
+  if (type != QtDebugMsg && type != QtInfoMsg)
+    gMessages.push_back(text);
+}
+} // namespace
+
+TEST(Viewer, SliceClickPutsTheCursorOnTheVoxelUnderTheMouse)
+{
+  auto w = OpenWindow();
+  // The axial slice, radiological: the patient's right (-x) on the screen's left, anterior (-y) at
+  // the top; slice pixels of the finest spacing (1 mm). Ten pixels right and six down of the cursor
+  // pixel is 10 mm along +x and 6 mm along +y: from the centre (0, 0, 0), voxel (20 + 10, 16 + 4, 12).
+  SliceView * axial = w->Slice(SliceOrientation::Axial);
+  const SliceGeometry g = axial->Geometry();
+  ASSERT_DOUBLE_EQ(g.Spacing, 1.0);
+  QTest::mouseClick(axial, Qt::LeftButton, Qt::NoModifier, WidgetPoint(axial, g.CursorColumn + 10, g.CursorRow + 6));
+  EXPECT_NEAR(w->Cursor()[0], 10.0, 1e-9);
+  EXPECT_NEAR(w->Cursor()[1], 6.0, 1e-9);
+  EXPECT_NEAR(w->Cursor()[2], 0.0, 1e-9);
+  const CursorReport r = w->Session().ReportAt(w->Cursor());
+  EXPECT_EQ(r.ReferenceIndex, (std::array<long, 3>{ { 30, 20, 12 } }));
+  EXPECT_DOUBLE_EQ(r.ReferenceValue, 100.0); // inside the ball (|p| = 11.7 mm)
+  EXPECT_TRUE(w->StatusText().contains("LPS 10.00 6.00 0.00 mm"));
+  EXPECT_TRUE(w->StatusText().contains("RAS -10.00 -6.00 0.00 mm"));
+  EXPECT_TRUE(w->StatusText().contains("[30 20 12]"));
+  // The other slices pass through the new cursor; the 3D view draws it (as --cursor).
+  EXPECT_DOUBLE_EQ(w->Slice(SliceOrientation::Coronal)->Geometry().Cursor[1], 6.0);
+  EXPECT_DOUBLE_EQ(w->Slice(SliceOrientation::Sagittal)->Geometry().Cursor[0], 10.0);
+  EXPECT_EQ(w->Description().Cursor, "10,6,0");
+  // Sagittal: anterior on the left, superior at the top. Four pixels left and five up: y - 4 mm,
+  // z + 5 mm from (10, 6, 0): voxel index y (2 - (-24)) / 1.5 = 17.33 -> 17, z 5 / 2 + 12 = 14.5 -> 15 (rounded).
+  SliceView * sagittal = w->Slice(SliceOrientation::Sagittal);
+  const SliceGeometry s = sagittal->Geometry();
+  QTest::mouseClick(sagittal, Qt::LeftButton, Qt::NoModifier, WidgetPoint(sagittal, s.CursorColumn - 4, s.CursorRow - 5));
+  EXPECT_NEAR(w->Cursor()[0], 10.0, 1e-9);
+  EXPECT_NEAR(w->Cursor()[1], 2.0, 1e-9);
+  EXPECT_NEAR(w->Cursor()[2], 5.0, 1e-9);
+  // Neurological display mirrors the axial slice: a click right of the cursor goes to -x.
+  w->SetCursor({ { 0, 0, 0 } });
+  RenderDescription d = w->Description();
+  ASSERT_TRUE(w->OpenPair([&] { d.Display = "neurological"; return d; }()));
+  const SliceGeometry n = axial->Geometry();
+  QTest::mouseClick(axial, Qt::LeftButton, Qt::NoModifier, WidgetPoint(axial, n.CursorColumn + 3, n.CursorRow));
+  EXPECT_NEAR(w->Cursor()[0], -3.0, 1e-9);
+}
+
+TEST(Viewer, ClickIn3DPutsTheCursorOnTheSurfaceUnderThePixel)
+{
+  auto w = OpenWindow();
+  // Anterior view (the camera at -y looking +y): the centre pixel's ray, within a pixel of x = z = 0,
+  // meets the ball at its front: the reference is 0 up to the last voxel row outside the ball
+  // (y = -13.5 mm) and opaque on the first row inside (y = -12 mm, 100 at the voxel centre, above
+  // 55 a pixel away); the first opaque sample is within one step (0.5 mm) past the crossing.
+  VolumeView * view = w->View3D();
+  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, QPoint(120, 100));
+  const auto c = w->Cursor();
+  const double pixel = w->ShownCameraFrame().PixelSpacing;
+  EXPECT_NEAR(c[0], 0.0, pixel);
+  EXPECT_NEAR(c[2], 0.0, pixel);
+  EXPECT_GT(c[1], -13.5);
+  EXPECT_LE(c[1], -12.0 + 0.5);
+  // The slices went there.
+  EXPECT_DOUBLE_EQ(w->Slice(SliceOrientation::Axial)->Geometry().Cursor[2], c[2]);
+  EXPECT_DOUBLE_EQ(w->Slice(SliceOrientation::Coronal)->Geometry().Cursor[1], c[1]);
+  // A pixel whose ray misses the ball leaves the cursor where it is.
+  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, QPoint(2, 2));
+  EXPECT_EQ(w->Cursor(), c);
+}
+
+TEST(Viewer, DragRotatesTheCameraHalfADegreePerPixel)
+{
+  auto w = OpenWindow();
+  VolumeView * view = w->View3D();
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, QPoint(60, 50));
+  for (int i = 1; i <= 6; ++i)
+    DragTo(view, QPoint(60 + 10 * i, 50 + 4 * i));
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, QPoint(120, 74));
+  // 60 pixels right: azimuth -30 deg (the camera moves to the picture's left); 24 down: elevation +12.
+  EXPECT_DOUBLE_EQ(w->Description().Azimuth, -30.0);
+  EXPECT_DOUBLE_EQ(w->Description().Elevation, 12.0);
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+  // The anterior view's direction (0, 1, 0) turned by -30 deg about superior, then tilted 12 deg
+  // up: the camera rises, so it looks down (-z).
+  const double a = -30.0 * M_PI / 180.0, e = 12.0 * M_PI / 180.0;
+  const Vector3d expected{ { -std::sin(a) * std::cos(e), std::cos(a) * std::cos(e), -std::sin(e) } };
+  const CameraFrame & f = w->ShownCameraFrame();
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(f.Direction[k], expected[k], 1e-9) << k;
+  EXPECT_EQ(w->RefinedPicture()->GetBufferedRegion().GetSize(0), 240u);
+  EXPECT_EQ(w->RefinedPicture()->GetBufferedRegion().GetSize(1), 200u);
+}
+
+TEST(Viewer, ACoarseFrameNeverReplacesTheFullFrameOfItsView)
+{
+  auto w = OpenWindow();
+  const QImage full = w->View3D()->Image();
+  auto coarse = std::make_shared<ViewerFrame>();
+  coarse->Request = w->MakeRequest(false);
+  coarse->Request.Generation = w->RequestedGeneration() + 1;
+  coarse->Picture = w->Session().RenderFrame(coarse->Request).Picture;
+  ASSERT_TRUE(coarse->Picture);
+  w->OnFrame(coarse);
+  EXPECT_EQ(w->View3D()->Image(), full);
+  EXPECT_TRUE(w->IsRefined());
+  // A coarse frame of another view is shown.
+  QTest::keyClick(w.get(), Qt::Key_S);
+  EXPECT_EQ(w->Description().View, "superior");
+  auto other = std::make_shared<ViewerFrame>();
+  other->Request = w->MakeRequest(false);
+  other->Request.Generation = w->RequestedGeneration() + 1;
+  other->Picture = coarse->Picture;
+  w->OnFrame(other);
+  EXPECT_NE(w->View3D()->Image(), full);
+}
+
+TEST(Viewer, SavedSceneRendersTheRefinedPictureBitForBit)
+{
+  RenderDescription d = TestDescription();
+  d.Mode = "fused";
+  d.Threshold = 0.9;
+  auto w = OpenWindow(d);
+  VolumeView * view = w->View3D();
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, QPoint(100, 100));
+  for (int i = 1; i <= 5; ++i)
+    DragTo(view, QPoint(100 - 7 * i, 100 - 3 * i));
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, QPoint(65, 85));
+  QTest::mouseClick(w->Slice(SliceOrientation::Coronal), Qt::LeftButton, Qt::NoModifier,
+                    WidgetPoint(w->Slice(SliceOrientation::Coronal), w->Slice(SliceOrientation::Coronal)->Geometry().CursorColumn + 3,
+                                w->Slice(SliceOrientation::Coronal)->Geometry().CursorRow + 2));
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+  const std::string scene = Dir() + "/scene.json", picture = Dir() + "/rendered.png";
+  w->SaveScene(scene);
+  ASSERT_EQ(RunMain({ "render", "--scene", scene, "-o", picture }), 0);
+  auto reader = itk::ImageFileReader<PictureType>::New();
+  reader->SetFileName(picture);
+  reader->Update();
+  const PictureType * a = reader->GetOutput();
+  const PictureType * b = w->RefinedPicture();
+  ASSERT_EQ(a->GetBufferedRegion().GetSize(), b->GetBufferedRegion().GetSize());
+  const std::size_t bytes = 3 * a->GetBufferedRegion().GetNumberOfPixels();
+  EXPECT_EQ(std::memcmp(a->GetBufferPointer(), b->GetBufferPointer(), bytes), 0);
+  // The scene holds the view: the camera, the cursor, the 3D view's size, the options.
+  std::ifstream in(scene);
+  const auto json = nlohmann::json::parse(in);
+  EXPECT_EQ(json["size"], "240x200");
+  EXPECT_DOUBLE_EQ(json["azimuth"].get<double>(), 17.5);
+  EXPECT_DOUBLE_EQ(json["elevation"].get<double>(), -7.5);
+  EXPECT_DOUBLE_EQ(json["threshold"].get<double>(), 0.9);
+  EXPECT_EQ(json["cursor"], "3,0,-2"); // coronal: 3 pixels right (+x), 2 down (-z), 1 mm each
+  // A screenshot at another size is the full picture of that size (as render --size).
+  const std::string shot = Dir() + "/shot.png";
+  w->SaveScreenshot(shot, 123, 77);
+  auto shotReader = itk::ImageFileReader<PictureType>::New();
+  shotReader->SetFileName(shot);
+  shotReader->Update();
+  EXPECT_EQ(shotReader->GetOutput()->GetBufferedRegion().GetSize(0), 123u);
+  EXPECT_EQ(shotReader->GetOutput()->GetBufferedRegion().GetSize(1), 77u);
+}
+
+TEST(Viewer, StartsAndQuitsWithoutWarnings)
+{
+  gMessages.clear();
+  QtMessageHandler previous = qInstallMessageHandler(CaptureMessages);
+  {
+    auto w = OpenWindow();
+    QTest::mouseClick(w->Slice(SliceOrientation::Axial), Qt::LeftButton, Qt::NoModifier, QPoint(50, 60));
+    QTest::mouseClick(w->Slice(SliceOrientation::Axial), Qt::RightButton, Qt::NoModifier, QPoint(50, 60));
+    QTest::keyClick(w.get(), Qt::Key_L);
+    ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+    w->SetMaximised(1);
+    EXPECT_FALSE(w->View3D()->isVisible());
+    EXPECT_TRUE(w->Slice(SliceOrientation::Axial)->isVisible());
+    w->SetMaximised(1);
+    EXPECT_TRUE(w->View3D()->isVisible());
+    w->close();
+  }
+  QApplication::processEvents();
+  qInstallMessageHandler(previous);
+  for (const QString & m : gMessages)
+    ADD_FAILURE() << m.toStdString();
+}
+
+TEST(Viewer, BadFileInTheWindowShowsTheErrorInAMessageBox)
+{
+  auto w = OpenWindow();
+  const auto cursor = w->Cursor();
+  RenderDescription d = TestDescription();
+  d.Reference = Dir() + "/missing.nii.gz";
+  EXPECT_FALSE(w->OpenPair(d));
+  auto * box = w->findChild<QMessageBox *>("depvrError");
+  ASSERT_NE(box, nullptr);
+  EXPECT_TRUE(box->isVisible());
+  EXPECT_TRUE(box->text().startsWith("depvr: error: " + QString::fromStdString(d.Reference))) << box->text().toStdString();
+  box->close();
+  // The pair shown before stays.
+  EXPECT_TRUE(w->Session().IsOpen());
+  EXPECT_EQ(w->Cursor(), cursor);
+  EXPECT_EQ(w->Description().Reference, TestPair().Reference);
+  // An invalid option is refused the same way.
+  EXPECT_FALSE(w->OpenPair([&] { RenderDescription e = TestDescription(); e.Mode = "nonsense"; return e; }()));
+  const auto boxes = w->findChildren<QMessageBox *>("depvrError");
+  ASSERT_FALSE(boxes.isEmpty());
+  box = boxes.last();
+  EXPECT_TRUE(box->text().startsWith("depvr: error: --mode")) << box->text().toStdString();
+}
+
+TEST(Viewer, BadFileOnTheCommandLineIsOneErrorLineAndStatus2)
+{
+  const std::string missing = Dir() + "/missing.nii.gz";
+  for (const std::string & program : { std::string(DEPVR_VIEW_EXECUTABLE), std::string(DEPVR_EXECUTABLE) + " view" })
+  {
+    std::string out;
+    EXPECT_EQ(RunCapturing(program + " --reference " + missing + " --dependent " + TestPair().Dependent, out), 2);
+    EXPECT_EQ(out.rfind("depvr: error: " + missing, 0), 0u) << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+    EXPECT_EQ(RunCapturing(program + " --reference " + TestPair().Reference + " --dependent " + TestPair().Dependent +
+                             " --mode nonsense",
+                           out),
+              2);
+    EXPECT_EQ(out.rfind("depvr: error: --mode", 0), 0u) << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
+    EXPECT_EQ(RunCapturing(program + " --help", out), 0);
+    EXPECT_NE(out.find("--benchmark"), std::string::npos);
+  }
+}
+} // namespace depvr
+
+int
+main(int argc, char ** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  QApplication app(argc, argv);
+  return RUN_ALL_TESTS();
+}
