@@ -21,7 +21,6 @@ RenderWorker::~RenderWorker()
     m_Stop = true;
     m_Pending.reset();
   }
-  m_Session.AbortRunningFrame();
   m_Wake.notify_all();
   m_Thread.join();
 }
@@ -29,14 +28,10 @@ RenderWorker::~RenderWorker()
 void
 RenderWorker::Request(const ViewerFrameRequest & request)
 {
-  bool abort = false;
   {
     std::lock_guard<std::mutex> lock(m_Mutex);
     m_Pending = request;
-    abort = m_Rendering && m_RenderingFull;
   }
-  if (abort)
-    m_Session.AbortRunningFrame();
   m_Wake.notify_one();
 }
 
@@ -61,7 +56,6 @@ RenderWorker::Loop()
       request = *m_Pending;
       m_Pending.reset();
       m_Rendering = true;
-      m_RenderingFull = request.Full;
     }
     auto frame = std::make_shared<ViewerFrame>();
     try

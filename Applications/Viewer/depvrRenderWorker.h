@@ -15,8 +15,9 @@ namespace depvr
  * \brief Renders the 3D view's frames in a thread of its own, so that the window never waits.
  *
  * One request waits at a time: a newer one replaces it (the latest camera wins). A full frame
- * still rendering when a request arrives is stale: it is aborted, and if it finishes all the same
- * it is not delivered. Coarse frames are always delivered (while the mouse moves, requests come
+ * still rendering when a request arrives is stale: it is not delivered. It is not interrupted
+ * either: ITK 5.2's pool threader, asked to abort, throws while the picture's other pieces still run
+ * on the pool and write into the filter's outputs, which the next frame reuses. Coarse frames are always delivered (while the mouse moves, requests come
  * faster than frames, and dropping every coarse frame would freeze the view). FrameReady is
  * emitted in the thread of the worker's QObject (the GUI's). \sa ViewerSession */
 class RenderWorker : public QObject
@@ -42,7 +43,7 @@ private:
   mutable std::mutex m_Mutex;
   std::condition_variable m_Wake;
   std::optional<ViewerFrameRequest> m_Pending;
-  bool m_Rendering{ false }, m_RenderingFull{ false }, m_Stop{ false };
+  bool m_Rendering{ false }, m_Stop{ false };
   std::thread m_Thread;
 };
 } // namespace depvr

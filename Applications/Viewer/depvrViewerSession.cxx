@@ -207,37 +207,11 @@ ViewerSession::RenderFrame(const ViewerFrameRequest & request)
   RenderDescription d = m_Description;
   SetFrame(m_Plan, d, request);
   const auto start = SceneClock::now();
-  {
-    std::lock_guard<std::mutex> running(m_RunningMutex);
-    m_Running = m_Plan.Renderer;
-  }
-  try
-  {
-    RenderResult result = RunPreparedRender(d, m_Plan);
-    frame.Picture = result.Picture;
-  }
-  catch (const itk::ProcessAborted &)
-  {
-    // A stale frame: the next one re-renders (the filter's outputs are out of date).
-    m_Plan.Renderer->Modified();
-  }
-  {
-    std::lock_guard<std::mutex> running(m_RunningMutex);
-    m_Running = nullptr;
-    m_Plan.Renderer->SetAbortGenerateData(false); // a request that came as the frame ended
-  }
+  RenderResult result = RunPreparedRender(d, m_Plan);
+  frame.Picture = result.Picture;
   frame.Milliseconds = MillisecondsSince(start);
   frame.Frame = m_Plan.Renderer->GetCameraFrame();
   return frame;
-}
-
-void
-ViewerSession::AbortRunningFrame()
-{
-  // ITK's threader reads the flag between pieces of the picture and throws ProcessAborted.
-  std::lock_guard<std::mutex> running(m_RunningMutex);
-  if (m_Running)
-    m_Running->SetAbortGenerateData(true);
 }
 
 DependentRenderingImageFilter::PickResult

@@ -77,10 +77,6 @@ public:
   /** Renders one frame (thread-safe). */
   ViewerFrame
   RenderFrame(const ViewerFrameRequest & request);
-  /** Asks a running RenderFrame to stop early (thread-safe); it then returns a frame without a
-   * picture. */
-  void
-  AbortRunningFrame();
 
   /** What the ray of pixel (u, v) of a full frame of this camera meets (`depvr pick`). */
   DependentRenderingImageFilter::PickResult
@@ -129,8 +125,6 @@ private:
   Prepare(const RenderDescription & d, RenderPlan & plan, const RenderPlan * previous) const;
 
   mutable std::mutex m_Mutex; // the prepared renderer and the description
-  std::mutex m_RunningMutex;  // the renderer of the frame being rendered, for AbortRunningFrame
-  DependentRenderingImageFilter * m_Running{ nullptr };
   RenderDescription m_Description;
   RenderPlan m_Plan;
   VolumeType::Pointer m_Reference, m_Dependent; // as read

@@ -78,6 +78,7 @@ ViewerWindow::ViewerWindow(std::unique_ptr<ViewerSession> session, QWidget * par
     SyncControls();
     RefreshSlices();
     RefreshStatus();
+    RequestFrame(true);
   }
 }
 
@@ -110,6 +111,8 @@ ViewerWindow::BuildInterface()
   setCentralWidget(central);
   m_Status = new QLabel(this);
   statusBar()->addWidget(m_Status, 1);
+  m_FrameStatus = new QLabel(this);
+  statusBar()->addPermanentWidget(m_FrameStatus);
 
   connect(m_View3D, &VolumeView::Dragged, this, [this](QPoint delta, bool pan) {
     if (pan || !m_Session->IsOpen())
@@ -446,7 +449,9 @@ ViewerWindow::RefreshStatus()
   auto index = [](const std::array<long, 3> & i, bool inside) {
     return inside ? QString("[%1 %2 %3]").arg(i[0]).arg(i[1]).arg(i[2]) : QString("outside");
   };
-  m_Status->setText(QString("LPS %1 %2 %3 mm  RAS %4 %5 %6 mm  reference %7 = %8  dependent %9 = %10  3D %11")
+  m_FrameStatus->setText(m_ShownFull ? QString("3D full, %1 ms").arg(m_RefinedMs, 0, 'f', 0)
+                                     : QString("3D coarse 1/%1").arg(m_CoarseFactor));
+  m_Status->setText(QString("LPS %1 %2 %3 mm  RAS %4 %5 %6 mm  reference %7 = %8  dependent %9 = %10")
                       .arg(r.LPS[0], 0, 'f', 2)
                       .arg(r.LPS[1], 0, 'f', 2)
                       .arg(r.LPS[2], 0, 'f', 2)
@@ -456,9 +461,7 @@ ViewerWindow::RefreshStatus()
                       .arg(index(r.ReferenceIndex, r.InsideReference))
                       .arg(value(r.ReferenceValue))
                       .arg(index(r.DependentIndex, r.InsideDependent))
-                      .arg(value(r.DependentValue))
-                      .arg(m_ShownFull ? QString("full, %1 ms").arg(m_RefinedMs, 0, 'f', 0)
-                                       : QString("coarse 1/%1").arg(m_CoarseFactor)));
+                      .arg(value(r.DependentValue)));
 }
 
 void

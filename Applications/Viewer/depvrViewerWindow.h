@@ -179,7 +179,7 @@ private:
   VolumeView * m_View3D{ nullptr };
   std::array<SliceView *, 3> m_Slices{ { nullptr, nullptr, nullptr } };
   ColorBar * m_ColorBar{ nullptr };
-  QLabel * m_Status{ nullptr };
+  QLabel *m_Status{ nullptr }, *m_FrameStatus{ nullptr };
   QComboBox *m_Mode{ nullptr }, *m_Fusion{ nullptr }, *m_Display{ nullptr };
   QDoubleSpinBox *m_Threshold{ nullptr }, *m_Saturation{ nullptr }, *m_Step{ nullptr };
   QCheckBox * m_Shading{ nullptr };

@@ -384,6 +384,14 @@ TEST(Viewer, BadFileOnTheCommandLineIsOneErrorLineAndStatus2)
     EXPECT_EQ(RunCapturing(program + " --help", out), 0);
     EXPECT_NE(out.find("--benchmark"), std::string::npos);
   }
+  // depvr without depvr-view beside it: one error line that says so, status 2.
+  const std::string alone = Dir() + "/alone";
+  ::mkdir(alone.c_str(), 0755);
+  std::string out;
+  ASSERT_EQ(RunCapturing("cp " + std::string(DEPVR_EXECUTABLE) + " " + alone + "/depvr", out), 0) << out;
+  EXPECT_EQ(RunCapturing(alone + "/depvr view --reference " + TestPair().Reference, out), 2);
+  EXPECT_EQ(out.rfind("depvr: error: view: the viewer is not built", 0), 0u) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;
 }
 } // namespace depvr
 
@@ -391,6 +399,9 @@ int
 main(int argc, char ** argv)
 {
   ::testing::InitGoogleTest(&argc, argv);
+  // Qt warns without a runtime directory (ctest sets one; test discovery does not).
+  const std::string runtime = std::string(DEPVR_VIEWER_TEST_DIR) + "/xdg-runtime";
+  ::setenv("XDG_RUNTIME_DIR", runtime.c_str(), 0);
   QApplication app(argc, argv);
   return RUN_ALL_TESTS();
 }
