@@ -4,30 +4,45 @@
 #include "depvrViewerWindow.h"
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QEventLoop>
 #include <QMouseEvent>
+#include <QTimer>
 #include <algorithm>
 #include <thread>
+#include <time.h>
 
 namespace depvr
 {
 namespace
 {
-/** Runs the event loop until pred() holds (or 30 s). */
+/** Runs the event loop until pred() holds (or 30 s), sleeping in it between events (no polling:
+ * the benchmark's own CPU time stays out of the measure). */
 template <typename P>
 bool
-WaitFor(P pred)
+WaitFor(ViewerWindow & window, P pred)
 {
   QElapsedTimer t;
   t.start();
   while (!pred())
   {
-    QApplication::processEvents(QEventLoop::AllEvents, 5);
-    if (!pred())
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    QEventLoop loop;
+    QObject::connect(&window, &ViewerWindow::FrameShown, &loop, &QEventLoop::quit);
+    QTimer::singleShot(20, &loop, &QEventLoop::quit);
+    loop.exec();
     if (t.elapsed() > 30000)
       return false;
   }
   return true;
+}
+
+/** CPU time of the whole process (all threads), ms: on a shared machine the refine's wall time
+ * depends on the others' load, its CPU time does not. */
+double
+ProcessCpuMs()
+{
+  timespec t;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
 }
 
 void
@@ -47,8 +62,8 @@ RunViewerBenchmark(ViewerWindow & window, unsigned int width, unsigned int heigh
   window.show();
   window.adjustSize();
   QApplication::processEvents();
-  WaitFor([&] { return window.IsRefined(); });
-  std::vector<double> release, drag, coarse;
+  WaitFor(window, [&] { return window.IsRefined(); });
+  std::vector<double> release, drag, coarse, releaseCpu;
   std::vector<int> factors;
   const QPoint centre(static_cast<int>(width / 2), static_cast<int>(height / 2));
   for (int c = 0; c < cycles; ++c)
@@ -65,16 +80,18 @@ RunViewerBenchmark(ViewerWindow & window, unsigned int width, unsigned int heigh
       const uint64_t wanted = window.RequestedGeneration();
       if (i == 0)
         t.restart(); // the first move only starts the drag (the click tolerance)
-      WaitFor([&] { return window.ShownGeneration() >= wanted; });
+      WaitFor(window, [&] { return window.ShownGeneration() >= wanted; });
       ++frames;
     }
     drag.push_back(frames > 1 ? (frames - 1) * 1000.0 / std::max<qint64>(1, t.elapsed()) : 0.0);
     factors.push_back(window.CoarseFactor());
     QElapsedTimer r;
     r.start();
+    const double cpu = ProcessCpuMs();
     Send(view, QEvent::MouseButtonRelease, p, Qt::LeftButton, Qt::NoButton);
-    WaitFor([&] { return window.IsRefined(); });
+    WaitFor(window, [&] { return window.IsRefined(); });
     release.push_back(static_cast<double>(r.nsecsElapsed()) / 1e6);
+    releaseCpu.push_back(ProcessCpuMs() - cpu);
     coarse.push_back(window.RefinedMilliseconds());
   }
   nlohmann::json out;
@@ -85,6 +102,7 @@ RunViewerBenchmark(ViewerWindow & window, unsigned int width, unsigned int heigh
   out["coarse_factor_at_end"] = factors;
   out["release_to_refined_ms"] = release;
   out["full_frame_render_ms"] = coarse;
+  out["release_to_refined_cpu_ms"] = releaseCpu; // all threads: about twice the wall time on 2 idle cores
   auto sorted = release;
   std::sort(sorted.begin(), sorted.end());
   auto fps = drag;

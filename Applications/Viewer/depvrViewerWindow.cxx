@@ -150,7 +150,7 @@ ViewerWindow::BuildInterface()
   const char * names[] = { "Grid", "3D", "Axial", "Coronal", "Sagittal" };
   for (int i = -1; i < 4; ++i)
     view->addAction(tr(names[i + 1]), this, [this, i] { SetMaximised(i); }, QKeySequence(Qt::Key_F1 + i + 1));
-  resize(1100, 900);
+  resize(1200, 900);
 }
 
 void
@@ -451,7 +451,7 @@ ViewerWindow::RefreshStatus()
   };
   m_FrameStatus->setText(m_ShownFull ? QString("3D full, %1 ms").arg(m_RefinedMs, 0, 'f', 0)
                                      : QString("3D coarse 1/%1").arg(m_CoarseFactor));
-  m_Status->setText(QString("LPS %1 %2 %3 mm  RAS %4 %5 %6 mm  reference %7 = %8  dependent %9 = %10")
+  m_Status->setText(QString("LPS %1 %2 %3  RAS %4 %5 %6 mm   reference %7 %8   dependent %9 %10")
                       .arg(r.LPS[0], 0, 'f', 2)
                       .arg(r.LPS[1], 0, 'f', 2)
                       .arg(r.LPS[2], 0, 'f', 2)

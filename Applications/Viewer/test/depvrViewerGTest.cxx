@@ -182,9 +182,9 @@ TEST(Viewer, SliceClickPutsTheCursorOnTheVoxelUnderTheMouse)
   const CursorReport r = w->Session().ReportAt(w->Cursor());
   EXPECT_EQ(r.ReferenceIndex, (std::array<long, 3>{ { 30, 20, 12 } }));
   EXPECT_DOUBLE_EQ(r.ReferenceValue, 100.0); // inside the ball (|p| = 11.7 mm)
-  EXPECT_TRUE(w->StatusText().contains("LPS 10.00 6.00 0.00 mm"));
+  EXPECT_TRUE(w->StatusText().contains("LPS 10.00 6.00 0.00  RAS"));
   EXPECT_TRUE(w->StatusText().contains("RAS -10.00 -6.00 0.00 mm"));
-  EXPECT_TRUE(w->StatusText().contains("[30 20 12]"));
+  EXPECT_TRUE(w->StatusText().contains("reference [30 20 12] 100"));
   // The other slices pass through the new cursor; the 3D view draws it (as --cursor).
   EXPECT_DOUBLE_EQ(w->Slice(SliceOrientation::Coronal)->Geometry().Cursor[1], 6.0);
   EXPECT_DOUBLE_EQ(w->Slice(SliceOrientation::Sagittal)->Geometry().Cursor[0], 10.0);
