@@ -174,6 +174,13 @@ ViewerSession::Description() const
   return m_Description;
 }
 
+nlohmann::json
+ViewerSession::TransferFunctionJson() const
+{
+  std::lock_guard<std::mutex> lock(m_Mutex);
+  return m_Plan.TransferFunctionJson;
+}
+
 namespace
 {
 /** The camera, size and step of a request on the prepared renderer, as ConfigureRenderer sets them. */

@@ -74,6 +74,10 @@ public:
   RenderDescription
   Description() const;
 
+  /** The transfer functions in use, as the sidecar describes them. */
+  nlohmann::json
+  TransferFunctionJson() const;
+
   /** Renders one frame (thread-safe). */
   ViewerFrame
   RenderFrame(const ViewerFrameRequest & request);

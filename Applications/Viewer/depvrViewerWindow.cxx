@@ -181,12 +181,40 @@ ViewerWindow::BuildControls()
   m_Step->setSingleStep(0.05);
   m_Step->setDecimals(3);
   m_Shading = new QCheckBox(panel);
+  m_ReferenceWeight = new QDoubleSpinBox(panel);
+  m_ReferenceWeight->setRange(0.0, 1.0);
+  m_ReferenceWeight->setSingleStep(0.05);
+  m_SearchDepth = new QDoubleSpinBox(panel);
+  m_SearchDepth->setRange(-1.0, 1000.0);
+  m_SearchDepth->setSingleStep(1.0);
+  m_SearchDepth->setSpecialValueText(tr("off")); // the minimum, -1: no --search-depth
+  m_SigmoidOffset = new QDoubleSpinBox(panel);
+  m_SigmoidOffset->setRange(-1e9, 1e9);
+  m_SigmoidOffset->setDecimals(4);
+  m_SigmoidSlope = new QDoubleSpinBox(panel);
+  m_SigmoidSlope->setRange(-1e9, 1e9);
+  m_SigmoidSlope->setDecimals(4);
+  m_Mode->setObjectName("mode");
+  m_Fusion->setObjectName("fusion");
+  m_Display->setObjectName("display");
+  m_Threshold->setObjectName("threshold");
+  m_Saturation->setObjectName("saturation");
+  m_Step->setObjectName("step");
+  m_Shading->setObjectName("shading");
+  m_ReferenceWeight->setObjectName("weights");
+  m_SearchDepth->setObjectName("search-depth");
+  m_SigmoidOffset->setObjectName("sigmoid-offset");
+  m_SigmoidSlope->setObjectName("sigmoid-slope");
   form->addRow(tr("mode"), m_Mode);
   form->addRow(tr("fusion"), m_Fusion);
   form->addRow(tr("saturation"), m_Saturation);
   form->addRow(tr("threshold"), m_Threshold);
   form->addRow(tr("step (mm)"), m_Step);
   form->addRow(tr("shading"), m_Shading);
+  form->addRow(tr("weight of the reference"), m_ReferenceWeight);
+  form->addRow(tr("search depth (mm)"), m_SearchDepth);
+  form->addRow(tr("sigmoid offset"), m_SigmoidOffset);
+  form->addRow(tr("sigmoid slope"), m_SigmoidSlope);
   form->addRow(tr("slices"), m_Display);
   dock->setWidget(panel);
   addDockWidget(Qt::RightDockWidgetArea, dock);
@@ -205,6 +233,19 @@ ViewerWindow::BuildControls()
           [this](double v) { ChangeOptions([&](RenderDescription & d) { d.Saturation = v; }); });
   connect(m_Step, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this,
           [this](double v) { ChangeOptions([&](RenderDescription & d) { d.Step = v; }); });
+  connect(m_ReferenceWeight, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double v) {
+    ChangeOptions([&](RenderDescription & d) { d.Weights = Exact(v) + "," + Exact(1.0 - v); });
+  });
+  connect(m_SearchDepth, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, [this](double v) {
+    ChangeOptions([&](RenderDescription & d) { d.SearchDepth = v < 0.0 ? std::string() : Exact(v); });
+  });
+  auto sigmoid = [this](double) {
+    ChangeOptions([&](RenderDescription & d) {
+      d.DepSigmoid = Exact(m_SigmoidOffset->value()) + "," + Exact(m_SigmoidSlope->value());
+    });
+  };
+  connect(m_SigmoidOffset, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, sigmoid);
+  connect(m_SigmoidSlope, QOverload<double>::of(&QDoubleSpinBox::valueChanged), this, sigmoid);
   connect(m_Shading, &QCheckBox::toggled, this,
           [this](bool on) { ChangeOptions([&](RenderDescription & d) { d.Shading = on ? "on" : "off"; }); });
 }
@@ -220,6 +261,28 @@ ViewerWindow::SyncControls()
   m_Saturation->setValue(m_D.Saturation);
   m_Step->setValue(m_D.Step);
   m_Shading->setChecked(m_D.Shading == "on");
+  {
+    RenderPlan checked;
+    try
+    {
+      ValidateRenderDescription(m_D, RenderCommand::View, checked);
+      m_ReferenceWeight->setValue(checked.Weights.empty() ? 0.5 : checked.Weights[0]);
+      m_SearchDepth->setValue(m_D.SearchDepth.empty() ? -1.0 : checked.SearchDepth);
+    }
+    catch (const std::exception &)
+    {
+    }
+  }
+  // The sigmoid in use: the user's, or the default from the data (the sidecar's description).
+  const nlohmann::json tf = m_Session->IsOpen() ? m_Session->TransferFunctionJson() : nlohmann::json();
+  const bool sigmoid = tf.contains("dependent_sigmoid");
+  m_SigmoidOffset->setEnabled(sigmoid);
+  m_SigmoidSlope->setEnabled(sigmoid);
+  if (sigmoid)
+  {
+    m_SigmoidOffset->setValue(tf["dependent_sigmoid"]["offset"].get<double>());
+    m_SigmoidSlope->setValue(tf["dependent_sigmoid"]["slope"].get<double>());
+  }
   m_Syncing = false;
 }
 

@@ -182,6 +182,8 @@ private:
   QLabel *m_Status{ nullptr }, *m_FrameStatus{ nullptr };
   QComboBox *m_Mode{ nullptr }, *m_Fusion{ nullptr }, *m_Display{ nullptr };
   QDoubleSpinBox *m_Threshold{ nullptr }, *m_Saturation{ nullptr }, *m_Step{ nullptr };
+  QDoubleSpinBox *m_ReferenceWeight{ nullptr }, *m_SearchDepth{ nullptr }, *m_SigmoidOffset{ nullptr },
+    *m_SigmoidSlope{ nullptr };
   QCheckBox * m_Shading{ nullptr };
   QTimer m_RefineTimer, m_ResizeTimer;
   uint64_t m_Generation{ 0 }, m_ShownGeneration{ 0 }, m_OptionsGeneration{ 0 };

@@ -7,6 +7,8 @@
 #include "itkImageFileReader.h"
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QMessageBox>
 #include <QTest>
 #include <gtest/gtest.h>
@@ -317,6 +319,32 @@ TEST(Viewer, SavedSceneRendersTheRefinedPictureBitForBit)
   shotReader->Update();
   EXPECT_EQ(shotReader->GetOutput()->GetBufferedRegion().GetSize(0), 123u);
   EXPECT_EQ(shotReader->GetOutput()->GetBufferedRegion().GetSize(1), 77u);
+}
+
+TEST(Viewer, ControlsChangeTheDescriptionAndRenderAgain)
+{
+  auto w = OpenWindow();
+  const QImage before = w->View3D()->Image();
+  auto * mode = w->findChild<QComboBox *>("mode");
+  ASSERT_NE(mode, nullptr);
+  mode->setCurrentText("reference");
+  EXPECT_EQ(w->Description().Mode, "reference");
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+  EXPECT_NE(w->View3D()->Image(), before); // the fused ball has the dependent's hues, the reference alone none
+  auto * depth = w->findChild<QDoubleSpinBox *>("search-depth");
+  ASSERT_NE(depth, nullptr);
+  depth->setValue(3.0);
+  EXPECT_EQ(w->Description().SearchDepth, "3");
+  depth->setValue(-1.0);
+  EXPECT_EQ(w->Description().SearchDepth, "");
+  auto * slope = w->findChild<QDoubleSpinBox *>("sigmoid-slope");
+  ASSERT_NE(slope, nullptr);
+  EXPECT_TRUE(slope->isEnabled()); // the default sigmoid's slope, from the data
+  auto * threshold = w->findChild<QDoubleSpinBox *>("threshold");
+  ASSERT_NE(threshold, nullptr);
+  threshold->setValue(0.5);
+  EXPECT_DOUBLE_EQ(w->Description().Threshold, 0.5);
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
 }
 
 TEST(Viewer, StartsAndQuitsWithoutWarnings)
