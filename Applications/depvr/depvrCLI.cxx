@@ -30,6 +30,7 @@ commands:
   figures   regenerate the thesis' figures (pots, spheres, window/level, slices, comparisons)
   colormap-metrics  measure the fusion colour maps (hsv, perceptual): lightness leak, uniformity, colour blindness
   cohort    run a study's subjects through the Snakemake workflow (laptop, N cores or Slurm); simulate a cohort
+  view      the interactive viewer: 3D view and fused slices with a linked cursor (depvr-view, Qt 5)
 
 'depvr <command> --help' lists the options of a command with their defaults.
 )";
@@ -120,7 +121,11 @@ RunMain(const std::vector<std::string> & args)
     {
       return RunCohort(rest);
     }
-    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register, simulate-pet, pick, slices, figures, colormap-metrics or cohort (see depvr --help)");
+    if (command == "view")
+    {
+      return RunView(rest);
+    }
+    return Fail(kExitUsage, "unknown command '" + command + "': expected render, phantom, info, bench, register, simulate-pet, pick, slices, figures, colormap-metrics, cohort or view (see depvr --help)");
   }
   catch (const CLI::CallForHelp &)
   {
