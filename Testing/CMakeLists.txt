@@ -154,3 +154,8 @@ target_compile_definitions(depvrDicomCorpusGTest PRIVATE
   DEPVR_CORPUS_EXPECTED="${CMAKE_CURRENT_BINARY_DIR}/corpus/expected.json" DEPVR_EXECUTABLE="$<TARGET_FILE:depvr>")
 add_dependencies(depvrDicomCorpusGTest depvr)
 gtest_discover_tests(depvrDicomCorpusGTest DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED corpus)
+
+# Issue 21: --tolerance's bound against the ground truth on volumes it was not calibrated on.
+depvr_add_gtest(depvrToleranceGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Testing/depvrToleranceGTest.cxx
+  LIBRARIES depvrRendering depvrFusion depvrPhantom)

@@ -339,6 +339,8 @@ TEST_F(BadInput, MalformedOptionValuesAreRefused)
     { "--step", "0" }, { "--step", "-1" }, { "--step", "nan" }, { "--step", "inf" }, { "--step", "abc" },
     { "--step", "1e-300" },
     { "--threshold", "0" }, { "--threshold", "1.5" }, { "--threshold", "-0.1" }, { "--threshold", "nan" },
+    { "--tolerance", "0" }, { "--tolerance", "-1" }, { "--tolerance", "nan" }, { "--tolerance", "inf" },
+    { "--tolerance", "300" }, { "--tolerance", "abc" },
     { "--zoom", "0" }, { "--zoom", "-2" }, { "--zoom", "inf" },
     { "--azimuth", "nan" }, { "--elevation", "inf" },
     { "--saturation", "2" }, { "--weights", "1" }, { "--weights", "1,-1" }, { "--weights", "1,,2" },

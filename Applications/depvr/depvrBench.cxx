@@ -4,6 +4,7 @@
 #include "depvrGroundTruthRenderer.h"
 #include "depvrPictures.h"
 #include "depvrPlot.h"
+#include "depvrToleranceSettings.h"
 #ifdef DEPVR_WITH_VTK
 #  include "depvrVTKReferenceRenderer.h"
 #endif
@@ -430,6 +431,184 @@ TableJson(const std::vector<Row> & rows, const Truth & current,
            { "rows", j } };
 }
 
+/** A picture's error in grey levels (its [0, 1] values x 255, before rounding to 8 bits): RMSE
+ * over the channels and the 99th percentile over pixels of the largest channel error. */
+struct GreyError
+{
+  double Rmse = 0.0;
+  double P99 = 0.0;
+  double Max = 0.0;
+};
+
+GreyError
+PictureGreyError(const RGBImageType * a, const RGBImageType * b)
+{
+  const std::size_t n = a->GetBufferedRegion().GetNumberOfPixels();
+  std::vector<double> worst(n, 0.0);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = 0; k < 3; ++k)
+    {
+      const double d = kGreyLevels * std::abs(static_cast<double>(a->GetBufferPointer()[i][k]) -
+                                              static_cast<double>(b->GetBufferPointer()[i][k]));
+      sum += d * d;
+      worst[i] = std::max(worst[i], d);
+    }
+  GreyError e;
+  if (n == 0)
+    return e;
+  e.Rmse = std::sqrt(sum / (3.0 * static_cast<double>(n)));
+  e.Max = *std::max_element(worst.begin(), worst.end());
+  const std::size_t at = std::min(n - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n))) - 1);
+  std::nth_element(worst.begin(), worst.begin() + static_cast<long>(at), worst.end());
+  e.P99 = worst[at];
+  return e;
+}
+
+/** One row of the tolerance table: a fixed step, or the settings --tolerance E chose. */
+struct ToleranceRow
+{
+  double Tolerance = 0.0; // 0: a fixed step
+  ToleranceSettings Settings;
+  double Milliseconds = 0.0;
+  uint64_t Samples = 0;
+  GreyError Error;
+};
+
+/** The model's ground truth (early termination at the renderer's threshold, as DESIGN.md's rays
+ * stop), from 1/16 mm halved until the fused picture changes by less than `change` grey levels
+ * (RMSE) or --truth-min-step is reached. */
+Truth
+ModelTruth(BenchContext & c, const BenchOptions & options, const CameraFrame & frame, double threshold,
+           double change)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  const bool limited = renderer->GetMode() == DependentRenderingEnums::Mode::Fused ||
+                       renderer->GetMode() == DependentRenderingEnums::Mode::Dependent;
+  const bool withDependent = renderer->GetMode() != DependentRenderingEnums::Mode::Reference;
+  auto at = [&](double step) {
+    GroundTruthRenderer::Settings s;
+    s.Step = step;
+    s.Threshold = threshold;
+    s.Shading = renderer->GetShading();
+    s.DepthLimit = limited;
+    s.EarlyTermination = true;
+    s.Phong = renderer->GetPhong();
+    GroundTruthRenderer truth(c.Reference, withDependent ? c.Dependent.GetPointer() : nullptr,
+                              c.ReferenceFunction, withDependent ? c.DependentFunction.GetPointer() : nullptr,
+                              frame, s, c.Transform);
+    Truth t;
+    t.Step = step;
+    const auto start = Clock::now();
+    t.Pixels = truth.RenderAll();
+    RGBAImageType::Pointer ref, dep;
+    ToImages(t.Pixels, renderer->GetReferenceOutput(), ref, dep);
+    t.Picture = c.Picture(ref, dep);
+    std::cerr << "depvr bench: model ground truth (threshold " << threshold << ", early termination) at step "
+              << step << " mm in " << static_cast<int>(Since(start)) << " ms" << std::endl;
+    return t;
+  };
+  Truth previous = at(1.0 / 16.0);
+  Truth current = at(1.0 / 32.0);
+  for (;;)
+  {
+    current.Change = PictureGreyError(previous.Picture, current.Picture).Rmse;
+    if (current.Change < change || current.Step <= options.TruthMinimumStep + 1e-12)
+      break;
+    previous = std::move(current);
+    current = at(previous.Step / 2.0);
+  }
+  return current;
+}
+
+/** Renders with the settings of `row` (its median time of --accuracy-repeats) and scores it. */
+void
+MeasureToleranceRow(BenchContext & c, const BenchOptions & options, const Truth & truth, ToleranceRow & row)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  renderer->SetStep(row.Settings.Step);
+  renderer->SetReferenceOpacityFloor(row.Settings.ReferenceFloor);
+  renderer->SetDependentOpacityFloor(row.Settings.DependentFloor);
+  std::vector<double> times;
+  for (unsigned int r = 0; r < std::max(1u, options.AccuracyRepeats); ++r)
+  {
+    renderer->Modified();
+    const auto t = Clock::now();
+    renderer->Update();
+    times.push_back(Since(t));
+  }
+  row.Milliseconds = Median(times);
+  row.Samples = renderer->GetReferenceSampleCount() + renderer->GetDependentSampleCount();
+  row.Error = PictureGreyError(c.Picture(renderer->GetReferenceOutput(), renderer->GetDependentOutput()),
+                               truth.Picture);
+}
+
+/** The tolerance table: fixed steps and --tolerance E for E in {0.25, 0.5, 1, 2, 4}, against the
+ * model's ground truth, with whether each E meets RMSE <= E and p99 <= 2 E. */
+Json
+RunToleranceTable(BenchContext & c, const BenchOptions & options, const CameraFrame & frame,
+                  const DependentRenderingImageFilter::SizeType & size)
+{
+  DependentRenderingImageFilter * renderer = c.Renderer;
+  const double threshold = renderer->GetThreshold();
+  const std::vector<double> steps{ 2.0, 1.0, 0.5, 0.25, 0.125 };
+  const std::vector<double> tolerances{ 0.25, 0.5, 1.0, 2.0, 4.0 };
+  // Converged to a tenth of the smallest budget.
+  const Truth truth = ModelTruth(c, options, frame, threshold, 0.1 * tolerances.front());
+  const double longest = LongestRayMm(c.Reference);
+  const double originalReferenceFloor = renderer->GetReferenceOpacityFloor();
+  const double originalDependentFloor = renderer->GetDependentOpacityFloor();
+  std::vector<ToleranceRow> rows;
+  renderer->SetEmptySpaceSkipping(true);
+  for (double step : steps)
+  {
+    ToleranceRow row;
+    row.Settings.Step = step;
+    row.Settings.ReferenceFloor = row.Settings.DependentFloor = ClassificationTable::kOpacityFloorPerMm;
+    MeasureToleranceRow(c, options, truth, row);
+    rows.push_back(row);
+  }
+  for (double e : tolerances)
+  {
+    ToleranceRow row;
+    row.Tolerance = e;
+    row.Settings = ChooseToleranceSettings(e, c.Reference, c.Dependent, longest);
+    MeasureToleranceRow(c, options, truth, row);
+    rows.push_back(row);
+  }
+  renderer->SetReferenceOpacityFloor(originalReferenceFloor);
+  renderer->SetDependentOpacityFloor(originalDependentFloor);
+  std::cout << std::defaultfloat << std::setprecision(6) << "\ntolerance (" << size[0] << "x" << size[1]
+            << ", threshold " << threshold << ", grey levels against the model's ground truth at step "
+            << truth.Step << " mm, change on halving " << truth.Change << ")\n"
+            << "tolerance  step_mm   ref_floor  dep_floor   ms/frame    samples   rmse     p99      max      bound\n";
+  Json j = Json::array();
+  for (const ToleranceRow & r : rows)
+  {
+    const bool fixed = r.Tolerance == 0.0;
+    const bool met = fixed || (r.Error.Rmse <= r.Tolerance && r.Error.P99 <= 2.0 * r.Tolerance);
+    std::cout << std::left << std::setw(9) << (fixed ? std::string("fixed") : std::to_string(r.Tolerance).substr(0, 4))
+              << std::right << std::fixed << std::setprecision(4) << std::setw(9) << r.Settings.Step
+              << std::scientific << std::setprecision(2) << std::setw(11) << r.Settings.ReferenceFloor
+              << std::setw(11) << r.Settings.DependentFloor << std::fixed << std::setw(11) << r.Milliseconds
+              << std::setw(11) << r.Samples << std::setprecision(3) << std::setw(9) << r.Error.Rmse << std::setw(9)
+              << r.Error.P99 << std::setw(9) << r.Error.Max << "   " << (fixed ? "" : (met ? "met" : "MISSED"))
+              << std::defaultfloat << '\n';
+    j.push_back({ { "tolerance", fixed ? Json(nullptr) : Json(r.Tolerance) },
+                  { "step_mm", r.Settings.Step },
+                  { "reference_opacity_floor_per_mm", r.Settings.ReferenceFloor },
+                  { "dependent_opacity_floor_per_mm", r.Settings.DependentFloor },
+                  { "ms_per_frame", r.Milliseconds },
+                  { "samples", r.Samples },
+                  { "rmse_grey", r.Error.Rmse },
+                  { "p99_grey", r.Error.P99 },
+                  { "max_grey", r.Error.Max },
+                  { "bound_met", fixed ? Json(nullptr) : Json(met) } });
+  }
+  return { { "threshold", threshold }, { "truth_step_mm", truth.Step }, { "truth_change_grey", truth.Change },
+           { "rows", j } };
+}
+
 /** The time-vs-error table: steps x thresholds x skipping against a converged ground truth. */
 Json
 RunAccuracy(BenchContext & c, const BenchOptions & options)
@@ -445,6 +624,15 @@ RunAccuracy(BenchContext & c, const BenchOptions & options)
   renderer->UpdateOutputInformation();
   const CameraFrame frame = renderer->GetCameraFrame();
 
+  const Json tolerance = RunToleranceTable(c, options, frame, size);
+  if (options.ToleranceOnly)
+  {
+    renderer->SetSize(originalSize);
+    renderer->SetStep(originalStep);
+    renderer->SetThreshold(originalThreshold);
+    renderer->SetEmptySpaceSkipping(originalSkipping);
+    return { { "size", { size[0], size[1] } }, { "tolerance", tolerance } };
+  }
   const std::vector<double> steps{ 2.0, 1.0, 0.5, 0.25, 0.125 };
   const std::vector<double> thresholds{ 0.97, 0.99, 0.999 };
   Measurements m = MeasureRows(c, options, steps, thresholds);
@@ -464,6 +652,7 @@ RunAccuracy(BenchContext & c, const BenchOptions & options)
   if (!options.AccuracyPlot.empty())
     WritePlot(m.Rows, options.AccuracyPlot);
   Json j = TableJson(m.Rows, current, size);
+  j["tolerance"] = tolerance;
 
   renderer->SetSize(originalSize);
   renderer->SetStep(originalStep);
@@ -667,6 +856,9 @@ AddBenchOptions(CLI::App & app, BenchOptions & o)
                "also time VTK's vtkFixedPointVolumeRayCastMapper on the reference alone, side by side (needs an X "
                "display: xvfb-run)");
   app.add_option("--accuracy-plot", o.AccuracyPlot, "write log time vs log RMSE as PNG, Pareto front marked");
+  app.add_flag("--accuracy-tolerance-only", o.ToleranceOnly,
+               "with --accuracy: only the tolerance rows (fixed steps and --tolerance 0.25..4 against the model's "
+               "ground truth), not the steps x thresholds x skipping table");
 }
 
 void
@@ -683,6 +875,8 @@ CheckBenchOptions(const BenchOptions & o)
     throw UserError("--truth-min-step", "must be in (0, 1/16] mm (the ground truth starts at 1/16 mm and halves)");
   if (o.AccuracyRepeats < 1)
     throw UserError("--accuracy-repeats", "must be at least 1");
+  if (o.ToleranceOnly && !o.Accuracy)
+    throw UserError("--accuracy-tolerance-only", "needs --accuracy");
   if (!o.VtkPicture.empty() && !o.Vtk)
     throw UserError("--vtk-picture", "needs --vtk");
   if (!o.Json.empty())

@@ -23,6 +23,7 @@ struct BenchOptions
   bool Vtk = false;
   std::string VtkPicture;
   double TruthMinimumStep = 1.0 / 128.0;
+  bool ToleranceOnly = false; // --accuracy-tolerance-only: the tolerance rows without the big table
 };
 
 void

@@ -10,6 +10,7 @@ add_library(depvrRendering STATIC
   src/depvrRayKernel.cxx
   src/depvrGroundTruthRenderer.cxx
   src/depvrCursorOverlay.cxx
+  src/depvrToleranceSettings.cxx
   )
 target_include_directories(depvrRendering PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(depvrRendering PUBLIC depvrCore)

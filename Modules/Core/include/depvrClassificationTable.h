@@ -34,10 +34,10 @@ public:
   /** The opacity per mm that the renderer uses for a transfer function's value: clamped to
    * [0, 1], NaN as 0, below kOpacityFloorPerMm as 0. */
   static double
-  EffectiveOpacity(double opacity)
+  EffectiveOpacity(double opacity, double floorPerMm = kOpacityFloorPerMm)
   {
     const double a = opacity > 0.0 ? (opacity < 1.0 ? opacity : 1.0) : 0.0;
-    return a < kOpacityFloorPerMm ? 0.0 : a;
+    return a < floorPerMm ? 0.0 : a;
   }
 
   struct Entry
@@ -52,10 +52,13 @@ public:
     float Padding;
   };
 
+  /** With floorPerMm above kOpacityFloorPerMm (--tolerance's opacity floor, ToleranceSettings)
+   * the faint opacities below it are 0 too, so that skipping leaps over faint tails. */
   void
   Build(const TransferFunction & function, const PhongParameters & phong, double stepMm,
-        unsigned int entries = kDefaultEntries)
+        unsigned int entries = kDefaultEntries, double floorPerMm = kOpacityFloorPerMm)
   {
+    floorPerMm = std::max(floorPerMm, kOpacityFloorPerMm);
     function.GetValueRange(m_Lower, m_Upper);
     // A range wider than the largest double (points near +-1e308) would make every sample
     // value inf or NaN: keep it finite; values beyond read the end entries.
@@ -81,6 +84,8 @@ public:
     m_LowerF = static_cast<float>(m_Lower);
     m_ScaleF = static_cast<float>(m_Scale);
     m_AnyOpaque = false;
+    m_PositiveEverywhere = true;
+    m_Floored = false;
     m_FiniteColors = true;
     bool exponentUniform = true;
     for (unsigned int i = 0; i < entries; ++i)
@@ -89,7 +94,10 @@ public:
       const Classification c = function.Evaluate(v, phong);
       Entry & e = m_Entries[i];
       // Not std::clamp: it passes NaN through (a sigmoid with a NaN slope, say); NaN is empty.
-      const double a = EffectiveOpacity(c.Opacity);
+      const double a = EffectiveOpacity(c.Opacity, floorPerMm);
+      const double unfloored = EffectiveOpacity(c.Opacity);
+      m_PositiveEverywhere = m_PositiveEverywhere && unfloored > 0.0;
+      m_Floored = m_Floored || (unfloored > 0.0 && a == 0.0);
       e.AlphaPerMm = static_cast<float>(a);
       e.AlphaStep = static_cast<float>(CorrectOpacity(a, stepMm));
       for (int k = 0; k < 3; ++k)
@@ -342,6 +350,19 @@ public:
   {
     return m_AnyOpaque;
   }
+  /** Whether every entry has an opacity above kOpacityFloorPerMm before Build's floor: then
+   * every sample of the volume is visible (a sigmoid, a ramp that starts above 0). */
+  bool
+  IsPositiveEverywhere() const
+  {
+    return m_PositiveEverywhere;
+  }
+  /** Whether Build's floor set some entry that was visible to 0. */
+  bool
+  IsFloored() const
+  {
+    return m_Floored;
+  }
   std::size_t
   GetNumberOfEntries() const
   {
@@ -373,6 +394,8 @@ private:
   float m_Last{ 1.0f };
   float m_LastIndexF{ 0.0f }; // entries - 2, the last index AlphaStepAt interpolates from
   bool m_AnyOpaque{ false };
+  bool m_PositiveEverywhere{ false };
+  bool m_Floored{ false };
   bool m_FiniteColors{ true };
 };
 

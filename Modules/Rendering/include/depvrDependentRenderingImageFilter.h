@@ -143,6 +143,18 @@ public:
   /** Distance between samples along a ray, mm (> 0). */
   itkSetMacro(Step, double);
   itkGetConstMacro(Step, double);
+  /** Opacity floors per mm of the reference and the dependent (default
+   * ClassificationTable::kOpacityFloorPerMm, the pictures of the model): opacities below them are
+   * 0, so that skipping leaps over faint tails (ToleranceSettings chooses them for
+   * --tolerance). A dependent whose transfer function is visible everywhere stays "defined" for
+   * the fusion wherever its ray meets its domain (its image's alpha is then at least
+   * kDefinedAlpha), as it is without the floor. */
+  itkSetMacro(ReferenceOpacityFloor, double);
+  itkGetConstMacro(ReferenceOpacityFloor, double);
+  itkSetMacro(DependentOpacityFloor, double);
+  itkGetConstMacro(DependentOpacityFloor, double);
+  /** The dependent image's alpha where only the floor made its ray transparent (see above). */
+  static constexpr float kDefinedAlpha = 1e-30f;
   /** Accumulated opacity at which a ray is opaque, in (0, 1]. */
   itkSetMacro(Threshold, double);
   itkGetConstMacro(Threshold, double);
@@ -334,6 +346,8 @@ private:
   TransferFunction::Pointer m_DependentTransferFunction;
   SizeType m_Size;
   double m_Step{ kStepDefaultMm };
+  double m_ReferenceOpacityFloor{ ClassificationTable::kOpacityFloorPerMm };
+  double m_DependentOpacityFloor{ ClassificationTable::kOpacityFloorPerMm };
   double m_Threshold{ kTerminationOpacityDefault };
   bool m_Shading{ true };
   PhongParameters m_Phong;
@@ -365,10 +379,11 @@ private:
     const TransferFunction * Function{ nullptr };
     itk::ModifiedTimeType Time{ 0 };
     double Step{ 0.0 };
+    double Floor{ 0.0 };
     PhongParameters Phong;
   };
   const ClassificationTable &
-  UpdateTable(TableCache & cache, const TransferFunction & function);
+  UpdateTable(TableCache & cache, const TransferFunction & function, double floorPerMm);
   TableCache m_ReferenceTable;
   TableCache m_DependentTable;
 

@@ -290,6 +290,182 @@ TraceBothSameGridBatched(const RenderContext & c, const PixelRay & r, Accumulato
   depSamplesOut += depSamples;
   return term;
 }
+
+/** The loop of TraceBothBatched, on its caller's locals. */
+template <bool Color, bool Shade>
+__attribute__((target("avx2"))) DEPVR_INLINE long
+TraceBothBatchedLoop(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumulator & dep,
+                     uint64_t & refSamples, uint64_t & depSamples)
+{
+  const SampleRange & s = r.Samples;
+  const EmptySpaceGrid * refGrid = c.ReferenceGrid;
+  const EmptySpaceGrid * depGrid = c.DependentGrid; // nullptr: every dependent sample is taken
+  const uint8_t * refEmpty = refGrid->GetEmptyFlags();
+  const uint64_t * refCells = refGrid->GetCellFlags();
+  const uint8_t * depEmpty = depGrid ? depGrid->GetEmptyFlags() : nullptr;
+  const uint64_t * depCells = depGrid ? depGrid->GetCellFlags() : nullptr;
+  static const unsigned long kNoBlocks[2] = { 1, 1 }; // blocks unused without a grid
+  const BatchGrid refBatch(c.Reference, refGrid->GetBlocksPerAxis());
+  const BatchGrid depBatch(c.Dependent, depGrid ? depGrid->GetBlocksPerAxis() : kNoBlocks);
+  const ClassificationTable & refTable = *c.ReferenceTable;
+  const ClassificationTable & depTable = *c.DependentTable;
+  const bool refPositions = refTable.HasFloatPositions();
+  const bool depPositions = depTable.HasFloatPositions();
+  bool dependentDone = false;
+  Cell refCell = CellOf(c.Reference), depCell = CellOf(c.Dependent);
+  CellGradients gradients(c.Reference);
+  CellBatch b, d{}; // the reference's cells and values, the dependent's (slot 0; set: read only where located)
+  const long entry = std::min(r.ReferenceEntry, r.DependentEntry);
+  const long exit = std::max(r.ReferenceExit, r.DependentExit);
+  for (int g = 0; g < r.Segments; ++g)
+  {
+    const long end = std::min(r.SegmentLast[g], exit);
+    for (long k = std::max(r.SegmentFirst[g], entry); k <= end;)
+    {
+      const long n = std::min(4L, end - k + 1);
+      LocateBatch(refBatch, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, b);
+      // The lanes inside the dependent's domain while it is not opaque (TraceBoth's
+      // dependentActive); its cells are located only when there is one (lanes outside its
+      // domain are clamped into it, so their reads stay inside, and are dropped).
+      unsigned int depActive = 0;
+      if (!dependentDone)
+      {
+        for (long l = 0; l < n; ++l)
+        {
+          const long kl = k + l;
+          depActive |= (kl >= r.DependentFirst && kl <= r.DependentLast ? 1u : 0u) << l;
+        }
+        if (depActive)
+        {
+          LocateBatch(depBatch, r.DependentSamples.Origin, r.DependentSamples.Delta, k, d);
+        }
+      }
+      // Which lanes sample which volume, up to the first lane where both are empty (TraceBoth
+      // leaps there). A cell's bit is clear in an empty block.
+      unsigned int refLanes = 0, depLanes = 0;
+      long lanes = n;
+      bool laneDepEmpty = true;
+      for (long l = 0; l < n; ++l)
+      {
+        const bool refIsEmpty = refEmpty[static_cast<std::size_t>(b.Block[l])] != 0;
+        const bool active = (depActive >> l) & 1u;
+        const bool depIsEmpty = !active || (depEmpty && depEmpty[static_cast<std::size_t>(d.Block[l])] != 0);
+        if (refIsEmpty && depIsEmpty)
+        {
+          lanes = l;
+          laneDepEmpty = active;
+          break;
+        }
+        refLanes |= (EmptySpaceGrid::IsCellBitSet(refCells, static_cast<unsigned long>(b.Base[l])) ? 1u : 0u) << l;
+        depLanes |= (!depIsEmpty && (!depCells || EmptySpaceGrid::IsCellBitSet(
+                                                   depCells, static_cast<unsigned long>(d.Base[l])))
+                       ? 1u
+                       : 0u)
+                    << l;
+      }
+      const bool refWide = (refLanes & (refLanes - 1)) != 0;
+      const bool refTabled = refWide && refPositions;
+      if (refWide)
+      {
+        TrilinearBatch(c.Reference.Data, c.Reference.Next, b, 0);
+        if (refTabled)
+        {
+          refTable.PositionsOf(b.Value[0], b.TableIndex[0], b.TableFraction[0], b.Finite[0]);
+        }
+      }
+      const bool depTabled = depLanes != 0 && depPositions;
+      if (depLanes)
+      {
+        TrilinearBatch(c.Dependent.Data, c.Dependent.Next, d, 0);
+        if (depTabled)
+        {
+          depTable.PositionsOf(d.Value[0], d.TableIndex[0], d.TableFraction[0], d.Finite[0]);
+        }
+      }
+      // As TraceBothSameGridBatched: the reference's lanes, then the dependent's before the
+      // lane where the reference turns opaque (the two accumulators are independent).
+      long term = -1;
+      unsigned int depTodo = depLanes;
+      for (unsigned int todo = refLanes; todo != 0; todo &= todo - 1)
+      {
+        const int lane = __builtin_ctz(todo);
+        ++refSamples;
+        const long kl = k + lane;
+        if (BatchedReferenceSample<Color, Shade>(c, r, kl, b, lane, refWide, refTabled, refCell, ref, gradients))
+        {
+          term = kl;
+          depTodo &= (1u << lane) - 1u;
+          break;
+        }
+      }
+      for (unsigned int todo = depTodo; todo != 0; todo &= todo - 1)
+      {
+        const int lane = __builtin_ctz(todo);
+        const long kl = k + lane;
+        ++depSamples;
+        if (depTabled)
+        {
+          dependentDone = ((d.Finite[0] >> lane) & 1u)
+                            ? DependentSampleAt(c, r, kl, static_cast<unsigned int>(d.TableIndex[0][lane]),
+                                                d.TableFraction[0][lane], dep)
+                            : dep.A >= c.Threshold;
+        }
+        else
+        {
+          dependentDone = DependentSampleOf(c, r, kl, d.Value[0][lane], dep);
+        }
+        if (dependentDone)
+        {
+          break;
+        }
+      }
+      if (term >= 0)
+      {
+        return term;
+      }
+      long next = k + lanes;
+      if (lanes < n)
+      {
+        // Both volumes are empty at lane `lanes`: TraceBoth's leap from there.
+        const long kl = k + lanes;
+        b.CellAt(static_cast<int>(lanes), refCell);
+        next = NextSampleAfterBlock(*refGrid, r.Reference, refCell, s.T0, s.InvStep, kl);
+        if (laneDepEmpty && !dependentDone)
+        {
+          d.CellAt(static_cast<int>(lanes), depCell);
+          next = std::min(next, NextSampleAfterBlock(*depGrid, r.Dependent, depCell, s.T0, s.InvStep, kl));
+        }
+        else if (!dependentDone && kl < r.DependentFirst)
+        {
+          next = std::min(next, r.DependentFirst);
+        }
+        next = std::max(next, kl + 1);
+      }
+      k = next;
+    }
+  }
+  return -1;
+}
+
+/** TraceBoth four samples at a time (AVX2), each volume on its own grid (a dependent through a
+ * rigid or affine transform): both volumes' cells are located four lanes wide in their own index
+ * spaces (the transform maps the ray to a straight line there, set up once per ray), and the same
+ * samples as TraceBoth's are composited in the same order with the same operations, so the
+ * picture is the same bit for bit. RenderContext::BatchedOwnGrid says when it applies. */
+template <bool Color, bool Shade>
+__attribute__((target("avx2"))) long
+TraceBothBatched(const RenderContext & c, const PixelRay & r, Accumulator & refOut, Accumulator & depOut,
+                 uint64_t & refSamplesOut, uint64_t & depSamplesOut)
+{
+  Accumulator ref = refOut, dep = depOut;
+  uint64_t refSamples = 0, depSamples = 0;
+  const long term = TraceBothBatchedLoop<Color, Shade>(c, r, ref, dep, refSamples, depSamples);
+  refOut = ref;
+  depOut = dep;
+  refSamplesOut += refSamples;
+  depSamplesOut += depSamples;
+  return term;
+}
 } // namespace
 
 long
@@ -307,6 +483,16 @@ TraceBothSameGridRayBatched(const RenderContext & c, const PixelRay & r, bool co
   return shade ? TraceBothSameGridBatched<true, true>(c, r, ref, dep, refSamples, depSamples)
                : (color ? TraceBothSameGridBatched<true, false>(c, r, ref, dep, refSamples, depSamples)
                         : TraceBothSameGridBatched<false, false>(c, r, ref, dep, refSamples, depSamples));
+}
+
+
+long
+TraceBothRayBatched(const RenderContext & c, const PixelRay & r, bool color, bool shade, Accumulator & ref,
+                    Accumulator & dep, uint64_t & refSamples, uint64_t & depSamples)
+{
+  return shade ? TraceBothBatched<true, true>(c, r, ref, dep, refSamples, depSamples)
+               : (color ? TraceBothBatched<true, false>(c, r, ref, dep, refSamples, depSamples)
+                        : TraceBothBatched<false, false>(c, r, ref, dep, refSamples, depSamples));
 }
 
 } // namespace detail

@@ -385,6 +385,7 @@ DependentRenderingImageFilter::PrintSelf(std::ostream & os, itk::Indent indent) 
   Superclass::PrintSelf(os, indent);
   os << indent << "Size: " << m_Size << '\n'
      << indent << "Step: " << m_Step << " mm\n"
+     << indent << "OpacityFloors: " << m_ReferenceOpacityFloor << ", " << m_DependentOpacityFloor << " per mm\n"
      << indent << "Threshold: " << m_Threshold << '\n'
      << indent << "Shading: " << (m_Shading ? "on" : "off") << '\n'
      << indent << "Mode: " << m_Mode << '\n'

@@ -148,14 +148,16 @@ DependentRenderingImageFilter::UpdateGrid(GridCache & cache, const VolumeType * 
 }
 
 const ClassificationTable &
-DependentRenderingImageFilter::UpdateTable(TableCache & cache, const TransferFunction & function)
+DependentRenderingImageFilter::UpdateTable(TableCache & cache, const TransferFunction & function, double floorPerMm)
 {
   const bool same = cache.Function == &function && cache.Time == function.GetMTime() && cache.Step == m_Step &&
+                    cache.Floor == floorPerMm &&
                     cache.Phong.Ambient == m_Phong.Ambient && cache.Phong.Diffuse == m_Phong.Diffuse &&
                     cache.Phong.Specular == m_Phong.Specular && cache.Phong.Exponent == m_Phong.Exponent;
   if (!same)
   {
-    cache.Table.Build(function, m_Phong, m_Step);
+    cache.Table.Build(function, m_Phong, m_Step, ClassificationTable::kDefaultEntries, floorPerMm);
+    cache.Floor = floorPerMm;
     cache.Function = &function;
     cache.Time = function.GetMTime();
     cache.Step = m_Step;
@@ -188,9 +190,11 @@ DependentRenderingImageFilter::GenerateData()
   const bool color = m_Mode == ModeEnum::Fused || m_Mode == ModeEnum::Reference || m_ReferenceColorRequired;
   const bool shade = color && m_Shading;
 
-  const ClassificationTable & referenceTable = UpdateTable(m_ReferenceTable, *m_ReferenceTransferFunction);
+  const ClassificationTable & referenceTable =
+    UpdateTable(m_ReferenceTable, *m_ReferenceTransferFunction, m_ReferenceOpacityFloor);
   const ClassificationTable & dependentTable =
-    dependent ? UpdateTable(m_DependentTable, *m_DependentTransferFunction) : m_DependentTable.Table;
+    dependent ? UpdateTable(m_DependentTable, *m_DependentTransferFunction, m_DependentOpacityFloor)
+              : m_DependentTable.Table;
   RenderContext c;
   FillContext(c, *this, reference, &referenceTable, dependent, &dependentTable);
   if (shade)
@@ -241,8 +245,11 @@ DependentRenderingImageFilter::GenerateData()
   m_UsedSinglePass = singlePass;
   const bool vectorized = m_Vectorized && HasAVX2() && BatchLocatable(c.Reference);
   c.Batched = vectorized && singlePass && c.PairGrid;
+  // The dependent on its own grid (through a transform, or one of the grids absent): both
+  // volumes located four lanes wide, each in its own index space.
+  c.BatchedOwnGrid = vectorized && singlePass && !c.PairGrid && c.ReferenceGrid && BatchLocatable(c.Dependent);
   c.BatchedReference = vectorized && !singlePass && c.ReferenceGrid;
-  m_UsedVectorized = c.Batched || c.BatchedReference;
+  m_UsedVectorized = c.Batched || c.BatchedOwnGrid || c.BatchedReference;
 
   // Where each pixel's ray may first meet something: the view changes every frame, so these do.
   const bool parallel = this->GetMultiThreader()->GetMaximumNumberOfThreads() > 1;
@@ -309,6 +316,27 @@ DependentRenderingImageFilter::GenerateData()
       pointBuffer[at].Fill(nan);
     }
   };
+  // A dependent visible everywhere is "defined" (alpha > 0) wherever its ray composites a sample
+  // of its domain; where only the opacity floor made the ray transparent it keeps a token alpha,
+  // so that the fusion's saturation does not flip (its colour, premultiplied, stays 0).
+  const bool keepDefined = dependent && dependentTable.IsFloored() && dependentTable.IsPositiveEverywhere();
+  // term: the reference's termination sample or -1; surface: FindSurface's (search depth).
+  auto markDefined = [&](const PixelRay & r, long term, long surface, Accumulator & dep) {
+    if (!keepDefined || !r.Hit || dep.A > 0.0f)
+    {
+      return;
+    }
+    long first, last;
+    VisibleDependentRange(r, limited, term, searchDepth, surface, searchSamples, first, last);
+    for (int g = 0; g < r.Segments; ++g)
+    {
+      if (std::max(r.SegmentFirst[g], first) <= std::min(r.SegmentLast[g], last))
+      {
+        dep.A = kDefinedAlpha;
+        return;
+      }
+    }
+  };
   auto storeDependent = [&](long at, const Accumulator & dep) {
     itk::RGBAPixel<float> & p = depBuffer[at];
     p[0] = dep.R;
@@ -342,7 +370,12 @@ DependentRenderingImageFilter::GenerateData()
         if (meetsNothing(static_cast<unsigned int>(i), static_cast<unsigned int>(j)))
         {
           store(at, missed, -1, Accumulator());
-          storeDependent(at, Accumulator());
+          Accumulator dep;
+          if (keepDefined && c.HasDependent)
+          {
+            markDefined(SetUpRay(c, static_cast<unsigned int>(i), static_cast<unsigned int>(j)), -1, -1, dep);
+          }
+          storeDependent(at, dep);
           continue;
         }
         const PixelRay r = SetUpRay(c, static_cast<unsigned int>(i), static_cast<unsigned int>(j));
@@ -355,6 +388,7 @@ DependentRenderingImageFilter::GenerateData()
           {
             term = c.Batched    ? TraceBothSameGridRayBatched(c, r, color, shade, ref, dep, samples, depSamples)
                    : c.PairGrid ? TraceBothSameGridRay(c, r, color, shade, ref, dep, samples, depSamples)
+                   : c.BatchedOwnGrid ? TraceBothRayBatched(c, r, color, shade, ref, dep, samples, depSamples)
                                 : TraceBothRay(c, r, color, shade, ref, dep, samples, depSamples);
           }
           else
@@ -368,6 +402,10 @@ DependentRenderingImageFilter::GenerateData()
           surfaces[at] = FindSurface(c, r, samples);
         }
         store(at, r, term, ref);
+        if (singlePass)
+        {
+          markDefined(r, term, -1, dep);
+        }
         storeDependent(at, dep);
       }
     }
@@ -388,7 +426,13 @@ DependentRenderingImageFilter::GenerateData()
         const long at = j * width + i;
         if (dependentOver && !c.DependentFootprint->Meets(static_cast<unsigned int>(i), static_cast<unsigned int>(j)))
         {
-          storeDependent(at, Accumulator());
+          Accumulator dep;
+          if (keepDefined)
+          {
+            markDefined(SetUpRay(c, static_cast<unsigned int>(i), static_cast<unsigned int>(j)), termination[at],
+                        searchDepth ? surfaces[at] : -1, dep);
+          }
+          storeDependent(at, dep);
           continue;
         }
         const PixelRay r = SetUpRay(c, static_cast<unsigned int>(i), static_cast<unsigned int>(j));
@@ -402,6 +446,7 @@ DependentRenderingImageFilter::GenerateData()
           {
             case DependentCompositingEnum::Over:
               TraceDependentSegments(c, r, first, last, dep, samples);
+              markDefined(r, termination[at], searchDepth ? surfaces[at] : -1, dep);
               break;
             case DependentCompositingEnum::Intermix:
               TraceIntermix(c, r, dep, samples);

@@ -6,8 +6,8 @@
 // reference's compositing (opacity only, colour, Phong-shaded colour; shade implies color). Those
 // that trace the reference return its termination sample, or -1.
 //   depvrSinglePassTraversal.cxx    both volumes on one traversal (the default for a pair)
-//   depvrBatchedTraversal.cxx       the same on one voxel grid, and the reference alone, four
-//                                   samples at a time (AVX2)
+//   depvrBatchedTraversal.cxx       the same on one voxel grid or on two, and the reference
+//                                   alone, four samples at a time (AVX2)
 //   depvrTwoPassTraversal.cxx       the reference pass, the dependent pass, the search depth
 //   depvrComparisonCompositing.cxx  intermix, MIP and average
 
@@ -42,6 +42,12 @@ TraceBothSameGridRay(const RenderContext & c, const PixelRay & r, bool color, bo
 long
 TraceBothSameGridRayBatched(const RenderContext & c, const PixelRay & r, bool color, bool shade,
                             Accumulator & ref, Accumulator & dep, uint64_t & refSamples, uint64_t & depSamples);
+
+/** TraceBothRay four samples at a time, each volume on its own grid (AVX2;
+ * RenderContext::BatchedOwnGrid): the same bits. */
+long
+TraceBothRayBatched(const RenderContext & c, const PixelRay & r, bool color, bool shade, Accumulator & ref,
+                    Accumulator & dep, uint64_t & refSamples, uint64_t & depSamples);
 
 /** Dependent ray over the samples of [first, last] that cutting keeps (the dependent pass). */
 void

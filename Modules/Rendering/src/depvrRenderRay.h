@@ -42,6 +42,7 @@ struct RenderContext
   bool HasDependent{ false };
   bool SameGrid{ false }; // the dependent's index map equals the reference's: one cell serves both
   bool Batched{ false };  // TraceBothSameGridBatched serves the single pass (AVX2, PairGrid set)
+  bool BatchedOwnGrid{ false }; // TraceBothBatched serves the single pass (AVX2, each volume on its grid)
   bool BatchedReference{ false }; // TraceReferenceBatched serves the reference pass (AVX2, ReferenceGrid set)
   // Cutting (off by default: then every ray has the one segment [0, Last]).
   bool Cutting{ false };

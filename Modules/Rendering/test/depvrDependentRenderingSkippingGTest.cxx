@@ -335,6 +335,79 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
   EXPECT_GT(dependentOpaque, 100); // and dependents that turn opaque there
 }
 
+// The dependent on its own grid (coarser, turned, shifted, through a rigid transform): both
+// volumes located four lanes wide in their own index spaces composite the samples of the scalar
+// loop, so the same bits and sample counts, in fused and dependent mode, with and without
+// shading, cutting, non-finite voxels and a dependent whose grid skips nothing.
+TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnTheDependentsOwnGridChangeNoBit)
+{
+  std::mt19937 rng(47);
+  auto ref = MakeVolume({ 45, 39, 41 }, { 0.9, 1.1, 0.8 },
+                        SparseBoxes(rng, { -3, 2, 1 }, { 9, 7, 8 }, { 4, 5, 4 }));
+  VolumeType::DirectionType turned;
+  turned.SetIdentity();
+  const double c = std::cos(0.4), s = std::sin(0.4);
+  turned[0][0] = c, turned[0][1] = -s, turned[1][0] = s, turned[1][1] = c;
+  VolumeType::PointType origin;
+  origin[0] = -21.0, origin[1] = -17.0, origin[2] = -14.0;
+  auto dep = MakeVolume({ 19, 17, 15 }, { 2.1, 2.3, 1.9 },
+                        SparseBoxes(rng, { 4, -2, -3 }, { 9, 8, 8 }, { 5, 5, 5 }), &turned, &origin);
+  dep->SetPixel({ { 9, 8, 7 } }, std::numeric_limits<float>::quiet_NaN());
+  dep->SetPixel({ { 10, 7, 8 } }, std::numeric_limits<float>::infinity());
+  auto transform = itk::Euler3DTransform<double>::New();
+  transform->SetRotation(0.05, -0.08, 0.11);
+  itk::Euler3DTransform<double>::OutputVectorType t;
+  t[0] = 1.5, t[1] = -2.0, t[2] = 0.7;
+  transform->SetTranslation(t);
+  auto rtf = Ramp(0.3, 0.0, 1.0, 0.6, 0.2, 1.0);
+  auto dtf = Ramp(0.1, 0.0, 1.0, 0.9, 0.0, 1.0);
+  auto fog = Ramp(-1.0, 0.002, 1.0, 0.9, 0.0, 1.0); // visible everywhere: no empty dependent block
+  int batched = 0;
+  long terminated = 0;
+  for (int variant = 0; variant < 3; ++variant)
+    for (double step : { 0.23, 0.6, 1.7 })
+      for (double azimuth : { 0.0, 41.0, 133.0 })
+        for (bool shading : { false, true })
+        {
+          Filter::Pointer out[2];
+          for (int i = 0; i < 2; ++i)
+          {
+            out[i] = MakeFilter(ref, dep, rtf, variant == 2 ? fog.GetPointer() : dtf.GetPointer(),
+                                CameraEnums::View::Anterior, 37, 33, step);
+            out[i]->SetTransform(transform);
+            out[i]->GetCamera()->SetAzimuth(azimuth);
+            out[i]->GetCamera()->SetElevation(-23);
+            out[i]->SetShading(shading);
+            out[i]->SetMode(variant == 1 ? Mode::Dependent : Mode::Fused);
+            out[i]->SetVectorized(i == 1);
+            if (azimuth == 41.0)
+            {
+              out[i]->SetClipBox({ { -12.0, 9.0, -30.0, 30.0, -5.0, 11.0 } });
+            }
+            if (azimuth == 133.0)
+            {
+              out[i]->SetCutBox({ { -3.0, 4.0, -4.0, 2.0, -30.0, 30.0 } });
+            }
+            out[i]->Update();
+          }
+          ASSERT_FALSE(out[0]->GetUsedVectorized());
+          ASSERT_TRUE(out[1]->GetUsedSinglePass());
+          batched += out[1]->GetUsedVectorized() ? 1 : 0;
+          EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << variant << " " << step << " " << azimuth;
+          EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << variant << " " << step << " " << azimuth;
+          EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+          EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
+          EXPECT_EQ(out[0]->GetDependentSampleCount(), out[1]->GetDependentSampleCount());
+          const FloatImageType * depth = out[1]->GetTerminationDepthOutput();
+          for (std::size_t p = 0; p < depth->GetBufferedRegion().GetNumberOfPixels(); ++p)
+          {
+            terminated += std::isfinite(depth->GetBufferPointer()[p]) ? 1 : 0;
+          }
+        }
+  EXPECT_EQ(batched, HasAVX2() ? 54 : 0);
+  EXPECT_GT(terminated, 500);
+}
+
 // Values of 1e31 and beyond, where the tables compute positions in double (HasFloatPositions is
 // false) and the shading's gradients take the double path: the batches then take each lane's
 // table entry one by one, with the same bits as the scalar loops, in the single pass and the

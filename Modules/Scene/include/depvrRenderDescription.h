@@ -6,6 +6,7 @@
 #include "depvrImageTypes.h"
 #include "depvrVolumeIO.h"
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,7 @@ struct RenderDescription
   double Saturation = 1.0, Azimuth = 0.0, Elevation = 0.0, Zoom = 1.0;
   double Step = DependentRenderingImageFilter::kStepDefaultMm;
   double Threshold = DependentRenderingImageFilter::kTerminationOpacityDefault;
+  double Tolerance = 0.0; // grey levels; 0: off (the step as given)
   double Ambient = 0.2, Diffuse = 0.7, Specular = 0.3, Exponent = 20.0;
   // Transfer functions.
   std::string RefOpacity, RefColor, RefMaterials, DepOpacity, DepColor, DepSigmoid;
@@ -81,6 +83,10 @@ struct RenderDescription
   double CursorLength = 0.0;
   bool WithSlices = false;
   std::string Display = "radiological";
+  // The options given explicitly (long names; AddRenderOptions fills it from the command line and
+  // the scene): an explicit --step wins over --tolerance. A front end that sets members directly
+  // adds the names it set.
+  std::set<std::string> Given;
   // Volumes held in memory (not options): used instead of reading Reference, Dependent and
   // Transform when set; the paths then only name them in the sidecar.
   VolumeType::ConstPointer ReferenceImage, DependentImage;

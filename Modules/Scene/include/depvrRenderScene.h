@@ -75,6 +75,7 @@ struct RenderPlan
   WindowLevelEnums::Mode RefWindowMode{ WindowLevelEnums::Mode::Clamp };
   WindowLevelEnums::Mode DepWindowMode{ WindowLevelEnums::Mode::Clamp };
   bool NeedDependent = true;
+  bool ToleranceApplied = false; // ConfigureRenderer: --tolerance chose the step and floors
   PhongParameters Phong;
   std::vector<PiecewiseLinearTransferFunction::OpacityPoint> RefOpacity, DepOpacity;
   std::vector<PiecewiseLinearTransferFunction::ColorPoint> RefColor, DepColor;

@@ -65,6 +65,10 @@ MakeTable()
     Opt("size", &D::Size, "pixels", "picture size WxH in pixels", kAll, kShow),
     Opt("step", &D::Step, "mm", "sample distance along rays, mm (> 0)", kAll, kShow),
     Opt("threshold", &D::Threshold, "", "accumulated opacity at which a reference ray is opaque, (0,1]", kAll, kShow),
+    Opt("tolerance", &D::Tolerance, "grey levels",
+        "E > 0: choose the step and opacity floors so that the picture is within E grey levels of the "
+        "ground truth (RMSE <= E, 99th percentile <= 2E); an explicit --step wins (0: off)",
+        kAll, kShow),
     Opt("shading", &D::Shading, "", "on | off: Phong shading of the reference", kAll, kShow),
     Opt("ambient", &D::Ambient, "", "Phong ambient coefficient", kAll, kShow),
     Opt("diffuse", &D::Diffuse, "", "Phong diffuse coefficient", kAll, kShow),
@@ -162,6 +166,10 @@ AddRenderOptions(CLI::App & app, RenderDescription & description, RenderCommand 
             return app.add_option(name, value, spec.Help);
         },
         spec.Target);
+      // Which options were given (RenderDescription::Given): a value seen on the command line or
+      // in the scene, whatever it is.
+      if (!std::holds_alternative<bool RenderDescription::*>(spec.Target))
+        option->each([&description, name = spec.Name](const std::string &) { description.Given.insert(name); });
       if (spec.Required)
         option->required();
       if (spec.ShowDefault)

@@ -34,8 +34,15 @@ SidecarJson(const RenderDescription & o, const RenderPlan & plan, const CursorSt
   p["saturation"] = o.Saturation;
   p["weights"] = plan.Weights;
   p["size"] = { plan.PictureSize[0], plan.PictureSize[1] };
-  p["step_mm"] = o.Step;
+  p["step_mm"] = renderer->GetStep(); // --tolerance's where it chose it
   p["threshold"] = o.Threshold;
+  if (o.Tolerance > 0.0)
+  {
+    p["tolerance"] = { { "grey_levels", o.Tolerance },
+                       { "applied", plan.ToleranceApplied },
+                       { "reference_opacity_floor_per_mm", renderer->GetReferenceOpacityFloor() },
+                       { "dependent_opacity_floor_per_mm", renderer->GetDependentOpacityFloor() } };
+  }
   p["shading"] = o.Shading;
   p["phong"] = { { "ambient", o.Ambient }, { "diffuse", o.Diffuse }, { "specular", o.Specular },
                  { "exponent", o.Exponent } };

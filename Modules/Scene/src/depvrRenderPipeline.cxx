@@ -9,6 +9,7 @@
 #include "depvrPictures.h"
 #include "depvrProgressPrinter.h"
 #include "depvrSigmoidTransferFunction.h"
+#include "depvrToleranceSettings.h"
 #include "depvrVolumeStatistics.h"
 #include "depvrWeightedFusionImageFilter.h"
 #include "itkMultiThreaderBase.h"
@@ -276,6 +277,24 @@ ConfigureRenderer(const RenderDescription & o, RenderPlan & plan)
   renderer->SetSize(plan.PictureSize);
   renderer->SetStep(o.Step);
   renderer->SetThreshold(o.Threshold);
+  if (o.Tolerance > 0.0)
+  {
+    if (o.Given.count("step"))
+    {
+      // Precedence (docs/accuracy.md): the explicit step, with the model's floors, as without
+      // --tolerance.
+      std::cerr << "depvr: warning: --step given: --tolerance " << o.Tolerance << " is not applied" << std::endl;
+    }
+    else
+    {
+      const ToleranceSettings t = ChooseToleranceSettings(o.Tolerance, plan.Reference, plan.Dependent,
+                                                          LongestRayMm(plan.Reference));
+      renderer->SetStep(t.Step);
+      renderer->SetReferenceOpacityFloor(t.ReferenceFloor);
+      renderer->SetDependentOpacityFloor(t.DependentFloor);
+      plan.ToleranceApplied = true;
+    }
+  }
   renderer->SetShading(o.Shading == "on");
   renderer->SetPhong(plan.Phong);
   renderer->SetMode(plan.Mode);

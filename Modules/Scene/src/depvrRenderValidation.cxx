@@ -3,6 +3,7 @@
 #include "depvrRenderScene.h"
 
 #include "depvrCommandLineParsing.h"
+#include "depvrToleranceSettings.h"
 #include <sstream>
 #include <stdexcept>
 
@@ -159,6 +160,13 @@ CheckRendering(const RenderDescription & o, RenderCommand command, RenderPlan & 
   if (!(o.Threshold > 0.0 && o.Threshold <= 1.0))
   {
     throw UserError("--threshold", "must be in (0, 1]");
+  }
+  if ((o.Tolerance != 0.0 || o.Given.count("tolerance")) &&
+      !(std::isfinite(o.Tolerance) && o.Tolerance > 0.0 && o.Tolerance <= kMaximumTolerance))
+  {
+    std::ostringstream msg;
+    msg << "must be a number of grey levels > 0 and <= " << kMaximumTolerance;
+    throw UserError("--tolerance", msg.str());
   }
   if (!(o.Saturation >= 0.0 && o.Saturation <= 1.0))
   {

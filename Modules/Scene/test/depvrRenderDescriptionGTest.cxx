@@ -84,6 +84,7 @@ TEST_F(RenderDescriptionTest, ValidationErrorsAreTheCommandLinesWordForWord)
     { [](RenderDescription & d) { d.Size = "0x5"; }, { "--size", "0x5" } },
     { [](RenderDescription & d) { d.Step = 0.0; }, { "--step", "0" } },
     { [](RenderDescription & d) { d.Threshold = 1.5; }, { "--threshold", "1.5" } },
+    { [](RenderDescription & d) { d.Tolerance = -1.0; }, { "--tolerance", "-1" } },
     { [](RenderDescription & d) {
        d.Mode = "mip";
        d.DepComposite = "average";
