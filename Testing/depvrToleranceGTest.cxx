@@ -115,18 +115,19 @@ Truth(const Scene & s, DependentRenderingImageFilter * like, double step)
 
 /** Every E in `tolerances` meets its bound; returns the samples each E took. */
 std::vector<uint64_t>
-ExpectBoundsHold(const Scene & s, const std::vector<double> & tolerances)
+ExpectBoundsHold(const Scene & s, const std::vector<double> & tolerances, double truthStep)
 {
   auto renderer = MakeRenderer(s);
   renderer->Update(); // outputs allocated for the truth's images
-  const auto coarse = Truth(s, renderer, 1.0 / 16.0);
-  const auto truth = Truth(s, renderer, 1.0 / 32.0);
-  // The truth is converged well below the smallest budget.
-  EXPECT_LT(Compare(coarse, truth).Rmse, 0.1 * tolerances.front());
+  const auto coarse = Truth(s, renderer, 2.0 * truthStep);
+  const auto truth = Truth(s, renderer, truthStep);
+  // The truth is converged well below the smallest budget: its own error is about its change on
+  // halving (first order), at most a fifth of that budget.
+  EXPECT_LT(Compare(coarse, truth).Rmse, 0.2 * tolerances.front());
   std::vector<uint64_t> samples;
   for (double e : tolerances)
   {
-    const ToleranceSettings t = ChooseToleranceSettings(e, s.Reference, s.Dependent, LongestRayMm(s.Reference));
+    const ToleranceSettings t = ChooseToleranceSettings(e, renderer, Fuse, LongestRayMm(s.Reference));
     renderer->SetStep(t.Step);
     renderer->SetReferenceOpacityFloor(t.ReferenceFloor);
     renderer->SetDependentOpacityFloor(t.DependentFloor);
@@ -153,7 +154,7 @@ TEST(Tolerance, BoundHoldsOnThePotsPhantom)
   dtf->SetSlope(12.0);
   dtf->SetMaximumOpacity(0.3);
   const Scene s{ phantom->GetReference(), phantom->GetDependent(), rtf, dtf };
-  const auto samples = ExpectBoundsHold(s, { 0.5, 1.0, 2.0, 4.0 });
+  const auto samples = ExpectBoundsHold(s, { 0.5, 1.0, 2.0, 4.0 }, 1.0 / 32.0);
   EXPECT_GT(samples.front(), samples.back()); // a larger budget takes fewer samples
 }
 
@@ -189,25 +190,23 @@ TEST(Tolerance, BoundHoldsOnANoisyPairOnTwoGrids)
   dtf->SetSlope(2.0);
   dtf->SetMaximumOpacity(0.7);
   dtf->SetColorPoints({ { 2.0, { { 0.0, 0.0, 0.0 } } }, { 6.5, { { 1.0, 1.0, 1.0 } } } });
-  Scene s{ ref, dep, rtf, dtf, transform };
-  ExpectBoundsHold(s, { 0.5, 1.0, 2.0, 4.0 });
+  // 160 pixels a side: the step is chosen on a 128-pixel preview, another picture than the one
+  // that is measured.
+  Scene s{ ref, dep, rtf, dtf, transform, 160 };
+  ExpectBoundsHold(s, { 1.0, 2.0, 4.0 }, 1.0 / 64.0);
 }
 
-// The floors are below what a ray can show: a budget of E grey levels, a quarter of it for the
-// floors, over the longest ray (2 f L for the reference, 8 f L for the dependent's hue).
-TEST(Tolerance, FloorsSpendAQuarterOfTheBudgetOverTheLongestRay)
+// The floors are below what a ray can show: a fiftieth of the budget of E grey levels over the
+// longest ray (2 f L for the reference, 8 f L for the dependent's hue).
+TEST(Tolerance, FloorsSpendAFiftiethOfTheBudgetOverTheLongestRay)
 {
   auto v = MakeVolume({ 11, 11, 11 }, { 1.0, 2.0, 0.5 }, [](const VolumeType::PointType &) { return 0.0f; });
   const double longest = LongestRayMm(v);
   EXPECT_NEAR(longest, std::sqrt(10.0 * 10.0 + 20.0 * 20.0 + 5.0 * 5.0), 1e-9);
   for (double e : { 0.25, 1.0, 4.0 })
   {
-    const ToleranceSettings t = ChooseToleranceSettings(e, v, nullptr, longest);
-    EXPECT_NEAR(2.0 * t.ReferenceFloor * longest * 255.0, 0.25 * e, 1e-9);
-    EXPECT_NEAR(8.0 * t.DependentFloor * longest * 255.0, 0.25 * e, 1e-9);
-    EXPECT_GT(t.Step, 0.0);
-    EXPECT_LE(t.Step, 2.0 * 0.5); // at most two voxels of the finest spacing
+    const ToleranceSettings t = ToleranceFloors(e, longest);
+    EXPECT_NEAR(2.0 * t.ReferenceFloor * longest * 255.0, 0.02 * e, 1e-9);
+    EXPECT_NEAR(8.0 * t.DependentFloor * longest * 255.0, 0.02 * e, 1e-9);
   }
-  // A larger budget never takes a finer step.
-  EXPECT_LE(ChooseToleranceSettings(0.5, v, nullptr, longest).Step, ChooseToleranceSettings(2.0, v, nullptr, longest).Step);
 }

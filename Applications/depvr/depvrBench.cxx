@@ -471,6 +471,7 @@ struct ToleranceRow
   double Tolerance = 0.0; // 0: a fixed step
   ToleranceSettings Settings;
   double Milliseconds = 0.0;
+  double ChoiceMilliseconds = 0.0; // finding the step (once per view and settings)
   uint64_t Samples = 0;
   GreyError Error;
 };
@@ -551,7 +552,7 @@ RunToleranceTable(BenchContext & c, const BenchOptions & options, const CameraFr
 {
   DependentRenderingImageFilter * renderer = c.Renderer;
   const double threshold = renderer->GetThreshold();
-  const std::vector<double> steps{ 2.0, 1.0, 0.5, 0.25, 0.125 };
+  const std::vector<double> steps{ 2.0, 1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125 };
   const std::vector<double> tolerances{ 0.25, 0.5, 1.0, 2.0, 4.0 };
   // Converged to a tenth of the smallest budget.
   const Truth truth = ModelTruth(c, options, frame, threshold, 0.1 * tolerances.front());
@@ -572,7 +573,9 @@ RunToleranceTable(BenchContext & c, const BenchOptions & options, const CameraFr
   {
     ToleranceRow row;
     row.Tolerance = e;
-    row.Settings = ChooseToleranceSettings(e, c.Reference, c.Dependent, longest);
+    const auto start = Clock::now();
+    row.Settings = ChooseToleranceSettings(e, renderer, c.Picture, longest);
+    row.ChoiceMilliseconds = Since(start);
     MeasureToleranceRow(c, options, truth, row);
     rows.push_back(row);
   }
@@ -593,6 +596,7 @@ RunToleranceTable(BenchContext & c, const BenchOptions & options, const CameraFr
               << std::setw(11) << r.Settings.DependentFloor << std::fixed << std::setw(11) << r.Milliseconds
               << std::setw(11) << r.Samples << std::setprecision(3) << std::setw(9) << r.Error.Rmse << std::setw(9)
               << r.Error.P99 << std::setw(9) << r.Error.Max << "   " << (fixed ? "" : (met ? "met" : "MISSED"))
+              << (fixed ? "" : " (step found in " + std::to_string(static_cast<int>(r.ChoiceMilliseconds)) + " ms)")
               << std::defaultfloat << '\n';
     j.push_back({ { "tolerance", fixed ? Json(nullptr) : Json(r.Tolerance) },
                   { "step_mm", r.Settings.Step },
@@ -603,7 +607,8 @@ RunToleranceTable(BenchContext & c, const BenchOptions & options, const CameraFr
                   { "rmse_grey", r.Error.Rmse },
                   { "p99_grey", r.Error.P99 },
                   { "max_grey", r.Error.Max },
-                  { "bound_met", fixed ? Json(nullptr) : Json(met) } });
+                  { "bound_met", fixed ? Json(nullptr) : Json(met) },
+                  { "choice_ms", r.ChoiceMilliseconds } });
   }
   return { { "threshold", threshold }, { "truth_step_mm", truth.Step }, { "truth_change_grey", truth.Change },
            { "rows", j } };

@@ -84,8 +84,8 @@ public:
     m_LowerF = static_cast<float>(m_Lower);
     m_ScaleF = static_cast<float>(m_Scale);
     m_AnyOpaque = false;
-    m_PositiveEverywhere = true;
     m_Floored = false;
+    m_UnflooredZeros.assign(entries + 1, 0);
     m_FiniteColors = true;
     bool exponentUniform = true;
     for (unsigned int i = 0; i < entries; ++i)
@@ -96,7 +96,7 @@ public:
       // Not std::clamp: it passes NaN through (a sigmoid with a NaN slope, say); NaN is empty.
       const double a = EffectiveOpacity(c.Opacity, floorPerMm);
       const double unfloored = EffectiveOpacity(c.Opacity);
-      m_PositiveEverywhere = m_PositiveEverywhere && unfloored > 0.0;
+      m_UnflooredZeros[i + 1] = m_UnflooredZeros[i] + (unfloored > 0.0 ? 0u : 1u);
       m_Floored = m_Floored || (unfloored > 0.0 && a == 0.0);
       e.AlphaPerMm = static_cast<float>(a);
       e.AlphaStep = static_cast<float>(CorrectOpacity(a, stepMm));
@@ -350,12 +350,20 @@ public:
   {
     return m_AnyOpaque;
   }
-  /** Whether every entry has an opacity above kOpacityFloorPerMm before Build's floor: then
-   * every sample of the volume is visible (a sigmoid, a ramp that starts above 0). */
+  /** Whether every value in [lower, upper] has an opacity above kOpacityFloorPerMm before
+   * Build's floor (the entries a lookup there blends). */
   bool
-  IsPositiveEverywhere() const
+  IsPositiveOver(double lower, double upper) const
   {
-    return m_PositiveEverywhere;
+    if (m_UnflooredZeros.empty() || !(lower <= upper))
+    {
+      return false;
+    }
+    const double a = std::max(0.0, std::min((lower - m_Lower) * m_Scale, static_cast<double>(m_Last)));
+    const double b = std::max(0.0, std::min((upper - m_Lower) * m_Scale, static_cast<double>(m_Last)));
+    const std::size_t i = static_cast<std::size_t>(std::floor(a));
+    const std::size_t j = static_cast<std::size_t>(std::ceil(b));
+    return m_UnflooredZeros[j + 1] - m_UnflooredZeros[i] == 0;
   }
   /** Whether Build's floor set some entry that was visible to 0. */
   bool
@@ -394,7 +402,7 @@ private:
   float m_Last{ 1.0f };
   float m_LastIndexF{ 0.0f }; // entries - 2, the last index AlphaStepAt interpolates from
   bool m_AnyOpaque{ false };
-  bool m_PositiveEverywhere{ false };
+  std::vector<uint32_t> m_UnflooredZeros; // prefix counts of entries 0 before the floor
   bool m_Floored{ false };
   bool m_FiniteColors{ true };
 };

@@ -395,6 +395,15 @@ private:
     double Threshold{ 0.0 };
   };
   FlatCache m_ReferenceFlat;
+  /** The dependent's finite value range, for the opacity floor's "defined" rule. */
+  struct RangeCache
+  {
+    const VolumeType * Source{ nullptr };
+    itk::ModifiedTimeType Time{ 0 };
+    double Lower{ 0.0 };
+    double Upper{ -1.0 };
+  };
+  RangeCache m_DependentRange;
   GridCache m_ReferenceGrid;
   GridCache m_DependentGrid;
   detail::EmptySpaceGrid m_PairGrid; // empty where both are, when they share one voxel grid

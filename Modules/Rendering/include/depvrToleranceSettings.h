@@ -1,7 +1,9 @@
 #ifndef depvrToleranceSettings_h
 #define depvrToleranceSettings_h
 
+#include "depvrDependentRenderingImageFilter.h"
 #include "depvrImageTypes.h"
+#include <functional>
 
 namespace depvr
 {
@@ -9,39 +11,58 @@ namespace depvr
  * \sa ChooseToleranceSettings, DependentRenderingImageFilter */
 struct ToleranceSettings
 {
-  double Step = 0.5;            // mm
-  double ReferenceFloor = 0.0;  // opacity per mm below which the reference is transparent
-  double DependentFloor = 0.0;  // the same for the dependent
+  double Step = 0.5;           // mm
+  double ReferenceFloor = 0.0; // opacity per mm below which the reference is transparent
+  double DependentFloor = 0.0; // the same for the dependent
+  // How the step was found: the steps tried (coarse to fine) and the estimated error of each.
+  std::vector<double> StepsTried, EstimatedRmse, EstimatedP99;
 };
 
 /** Grey levels of the 8-bit picture per unit of a [0, 1] colour channel. */
 constexpr double kGreyLevels = 255.0;
 /** The share of the error budget E left to the opacity floors (the step takes the rest). */
-constexpr double kFloorShareOfTolerance = 0.25;
-/** Bounds of --tolerance, grey levels. */
+constexpr double kFloorShareOfTolerance = 0.02;
+/** Largest --tolerance, grey levels. */
 constexpr double kMaximumTolerance = 255.0;
-/** The step rule (ChooseToleranceSettings): kStepAtOneGreyLevel x E^kStepExponent voxels of the
- * finer volume, within [kMinimumStepInVoxels, kMaximumStepInVoxels]. */
-constexpr double kStepAtOneGreyLevel = 0.35;
-constexpr double kStepExponent = 0.6;
-constexpr double kMinimumStepInVoxels = 1.0 / 32.0;
-constexpr double kMaximumStepInVoxels = 2.0;
+/** The coarsest step tried, in voxels of the finer volume (rounded down to a power of two mm),
+ * and the finest, where the search stops. */
+constexpr double kCoarsestStepInVoxels = 2.0;
+constexpr double kFinestStepInVoxels = 1.0 / 128.0;
+/** The orders of convergence the error estimate assumes at least and at most. */
+constexpr double kLowestOrder = 1.0;
+constexpr double kHighestOrder = 2.0;
+/** The preview the step is chosen on: the picture, at most this many pixels along each side. */
+constexpr unsigned int kTolerancePreviewPixels = 128;
 
-/** Settings whose picture is within `greyLevels` E of GroundTruthRenderer's (the same model,
- * early termination at the same threshold, converged step): RMSE <= E and 99th-percentile pixel
- * error <= 2 E, as measured (docs/accuracy.md, `bench --accuracy`).
- *
- * The step is a multiple of the finer voxel spacing of the two volumes, from the error that
- * trilinear reconstruction and the termination's discretisation leave at each step (calibrated
- * on the real pair, checked on other volumes by the tests). The floors take a quarter of the
- * budget by a bound that holds for any data: below a floor f per mm, a ray of at most
- * `longestRayMm` L loses at most f L of opacity, which changes a channel of the picture by at
- * most 2 f L (the lost light and the light it hid); the dependent's grey level becomes hue, up
- * to 4 times steeper in HSV fusion. So a block whose largest opacity is below its floor is
- * skipped, since its contribution along any chord, and along the whole ray, is within the
- * budget. */
+/** The fused (or single) picture of the renderer's two intermediate images. */
+using PictureFunction = std::function<RGBImageType::Pointer(const RGBAImageType *, const RGBAImageType *)>;
+
+/** The floors for an error budget of `greyLevels` E: a fiftieth of it, by a bound that holds for any
+ * data. Below a floor f per mm, a ray of at most `longestRayMm` L loses at most f L of opacity,
+ * which changes a channel of the picture by at most 2 f L (the lost light and the light it hid);
+ * the dependent's grey level becomes hue, up to 4 times steeper in HSV fusion. So a block whose
+ * largest opacity is below its floor is skipped: its contribution along any chord, and that of
+ * all such blocks along the whole ray, stays within the floors' budget. */
 ToleranceSettings
-ChooseToleranceSettings(double greyLevels, const VolumeType * reference, const VolumeType * dependent,
+ToleranceFloors(double greyLevels, double longestRayMm);
+
+/** Settings whose picture is within E grey levels of GroundTruthRenderer's (the same model:
+ * early termination at the same threshold, a converged step): RMSE <= E and 99th-percentile
+ * pixel error <= 2 E (pixel error: its largest channel difference x 255, before rounding).
+ *
+ * The floors are ToleranceFloors', the dependent's only where every one of its values is
+ * visible (else the model's: a ray meeting only values under the floor would turn from defined to
+ * undefined in the fusion, a jump of saturation no budget covers). The step is found on the renderer's own pictures, the view's
+ * preview (at most kTolerancePreviewPixels a side) with the floors: steps halve from
+ * kCoarsestStepInVoxels voxels of the finer volume, rounded down to a power of two mm, and the
+ * first step s whose estimated error is at most (1 - share) E (RMSE) and 2 (1 - share) E (99th
+ * percentile) is chosen. The estimate is the difference to the picture at s / 2 over 1 - 2^-p,
+ * for the order p that the last two differences show, within [1, 2]: the error falls at least as
+ * fast as the step (first order: the wall's position is quantised to a step; trilinear
+ * reconstruction is second order). The renderer is left as it was.
+ * \sa ToleranceFloors, LongestRayMm */
+ToleranceSettings
+ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * renderer, const PictureFunction & picture,
                         double longestRayMm);
 
 /** The longest ray through the reference's domain: the diagonal of its box of voxel centres, mm. */

@@ -319,7 +319,29 @@ DependentRenderingImageFilter::GenerateData()
   // A dependent visible everywhere is "defined" (alpha > 0) wherever its ray composites a sample
   // of its domain; where only the opacity floor made the ray transparent it keeps a token alpha,
   // so that the fusion's saturation does not flip (its colour, premultiplied, stays 0).
-  const bool keepDefined = dependent && dependentTable.IsFloored() && dependentTable.IsPositiveEverywhere();
+  bool keepDefined = false;
+  if (dependent && dependentTable.IsFloored())
+  {
+    if (m_DependentRange.Source != dependent || m_DependentRange.Time != dependent->GetMTime())
+    {
+      // The finite values of the dependent (a scan, kept until the image changes).
+      const float * d = dependent->GetBufferPointer();
+      const std::size_t n = dependent->GetBufferedRegion().GetNumberOfPixels();
+      double lo = HUGE_VAL, hi = -HUGE_VAL;
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        if (std::isfinite(d[i]))
+        {
+          lo = std::min(lo, static_cast<double>(d[i]));
+          hi = std::max(hi, static_cast<double>(d[i]));
+        }
+      }
+      m_DependentRange = { dependent, dependent->GetMTime(), lo, hi };
+    }
+    // Every sample of the dependent is visible without the floor: its ray is defined wherever it
+    // composites one.
+    keepDefined = dependentTable.IsPositiveOver(m_DependentRange.Lower, m_DependentRange.Upper);
+  }
   // term: the reference's termination sample or -1; surface: FindSurface's (search depth).
   auto markDefined = [&](const PixelRay & r, long term, long surface, Accumulator & dep) {
     if (!keepDefined || !r.Hit || dep.A > 0.0f)

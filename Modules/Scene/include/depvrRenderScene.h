@@ -76,6 +76,7 @@ struct RenderPlan
   WindowLevelEnums::Mode DepWindowMode{ WindowLevelEnums::Mode::Clamp };
   bool NeedDependent = true;
   bool ToleranceApplied = false; // ConfigureRenderer: --tolerance chose the step and floors
+  nlohmann::json ToleranceJson;   // how it chose the step (the sidecar's)
   PhongParameters Phong;
   std::vector<PiecewiseLinearTransferFunction::OpacityPoint> RefOpacity, DepOpacity;
   std::vector<PiecewiseLinearTransferFunction::ColorPoint> RefColor, DepColor;

@@ -42,6 +42,8 @@ SidecarJson(const RenderDescription & o, const RenderPlan & plan, const CursorSt
                        { "applied", plan.ToleranceApplied },
                        { "reference_opacity_floor_per_mm", renderer->GetReferenceOpacityFloor() },
                        { "dependent_opacity_floor_per_mm", renderer->GetDependentOpacityFloor() } };
+    if (plan.ToleranceApplied)
+      p["tolerance"]["search"] = plan.ToleranceJson;
   }
   p["shading"] = o.Shading;
   p["phong"] = { { "ambient", o.Ambient }, { "diffuse", o.Diffuse }, { "specular", o.Specular },

@@ -277,24 +277,6 @@ ConfigureRenderer(const RenderDescription & o, RenderPlan & plan)
   renderer->SetSize(plan.PictureSize);
   renderer->SetStep(o.Step);
   renderer->SetThreshold(o.Threshold);
-  if (o.Tolerance > 0.0)
-  {
-    if (o.Given.count("step"))
-    {
-      // Precedence (docs/accuracy.md): the explicit step, with the model's floors, as without
-      // --tolerance.
-      std::cerr << "depvr: warning: --step given: --tolerance " << o.Tolerance << " is not applied" << std::endl;
-    }
-    else
-    {
-      const ToleranceSettings t = ChooseToleranceSettings(o.Tolerance, plan.Reference, plan.Dependent,
-                                                          LongestRayMm(plan.Reference));
-      renderer->SetStep(t.Step);
-      renderer->SetReferenceOpacityFloor(t.ReferenceFloor);
-      renderer->SetDependentOpacityFloor(t.DependentFloor);
-      plan.ToleranceApplied = true;
-    }
-  }
   renderer->SetShading(o.Shading == "on");
   renderer->SetPhong(plan.Phong);
   renderer->SetMode(plan.Mode);
@@ -321,6 +303,32 @@ ConfigureRenderer(const RenderDescription & o, RenderPlan & plan)
     renderer->AddObserver(itk::EndEvent(), printer);
   }
   plan.Renderer = renderer;
+  if (o.Tolerance > 0.0)
+  {
+    if (o.Given.count("step"))
+    {
+      // Precedence (docs/accuracy.md): the explicit step, with the model's floors, as without
+      // --tolerance.
+      std::cerr << "depvr: warning: --step given: --tolerance " << o.Tolerance << " is not applied" << std::endl;
+    }
+    else
+    {
+      // The step is found on the view's preview pictures (ChooseToleranceSettings).
+      const ToleranceSettings t = ChooseToleranceSettings(
+        o.Tolerance, renderer,
+        [&o, &plan](const RGBAImageType * reference, const RGBAImageType * dependent) {
+          return MakePicture(o, plan, reference, dependent);
+        },
+        LongestRayMm(plan.Reference));
+      renderer->SetStep(t.Step);
+      renderer->SetReferenceOpacityFloor(t.ReferenceFloor);
+      renderer->SetDependentOpacityFloor(t.DependentFloor);
+      plan.ToleranceApplied = true;
+      plan.ToleranceJson = { { "steps_tried_mm", t.StepsTried },
+                             { "estimated_rmse_grey", t.EstimatedRmse },
+                             { "estimated_p99_grey", t.EstimatedP99 } };
+    }
+  }
 }
 
 RGBImageType::Pointer
