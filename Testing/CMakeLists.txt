@@ -229,3 +229,7 @@ if(DEPVR_BUILD_VIEWER)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/xdg-runtime)
   file(CHMOD ${CMAKE_CURRENT_BINARY_DIR}/xdg-runtime PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
 endif()
+# Issue 21: --tolerance's bound against the ground truth on volumes it was not calibrated on.
+depvr_add_gtest(depvrToleranceGTest
+  SOURCES ${PROJECT_SOURCE_DIR}/Testing/depvrToleranceGTest.cxx
+  LIBRARIES depvrRendering depvrFusion depvrPhantom)

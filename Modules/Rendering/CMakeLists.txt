@@ -10,5 +10,6 @@ depvr_add_library(Rendering SOURCES
   src/depvrRayKernel.cxx
   src/depvrGroundTruthRenderer.cxx
   src/depvrCursorOverlay.cxx
+  src/depvrToleranceSettings.cxx
   )
 target_link_libraries(depvrRendering PUBLIC depvrCore)
