@@ -11,27 +11,42 @@
 
 namespace depvr
 {
+/** A point or direction in LPS (mm for points). */
 using Vector3d = std::array<double, 3>;
 
-/** Named views (DESIGN.md 2): the camera sits on that side of the subject. */
+/** \class CameraEnums
+ * \brief Named views (DESIGN.md 2): the camera sits on that side of the subject.
+ * \ingroup depvrCore */
 class CameraEnums
 {
 public:
+  /** The six named views, along the LPS axes. */
   enum class View : uint8_t
   {
+    /** Camera at -x (the subject's right) looking +x. */
     Right,     // camera at -x looking +x
+    /** Camera at +x (the subject's left) looking -x. */
     Left,      // camera at +x looking -x
+    /** Camera at -y (the front) looking +y. */
     Anterior,  // camera at -y looking +y
+    /** Camera at +y (the back) looking -y. */
     Posterior, // camera at +y looking -y
+    /** Camera at +z (above) looking -z. */
     Superior,  // camera at +z looking -z
+    /** Camera at -z (below) looking +z. */
     Inferior   // camera at -z looking +z
   };
 };
+/** \brief Writes the view's name ("right", "left", ...).
+ *  \ingroup depvrCore */
 std::ostream &
 operator<<(std::ostream & os, CameraEnums::View view);
-/** "right", "left", ... ; throws std::invalid_argument for other names. */
+/** \brief "right", "left", ... ; throws std::invalid_argument for other names.
+ * \ingroup depvrCore */
 CameraEnums::View
 ViewFromString(const std::string & name);
+/** \brief The view's name ("right", "left", ...), as ViewFromString reads it.
+ *  \ingroup depvrCore */
 std::string
 ToString(CameraEnums::View view);
 
@@ -40,17 +55,27 @@ ToString(CameraEnums::View view);
  * Pixel (i, j) has column i left to right and row j top to bottom. Its ray runs along
  * Direction through Center + u * Right + v * Up with u = (i + 0.5 - W / 2) * PixelSpacing and
  * v = (H / 2 - j - 0.5) * PixelSpacing (LPS mm).
+ * \ingroup depvrCore
+ * \sa Camera
  */
 struct CameraFrame
 {
+  /** The picture's centre, LPS in mm (default the origin). */
   Vector3d Center{ { 0, 0, 0 } };
+  /** The unit direction the rays run along (default +y, anterior view). */
   Vector3d Direction{ { 0, 1, 0 } };
+  /** The unit screen up, LPS (default +z). */
   Vector3d Up{ { 0, 0, 1 } };
+  /** The unit screen right, LPS (default +x). */
   Vector3d Right{ { 1, 0, 0 } };
+  /** Size of a pixel in mm (default 1). */
   double PixelSpacing{ 1.0 };
+  /** Picture width in pixels (default 1). */
   unsigned int Width{ 1 };
+  /** Picture height in pixels (default 1). */
   unsigned int Height{ 1 };
 
+  /** Where the ray of pixel (column, row) crosses the plane through Center, LPS in mm; fractional pixels allowed. */
   Vector3d
   RayOrigin(double column, double row) const
   {
@@ -69,6 +94,13 @@ struct CameraFrame
  * the picture's top (as VTK's vtkCamera::Azimuth and Elevation). Framing fits the projection of
  * the given points with a 5% margin on each side, square pixels, centred; Zoom > 1 magnifies.
  *
+ * \code
+ * auto camera = depvr::Camera::New();
+ * camera->SetView(depvr::CameraEnums::View::Right);
+ * camera->SetAzimuth(30.0); // degrees
+ * const depvr::CameraFrame frame = camera->ComputeFrame(corners, 512, 512);
+ * \endcode
+ * \ingroup depvrCore
  * \sa CameraFrame, DependentRenderingImageFilter
  */
 class Camera : public itk::Object
@@ -82,23 +114,30 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(Camera, itk::Object);
 
+  /** The margin framing leaves on each side, as a fraction of the fitted extent (0.05). */
   static constexpr double kFramingMargin = 0.05; // of the fitted extent, on each side
 
+  /** The named view the camera starts from (default Anterior). */
   itkSetEnumMacro(View, CameraEnums::View);
+  /** The named view. */
   itkGetConstMacro(View, CameraEnums::View);
-  /** Degrees. */
+  /** Azimuth in degrees, about the superior axis; positive towards the picture's right (default 0). */
   itkSetMacro(Azimuth, double);
+  /** Azimuth in degrees. */
   itkGetConstMacro(Azimuth, double);
-  /** Degrees. */
+  /** Elevation in degrees, about the screen's horizontal axis; positive towards the picture's top (default 0). */
   itkSetMacro(Elevation, double);
+  /** Elevation in degrees. */
   itkGetConstMacro(Elevation, double);
   /** Degrees, about the view direction after azimuth and elevation (right-handed about the
    * direction the camera looks along); default 0. The command line has no roll; the VTK bridge
    * (vtkDependentRenderingFilter) takes it from a vtkCamera's view up. */
   itkSetMacro(Roll, double);
+  /** Roll in degrees. */
   itkGetConstMacro(Roll, double);
-  /** Must be > 0. */
+  /** Magnification of the fitted framing, > 1 magnifies; must be > 0 (default 1). */
   itkSetMacro(Zoom, double);
+  /** Magnification of the fitted framing. */
   itkGetConstMacro(Zoom, double);
 
   /** Fixes the frame's centre (LPS mm) and pixel spacing (mm, before zoom) instead of fitting
@@ -110,12 +149,14 @@ public:
     m_FixedPixelSpacing = pixelSpacing;
     this->Modified();
   }
+  /** Goes back to fitting the frame to the points (undoes SetFixedFraming). */
   void
   ClearFixedFraming()
   {
     m_FixedPixelSpacing = 0.0;
     this->Modified();
   }
+  /** Whether SetFixedFraming is in force. */
   bool
   HasFixedFraming() const
   {

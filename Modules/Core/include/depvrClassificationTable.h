@@ -20,11 +20,13 @@ namespace depvr
  * Lookups interpolate linearly between entries and clamp outside the range; a NaN value
  * reads the first entry. Immutable after Build, so threads share it.
  *
+ * \ingroup depvrCore
  * \sa TransferFunction, DependentRenderingImageFilter
  */
 class ClassificationTable
 {
 public:
+  /** Entries of a table unless Build is told otherwise (4096). */
   static constexpr unsigned int kDefaultEntries = 4096;
   /** Opacities below this (per mm) are 0: along a metre of ray they add at most 1e-4, and a
    * sigmoid, never exactly 0, would otherwise make the whole dependent domain non-empty for
@@ -40,20 +42,30 @@ public:
     return a < floorPerMm ? 0.0 : a;
   }
 
+  /** \brief One sample of the transfer function: 16 floats, four SSE lanes of four. */
   struct Entry
   {
+    /** Opacity of one step of the length given to Build (0 to 1). */
     float AlphaStep;
+    /** Opacity per mm, after the floor (0 to 1). */
     float AlphaPerMm;
+    /** The unshaded colour (r, g, b). */
     float Color[3];
+    /** The Phong ambient colour. */
     float Ambient[3];
+    /** The Phong diffuse colour. */
     float Diffuse[3];
+    /** The Phong specular colour. */
     float Specular[3];
+    /** The Phong specular exponent. */
     float Exponent;
+    /** 0; fills the entry to 16 floats. */
     float Padding;
   };
 
-  /** With floorPerMm above kOpacityFloorPerMm (--tolerance's opacity floor, ToleranceSettings)
-   * the faint opacities below it are 0 too, so that skipping leaps over faint tails. */
+  /** Samples `function` over its value range at `entries` (at least; AlignedEntries) values, with
+   * the Phong parameters and the step length stepMm (mm). With floorPerMm above
+   * kOpacityFloorPerMm (--tolerance's opacity floor, ToleranceSettings) the faint opacities below it are 0 too, so that skipping leaps over faint tails. */
   void
   Build(const TransferFunction & function, const PhongParameters & phong, double stepMm,
         unsigned int entries = kDefaultEntries, double floorPerMm = kOpacityFloorPerMm)
@@ -280,6 +292,7 @@ public:
     return Blend4(a, a + 4, fraction);
   }
 
+  /** UnshadedAt at entry `index` plus `fraction`, written to out (step opacity, r, g, b). */
   void
   UnshadedAtIndex(unsigned int index, float fraction, float out[4]) const
   {
@@ -325,11 +338,13 @@ public:
     }
   }
 
+  /** The lowest value the table covers, in the volume's units. */
   double
   GetLower() const
   {
     return m_Lower;
   }
+  /** The highest value the table covers, in the volume's units. */
   double
   GetUpper() const
   {
@@ -371,6 +386,7 @@ public:
   {
     return m_Floored;
   }
+  /** The number of entries after Build. */
   std::size_t
   GetNumberOfEntries() const
   {

@@ -15,6 +15,7 @@ namespace depvr
  * materials' opacities (per mm); colours are opacity-weighted averages of the materials'
  * colours, so a material that is transparent does not tint its neighbours.
  *
+ * \ingroup depvrCore
  * \sa TransferFunction
  */
 class MaterialTransferFunction : public TransferFunction
@@ -28,22 +29,32 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(MaterialTransferFunction, TransferFunction);
 
+  /** \brief One material: its value window (Center, Width) and its Phong colours and opacity. */
   struct Material
   {
+    /** Ambient colour (default 0.2 grey). */
     std::array<double, 3> Ambient{ { 0.2, 0.2, 0.2 } };
+    /** Diffuse colour (default 0.7 grey). */
     std::array<double, 3> Diffuse{ { 0.7, 0.7, 0.7 } };
+    /** Specular colour (default 0.3 grey). */
     std::array<double, 3> Specular{ { 0.3, 0.3, 0.3 } };
+    /** Specular exponent (default 20). */
     double SpecularExponent = 20.0;
+    /** Opacity per mm, in [0,1] (default 1). */
     double Opacity = 1.0; // per mm
+    /** The value of full weight c, in the volume's units (default 0). */
     double Center = 0.0;
+    /** The half-width w of the weight's tent, in the volume's units, > 0 (default 1). */
     double Width = 1.0;
   };
 
   /** Throws itk::ExceptionObject for non-positive widths or out-of-range numbers. */
   void
   AddMaterial(const Material & material);
+  /** Removes every material. */
   void
   ClearMaterials();
+  /** The materials in the order added. */
   const std::vector<Material> &
   GetMaterials() const
   {

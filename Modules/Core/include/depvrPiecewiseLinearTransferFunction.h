@@ -14,6 +14,12 @@ namespace depvr
  * with no colour points the colour is white. Ambient and diffuse colours are the colour scaled
  * by the Phong coefficients; the specular colour is white scaled by the specular coefficient.
  *
+ * \code
+ * auto tf = depvr::PiecewiseLinearTransferFunction::New();
+ * tf->SetOpacityPoints(depvr::ParseOpacityPoints("0:0,100:0.05")); // grey levels : opacity per mm
+ * tf->SetColorPoints(depvr::ParseColorPoints("0:0:0:0,100:1:1:1"));
+ * \endcode
+ * \ingroup depvrCore
  * \sa TransferFunction, ParseOpacityPoints, ParseColorPoints
  */
 class PiecewiseLinearTransferFunction : public TransferFunction
@@ -27,14 +33,20 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(PiecewiseLinearTransferFunction, TransferFunction);
 
+  /** \brief An opacity control point v:a. */
   struct OpacityPoint
   {
+    /** The value, in the volume's units. */
     double Value;
+    /** Opacity per mm at that value, in [0,1]. */
     double Opacity;
   };
+  /** \brief A colour control point v:r:g:b. */
   struct ColorPoint
   {
+    /** The value, in the volume's units. */
     double Value;
+    /** The colour at that value (r, g, b in [0,1]). */
     std::array<double, 3> Color;
   };
 
@@ -42,21 +54,26 @@ public:
    * colour outside [0,1] or non-finite numbers. */
   void
   SetOpacityPoints(std::vector<OpacityPoint> points);
+  /** The colour control points; sorted by value; the same checks as SetOpacityPoints. */
   void
   SetColorPoints(std::vector<ColorPoint> points);
+  /** The opacity control points, sorted by value. */
   const std::vector<OpacityPoint> &
   GetOpacityPoints() const
   {
     return m_OpacityPoints;
   }
+  /** The colour control points, sorted by value. */
   const std::vector<ColorPoint> &
   GetColorPoints() const
   {
     return m_ColorPoints;
   }
 
+  /** Opacity per mm at `value` (0 without opacity points). */
   double
   EvaluateOpacity(double value) const;
+  /** The colour at `value` (white without colour points). */
   std::array<double, 3>
   EvaluateColor(double value) const;
 
@@ -79,11 +96,13 @@ private:
   std::vector<ColorPoint> m_ColorPoints;
 };
 
-/** Parses "v:a,v:a,..." (the --ref-opacity syntax). Throws std::invalid_argument with a
- * message naming the offending item. */
+/** \brief Parses "v:a,v:a,..." (the --ref-opacity syntax). Throws std::invalid_argument with a
+ * message naming the offending item.
+ * \ingroup depvrCore */
 std::vector<PiecewiseLinearTransferFunction::OpacityPoint>
 ParseOpacityPoints(const std::string & text);
-/** Parses "v:r:g:b,..." (the --ref-color syntax). */
+/** \brief Parses "v:r:g:b,..." (the --ref-color syntax). Throws std::invalid_argument as ParseOpacityPoints.
+ * \ingroup depvrCore */
 std::vector<PiecewiseLinearTransferFunction::ColorPoint>
 ParseColorPoints(const std::string & text);
 

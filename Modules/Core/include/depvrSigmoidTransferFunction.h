@@ -19,6 +19,13 @@ namespace depvr
  * amax * (f(x) - f(c)) / (amax - f(c)) above it: continuous at c, the same maximum far above
  * (the default transfer functions put c at the estimated background threshold).
  *
+ * \code
+ * auto tf = depvr::SigmoidTransferFunction::New();
+ * tf->SetMaximumOpacity(0.1); // per mm
+ * tf->SetOffset(5000.0);      // dependent units, half the maximum there
+ * tf->SetSlope(0.002);        // per dependent unit
+ * \endcode
+ * \ingroup depvrCore
  * \sa TransferFunction, PiecewiseLinearTransferFunction
  */
 class SigmoidTransferFunction : public TransferFunction
@@ -32,22 +39,28 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(SigmoidTransferFunction, TransferFunction);
 
-  /** Opacity per mm reached far above the offset, in [0,1]. */
+  /** Opacity per mm reached far above the offset, clamped to [0,1] (default 1). */
   itkSetClampMacro(MaximumOpacity, double, 0.0, 1.0);
+  /** Opacity per mm reached far above the offset. */
   itkGetConstMacro(MaximumOpacity, double);
-  /** Steepness, per value unit; negative slopes make low values opaque. */
+  /** Steepness, per value unit; negative slopes make low values opaque (default 1). */
   itkSetMacro(Slope, double);
+  /** Steepness, per value unit. */
   itkGetConstMacro(Slope, double);
-  /** Value at which the opacity is half the maximum. */
+  /** Value at which the opacity is half the maximum, in the volume's units (default 0). */
   itkSetMacro(Offset, double);
+  /** Value at which the opacity is half the maximum. */
   itkGetConstMacro(Offset, double);
   /** Value at and below which the opacity is exactly 0 (default -infinity: none). */
   itkSetMacro(LowerCutoff, double);
+  /** Value at and below which the opacity is exactly 0. */
   itkGetConstMacro(LowerCutoff, double);
 
+  /** The colour control points v:r:g:b (as PiecewiseLinearTransferFunction::SetColorPoints). */
   void
   SetColorPoints(std::vector<PiecewiseLinearTransferFunction::ColorPoint> points);
 
+  /** Opacity per mm at `value`, the cutoff applied. */
   double
   EvaluateOpacity(double value) const;
   Classification
