@@ -38,7 +38,7 @@ public:
   };
 };
 /** \brief Writes the view's name ("right", "left", ...).
- *  \ingroup depvrCore */
+ * \ingroup depvrCore */
 std::ostream &
 operator<<(std::ostream & os, CameraEnums::View view);
 /** \brief "right", "left", ... ; throws std::invalid_argument for other names.
@@ -46,7 +46,7 @@ operator<<(std::ostream & os, CameraEnums::View view);
 CameraEnums::View
 ViewFromString(const std::string & name);
 /** \brief The view's name ("right", "left", ...), as ViewFromString reads it.
- *  \ingroup depvrCore */
+ * \ingroup depvrCore */
 std::string
 ToString(CameraEnums::View view);
 

@@ -49,16 +49,23 @@ CIEDE2000(const LabColorType & first, const LabColorType & second);
 double
 MaxSRGBChroma(double lightness, double hueDegrees);
 
-/** Dichromacies simulated by Machado, Oliveira and Fernandes (IEEE TVCG 15(6), 2009). */
+/** \brief Dichromacies simulated by Machado, Oliveira and Fernandes (IEEE TVCG 15(6), 2009).
+ * \ingroup depvrFusion */
 struct ColorVisionEnums
 {
+  /** The three dichromacies. */
   enum class Deficiency : uint8_t
   {
+    /** No long-wavelength (red) cones. */
     Protanopia,
+    /** No medium-wavelength (green) cones. */
     Deuteranopia,
+    /** No short-wavelength (blue) cones. */
     Tritanopia
   };
 };
+/** \brief Writes the deficiency's name.
+ * \ingroup depvrFusion */
 std::ostream &
 operator<<(std::ostream & os, ColorVisionEnums::Deficiency deficiency);
 

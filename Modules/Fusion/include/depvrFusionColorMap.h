@@ -8,9 +8,11 @@
 namespace depvr
 {
 /** The fusion colour maps that turn (reference grey, dependent grey) into a colour, shared by the
- * 3D fusion filters, the 2D slices and the slice panel's colour bar. */
+ * 3D fusion filters, the 2D slices and the slice panel's colour bar.
+ * \ingroup depvrFusion */
 struct FusionColorMapEnums
 {
+  /** The fusion colour maps. */
   enum class ColorMap : uint8_t
   {
     /** HSV fusion (thesis 5.2.3): V = reference grey, H = 240 deg (1 - d); linear RGB. */

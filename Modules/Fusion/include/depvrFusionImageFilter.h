@@ -12,7 +12,11 @@ namespace depvr
  * (premultiplied linear RGBA, same grid) into one linear RGB picture, pixel by pixel: the named
  * inputs, the background and the threaded loop; subclasses say how one pixel is fused.
  *
- * \sa HSVFusionImageFilter, WeightedFusionImageFilter
+ * Inputs: the reference intermediate image (SetReferenceImage, input 0) and the dependent one
+ * (SetDependentImage, input 1), premultiplied linear RGBA on the same grid. Output: the fused RGB
+ * picture on that grid (GetOutput()). Parameter: Background (linear RGB, default black).
+ * \ingroup depvrFusion
+ * \sa HSVFusionImageFilter, WeightedFusionImageFilter, PerceptualFusionImageFilter
  */
 class FusionImageFilter : public itk::ImageToImageFilter<RGBAImageType, RGBImageType>
 {
@@ -24,12 +28,17 @@ public:
   using ConstPointer = itk::SmartPointer<const Self>;
   itkTypeMacro(FusionImageFilter, itk::ImageToImageFilter);
 
+  /** A linear RGB colour, components in [0,1]. */
   using ColorType = std::array<double, 3>;
+  /** An input pixel: premultiplied linear RGBA (float). */
   using InputPixelType = RGBAImageType::PixelType;
+  /** An output pixel: RGB (float). */
   using OutputPixelType = RGBImageType::PixelType;
 
+  /** The reference volume's intermediate image (input 0). */
   void
   SetReferenceImage(const RGBAImageType * image);
+  /** The dependent volume's intermediate image (input 1), on the reference image's grid. */
   void
   SetDependentImage(const RGBAImageType * image);
 
@@ -40,6 +49,7 @@ public:
     m_Background = background;
     this->Modified();
   }
+  /** Linear RGB behind the pictures. */
   const ColorType &
   GetBackground() const
   {
@@ -56,6 +66,7 @@ protected:
   FuseRow(const InputPixelType * reference, const InputPixelType * dependent, OutputPixelType * output,
           itk::SizeValueType n) const = 0;
 
+  /** Fuses the rows of `region` with FuseRow, over the background. */
   void
   DynamicThreadedGenerateData(const OutputImageRegionType & region) override;
 

@@ -6,14 +6,16 @@
 
 namespace depvr
 {
-/** The fusion colour table (thesis 5.2.3, DESIGN.md 2) for one pixel: V = value (reference
+/** \brief The fusion colour table (thesis 5.2.3, DESIGN.md 2) for one pixel: V = value (reference
  * grey level), H = 240 deg x (1 - dependent grey level) (blue low, green middle, red high),
  * S = saturation where the dependent is defined, else 0. Inputs are clamped to [0,1]; the
- * result is linear RGB in [0,1]. Shared by the 3D and the 2D fused views. */
+ * result is linear RGB in [0,1]. Shared by the 3D and the 2D fused views.
+ * \ingroup depvrFusion */
 std::array<double, 3>
 HSVFusionColor(double value, double dependentGrey, bool dependentDefined, double saturation);
 
-/** Standard HSV -> RGB, hue in degrees (any real), s and v in [0,1]. */
+/** \brief Standard HSV -> RGB, hue in degrees (any real), s and v in [0,1].
+ * \ingroup depvrFusion */
 std::array<double, 3>
 HSVToRGB(double hueDegrees, double saturation, double value);
 
@@ -25,6 +27,16 @@ HSVToRGB(double hueDegrees, double saturation, double value);
  * little of the dependent reads as low; the dependent is defined where its opacity is > 0.
  * Inputs are premultiplied linear RGBA, the output linear RGB.
  *
+ * Inputs: SetReferenceImage, SetDependentImage (FusionImageFilter). Output: linear RGB in [0,1].
+ * Parameters: Saturation (0 to 1, default 1), Background (linear RGB, default black).
+ * \code
+ * auto fusion = depvr::HSVFusionImageFilter::New();
+ * fusion->SetReferenceImage(renderer->GetReferenceOutput());
+ * fusion->SetDependentImage(renderer->GetDependentOutput());
+ * fusion->SetSaturation(0.8);
+ * fusion->Update();
+ * \endcode
+ * \ingroup depvrFusion
  * \sa HSVFusionColor, WeightedFusionImageFilter, DependentRenderingImageFilter
  */
 class HSVFusionImageFilter : public FusionImageFilter
@@ -40,6 +52,7 @@ public:
 
   /** HSV saturation where the dependent is defined, in [0,1] (default 1). */
   itkSetClampMacro(Saturation, double, 0.0, 1.0);
+  /** HSV saturation where the dependent is defined, in [0,1]. */
   itkGetConstMacro(Saturation, double);
 
 protected:

@@ -16,6 +16,15 @@ namespace depvr
  * [0,1]. Unlike the other fusions the output holds sRGB-encoded values, not linear RGB: rounded
  * to 8 bits as every picture is, it is an sRGB picture with the map's CIELAB colours.
  *
+ * Inputs: SetReferenceImage, SetDependentImage (FusionImageFilter). Output: sRGB-encoded RGB in
+ * [0,1]. Parameters: Saturation (0 to 1, default 1), Background (linear RGB, default black).
+ * \code
+ * auto fusion = depvr::PerceptualFusionImageFilter::New();
+ * fusion->SetReferenceImage(renderer->GetReferenceOutput());
+ * fusion->SetDependentImage(renderer->GetDependentOutput());
+ * fusion->Update();
+ * \endcode
+ * \ingroup depvrFusion
  * \sa PerceptualFusionColor, HSVFusionImageFilter, WeightedFusionImageFilter
  */
 class PerceptualFusionImageFilter : public FusionImageFilter
@@ -32,11 +41,13 @@ public:
   /** The fraction of the map's chroma where the dependent is defined, in [0,1] (default 1), as
    * HSV fusion's saturation. */
   itkSetClampMacro(Saturation, double, 0.0, 1.0);
+  /** The fraction of the map's chroma where the dependent is defined, in [0,1]. */
   itkGetConstMacro(Saturation, double);
 
 protected:
   PerceptualFusionImageFilter() = default;
   ~PerceptualFusionImageFilter() override = default;
+  /** Builds the map's tables before the threads start, so no work unit waits for the first. */
   void
   BeforeThreadedGenerateData() override;
   void

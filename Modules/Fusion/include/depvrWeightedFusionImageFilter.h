@@ -14,6 +14,17 @@ namespace depvr
  * where neither image shows anything it is the background for any weights, and weights summing
  * below 1 make the blend translucent over the background.
  *
+ * Inputs: SetReferenceImage, SetDependentImage (FusionImageFilter). Output: linear RGB in [0,1].
+ * Parameters: ReferenceWeight, DependentWeight (>= 0, default 0.5 each), Background (default black).
+ * \code
+ * auto fusion = depvr::WeightedFusionImageFilter::New();
+ * fusion->SetReferenceImage(renderer->GetReferenceOutput());
+ * fusion->SetDependentImage(renderer->GetDependentOutput());
+ * fusion->SetReferenceWeight(0.7);
+ * fusion->SetDependentWeight(0.3);
+ * fusion->Update();
+ * \endcode
+ * \ingroup depvrFusion
  * \sa HSVFusionImageFilter, DependentRenderingImageFilter
  */
 class WeightedFusionImageFilter : public FusionImageFilter
@@ -29,9 +40,11 @@ public:
 
   /** Weight of the reference picture (default 0.5, >= 0). */
   itkSetMacro(ReferenceWeight, double);
+  /** Weight of the reference picture. */
   itkGetConstMacro(ReferenceWeight, double);
   /** Weight of the dependent picture (default 0.5, >= 0). */
   itkSetMacro(DependentWeight, double);
+  /** Weight of the dependent picture. */
   itkGetConstMacro(DependentWeight, double);
 
 protected:

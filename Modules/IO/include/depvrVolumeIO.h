@@ -154,7 +154,7 @@ CheckOutputPath(const std::string & path, const std::string & option, bool allow
 void
 CheckTransformOutputPath(const std::string & path, const std::string & option);
 /** \brief Like CheckOutputPath for a JSON file (.json).
- *  \ingroup depvrIO */
+ * \ingroup depvrIO */
 void
 CheckJsonOutputPath(const std::string & path, const std::string & option);
 
@@ -187,7 +187,7 @@ CheckDistinctOutputs(const std::vector<NamedOutput> & outputs, const std::vector
 bool
 IsMapPath(const std::string & path);
 /** \brief True when path ends (case-insensitively) with .png.
- *  \ingroup depvrIO */
+ * \ingroup depvrIO */
 bool
 IsPicturePath(const std::string & path);
 /** \brief True for .nii and .nii.gz (case-insensitively).
