@@ -9,26 +9,35 @@
 namespace depvr
 {
 /** \class InterpolationEnums
- * \brief How a volume is sampled between voxel centres when it is resampled. */
+ * \brief How a volume is sampled between voxel centres when it is resampled.
+ * \ingroup depvrRegistration */
 class InterpolationEnums
 {
 public:
+  /** The interpolators. */
   enum class Interpolator
   {
+    /** Trilinear. */
     Linear,
+    /** Cubic B-spline. */
     BSpline, // cubic B-spline
+    /** Nearest neighbour (for labels and masks). */
     Nearest
   };
 };
+/** \brief Writes "linear", "bspline" or "nearest".
+ * \ingroup depvrRegistration */
 std::ostream &
 operator<<(std::ostream & os, InterpolationEnums::Interpolator interpolator);
-/** "linear", "bspline", "nearest"; throws std::invalid_argument. */
+/** \brief "linear", "bspline", "nearest"; throws std::invalid_argument.
+ * \ingroup depvrRegistration */
 InterpolationEnums::Interpolator
 InterpolatorFromString(const std::string & name);
 
-/** The moving volume sampled on the fixed volume's grid (size, spacing, origin, direction):
+/** \brief The moving volume sampled on the fixed volume's grid (size, spacing, origin, direction):
  * out(x) = moving(T(x)) for each fixed voxel centre x, with T the fixed point -> moving point
  * transform (identity when null); 0 outside the moving domain. Float 3D only.
+ * \ingroup depvrRegistration
  * \sa RigidRegistration */
 VolumeType::Pointer
 ResampleVolume(const VolumeType * moving, const VolumeType * fixedGrid,

@@ -34,6 +34,21 @@ namespace depvr
  * run with one thread; with more, its last digits (about 1e-13 mm) vary from run to run (ITK's
  * Mattes metric sums its per-thread derivative buffers in the order the threads finish).
  *
+ * Inputs: FixedImage (the reference, e.g. MRI) and MovingImage (the dependent, e.g. PET), float
+ * volumes in LPS mm; optional FixedMaskImage and MovingMaskImage. Output: GetTransform() (fixed
+ * point -> moving point) and the reports below. Parameters (defaults in the k...Default constants):
+ * NumberOfHistogramBins 50, RandomSeed 20240917, NumberOfIterations 200 per level, LearningRate 2,
+ * MinimumStepLength 1e-3, SamplesPerLevel 60000, shrink factors 4, 2, 1, smoothing sigmas 2, 1,
+ * 0 mm, RotationSearch on.
+ * \code
+ * auto registration = depvr::RigidRegistration::New();
+ * registration->SetFixedImage(mri);
+ * registration->SetMovingImage(pet);
+ * registration->SetLogger([](const std::string & line) { std::cerr << line << std::endl; });
+ * registration->Update();
+ * const depvr::RigidRegistration::TransformType * t = registration->GetTransform();
+ * \endcode
+ * \ingroup depvrRegistration
  * \sa ResampleVolume, ComputeTargetRegistrationError
  */
 class RigidRegistration : public itk::Object
@@ -47,50 +62,79 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(RigidRegistration, itk::Object);
 
+  /** The rigid transform estimated: a versor rotation about a centre and a translation (mm). */
   using TransformType = itk::VersorRigid3DTransform<double>;
 
+  /** Default histogram bins of the Mattes metric (50). */
   static constexpr unsigned int kHistogramBinsDefault = 50;
+  /** Default seed of the metric's sampling (20240917). */
   static constexpr int kRandomSeedDefault = 20240917;
+  /** Default maximum optimiser iterations per level (200). */
   static constexpr unsigned int kIterationsDefault = 200;
   /** Initial step length in scaled parameter units (about mm of voxel shift) at the coarsest level;
    * halved at each finer level. */
   static constexpr double kLearningRateDefault = 2.0;
+  /** Default minimum step length in scaled parameter units (1e-3): a level has converged when the step falls below it. */
   static constexpr double kMinimumStepLengthDefault = 1e-3;
   /** Fixed-image samples per level at most (the rest of the voxels are not visited). */
   static constexpr unsigned int kSamplesPerLevelDefault = 60000;
   /** The coarse rotation search: 26 rotations of -1, 0 or 1 steps about each axis, on this many
    * points of the fixed mask; taken when its metric beats the start's by this fraction. */
   static constexpr unsigned int kRotationSearchSamples = 20000;
+  /** The search's rotation step about each axis, in degrees (20). */
   static constexpr double kRotationSearchStepDegrees = 20.0;
+  /** The fraction by which the search's best metric must beat the start's to be taken (0.02). */
   static constexpr double kRotationSearchMargin = 0.02;
 
+  /** \brief What one level of the pyramid did (GetLevelReports). */
   struct LevelReport
   {
+    /** The level's shrink factor. */
     unsigned int ShrinkFactor{ 1 };
+    /** The level's Gaussian smoothing sigma, in mm. */
     double SmoothingSigmaMm{ 0.0 };
+    /** Optimiser iterations run at the level. */
     unsigned int Iterations{ 0 };
+    /** The metric (negated Mattes mutual information) at the level's end. */
     double Metric{ 0.0 };
+    /** Why the optimiser stopped, as ITK's optimiser says it. */
     std::string StopCondition;
+    /** Wall-clock time of the level, in seconds. */
     double Seconds{ 0.0 };
   };
 
+  /** The fixed volume (the reference, e.g. MRI); required. */
   itkSetConstObjectMacro(FixedImage, VolumeType);
+  /** The fixed volume. */
   itkGetConstObjectMacro(FixedImage, VolumeType);
+  /** The moving volume (the dependent, e.g. PET); required. */
   itkSetConstObjectMacro(MovingImage, VolumeType);
+  /** The moving volume. */
   itkGetConstObjectMacro(MovingImage, VolumeType);
 
+  /** Histogram bins of the Mattes mutual information (default kHistogramBinsDefault, 50). */
   itkSetMacro(NumberOfHistogramBins, unsigned int);
+  /** Histogram bins of the Mattes mutual information. */
   itkGetConstMacro(NumberOfHistogramBins, unsigned int);
+  /** Seed of the metric's random sampling of the fixed mask (default kRandomSeedDefault). */
   itkSetMacro(RandomSeed, int);
+  /** Seed of the metric's random sampling. */
   itkGetConstMacro(RandomSeed, int);
-  /** Maximum optimiser iterations per level. */
+  /** Maximum optimiser iterations per level (default kIterationsDefault, 200). */
   itkSetMacro(NumberOfIterations, unsigned int);
+  /** Maximum optimiser iterations per level. */
   itkGetConstMacro(NumberOfIterations, unsigned int);
+  /** Initial step length in scaled parameter units (about mm) at the coarsest level, halved at each finer one (default kLearningRateDefault, 2). */
   itkSetMacro(LearningRate, double);
+  /** Initial step length at the coarsest level. */
   itkGetConstMacro(LearningRate, double);
+  /** Step length in scaled parameter units below which a level has converged (default kMinimumStepLengthDefault, 1e-3). */
   itkSetMacro(MinimumStepLength, double);
+  /** Step length below which a level has converged. */
   itkGetConstMacro(MinimumStepLength, double);
+  /** Fixed-image samples per level at most (default kSamplesPerLevelDefault, 60000). */
   itkSetMacro(SamplesPerLevel, unsigned int);
+  /** Fixed-image samples per level at most. */
   itkGetConstMacro(SamplesPerLevel, unsigned int);
 
   /** Masks (voxels above 0, on any grid): the fixed one is where the metric samples, the moving
@@ -98,9 +142,11 @@ public:
    * initialise (else those of the automatic foregrounds do). Unset: the automatic foreground
    * masks (ComputeForegroundMask), the moving one for the initialisation only. */
   itkSetConstObjectMacro(FixedMaskImage, VolumeType);
+  /** The moving mask (see FixedMaskImage); unset by default. */
   itkSetConstObjectMacro(MovingMaskImage, VolumeType);
   /** Search 26 coarse rotations about the start (default on). */
   itkSetMacro(RotationSearch, bool);
+  /** Whether the coarse rotation search runs. */
   itkGetConstMacro(RotationSearch, bool);
 
   /** Shrink factors, coarse to fine, and the Gaussian sigma (mm) of each level; equal lengths. */
@@ -110,17 +156,20 @@ public:
     m_ShrinkFactors = factors;
     this->Modified();
   }
+  /** Shrink factors, coarse to fine (default 4, 2, 1). */
   const std::vector<unsigned int> &
   GetShrinkFactors() const
   {
     return m_ShrinkFactors;
   }
+  /** Gaussian smoothing sigma of each level in mm, coarse to fine, as many as shrink factors (default 2, 1, 0). */
   void
   SetSmoothingSigmasMm(const std::vector<double> & sigmas)
   {
     m_SmoothingSigmasMm = sigmas;
     this->Modified();
   }
+  /** Gaussian smoothing sigma of each level in mm. */
   const std::vector<double> &
   GetSmoothingSigmasMm() const
   {
@@ -150,11 +199,13 @@ public:
   {
     return m_InitialTransform;
   }
+  /** The fixed mask used by the last Update. */
   const ForegroundMask &
   GetFixedMask() const
   {
     return m_FixedMask;
   }
+  /** The moving mask used by the last Update. */
   const ForegroundMask &
   GetMovingMask() const
   {
@@ -162,8 +213,11 @@ public:
   }
   /** The metric at the initialisation (rotation search points) and the search's result. */
   itkGetConstMacro(InitialMetricValue, double);
+  /** The best metric the rotation search found. */
   itkGetConstMacro(RotationSearchBestValue, double);
+  /** Whether the search's best rotation was taken. */
   itkGetConstMacro(RotationSearchUsed, bool);
+  /** The search's best rotation about x, y and z (LPS), in degrees (multiples of kRotationSearchStepDegrees). */
   const std::array<double, 3> &
   GetRotationSearchDegrees() const
   {
@@ -176,7 +230,9 @@ public:
   /** NaN and +-Inf voxels of the last Update's inputs: they read as the image's smallest finite
    * value (its background, usually), since the metric and the moments cannot take them. */
   itkGetConstMacro(FixedNonFiniteVoxels, std::size_t);
+  /** NaN and +-Inf voxels of the last Update's moving volume. */
   itkGetConstMacro(MovingNonFiniteVoxels, std::size_t);
+  /** One report per level of the last Update, coarse to fine. */
   const std::vector<LevelReport> &
   GetLevelReports() const
   {
