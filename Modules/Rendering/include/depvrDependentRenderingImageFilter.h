@@ -15,51 +15,80 @@
 
 namespace depvr
 {
+/** \class DependentRenderingEnums
+ * \brief The enumerations of DependentRenderingImageFilter: mode, depth limit, dependent compositing.
+ * \ingroup depvrRendering */
 class DependentRenderingEnums
 {
 public:
   /** DESIGN.md 2: which intermediate images are made, and whether the depth limit applies. */
   enum class Mode : uint8_t
   {
+    /** Reference image and depth-limited dependent image. */
     Fused,      // reference image and depth-limited dependent image
+    /** Reference image only. */
     Reference,  // reference image only
+    /** Depth-limited dependent image (thesis fig. 5.3c). */
     Dependent,  // depth-limited dependent image (thesis fig. 5.3c)
+    /** Dependent image without the depth limit (fig. 5.3a). */
     Independent // dependent image without the depth limit (fig. 5.3a)
   };
   /** How the depth limit is computed; both give bit-identical pictures. */
   enum class DepthLimit : uint8_t
   {
+    /** Both volumes on one traversal (thesis 5.1.1.2). */
     SinglePass, // both volumes on one traversal (thesis 5.1.1.2)
+    /** The reference pass writes the termination map, the dependent pass reads it (4.3, 5.1.2). */
     TwoPass     // reference pass writes the termination map, dependent pass reads it (4.3, 5.1.2)
   };
   /** How the dependent image is made from the dependent samples of a ray (issue 6, comparison
    * renderings). All but Intermix honour the mode's depth limit, the cutting and the search depth. */
   enum class DependentCompositing : uint8_t
   {
+    /** Front-to-back "over" of the dependent's own opacity and colour (default). */
     Over,     // front-to-back "over" of the dependent's own opacity and colour (default)
+    /** Opacity of the reference, colour of the dependent (Manssour et al. 2002). */
     Intermix, // opacity of the reference, colour of the dependent (Manssour et al. 2002)
+    /** Colour of the largest dependent value (MIP), opacity 1. */
     Maximum,  // colour of the largest dependent value (MIP), opacity 1
+    /** Colour of the mean dependent value, opacity 1. */
     Average   // colour of the mean dependent value, opacity 1
   };
 };
+/** \brief The compositing's command-line name: over, intermix, mip or average.
+ * \ingroup depvrRendering */
 std::string
 ToString(DependentRenderingEnums::DependentCompositing compositing);
+/** \brief Writes ToString(compositing).
+ * \ingroup depvrRendering */
 std::ostream &
 operator<<(std::ostream & os, DependentRenderingEnums::DependentCompositing compositing);
-/** over | intermix | mip | average; throws std::invalid_argument for other names. */
+/** \brief over | intermix | mip | average; throws std::invalid_argument for other names.
+ * \ingroup depvrRendering */
 DependentRenderingEnums::DependentCompositing
 DependentCompositingFromString(const std::string & name);
+/** \brief Writes ToString(mode).
+ * \ingroup depvrRendering */
 std::ostream &
 operator<<(std::ostream & os, DependentRenderingEnums::Mode mode);
+/** \brief Writes ToString(limit).
+ * \ingroup depvrRendering */
 std::ostream &
 operator<<(std::ostream & os, DependentRenderingEnums::DepthLimit limit);
+/** \brief The mode's command-line name, as ModeFromString reads it.
+ * \ingroup depvrRendering */
 std::string
 ToString(DependentRenderingEnums::Mode mode);
+/** \brief The depth limit's command-line name, as DepthLimitFromString reads it.
+ * \ingroup depvrRendering */
 std::string
 ToString(DependentRenderingEnums::DepthLimit limit);
-/** Throws std::invalid_argument for unknown names. */
+/** \brief The mode of a command-line name; throws std::invalid_argument for unknown names.
+ * \ingroup depvrRendering */
 DependentRenderingEnums::Mode
 ModeFromString(const std::string & name);
+/** \brief The depth limit of a command-line name; throws std::invalid_argument for unknown names.
+ * \ingroup depvrRendering */
 DependentRenderingEnums::DepthLimit
 DepthLimitFromString(const std::string & name);
 
@@ -95,6 +124,26 @@ DepthLimitFromString(const std::string & name);
  * (ProcessObject's setting): rays differ in length, so several pieces per thread keep the threads
  * busy to the end of a frame (depvr's commands use 32 per thread, up to ITK's 128 in all).
  *
+ * Parameters (defaults): Camera and ReferenceTransferFunction (required), DependentTransferFunction
+ * (required with a dependent), Size (512 x 512 pixels), Step (0.5 mm), Threshold (0.97), opacity
+ * floors (1e-7 per mm), Shading (on), Phong (PhongParameters), Mode (Fused), DepthLimit
+ * (SinglePass), clip and cut boxes (none), SearchDepth (infinite: off), DependentCompositing (Over),
+ * EmptySpaceSkipping and Vectorized (on).
+ * \code
+ * auto renderer = depvr::DependentRenderingImageFilter::New();
+ * renderer->SetReferenceImage(mri);
+ * renderer->SetDependentImage(pet);
+ * renderer->SetTransform(mriToPet); // reference LPS mm -> dependent LPS mm
+ * renderer->SetCamera(camera);
+ * renderer->SetReferenceTransferFunction(mriFunction);
+ * renderer->SetDependentTransferFunction(petFunction);
+ * renderer->SetStep(0.5); // mm
+ * auto fusion = depvr::HSVFusionImageFilter::New();
+ * fusion->SetReferenceImage(renderer->GetReferenceOutput());
+ * fusion->SetDependentImage(renderer->GetDependentOutput());
+ * fusion->Update();
+ * \endcode
+ * \ingroup depvrRendering
  * \sa Camera, ClassificationTable, HSVFusionImageFilter, WeightedFusionImageFilter
  */
 class DependentRenderingImageFilter : public itk::ImageToImageFilter<VolumeType, RGBAImageType>
@@ -108,40 +157,59 @@ public:
   itkNewMacro(Self);
   itkTypeMacro(DependentRenderingImageFilter, itk::ImageToImageFilter);
 
+  /** The reference point -> dependent point transform (rigid or affine, mm). */
   using TransformType = itk::MatrixOffsetTransformBase<double, 3, 3>;
+  /** The picture size in pixels, columns x rows. */
   using SizeType = itk::Size<2>;
+  /** Fused, Reference, Dependent or Independent. */
   using ModeEnum = DependentRenderingEnums::Mode;
+  /** SinglePass or TwoPass. */
   using DepthLimitEnum = DependentRenderingEnums::DepthLimit;
 
+  /** Default Threshold: the accumulated opacity at which a ray is opaque (0.97). */
   static constexpr double kTerminationOpacityDefault = 0.97;
+  /** Default Step in mm (0.5). */
   static constexpr double kStepDefaultMm = 0.5;
 
+  /** The reference volume (input 0, e.g. MRI; required), on its own grid, LPS mm. */
   void
   SetReferenceImage(const VolumeType * image);
+  /** The reference volume. */
   const VolumeType *
   GetReferenceImage() const;
+  /** The dependent volume (input 1, e.g. PET; required except in Reference mode), on its own grid. */
   void
   SetDependentImage(const VolumeType * image);
+  /** The dependent volume. */
   const VolumeType *
   GetDependentImage() const;
 
   /** Reference point -> dependent point; nullptr (default) is the identity. */
   void
   SetTransform(const TransformType * transform);
+  /** Reference point -> dependent point; nullptr is the identity. */
   itkGetConstObjectMacro(Transform, TransformType);
 
+  /** The camera (required); its changes update the filter. */
   itkSetObjectMacro(Camera, Camera);
+  /** The camera. */
   itkGetModifiableObjectMacro(Camera, Camera);
+  /** The reference's transfer function (required): value -> opacity per mm and colours. */
   itkSetObjectMacro(ReferenceTransferFunction, TransferFunction);
+  /** The reference's transfer function. */
   itkGetModifiableObjectMacro(ReferenceTransferFunction, TransferFunction);
+  /** The dependent's transfer function (required with a dependent volume). */
   itkSetObjectMacro(DependentTransferFunction, TransferFunction);
+  /** The dependent's transfer function. */
   itkGetModifiableObjectMacro(DependentTransferFunction, TransferFunction);
 
   /** Picture size in pixels (default 512 x 512). */
   itkSetMacro(Size, SizeType);
+  /** Picture size in pixels. */
   itkGetConstMacro(Size, SizeType);
-  /** Distance between samples along a ray, mm (> 0). */
+  /** Distance between samples along a ray, mm (> 0; default kStepDefaultMm, 0.5). */
   itkSetMacro(Step, double);
+  /** Distance between samples along a ray, mm. */
   itkGetConstMacro(Step, double);
   /** Opacity floors per mm of the reference and the dependent (default
    * ClassificationTable::kOpacityFloorPerMm, the pictures of the model): opacities below them are
@@ -150,32 +218,47 @@ public:
    * the fusion wherever its ray meets its domain (its image's alpha is then at least
    * kDefinedAlpha), as it is without the floor. */
   itkSetMacro(ReferenceOpacityFloor, double);
+  /** The reference's opacity floor, per mm. */
   itkGetConstMacro(ReferenceOpacityFloor, double);
+  /** The dependent's opacity floor, per mm (default ClassificationTable::kOpacityFloorPerMm; see ReferenceOpacityFloor). */
   itkSetMacro(DependentOpacityFloor, double);
+  /** The dependent's opacity floor, per mm. */
   itkGetConstMacro(DependentOpacityFloor, double);
   /** The dependent image's alpha where only the floor made its ray transparent (see above). */
   static constexpr float kDefinedAlpha = 1e-30f;
-  /** Accumulated opacity at which a ray is opaque, in (0, 1]. */
+  /** Accumulated opacity at which a ray is opaque, in (0, 1] (default kTerminationOpacityDefault, 0.97). */
   itkSetMacro(Threshold, double);
+  /** Accumulated opacity at which a ray is opaque. */
   itkGetConstMacro(Threshold, double);
+  /** Phong shading of the reference (default on); off: the unshaded colours. */
   itkSetMacro(Shading, bool);
+  /** Whether the reference is Phong-shaded. */
   itkGetConstMacro(Shading, bool);
+  /** ShadingOn() and ShadingOff(). */
   itkBooleanMacro(Shading);
+  /** Phong coefficients of the reference where its transfer function has none (default PhongParameters: 0.2, 0.7, 0.3, exponent 20). */
   void
   SetPhong(const PhongParameters & phong);
+  /** Phong coefficients of the reference. */
   const PhongParameters &
   GetPhong() const
   {
     return m_Phong;
   }
+  /** Which intermediate images are made and whether the depth limit applies (default Fused). */
   itkSetEnumMacro(Mode, ModeEnum);
+  /** Which intermediate images are made. */
   itkGetConstMacro(Mode, ModeEnum);
+  /** How the depth limit is computed (default SinglePass); both give bit-identical pictures. */
   itkSetEnumMacro(DepthLimit, DepthLimitEnum);
+  /** How the depth limit is computed. */
   itkGetConstMacro(DepthLimit, DepthLimitEnum);
   /** In Dependent and Independent modes the reference colour is not needed for the picture;
    * turn this on to have output 0 filled all the same. */
   itkSetMacro(ReferenceColorRequired, bool);
+  /** Whether output 0 is filled in Dependent and Independent modes. */
   itkGetConstMacro(ReferenceColorRequired, bool);
+  /** ReferenceColorRequiredOn() and ReferenceColorRequiredOff(). */
   itkBooleanMacro(ReferenceColorRequired);
 
   /** Axis-aligned box in LPS mm, {X0, X1, Y0, Y1, Z0, Z1}; infinite bounds are allowed. */
@@ -189,6 +272,7 @@ public:
    * with infinite bounds on the other sides. */
   void
   SetClipBox(const BoxType & box);
+  /** The clip box, LPS mm {X0, X1, Y0, Y1, Z0, Z1}. */
   const BoxType &
   GetClipBox() const
   {
@@ -197,6 +281,7 @@ public:
   /** A cut box with X0 > X1 (the default) removes nothing. */
   void
   SetCutBox(const BoxType & box);
+  /** The cut box, LPS mm {X0, X1, Y0, Y1, Z0, Z1}. */
   const BoxType &
   GetCutBox() const
   {
@@ -208,36 +293,51 @@ public:
    * dependent, and a ray without a reference surface shows none. The mode's depth limit applies
    * as well. Uses the two-pass traversal. */
   itkSetMacro(SearchDepth, double);
+  /** Surface search depth, mm. */
   itkGetConstMacro(SearchDepth, double);
+  /** Over, Intermix, Maximum or Average. */
   using DependentCompositingEnum = DependentRenderingEnums::DependentCompositing;
+  /** How the dependent image is made from the ray's dependent samples (default Over). */
   itkSetEnumMacro(DependentCompositing, DependentCompositingEnum);
+  /** How the dependent image is made. */
   itkGetConstMacro(DependentCompositing, DependentCompositingEnum);
 
-  /** What one pixel's ray meets (depvr pick): computed by the same code as the picture. */
+  /** \brief What one pixel's ray meets (depvr pick): computed by the same code as the picture. */
   struct PickResult
   {
+    /** Whether the ray meets the reference domain. */
     bool Hit{ false };              // the ray meets the reference domain
+    /** Whether the reference ray became opaque. */
     bool Terminated{ false };       // the reference ray became opaque
+    /** Termination depth in mm from the entry into the reference domain. */
     double DepthMm{ 0.0 };          // termination depth from the entry into the reference domain
+    /** Termination point, LPS mm. */
     Vector3d TerminationPoint{ { 0, 0, 0 } };
+    /** Index of the first sample with reference opacity > 0 (-1: none). */
     long SurfaceSample{ -1 };       // first sample with reference opacity > 0
     /** Dependent values (finite ones, trilinear) over the visible samples: those the dependent
      * image composites (in front of the termination in limited modes, after cutting, within the
      * search depth). */
     long DependentCount{ 0 };
+    /** The largest of those dependent values, in the dependent's units. */
     double DependentMaximum{ 0.0 };
+    /** The mean of those dependent values, in the dependent's units. */
     double DependentMean{ 0.0 };
   };
   /** Traces the ray of one pixel with the current parameters (updates the output information). */
   PickResult
   Pick(unsigned int column, unsigned int row);
 
+  /** Output 0: the reference image, premultiplied linear RGBA. */
   RGBAImageType *
   GetReferenceOutput();
+  /** Output 1: the dependent image, premultiplied linear RGBA. */
   RGBAImageType *
   GetDependentOutput();
+  /** Output 2: termination depth in mm from the entry into the reference domain (NaN where none). */
   FloatImageType *
   GetTerminationDepthOutput();
+  /** Output 3: termination point, LPS mm (NaN where none). */
   PointImageType *
   GetTerminationPointOutput();
 
@@ -253,6 +353,7 @@ public:
   {
     return m_ReferenceSamples.load();
   }
+  /** Dependent samples taken in the last update. */
   uint64_t
   GetDependentSampleCount() const
   {
@@ -263,6 +364,7 @@ public:
   /** Milliseconds of the last update's reference pass (both volumes in single-pass mode) and
    * dependent pass (0 in single-pass mode). */
   itkGetConstMacro(ReferencePassMilliseconds, double);
+  /** Milliseconds of the last update's dependent pass (0 in single-pass mode). */
   itkGetConstMacro(DependentPassMilliseconds, double);
   /** Whether the last update traversed both volumes in one pass (false: a reference pass, then a
    * dependent pass when there is a dependent). The search depth and the comparison compositings
@@ -274,6 +376,7 @@ public:
   itkGetConstMacro(UsedVectorized, bool);
   /** Fractions of blocks found empty by the last update (0 without skipping). */
   itkGetConstMacro(ReferenceEmptyFraction, double);
+  /** Fraction of the dependent's blocks found empty by the last update. */
   itkGetConstMacro(DependentEmptyFraction, double);
   /** The surface cells the last update's reference (or pair) footprint took its depths from: 0
    * on a classification's first frame, without skipping, or where the blocks' depths serve. */
@@ -286,13 +389,17 @@ public:
   /** Leap over blocks of 4^3 cells that the transfer functions make transparent (default on);
    * pictures are bit-identical either way. */
   itkSetMacro(EmptySpaceSkipping, bool);
+  /** Whether empty blocks are leapt over. */
   itkGetConstMacro(EmptySpaceSkipping, bool);
+  /** EmptySpaceSkippingOn() and EmptySpaceSkippingOff(). */
   itkBooleanMacro(EmptySpaceSkipping);
 
   /** Locate and interpolate four samples of a ray at once where the CPU has AVX2 (default on);
    * pictures are bit-identical either way. */
   itkSetMacro(Vectorized, bool);
+  /** Whether four samples are located at once where the CPU has AVX2. */
   itkGetConstMacro(Vectorized, bool);
+  /** VectorizedOn() and VectorizedOff(). */
   itkBooleanMacro(Vectorized);
 
   /** Asks a running update to stop (from another thread, or from a progress observer): the pieces
@@ -310,6 +417,7 @@ public:
   static std::vector<Vector3d>
   DomainCorners(const VolumeType * image);
 
+  /** The latest modification time of the filter, its camera, transfer functions and transform. */
   itk::ModifiedTimeType
   GetMTime() const override;
 
@@ -319,8 +427,10 @@ protected:
   void
   PrintSelf(std::ostream & os, itk::Indent indent) const override;
 
+  /** An output's index. */
   using DataObjectPointerArraySizeType = itk::ProcessObject::DataObjectPointerArraySizeType;
   using Superclass::MakeOutput;
+  /** Outputs 0 and 1 are RGBA images, 2 a float image, 3 an image of points. */
   itk::DataObject::Pointer
   MakeOutput(DataObjectPointerArraySizeType idx) override;
 
@@ -328,14 +438,19 @@ protected:
   void
   VerifyInputInformation() ITKv5_CONST override
   {}
+  /** Throws itk::ExceptionObject without a camera or a reference transfer function, or for a step that is not a positive number of mm, among other checks. */
   void
   VerifyPreconditions() ITKv5_CONST override;
+  /** The outputs' grid: Size pixels of the camera frame fitted to the reference domain's corners. */
   void
   GenerateOutputInformation() override;
+  /** Requests the whole of every input volume. */
   void
   GenerateInputRequestedRegion() override;
+  /** Requests the whole of all four outputs. */
   void
   EnlargeOutputRequestedRegion(itk::DataObject * output) override;
+  /** Renders the outputs. */
   void
   GenerateData() override;
 

@@ -33,6 +33,7 @@ namespace detail
 class EmptySpaceGrid
 {
 public:
+  /** Cells per block and axis (4). */
   static constexpr long kBlock = 4; // cells per block and axis
   static_assert(kBlock == 4, "LocateBatch (depvrRayKernel.h) finds blocks by a shift of 2");
 
@@ -52,12 +53,14 @@ public:
   void
   Combine(const EmptySpaceGrid & a, const EmptySpaceGrid & b);
 
+  /** Whether Build has run (on a non-empty volume). */
   bool
   IsBuilt() const
   {
     return !m_Min.empty();
   }
 
+  /** Whether the block containing cell c is empty (Distance(c) != 0). */
   bool
   IsEmpty(const Cell & c) const
   {
@@ -74,6 +77,7 @@ public:
     return bx + m_BlocksU[0] * (by + m_BlocksU[1] * bz);
   }
 
+  /** Whether the block of linear index `block` (BlockOf) is empty. */
   bool
   IsEmptyAt(std::size_t block) const
   {
@@ -103,6 +107,7 @@ public:
   {
     return m_Empty.data();
   }
+  /** The cell bits (IsCellBitSet), one per cell at the index of its first voxel. */
   const uint64_t *
   GetCellFlags() const
   {
@@ -136,6 +141,7 @@ public:
     return m_Blocks[axis];
   }
 
+  /** Whether block (bx, by, bz) is empty. */
   bool
   IsBlockEmpty(long bx, long by, long bz) const
   {
@@ -175,6 +181,7 @@ public:
     return exit;
   }
 
+  /** The largest distance Distance stores, in blocks (255). */
   static constexpr unsigned int kMaxDistance = 255;
 
   /** Whether the last Classify cleared any cell of a visible block. */

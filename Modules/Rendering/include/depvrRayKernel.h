@@ -43,15 +43,22 @@ Ceil(double x)
  * map idx = M * p + O. No virtual calls, no allocation. */
 struct VolumeView
 {
+  /** The first voxel. */
   const float * Data{ nullptr };
+  /** Voxels per axis. */
   long Size[3]{ 0, 0, 0 };
+  /** Offset in voxels to the next voxel per axis. */
   long Stride[3]{ 0, 0, 0 };
+  /** Last cell index per axis: Size - 2, or 0 on axes of one voxel. */
   long Hi[3]{ 0, 0, 0 };   // last cell index per axis: Size - 2, or 0 on axes of one voxel
+  /** Offset to the next voxel per axis: Stride, or 0 on axes of one voxel. */
   long Next[3]{ 0, 0, 0 }; // offset to the next voxel per axis: Stride, or 0 on axes of one voxel
 
   // Cells with I[a] - 1 in [0, InteriorSpan[a]] on every axis are a voxel away from every face
   // (ComputeCellDifferences); HasInterior is false when no cell is, or x is not stored fastest.
+  /** Cells with I[a] - 1 in [0, InteriorSpan[a]] on every axis are a voxel away from every face (ComputeCellDifferences). */
   unsigned long InteriorSpan[3]{ 0, 0, 0 };
+  /** False when no cell is a voxel away from every face, or x is not stored fastest. */
   bool HasInterior{ false };
 
   /** Fills Hi, Next and the interior from Size and Stride. */
@@ -67,16 +74,22 @@ struct VolumeView
       InteriorSpan[a] = Size[a] >= 4 ? static_cast<unsigned long>(Size[a] - 4) : 0;
     }
   }
+  /** The world (LPS mm) -> continuous index matrix M of idx = M * p + O. */
   double M[3][3]{ { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  /** The offset O of idx = M * p + O. */
   double O[3]{ 0, 0, 0 };
 };
 
 /** The 8-voxel cell around a continuous index, clamped so the domain's faces are sampled. */
 struct Cell
 {
+  /** Linear index of the cell's first voxel. */
   long Base;
+  /** Index of the cell's first voxel per axis. */
   long I[3]; // index of the cell's first voxel per axis
+  /** Offsets to the next voxel per axis (0 on axes of one voxel). */
   long D[3]; // offsets to the next voxel per axis (0 on axes of one voxel)
+  /** The position's fraction beyond the first voxel per axis, in [0, 1]. */
   float F[3];
 };
 
@@ -169,14 +182,22 @@ BatchLocatable(const VolumeView & v)
  * interpolated values in up to two volumes on one grid. */
 struct CellBatch
 {
+  /** Cell index per axis and lane (Cell::I). */
   alignas(16) int32_t I[3][4];
+  /** Fraction per axis and lane (Cell::F). */
   alignas(16) float F[3][4];
+  /** Each lane's Cell::Base. */
   alignas(16) int32_t Base[4];
+  /** EmptySpaceGrid::BlockOf of each lane's cell. */
   alignas(16) int32_t Block[4]; // EmptySpaceGrid::BlockOf of each lane's cell
+  /** Interpolated value per volume slot and lane. */
   alignas(16) float Value[2][4];
   // ClassificationTable::PositionsOf of Value[slot], where the loop computed them.
+  /** ClassificationTable::PositionsOf index of Value[slot], where the loop computed them. */
   alignas(16) int32_t TableIndex[2][4];
+  /** ClassificationTable::PositionsOf fraction of Value[slot]. */
   alignas(16) float TableFraction[2][4];
+  /** Bit l set where lane l's value in that slot is finite. */
   unsigned int Finite[2]{ 0, 0 };
 
   /** Lane l as a Cell (whose offsets D were set by CellOf). */
@@ -196,8 +217,11 @@ struct CellBatch
  * (the batch's stores may alias them, so the compiler loaded them again for every batch). */
 struct BatchGrid
 {
+  /** VolumeView::Hi per axis, in every lane. */
   __m128i Hi[3];
+  /** VolumeView::Stride of y and z, in every lane. */
   __m128i Stride[2]; // of y and z
+  /** Blocks along x and y of the empty-space grid, in every lane. */
   __m128i Blocks[2]; // blocks along x and y
 
   /** For volume v, and blocks[0..1], the blocks per axis of the grid whose BlockOf is wanted. */
@@ -292,8 +316,11 @@ TrilinearBatch(const float * data, const long next[3], CellBatch & b, int slot)
 /** The ray p(t) = P + t * D in a volume's index space: idx(t) = A + t * B. */
 struct IndexRay
 {
+  /** Continuous index at t = 0. */
   double A[3];
+  /** Change of the continuous index per mm of t. */
   double B[3];
+  /** 1 / B, or 0 where B is 0: leaps multiply instead of dividing. */
   double InvB[3]; // 1 / B, or 0 where B is 0: leaps multiply instead of dividing
 };
 
@@ -357,13 +384,20 @@ ClipToDomain(const VolumeView & v, const IndexRay & r, double & t0, double & t1)
  * stands for: Step inside, half a step plus the remainder at the domain's ends. */
 struct SampleRange
 {
+  /** Ray parameter of sample 0, mm. */
   double T0;
+  /** Distance between samples, mm. */
   double Step;
+  /** 1 / Step. */
   double InvStep;
+  /** Index of the last sample. */
   long Last;           // index of the last sample
+  /** Path (mm) of sample 0. */
   double FirstWeight;  // path (mm) of sample 0
+  /** Path (mm) of sample Last (when Last > 0). */
   double LastWeight;   // path (mm) of sample Last (when Last > 0)
 
+  /** Path (mm) that sample k stands for. */
   double
   Weight(long k) const
   {
@@ -404,8 +438,16 @@ MakeSampleRange(double t0, double t1, double step)
 /** Front-to-back "over" accumulation of premultiplied colour. */
 struct Accumulator
 {
+  /** \var Accumulator::G
+   * Accumulated premultiplied green. */
+  /** \var Accumulator::B
+   * Accumulated premultiplied blue. */
+  /** \var Accumulator::A
+   * Accumulated opacity, 0 to 1. */
+  /** Accumulated premultiplied red. */
   float R{ 0 }, G{ 0 }, B{ 0 }, A{ 0 };
 
+  /** Composites a sample of opacity alpha and unpremultiplied colour (r, g, b) behind what is accumulated. */
   void
   Add(float alpha, float r, float g, float b)
   {
@@ -466,10 +508,13 @@ SampleAlpha(const ClassificationTable & table, float value, bool interior, doubl
  * them. */
 struct CellGradients
 {
+  /** The cell these belong to (-1: none yet). */
   long Base{ -1 }; // the cell these belong to (-1: none yet)
+  /** The derivatives, Row[a][q1][q2][0..1] as above. */
   float Row[3][2][2][2];
   // The volume's world -> index matrix in float, for the per-sample product; rows padded with a
   // zero to load as vectors.
+  /** The volume's world -> index matrix in float, rows padded with a zero to load as vectors. */
   alignas(16) float M[3][4]{};
 
   CellGradients() = default;
@@ -477,6 +522,7 @@ struct CellGradients
   /** A cache for the cells of volume v: its matrix is converted once, not per cell. */
   explicit CellGradients(const VolumeView & v) { SetMatrix(v); }
 
+  /** Converts v's world -> index matrix to float (M). */
   void
   SetMatrix(const VolumeView & v)
   {
@@ -629,9 +675,12 @@ GradientAt(const VolumeView & v, const Cell & c, float g[3])
 /** The squared flat-gradient threshold (FlatGradientThreshold) in both precisions. */
 struct FlatGradient
 {
+  /** The threshold squared, double. */
   double Squared{ 0.0 };
+  /** The threshold squared, float. */
   float SquaredF{ 0.0f };
 
+  /** From the threshold (gradient magnitude, value units per mm; default 0). */
   explicit FlatGradient(double threshold = 0.0)
     : Squared(threshold * threshold)
     , SquaredF(static_cast<float>(threshold * threshold))

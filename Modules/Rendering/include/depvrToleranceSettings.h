@@ -7,14 +7,23 @@
 
 namespace depvr
 {
-/** The step and opacity floors that `--tolerance E` chooses (grey levels of the 8-bit picture).
+/** \brief The step and opacity floors that `--tolerance E` chooses (grey levels of the 8-bit picture).
+ * \ingroup depvrRendering
  * \sa ChooseToleranceSettings, DependentRenderingImageFilter */
 struct ToleranceSettings
 {
+  /** The step, mm (default 0.5). */
   double Step = 0.5;           // mm
+  /** Opacity per mm below which the reference is transparent (default 0). */
   double ReferenceFloor = 0.0; // opacity per mm below which the reference is transparent
+  /** Opacity per mm below which the dependent is transparent (default 0). */
   double DependentFloor = 0.0; // the same for the dependent
   // How the step was found: the steps tried (coarse to fine) and the estimated error of each.
+  /** \var ToleranceSettings::EstimatedRmse
+   * The estimated RMS error of each step tried, grey levels. */
+  /** \var ToleranceSettings::EstimatedP99
+   * The estimated 99th percentile of the error of each step tried, grey levels. */
+  /** The steps tried, coarse to fine, mm. */
   std::vector<double> StepsTried, EstimatedRmse, EstimatedP99;
 };
 
