@@ -7,7 +7,12 @@
 
 namespace depvr
 {
-/** Prints "rendering NN%" on stderr as the filter reports progress. */
+/** \class ProgressPrinter
+ * \brief Prints "rendering NN%" on stderr as the filter reports progress.
+ *
+ * Observe a filter's itk::ProgressEvent and itk::EndEvent with it; it rewrites one line with a
+ * carriage return and ends it at 100%.
+ * \ingroup depvrScene */
 class ProgressPrinter : public itk::Command
 {
 public:
@@ -15,11 +20,13 @@ public:
   using Self = ProgressPrinter;
   using Pointer = itk::SmartPointer<Self>;
   itkNewMacro(Self);
+  /** Prints the caller's progress (the const overload's). */
   void
   Execute(itk::Object * caller, const itk::EventObject & event) override
   {
     Execute(static_cast<const itk::Object *>(caller), event);
   }
+  /** Prints the progress of `caller`, a process object, when its whole percent changed; "rendering 100%" and a newline on EndEvent. */
   void
   Execute(const itk::Object * caller, const itk::EventObject & event) override
   {
