@@ -22,6 +22,8 @@ struct FusionColorMapEnums
     Perceptual
   };
 };
+/** \brief Writes ToString(map).
+ * \ingroup depvrFusion */
 std::ostream &
 operator<<(std::ostream & os, FusionColorMapEnums::ColorMap map);
 /** "hsv" or "perceptual", as the command line spells them. */

@@ -28,6 +28,7 @@ Floor(double x)
   return t > x ? t - 1.0 : t;
 }
 
+/** std::ceil, the same values, inline (see Floor). */
 inline double
 Ceil(double x)
 {
@@ -117,6 +118,7 @@ LocateCellIndex(const VolumeView & v, const double idx[3], Cell & c)
   c.Base = base;
 }
 
+/** Sets the cell's offsets D from volume v (they depend on the volume only). */
 inline void
 SetCellOffsets(const VolumeView & v, Cell & c)
 {
@@ -143,6 +145,8 @@ LocateCell(const VolumeView & v, const double idx[3], Cell & c)
   LocateCellIndex(v, idx, c);
 }
 
+/** Trilinear interpolation at cell c of component `component` of voxels of `components`
+ * interleaved floats starting at d. */
 inline float
 Trilinear(const float * d, const Cell & c, int components = 1, int component = 0)
 {
@@ -324,6 +328,7 @@ struct IndexRay
   double InvB[3]; // 1 / B, or 0 where B is 0: leaps multiply instead of dividing
 };
 
+/** The ray through world point p (LPS mm) along dir in v's index space. */
 inline IndexRay
 ToIndexRay(const VolumeView & v, const double p[3], const double dir[3])
 {
@@ -429,6 +434,7 @@ MakeSampleRange(double t0, double t1, double step, double inverseStep)
   return s;
 }
 
+/** MakeSampleRange with the inverse step computed here. */
 inline SampleRange
 MakeSampleRange(double t0, double t1, double step)
 {
@@ -663,6 +669,7 @@ GradientAt(const VolumeView & v, const Cell & c, CellGradients & cache, float g[
   InterpolateGradient(c, cache, g);
 }
 
+/** The gradient at a sample without a cache (computes the cell's differences afresh). */
 inline void
 GradientAt(const VolumeView & v, const Cell & c, float g[3])
 {

@@ -36,9 +36,11 @@ constexpr double kMaximumTolerance = 255.0;
 /** The coarsest step tried, in voxels of the finer volume (rounded down to a power of two mm),
  * and the finest, where the search stops. */
 constexpr double kCoarsestStepInVoxels = 2.0;
+/** The finest step tried, in voxels of the finer volume (1/128), where the search stops. */
 constexpr double kFinestStepInVoxels = 1.0 / 128.0;
 /** The orders of convergence the error estimate assumes at least and at most. */
 constexpr double kLowestOrder = 1.0;
+/** The highest order of convergence the error estimate assumes (2). */
 constexpr double kHighestOrder = 2.0;
 /** The preview the step is chosen on: the picture, at most this many pixels along each side. */
 constexpr unsigned int kTolerancePreviewPixels = 128;
