@@ -8,7 +8,8 @@
 namespace depvr
 {
 /** \class WindowLevelEnums
- * \brief The two window/level functions of the thesis (section 5.2.4). */
+ * \brief The two window/level functions of the thesis (section 5.2.4).
+ * \ingroup depvrPreprocessing */
 class WindowLevelEnums
 {
 public:

@@ -30,6 +30,7 @@ namespace detail {
  * neighbour one step ahead, and the ray leaves it before its farthest corner. So each pixel also
  * keeps the largest far-corner depth of those blocks splatted on it, and rays stop there instead of
  * leaping through the empty space behind the object to the domain's far face.
+ * \ingroup depvrRendering
  */
 class EmptySpaceFootprint
 {

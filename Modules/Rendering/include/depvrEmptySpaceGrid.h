@@ -29,6 +29,7 @@ namespace detail
  * where the cell's eight corners lie in one run of zero-opacity table entries. Near a brain's
  * surface two thirds of the samples in visible blocks are transparent (sulci, the CSF band); the
  * renderer skips each of them with one bit test instead of interpolating and classifying it.
+ * \ingroup depvrRendering
  */
 class EmptySpaceGrid
 {

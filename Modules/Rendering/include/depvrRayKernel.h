@@ -41,7 +41,8 @@ Ceil(double x)
 }
 
 /** A volume as the inner loop sees it: raw voxels, strides, and the world -> continuous index
- * map idx = M * p + O. No virtual calls, no allocation. */
+ * map idx = M * p + O. No virtual calls, no allocation.
+ * \ingroup depvrRendering */
 struct VolumeView
 {
   /** The first voxel. */
@@ -81,7 +82,8 @@ struct VolumeView
   double O[3]{ 0, 0, 0 };
 };
 
-/** The 8-voxel cell around a continuous index, clamped so the domain's faces are sampled. */
+/** The 8-voxel cell around a continuous index, clamped so the domain's faces are sampled.
+ * \ingroup depvrRendering */
 struct Cell
 {
   /** Linear index of the cell's first voxel. */
@@ -183,7 +185,8 @@ BatchLocatable(const VolumeView & v)
 }
 
 /** The cells of four consecutive samples k .. k+3 of one ray, lane by lane, and their
- * interpolated values in up to two volumes on one grid. */
+ * interpolated values in up to two volumes on one grid.
+ * \ingroup depvrRendering */
 struct CellBatch
 {
   /** Cell index per axis and lane (Cell::I). */
@@ -218,7 +221,8 @@ struct CellBatch
 };
 
 /** LocateBatch's constants of a volume and a grid, broadcast once per ray instead of per batch
- * (the batch's stores may alias them, so the compiler loaded them again for every batch). */
+ * (the batch's stores may alias them, so the compiler loaded them again for every batch).
+ * \ingroup depvrRendering */
 struct BatchGrid
 {
   /** VolumeView::Hi per axis, in every lane. */
@@ -317,7 +321,8 @@ TrilinearBatch(const float * data, const long next[3], CellBatch & b, int slot)
   _mm_store_ps(b.Value[slot], lerp(c0, c1, fz));
 }
 
-/** The ray p(t) = P + t * D in a volume's index space: idx(t) = A + t * B. */
+/** The ray p(t) = P + t * D in a volume's index space: idx(t) = A + t * B.
+ * \ingroup depvrRendering */
 struct IndexRay
 {
   /** Continuous index at t = 0. */
@@ -386,7 +391,8 @@ ClipToDomain(const VolumeView & v, const IndexRay & r, double & t0, double & t1)
 }
 
 /** The samples k = 0..Last of one ray at t_k = T0 + k * Step, and the path length each one
- * stands for: Step inside, half a step plus the remainder at the domain's ends. */
+ * stands for: Step inside, half a step plus the remainder at the domain's ends.
+ * \ingroup depvrRendering */
 struct SampleRange
 {
   /** Ray parameter of sample 0, mm. */
@@ -441,7 +447,8 @@ MakeSampleRange(double t0, double t1, double step)
   return MakeSampleRange(t0, t1, step, 1.0 / step);
 }
 
-/** Front-to-back "over" accumulation of premultiplied colour. */
+/** Front-to-back "over" accumulation of premultiplied colour.
+ * \ingroup depvrRendering */
 struct Accumulator
 {
   /** \var Accumulator::G
@@ -511,7 +518,8 @@ SampleAlpha(const ClassificationTable & table, float value, bool interior, doubl
  * faces, 0 along axes of one voxel): Row[a][q1][q2][0..1] is the derivative along axis a at the
  * two voxels of the row across the other axes b1 = a+1, b2 = a+2 (mod 3). They depend on the
  * cell only, so consecutive samples in one cell (about half of them at half-voxel steps) share
- * them. */
+ * them.
+ * \ingroup depvrRendering */
 struct CellGradients
 {
   /** The cell these belong to (-1: none yet). */
@@ -679,7 +687,8 @@ GradientAt(const VolumeView & v, const Cell & c, float g[3])
   GradientAt(v, c, cache, g);
 }
 
-/** The squared flat-gradient threshold (FlatGradientThreshold) in both precisions. */
+/** The squared flat-gradient threshold (FlatGradientThreshold) in both precisions.
+ * \ingroup depvrRendering */
 struct FlatGradient
 {
   /** The threshold squared, double. */
