@@ -28,6 +28,7 @@ Floor(double x)
   return t > x ? t - 1.0 : t;
 }
 
+/** std::ceil, the same values, inline (see Floor). */
 inline double
 Ceil(double x)
 {
@@ -40,18 +41,26 @@ Ceil(double x)
 }
 
 /** A volume as the inner loop sees it: raw voxels, strides, and the world -> continuous index
- * map idx = M * p + O. No virtual calls, no allocation. */
+ * map idx = M * p + O. No virtual calls, no allocation.
+ * \ingroup depvrRendering */
 struct VolumeView
 {
+  /** The first voxel. */
   const float * Data{ nullptr };
+  /** Voxels per axis. */
   long Size[3]{ 0, 0, 0 };
+  /** Offset in voxels to the next voxel per axis. */
   long Stride[3]{ 0, 0, 0 };
+  /** Last cell index per axis: Size - 2, or 0 on axes of one voxel. */
   long Hi[3]{ 0, 0, 0 };   // last cell index per axis: Size - 2, or 0 on axes of one voxel
+  /** Offset to the next voxel per axis: Stride, or 0 on axes of one voxel. */
   long Next[3]{ 0, 0, 0 }; // offset to the next voxel per axis: Stride, or 0 on axes of one voxel
 
   // Cells with I[a] - 1 in [0, InteriorSpan[a]] on every axis are a voxel away from every face
   // (ComputeCellDifferences); HasInterior is false when no cell is, or x is not stored fastest.
+  /** Cells with I[a] - 1 in [0, InteriorSpan[a]] on every axis are a voxel away from every face (ComputeCellDifferences). */
   unsigned long InteriorSpan[3]{ 0, 0, 0 };
+  /** False when no cell is a voxel away from every face, or x is not stored fastest. */
   bool HasInterior{ false };
 
   /** Fills Hi, Next and the interior from Size and Stride. */
@@ -67,16 +76,23 @@ struct VolumeView
       InteriorSpan[a] = Size[a] >= 4 ? static_cast<unsigned long>(Size[a] - 4) : 0;
     }
   }
+  /** The world (LPS mm) -> continuous index matrix M of idx = M * p + O. */
   double M[3][3]{ { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  /** The offset O of idx = M * p + O. */
   double O[3]{ 0, 0, 0 };
 };
 
-/** The 8-voxel cell around a continuous index, clamped so the domain's faces are sampled. */
+/** The 8-voxel cell around a continuous index, clamped so the domain's faces are sampled.
+ * \ingroup depvrRendering */
 struct Cell
 {
+  /** Linear index of the cell's first voxel. */
   long Base;
+  /** Index of the cell's first voxel per axis. */
   long I[3]; // index of the cell's first voxel per axis
+  /** Offsets to the next voxel per axis (0 on axes of one voxel). */
   long D[3]; // offsets to the next voxel per axis (0 on axes of one voxel)
+  /** The position's fraction beyond the first voxel per axis, in [0, 1]. */
   float F[3];
 };
 
@@ -104,6 +120,7 @@ LocateCellIndex(const VolumeView & v, const double idx[3], Cell & c)
   c.Base = base;
 }
 
+/** Sets the cell's offsets D from volume v (they depend on the volume only). */
 inline void
 SetCellOffsets(const VolumeView & v, Cell & c)
 {
@@ -130,6 +147,8 @@ LocateCell(const VolumeView & v, const double idx[3], Cell & c)
   LocateCellIndex(v, idx, c);
 }
 
+/** Trilinear interpolation at cell c of component `component` of voxels of `components`
+ * interleaved floats starting at d. */
 inline float
 Trilinear(const float * d, const Cell & c, int components = 1, int component = 0)
 {
@@ -166,17 +185,26 @@ BatchLocatable(const VolumeView & v)
 }
 
 /** The cells of four consecutive samples k .. k+3 of one ray, lane by lane, and their
- * interpolated values in up to two volumes on one grid. */
+ * interpolated values in up to two volumes on one grid.
+ * \ingroup depvrRendering */
 struct CellBatch
 {
+  /** Cell index per axis and lane (Cell::I). */
   alignas(16) int32_t I[3][4];
+  /** Fraction per axis and lane (Cell::F). */
   alignas(16) float F[3][4];
+  /** Each lane's Cell::Base. */
   alignas(16) int32_t Base[4];
+  /** EmptySpaceGrid::BlockOf of each lane's cell. */
   alignas(16) int32_t Block[4]; // EmptySpaceGrid::BlockOf of each lane's cell
+  /** Interpolated value per volume slot and lane. */
   alignas(16) float Value[2][4];
   // ClassificationTable::PositionsOf of Value[slot], where the loop computed them.
+  /** ClassificationTable::PositionsOf index of Value[slot], where the loop computed them. */
   alignas(16) int32_t TableIndex[2][4];
+  /** ClassificationTable::PositionsOf fraction of Value[slot]. */
   alignas(16) float TableFraction[2][4];
+  /** Bit l set where lane l's value in that slot is finite. */
   unsigned int Finite[2]{ 0, 0 };
 
   /** Lane l as a Cell (whose offsets D were set by CellOf). */
@@ -193,11 +221,15 @@ struct CellBatch
 };
 
 /** LocateBatch's constants of a volume and a grid, broadcast once per ray instead of per batch
- * (the batch's stores may alias them, so the compiler loaded them again for every batch). */
+ * (the batch's stores may alias them, so the compiler loaded them again for every batch).
+ * \ingroup depvrRendering */
 struct BatchGrid
 {
+  /** VolumeView::Hi per axis, in every lane. */
   __m128i Hi[3];
+  /** VolumeView::Stride of y and z, in every lane. */
   __m128i Stride[2]; // of y and z
+  /** Blocks along x and y of the empty-space grid, in every lane. */
   __m128i Blocks[2]; // blocks along x and y
 
   /** For volume v, and blocks[0..1], the blocks per axis of the grid whose BlockOf is wanted. */
@@ -289,14 +321,19 @@ TrilinearBatch(const float * data, const long next[3], CellBatch & b, int slot)
   _mm_store_ps(b.Value[slot], lerp(c0, c1, fz));
 }
 
-/** The ray p(t) = P + t * D in a volume's index space: idx(t) = A + t * B. */
+/** The ray p(t) = P + t * D in a volume's index space: idx(t) = A + t * B.
+ * \ingroup depvrRendering */
 struct IndexRay
 {
+  /** Continuous index at t = 0. */
   double A[3];
+  /** Change of the continuous index per mm of t. */
   double B[3];
+  /** 1 / B, or 0 where B is 0: leaps multiply instead of dividing. */
   double InvB[3]; // 1 / B, or 0 where B is 0: leaps multiply instead of dividing
 };
 
+/** The ray through world point p (LPS mm) along dir in v's index space. */
 inline IndexRay
 ToIndexRay(const VolumeView & v, const double p[3], const double dir[3])
 {
@@ -354,16 +391,24 @@ ClipToDomain(const VolumeView & v, const IndexRay & r, double & t0, double & t1)
 }
 
 /** The samples k = 0..Last of one ray at t_k = T0 + k * Step, and the path length each one
- * stands for: Step inside, half a step plus the remainder at the domain's ends. */
+ * stands for: Step inside, half a step plus the remainder at the domain's ends.
+ * \ingroup depvrRendering */
 struct SampleRange
 {
+  /** Ray parameter of sample 0, mm. */
   double T0;
+  /** Distance between samples, mm. */
   double Step;
+  /** 1 / Step. */
   double InvStep;
+  /** Index of the last sample. */
   long Last;           // index of the last sample
+  /** Path (mm) of sample 0. */
   double FirstWeight;  // path (mm) of sample 0
+  /** Path (mm) of sample Last (when Last > 0). */
   double LastWeight;   // path (mm) of sample Last (when Last > 0)
 
+  /** Path (mm) that sample k stands for. */
   double
   Weight(long k) const
   {
@@ -395,17 +440,27 @@ MakeSampleRange(double t0, double t1, double step, double inverseStep)
   return s;
 }
 
+/** MakeSampleRange with the inverse step computed here. */
 inline SampleRange
 MakeSampleRange(double t0, double t1, double step)
 {
   return MakeSampleRange(t0, t1, step, 1.0 / step);
 }
 
-/** Front-to-back "over" accumulation of premultiplied colour. */
+/** Front-to-back "over" accumulation of premultiplied colour.
+ * \ingroup depvrRendering */
 struct Accumulator
 {
+  /** \var Accumulator::G
+   * Accumulated premultiplied green. */
+  /** \var Accumulator::B
+   * Accumulated premultiplied blue. */
+  /** \var Accumulator::A
+   * Accumulated opacity, 0 to 1. */
+  /** Accumulated premultiplied red. */
   float R{ 0 }, G{ 0 }, B{ 0 }, A{ 0 };
 
+  /** Composites a sample of opacity alpha and unpremultiplied colour (r, g, b) behind what is accumulated. */
   void
   Add(float alpha, float r, float g, float b)
   {
@@ -463,13 +518,17 @@ SampleAlpha(const ClassificationTable & table, float value, bool interior, doubl
  * faces, 0 along axes of one voxel): Row[a][q1][q2][0..1] is the derivative along axis a at the
  * two voxels of the row across the other axes b1 = a+1, b2 = a+2 (mod 3). They depend on the
  * cell only, so consecutive samples in one cell (about half of them at half-voxel steps) share
- * them. */
+ * them.
+ * \ingroup depvrRendering */
 struct CellGradients
 {
+  /** The cell these belong to (-1: none yet). */
   long Base{ -1 }; // the cell these belong to (-1: none yet)
+  /** The derivatives, Row[a][q1][q2][0..1] as above. */
   float Row[3][2][2][2];
   // The volume's world -> index matrix in float, for the per-sample product; rows padded with a
   // zero to load as vectors.
+  /** The volume's world -> index matrix in float, rows padded with a zero to load as vectors. */
   alignas(16) float M[3][4]{};
 
   CellGradients() = default;
@@ -477,6 +536,7 @@ struct CellGradients
   /** A cache for the cells of volume v: its matrix is converted once, not per cell. */
   explicit CellGradients(const VolumeView & v) { SetMatrix(v); }
 
+  /** Converts v's world -> index matrix to float (M). */
   void
   SetMatrix(const VolumeView & v)
   {
@@ -617,6 +677,7 @@ GradientAt(const VolumeView & v, const Cell & c, CellGradients & cache, float g[
   InterpolateGradient(c, cache, g);
 }
 
+/** The gradient at a sample without a cache (computes the cell's differences afresh). */
 inline void
 GradientAt(const VolumeView & v, const Cell & c, float g[3])
 {
@@ -626,12 +687,16 @@ GradientAt(const VolumeView & v, const Cell & c, float g[3])
   GradientAt(v, c, cache, g);
 }
 
-/** The squared flat-gradient threshold (FlatGradientThreshold) in both precisions. */
+/** The squared flat-gradient threshold (FlatGradientThreshold) in both precisions.
+ * \ingroup depvrRendering */
 struct FlatGradient
 {
+  /** The threshold squared, double. */
   double Squared{ 0.0 };
+  /** The threshold squared, float. */
   float SquaredF{ 0.0f };
 
+  /** From the threshold (gradient magnitude, value units per mm; default 0). */
   explicit FlatGradient(double threshold = 0.0)
     : Squared(threshold * threshold)
     , SquaredF(static_cast<float>(threshold * threshold))

@@ -7,14 +7,23 @@
 
 namespace depvr
 {
-/** The step and opacity floors that `--tolerance E` chooses (grey levels of the 8-bit picture).
+/** \brief The step and opacity floors that `--tolerance E` chooses (grey levels of the 8-bit picture).
+ * \ingroup depvrRendering
  * \sa ChooseToleranceSettings, DependentRenderingImageFilter */
 struct ToleranceSettings
 {
+  /** The step, mm (default 0.5). */
   double Step = 0.5;           // mm
+  /** Opacity per mm below which the reference is transparent (default 0). */
   double ReferenceFloor = 0.0; // opacity per mm below which the reference is transparent
+  /** Opacity per mm below which the dependent is transparent (default 0). */
   double DependentFloor = 0.0; // the same for the dependent
   // How the step was found: the steps tried (coarse to fine) and the estimated error of each.
+  /** \var ToleranceSettings::EstimatedRmse
+   * The estimated RMS error of each step tried, grey levels. */
+  /** \var ToleranceSettings::EstimatedP99
+   * The estimated 99th percentile of the error of each step tried, grey levels. */
+  /** The steps tried, coarse to fine, mm. */
   std::vector<double> StepsTried, EstimatedRmse, EstimatedP99;
 };
 
@@ -27,9 +36,11 @@ constexpr double kMaximumTolerance = 255.0;
 /** The coarsest step tried, in voxels of the finer volume (rounded down to a power of two mm),
  * and the finest, where the search stops. */
 constexpr double kCoarsestStepInVoxels = 2.0;
+/** The finest step tried, in voxels of the finer volume (1/128), where the search stops. */
 constexpr double kFinestStepInVoxels = 1.0 / 128.0;
 /** The orders of convergence the error estimate assumes at least and at most. */
 constexpr double kLowestOrder = 1.0;
+/** The highest order of convergence the error estimate assumes (2). */
 constexpr double kHighestOrder = 2.0;
 /** The preview the step is chosen on: the picture, at most this many pixels along each side. */
 constexpr unsigned int kTolerancePreviewPixels = 128;
