@@ -6,6 +6,7 @@
 #include "nlohmann/json.hpp"
 #include "gtest/gtest.h"
 #include <algorithm>
+#include <cmath>
 #include <dirent.h>
 #include <fstream>
 #include <sys/stat.h>
@@ -189,5 +190,191 @@ TEST(RealData, RegisterRefusesBadOptionsBeforeWriting)
   EXPECT_EQ(r.Status, 2) << r.Err;
   r = RunDepvr({ "register", "--fixed", mri, "--moving", dir + "/missing.nii", "-o", dir + "/T.tfm" });
   EXPECT_EQ(r.Status, 2) << r.Err;
+  EXPECT_EQ(CountFiles(dir), 0);
+}
+
+// Issue 19: dynamic frames of simulate-pet. The kinetic model is written out here from its
+// documentation (depvrSimulatedPET.h, docs/real-data.md), not taken from the code under test.
+namespace
+{
+double
+TissueCurve(double t) // U(t): Patlak-like trapping, 1 at the static scan's mid-time (3000 s)
+{
+  return (1.0 - std::exp(-t / 1500.0)) / (1.0 - std::exp(-3000.0 / 1500.0));
+}
+double
+BloodCurve(double t) // Cb(t), uptake units
+{
+  return 60.0 * std::exp(-t / 120.0) + 2.0;
+}
+constexpr double kBloodVolume = 0.05;
+
+std::vector<std::string>
+SimulateArgs(const std::string & dir, const std::string & name, const std::vector<std::string> & extra)
+{
+  std::vector<std::string> a{ "simulate-pet", "--mri", kTemplates + "/ch2bet.nii.gz", "--atlas",
+                              kTemplates + "/aal.nii.gz", "-o", dir + "/" + name, "--true-transform",
+                              dir + "/" + name + ".tfm", "--seed", "5", "--voxel-size", "3" };
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+} // namespace
+
+// Noise-free frames follow frame(t) = S U(t) + Vb M Cb(t) with S the static PET: the residual
+// frame - S U(t) is the blood term, whose frames are in the ratio Cb(tk)/Cb(t0) voxel by voxel
+// and at most Vb Cb(t) (M <= 1, reaching ~1 inside the brain). The 4D file is read frame by
+// frame through render and register, a frame past the end is refused. About 6 s.
+TEST(RealData, DynamicFramesFollowTheKineticModelAndAreReadFrameByFrame)
+{
+  if (!MricronData())
+    GTEST_SKIP() << "mricron-data is not installed";
+  const std::string dir = TempDir();
+  Result r = RunDepvr(SimulateArgs(dir, "static.nii.gz", { "--noise", "0" }));
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  r = RunDepvr(SimulateArgs(dir, "dyn.nii.gz", { "--noise", "0", "--frame-duration", "30,60,600" }));
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  const VolumeHeader h = ReadVolumeHeader(dir + "/dyn.nii.gz");
+  ASSERT_EQ(h.Dimensions, 4u);
+  EXPECT_EQ(h.Frames, 3u);
+  EXPECT_DOUBLE_EQ(h.Spacing[3], 30.0); // pixdim[4]: the first frame's duration (they differ)
+  EXPECT_DOUBLE_EQ(h.Spacing[0], 3.0);
+  std::ifstream sidecarFile(dir + "/dyn.json");
+  const auto j = nlohmann::json::parse(sidecarFile);
+  EXPECT_EQ(j["FrameTimesStart"], nlohmann::json::parse("[0.0, 30.0, 90.0]")) << j.dump(2);
+  EXPECT_EQ(j["FrameDuration"], nlohmann::json::parse("[30.0, 60.0, 600.0]")) << j.dump(2);
+  const double mid[3] = { 15.0, 60.0, 390.0 };
+
+  const auto s = ReadVolume(dir + "/static.nii.gz");
+  const std::size_t n = s->GetLargestPossibleRegion().GetNumberOfPixels();
+  std::vector<VolumeType::Pointer> f;
+  for (uint64_t k = 0; k < 3; ++k)
+  {
+    ReadOptions o;
+    o.Frame = k;
+    f.push_back(ReadVolume(dir + "/dyn.nii.gz", o));
+    ASSERT_EQ(f[k]->GetLargestPossibleRegion().GetNumberOfPixels(), n);
+    EXPECT_LT(f[k]->GetOrigin().EuclideanDistanceTo(s->GetOrigin()), 1e-3);
+  }
+  double maxBlood[3] = { 0, 0, 0 }, worstRatio = 0.0;
+  std::size_t compared = 0, outside = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const double sv = s->GetBufferPointer()[i];
+    double blood[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      blood[k] = f[k]->GetBufferPointer()[i] - sv * TissueCurve(mid[k]);
+      maxBlood[k] = std::max(maxBlood[k], blood[k]);
+      ASSERT_GE(blood[k], -1e-4 * (1.0 + sv)) << "voxel " << i << " frame " << k;
+    }
+    if (blood[0] > 0.02) // well inside the blurred brain mask: ratios are exact up to float rounding
+    {
+      ++compared;
+      for (int k = 1; k < 3; ++k)
+        worstRatio = std::max(worstRatio, std::abs(blood[k] / blood[0] - BloodCurve(mid[k]) / BloodCurve(mid[0])));
+    }
+    if (sv == 0.0f)
+    {
+      ++outside;
+      for (int k = 0; k < 3; ++k)
+        ASSERT_LE(std::abs(blood[k]), 1e-6) << "activity outside the head, voxel " << i << " frame " << k;
+    }
+  }
+  EXPECT_GT(compared, n / 20);
+  EXPECT_GT(outside, n / 20);
+  EXPECT_LT(worstRatio, 2e-3);
+  for (int k = 0; k < 3; ++k)
+  {
+    EXPECT_LE(maxBlood[k], kBloodVolume * BloodCurve(mid[k]) * 1.001) << k;
+    EXPECT_GE(maxBlood[k], kBloodVolume * BloodCurve(mid[k]) * 0.95) << k;
+  }
+  // The tissue rises and the blood falls: the early frame is the blood's, the late one the tissue's.
+  EXPECT_GT(maxBlood[0], 5.0 * maxBlood[2]);
+
+  // Every command reads frame k of the 4D file; one past the end is refused in one line, exit 2.
+  const std::string mri = kTemplates + "/ch2bet.nii.gz";
+  r = RunDepvr({ "render", "--reference", mri, "--dependent", dir + "/dyn.nii.gz", "--dependent-frame", "2", "--size",
+                 "24x24", "-o", dir + "/f2.png" });
+  EXPECT_EQ(r.Status, 0) << r.Err;
+  for (const auto & bad : std::vector<std::vector<std::string>>{
+         { "render", "--reference", mri, "--dependent", dir + "/dyn.nii.gz", "--dependent-frame", "3", "--size", "24x24",
+           "-o", dir + "/f3.png" },
+         { "register", "--fixed", mri, "--moving", dir + "/dyn.nii.gz", "--moving-frame", "3", "-o", dir + "/T3.tfm" },
+         { "info", dir + "/dyn.nii.gz", "--frame", "3" } })
+  {
+    r = RunDepvr(bad);
+    EXPECT_EQ(r.Status, 2) << bad[0] << ": " << r.Err;
+    EXPECT_NE(r.Err.find("out of range"), std::string::npos) << r.Err;
+    EXPECT_EQ(std::count(r.Err.begin(), r.Err.end(), '\n'), 1) << r.Err;
+  }
+  EXPECT_FALSE(Exists(dir + "/f3.png"));
+  EXPECT_FALSE(Exists(dir + "/T3.tfm"));
+}
+
+// Each frame's noise has the standard deviation of its counts: the static model's
+// sqrt(noise^2 v 10 + background^2) times sqrt(1200 s / duration), so a 60 s frame is sqrt(10)
+// times noisier than a 600 s one. The normalised residuals of each frame have unit spread. ~5 s.
+TEST(RealData, DynamicFrameNoiseFollowsEachFramesCounts)
+{
+  if (!MricronData())
+    GTEST_SKIP() << "mricron-data is not installed";
+  const std::string dir = TempDir();
+  const std::vector<std::string> frames{ "--frames", "2", "--frame-duration", "60,600" };
+  std::vector<std::string> clean{ "--noise", "0" }, noisy{ "--noise", "0.1", "--noise-model", "scanner",
+                                                          "--background-noise", "0.2" };
+  clean.insert(clean.end(), frames.begin(), frames.end());
+  noisy.insert(noisy.end(), frames.begin(), frames.end());
+  Result r = RunDepvr(SimulateArgs(dir, "clean.nii", clean));
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  r = RunDepvr(SimulateArgs(dir, "noisy.nii", noisy));
+  ASSERT_EQ(r.Status, 0) << r.Err;
+  const double duration[2] = { 60.0, 600.0 };
+  double spread[2];
+  for (uint64_t k = 0; k < 2; ++k)
+  {
+    ReadOptions o;
+    o.Frame = k;
+    const auto c = ReadVolume(dir + "/clean.nii", o);
+    const auto v = ReadVolume(dir + "/noisy.nii", o);
+    const std::size_t n = c->GetLargestPossibleRegion().GetNumberOfPixels();
+    double sum = 0.0, sum2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const double m = c->GetBufferPointer()[i];
+      const double sigma = std::sqrt(0.1 * 0.1 * std::max(0.0, m) * 10.0 + 0.2 * 0.2) * std::sqrt(1200.0 / duration[k]);
+      const double z = (v->GetBufferPointer()[i] - m) / sigma;
+      sum += z;
+      sum2 += z * z;
+    }
+    const double mean = sum / n;
+    spread[k] = std::sqrt(sum2 / n - mean * mean);
+    EXPECT_NEAR(mean, 0.0, 0.02) << "frame " << k;
+    EXPECT_NEAR(spread[k], 1.0, 0.02) << "frame " << k;
+  }
+}
+
+TEST(RealData, DynamicFrameOptionsAreValidatedBeforeWriting)
+{
+  const std::string dir = TempDir();
+  const std::vector<std::vector<std::string>> bad{ { "--frames", "0" },
+                                                   { "--frames", "-2" },
+                                                   { "--frames", "2", "--frame-duration", "0" },
+                                                   { "--frames", "2", "--frame-duration", "-60" },
+                                                   { "--frame-duration", "nan" },
+                                                   { "--frame-duration", "60,inf" },
+                                                   { "--frame-duration", "60,x" },
+                                                   { "--frames", "3", "--frame-duration", "60,120" },
+                                                   { "--frames", "2", "-o", dir + "/pet.mha" } };
+  for (const auto & extra : bad)
+  {
+    std::vector<std::string> a{ "simulate-pet", "--mri", kTemplates + "/ch2bet.nii.gz", "--atlas",
+                                kTemplates + "/aal.nii.gz", "-o", dir + "/pet.nii.gz", "--true-transform",
+                                dir + "/T.tfm" };
+    a.insert(a.end(), extra.begin(), extra.end());
+    const Result r = RunDepvr(a);
+    EXPECT_EQ(r.Status, 2) << extra[0] << " " << extra[1] << ": " << r.Err;
+    EXPECT_EQ(r.Err.rfind("depvr: error: ", 0), 0u) << r.Err;
+    EXPECT_EQ(std::count(r.Err.begin(), r.Err.end(), '\n'), 1) << r.Err;
+  }
   EXPECT_EQ(CountFiles(dir), 0);
 }

@@ -5,7 +5,9 @@
 #include "depvrVolumeIO.h"
 #include "itkAffineTransform.h"
 #include "nlohmann/json.hpp"
+#include <algorithm>
 #include <iostream>
+#include <sstream>
 
 namespace depvr
 {
@@ -16,6 +18,8 @@ RunSimulatePET(const std::vector<std::string> & args)
   std::string memory = "8G", noiseModel = "counts", orientation = "LPS", units = "uptake";
   double fwhm = 6.0, voxel = 2.0, noise = 0.08, factor = 0.55, backgroundNoise = 0.3, oblique = 0.0, axialFov = 0.0;
   unsigned int seed = 1;
+  std::string frameDuration;
+  int frames = 0;                   // issue 19: 0 = a static 3D PET
   std::vector<std::string> spheres; // issue 25: per-subject hypometabolism patterns
   CLI::App app("Build a simulated FDG-PET from a brain-extracted T1 MRI and the AAL atlas on the same grid\n"
                "(Debian's mricron-data: /usr/share/mricron/templates/ch2bet.nii.gz and aal.nii.gz): grey matter\n"
@@ -59,6 +63,12 @@ RunSimulatePET(const std::vector<std::string> & args)
                  "X,Y,Z,R,F: grey-matter uptake times F within R mm of (X,Y,Z) (LPS mm, MRI space); repeatable")
     ->expected(1)
     ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  auto * framesOption = app.add_option("--frames", frames,
+                 "dynamic PET: N consecutive frames from injection, written as one 4D NIfTI (pixdim[4] the frame "
+                 "duration) and a .json sidecar of the frame times; FDG-like kinetics (docs/real-data.md)");
+  app.add_option("--frame-duration", frameDuration,
+                 "seconds of each frame: one value for all, or a list S1,S2,... (its length gives N without "
+                 "--frames; default 300)");
   app.add_option("--memory-limit", memory, "largest volume read, as float (e.g. 8G, 512M)")->capture_default_str();
   if (!ParseArguments(app, args))
   {
@@ -84,6 +94,28 @@ RunSimulatePET(const std::vector<std::string> & args)
     throw UserError("--axial-fov", "must be 0 (whole head) or at least 20 mm");
   if (units != "uptake" && units != "bqml" && units != "suv")
     throw UserError("--units", "'" + units + "' (expected uptake, bqml or suv)");
+  std::vector<double> durations;
+  if (framesOption->count() > 0 || !frameDuration.empty())
+  {
+    if (framesOption->count() > 0 && (frames < 1 || frames > 1000))
+      throw UserError("--frames", "must be from 1 to 1000");
+    if (frameDuration.empty())
+      frameDuration = "300";
+    durations = ParseNumberList(frameDuration, std::count(frameDuration.begin(), frameDuration.end(), ',') + 1,
+                                "--frame-duration");
+    if (frames == 0 && durations.size() > 1000)
+      throw UserError("--frame-duration", "at most 1000 frames");
+    if (frames > 0 && durations.size() == 1)
+      durations.assign(static_cast<std::size_t>(frames), durations[0]);
+    if (frames > 0 && durations.size() != static_cast<std::size_t>(frames))
+      throw UserError("--frame-duration", "lists " + std::to_string(durations.size()) + " durations for --frames " +
+                                              std::to_string(frames));
+    for (double d : durations)
+      if (!(d > 0.0) || !std::isfinite(d) || d > 86400.0)
+        throw UserError("--frame-duration", "durations must be finite, positive seconds (at most 86400)");
+    if (!IsNiftiPath(output))
+      throw UserError("--output", "'" + output + "': dynamic frames are written as NIfTI (.nii or .nii.gz)");
+  }
   const auto r = ParseNumberList(rotation, 3, "--rotation");
   const auto t = ParseNumberList(translation, 3, "--translation");
   for (double x : r)
@@ -113,7 +145,27 @@ RunSimulatePET(const std::vector<std::string> & args)
   }
   CheckOutputPath(output, "--output", false, true);
   CheckTransformOutputPath(truePath, "--true-transform");
-  CheckDistinctOutputs({ { "--output", output }, { "--true-transform", truePath } }, { mriPath, atlasPath });
+  std::string sidecar;
+  if (!durations.empty())
+  {
+    const auto slash = output.find_last_of('/');
+    std::string stem = output;
+    for (const char * ext : { ".nii.gz", ".NII.GZ", ".nii", ".NII" })
+    {
+      const std::string e = ext;
+      if (stem.size() > e.size() && stem.compare(stem.size() - e.size(), e.size(), e) == 0 &&
+          (slash == std::string::npos || stem.size() - e.size() > slash + 1))
+      {
+        stem.resize(stem.size() - e.size());
+        break;
+      }
+    }
+    sidecar = stem + ".json";
+  }
+  std::vector<NamedOutput> outputs{ { "--output", output }, { "--true-transform", truePath } };
+  if (!sidecar.empty())
+    outputs.push_back({ "--output sidecar", sidecar });
+  CheckDistinctOutputs(outputs, { mriPath, atlasPath });
 
   ReadOptions read;
   read.MemoryLimitBytes = ParseMemorySize(memory, "--memory-limit");
@@ -144,6 +196,7 @@ RunSimulatePET(const std::vector<std::string> & args)
   simulation->SetHypometabolismSide(side == "left" ? SimulatedPETEnums::Side::Left : SimulatedPETEnums::Side::Right);
   for (const auto & sphere : hypometabolic)
     simulation->AddHypometabolicSphere(sphere);
+  simulation->SetFrameDurations(durations);
   simulation->SetRotationDegrees({ { r[0], r[1], r[2] } });
   simulation->SetTranslationMm({ { t[0], t[1], t[2] } });
   try
@@ -169,7 +222,47 @@ RunSimulatePET(const std::vector<std::string> & args)
             << simulation->GetSuperficialHotSpot()[1] << ", " << simulation->GetSuperficialHotSpot()[2]
             << ") mm (MRI space, LPS)" << std::endl;
   AtomicOutputs files;
-  files.Write(pet, output);
+  if (durations.empty())
+    files.Write(pet, output);
+  else
+  {
+    // The frame times: in the BIDS PET sidecar's terms, and as mid-times in the NIfTI descrip.
+    nlohmann::json j;
+    j["depvr_version"] = DEPVR_VERSION;
+    j["command"] = "simulate-pet";
+    j["FrameTimesStart"] = nlohmann::json::array();
+    j["FrameDuration"] = nlohmann::json::array();
+    j["FrameMidTimes"] = nlohmann::json::array();
+    std::ostringstream description;
+    description << "depvr dynamic PET, frame mid-times (s):";
+    for (std::size_t k = 0; k < durations.size(); ++k)
+    {
+      j["FrameTimesStart"].push_back(simulation->FrameStart(k));
+      j["FrameDuration"].push_back(durations[k]);
+      j["FrameMidTimes"].push_back(simulation->FrameMidTime(k));
+      description << (k ? "," : " ") << simulation->FrameMidTime(k);
+    }
+    j["TimeZero"] = "injection";
+    j["Units"] = units == "bqml" ? "Bq/mL" : (units == "suv" ? "SUV" : "uptake units");
+    j["kinetic_model"] = {
+      { "equation", "frame(t) = S * U(t) + Vb * M * Cb(t), t the frame's mid-time" },
+      { "U", "(1 - exp(-t/Tt)) / (1 - exp(-Ts/Tt))" },
+      { "Cb", "Bp * exp(-t/Tb) + Bt" },
+      { "Tt_s", SimulatedPET::kTrappingTimeS },
+      { "Ts_s", SimulatedPET::kStaticTimeS },
+      { "Vb", SimulatedPET::kBloodVolume },
+      { "Bp", SimulatedPET::kBloodPeak },
+      { "Tb_s", SimulatedPET::kBloodClearanceS },
+      { "Bt", SimulatedPET::kBloodTail },
+      { "noise_reference_duration_s", SimulatedPET::kStaticDurationS },
+    };
+    const bool equal = std::all_of(durations.begin(), durations.end(), [&](double d) { return d == durations[0]; });
+    j["pixdim4"] = equal ? "the frame duration" : "the first frame's duration (frames differ: see FrameDuration)";
+    files.WriteFrames(simulation->GetFrames(), durations[0], description.str(), output);
+    files.WriteText(j.dump(2) + "\n", sidecar);
+    std::cerr << "simulate-pet: " << durations.size() << " frames, " << simulation->FrameStart(durations.size())
+              << " s from injection; frame times in " << sidecar << std::endl;
+  }
   files.WriteTransform(affine, truePath);
   files.Commit();
   return kExitSuccess;

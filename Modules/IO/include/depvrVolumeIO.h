@@ -156,6 +156,12 @@ public:
   Write(const PointImageType * image, const std::string & path);
   void
   Write(const VolumeType * image, const std::string & path);
+  /** A 4D NIfTI of equally sized frames (dim[0] = 4, dim[4] = frames.size()): pixdim[4] is
+   * frameSpacing (seconds; NIfTI units mm and s) and descrip holds description (cut at 79
+   * characters). Throws UserError when the frames differ in grid or the path is not NIfTI. */
+  void
+  WriteFrames(const std::vector<VolumeType::Pointer> & frames, double frameSpacing, const std::string & description,
+              const std::string & path);
   void
   WriteText(const std::string & text, const std::string & path);
   /** An ITK transform file (fixed point -> moving point), readable by ReadAffineTransform, 3D

@@ -5,11 +5,13 @@
 
 #include "itkImageFileWriter.h"
 #include "itkTransformFileWriter.h"
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <unistd.h>
+#include <zlib.h>
 
 namespace depvr
 {
@@ -98,6 +100,99 @@ void
 AtomicOutputs::Write(const VolumeType * image, const std::string & path)
 {
   this->WriteImage(image, path);
+}
+
+void
+AtomicOutputs::WriteFrames(const std::vector<VolumeType::Pointer> & frames, double frameSpacing,
+                           const std::string & description, const std::string & path)
+{
+  if (frames.empty() || !IsNiftiPath(path))
+  {
+    throw UserError(path, "4D frames are written as NIfTI (.nii or .nii.gz)");
+  }
+  using FramesType = itk::Image<float, 4>;
+  const auto region3 = frames[0]->GetLargestPossibleRegion();
+  FramesType::SizeType size;
+  FramesType::SpacingType spacing;
+  FramesType::PointType origin;
+  FramesType::DirectionType direction;
+  direction.SetIdentity();
+  for (int a = 0; a < 3; ++a)
+  {
+    size[a] = region3.GetSize(a);
+    spacing[a] = frames[0]->GetSpacing()[a];
+    origin[a] = frames[0]->GetOrigin()[a];
+    for (int b = 0; b < 3; ++b)
+      direction(a, b) = frames[0]->GetDirection()(a, b);
+  }
+  size[3] = frames.size();
+  spacing[3] = frameSpacing;
+  origin[3] = 0.0;
+  auto image = FramesType::New();
+  image->SetRegions(FramesType::RegionType(size));
+  image->SetSpacing(spacing);
+  image->SetOrigin(origin);
+  image->SetDirection(direction);
+  image->Allocate();
+  const std::size_t n = region3.GetNumberOfPixels();
+  for (std::size_t k = 0; k < frames.size(); ++k)
+  {
+    if (frames[k]->GetLargestPossibleRegion().GetSize() != region3.GetSize())
+    {
+      throw UserError(path, "the frames differ in size");
+    }
+    std::copy(frames[k]->GetBufferPointer(), frames[k]->GetBufferPointer() + n, image->GetBufferPointer() + k * n);
+  }
+  this->WriteImage(image.GetPointer(), path);
+
+  // ITK 5.2's writer leaves descrip empty and the time unit unset: both are patched into the
+  // header of the file just written (gzip reads plain files as they are, so one path for both).
+  const std::string temporary = m_Pending.back().first;
+  std::string bytes;
+  {
+    gzFile in = ::gzopen(temporary.c_str(), "rb");
+    if (!in)
+      throw UserError(path, "cannot be read back");
+    char chunk[1 << 16];
+    int got;
+    while ((got = ::gzread(in, chunk, sizeof(chunk))) > 0)
+      bytes.append(chunk, static_cast<std::size_t>(got));
+    ::gzclose(in);
+  }
+  if (bytes.size() < 348)
+    throw UserError(path, "was written short");
+  bytes[123] = static_cast<char>(2 | 8); // xyzt_units: NIFTI_UNITS_MM | NIFTI_UNITS_SEC
+  const std::string text = description.substr(0, 79);
+  std::fill(bytes.begin() + 148, bytes.begin() + 228, '\0');
+  std::copy(text.begin(), text.end(), bytes.begin() + 148);
+  const bool compressed = path.size() > 3 && (path.compare(path.size() - 3, 3, ".gz") == 0 ||
+                                              path.compare(path.size() - 3, 3, ".GZ") == 0);
+  bool ok = false;
+  if (compressed)
+  {
+    gzFile out = ::gzopen(temporary.c_str(), "wb6");
+    if (out)
+    {
+      ok = true;
+      for (std::size_t at = 0; ok && at < bytes.size(); at += std::size_t{ 1 } << 30) // gzwrite counts in int
+      {
+        const auto part = static_cast<unsigned int>(std::min(bytes.size() - at, std::size_t{ 1 } << 30));
+        ok = ::gzwrite(out, bytes.data() + at, part) == static_cast<int>(part);
+      }
+      ok = (::gzclose(out) == Z_OK) && ok;
+    }
+  }
+  else
+  {
+    FILE * out = std::fopen(temporary.c_str(), "wb");
+    if (out)
+    {
+      ok = std::fwrite(bytes.data(), 1, bytes.size(), out) == bytes.size();
+      ok = (std::fclose(out) == 0) && ok;
+    }
+  }
+  if (!ok)
+    throw UserError(path, "cannot be written (disk full?)");
 }
 
 void

@@ -186,6 +186,52 @@ public:
     return m_HypometabolicSpheres;
   }
 
+  /** Dynamic frames (issue 19): the durations of consecutive frames from injection, seconds
+   * (empty, default: no frames, only the static PET). Generate then also builds one volume per
+   * frame on the PET grid (GetFrames) with a documented FDG-like kinetic model, at the frame's
+   * mid-time t (seconds after injection):
+   *   frame(t) = S * U(t) + kBloodVolume * M * Cb(t),
+   *   U(t) = (1 - exp(-t / kTrappingTimeS)) / (1 - exp(-kStaticTimeS / kTrappingTimeS)),
+   *   Cb(t) = kBloodPeak * exp(-t / kBloodClearanceS) + kBloodTail,
+   * where S is the noise-free static PET (blurred uptake on the PET grid: the trapped tracer at
+   * kStaticTimeS, so U rises to 1 there as a Patlak-like irreversible uptake) and M the blurred
+   * brain mask on the same grid, clamped to [0, 1] (blood in the brain's vessels: high in the first frames, falling).
+   * The noise is the static model's with the counts of the frame: standard deviations are
+   * multiplied by sqrt(kStaticDurationS / duration), so a short frame is noisier than a long one
+   * and a low-activity (early, or background) voxel relatively noisier; each frame's noise comes
+   * from its own stream (seed, frame index). Values are then scaled by UnitScale. */
+  void
+  SetFrameDurations(const std::vector<double> & seconds)
+  {
+    m_FrameDurations = seconds;
+    this->Modified();
+  }
+  const std::vector<double> &
+  GetFrameDurations() const
+  {
+    return m_FrameDurations;
+  }
+  static constexpr double kTrappingTimeS = 1500.0;
+  static constexpr double kStaticTimeS = 3000.0;     // the static scan's mid-time, 50 min
+  static constexpr double kStaticDurationS = 1200.0; // and its duration: NoiseLevel's reference
+  static constexpr double kBloodVolume = 0.05;       // cerebral blood volume fraction
+  static constexpr double kBloodPeak = 60.0;         // uptake units
+  static constexpr double kBloodClearanceS = 120.0;
+  static constexpr double kBloodTail = 2.0;
+  /** U(t) and Cb(t) above (t in seconds after injection). */
+  static double
+  TissueFraction(double t);
+  static double
+  BloodActivity(double t);
+  /** Start and mid-time of frame k (seconds after injection: frames follow one another from 0). */
+  double
+  FrameStart(std::size_t k) const;
+  double
+  FrameMidTime(std::size_t k) const
+  {
+    return this->FrameStart(k) + 0.5 * m_FrameDurations[k];
+  }
+
   /** Builds the PET; throws itk::ExceptionObject when the inputs do not share a grid or the MRI
    * has no brain. */
   void
@@ -195,6 +241,12 @@ public:
   GetPET() const
   {
     return m_PET;
+  }
+  /** The dynamic frames (SetFrameDurations), on the PET's grid; empty without frames. */
+  const std::vector<VolumeType::Pointer> &
+  GetFrames() const
+  {
+    return m_Frames;
   }
   /** The noise-free uptake on the MRI grid, before blurring (for tests and inspection). */
   VolumeType *
@@ -269,6 +321,8 @@ private:
   std::array<double, 3> m_RotationDegrees{ { 3.0, -4.0, 5.0 } };
   std::array<double, 3> m_TranslationMm{ { 6.0, -5.0, 4.0 } };
   std::vector<HypometabolicSphere> m_HypometabolicSpheres;
+  std::vector<double> m_FrameDurations;
+  std::vector<VolumeType::Pointer> m_Frames;
 
   VolumeType::Pointer m_PET;
   VolumeType::Pointer m_Uptake;

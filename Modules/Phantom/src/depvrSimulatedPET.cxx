@@ -163,16 +163,20 @@ SimulatedPET::Generate()
   }
 
   // Scanner resolution.
-  VolumeType::Pointer blurred = m_Uptake;
-  if (m_FWHMMm > 0.0)
-  {
-    auto blur = itk::SmoothingRecursiveGaussianImageFilter<VolumeType, VolumeType>::New();
-    blur->SetInput(m_Uptake);
-    blur->SetSigma(m_FWHMMm / (2.0 * std::sqrt(2.0 * std::log(2.0)))); // physical units
-    blur->Update();
-    blurred = blur->GetOutput();
-    blurred->DisconnectPipeline();
-  }
+  const auto blurOf = [this](const VolumeType::Pointer & image) {
+    VolumeType::Pointer blurred = image;
+    if (m_FWHMMm > 0.0)
+    {
+      auto blur = itk::SmoothingRecursiveGaussianImageFilter<VolumeType, VolumeType>::New();
+      blur->SetInput(image);
+      blur->SetSigma(m_FWHMMm / (2.0 * std::sqrt(2.0 * std::log(2.0)))); // physical units
+      blur->Update();
+      blurred = blur->GetOutput();
+      blurred->DisconnectPipeline();
+    }
+    return blurred;
+  };
+  const VolumeType::Pointer blurred = blurOf(m_Uptake);
 
   // The misalignment and the PET grid around the moved MRI domain.
   m_TrueTransform = TransformType::New();
@@ -250,25 +254,31 @@ SimulatedPET::Generate()
   VolumeType::SpacingType petSpacing;
   petSpacing.Fill(m_VoxelSizeMm);
 
-  auto resample = itk::ResampleImageFilter<VolumeType, VolumeType, double>::New();
-  resample->SetInput(blurred);
-  resample->SetTransform(inverse); // PET point -> MRI point
-  resample->SetInterpolator(itk::LinearInterpolateImageFunction<VolumeType, double>::New());
-  resample->SetSize(petSize);
-  resample->SetOutputOrigin(petOrigin);
-  resample->SetOutputSpacing(petSpacing);
-  resample->SetOutputDirection(direction);
-  resample->SetDefaultPixelValue(0.0f);
-  resample->Update();
-  m_PET = resample->GetOutput();
-  m_PET->DisconnectPipeline();
-
-  float * buffer = m_PET->GetBufferPointer();
+  const auto onPETGrid = [&](const VolumeType::Pointer & image) {
+    auto resample = itk::ResampleImageFilter<VolumeType, VolumeType, double>::New();
+    resample->SetInput(image);
+    resample->SetTransform(inverse); // PET point -> MRI point
+    resample->SetInterpolator(itk::LinearInterpolateImageFunction<VolumeType, double>::New());
+    resample->SetSize(petSize);
+    resample->SetOutputOrigin(petOrigin);
+    resample->SetOutputSpacing(petSpacing);
+    resample->SetOutputDirection(direction);
+    resample->SetDefaultPixelValue(0.0f);
+    resample->Update();
+    VolumeType::Pointer out = resample->GetOutput();
+    out->DisconnectPipeline();
+    return out;
+  };
+  m_PET = onPETGrid(blurred);
   const std::size_t n = m_PET->GetLargestPossibleRegion().GetNumberOfPixels();
-  if (m_NoiseLevel > 0.0 || (m_ScannerNoise && m_BackgroundNoise > 0.0))
-  {
-    std::mt19937 random(m_Seed);
+
+  // Noise of a frame whose counts are `countScale` times the static scan's: standard deviations
+  // divided by sqrt(countScale).
+  const auto addNoise = [this, n](float * buffer, std::mt19937 & random, double countScale) {
+    if (!(m_NoiseLevel > 0.0 || (m_ScannerNoise && m_BackgroundNoise > 0.0)))
+      return;
     std::normal_distribution<double> normal(0.0, 1.0);
+    const double scale = 1.0 / std::sqrt(countScale);
     for (std::size_t i = 0; i < n; ++i)
     {
       const double v = buffer[i];
@@ -278,17 +288,84 @@ SimulatedPET::Generate()
         // Noise everywhere, negative values kept, as in a reconstructed image.
         const double variance = m_NoiseLevel * m_NoiseLevel * std::max(0.0, v) * kCortexUptake +
                                 m_BackgroundNoise * m_BackgroundNoise;
-        buffer[i] = static_cast<float>(v + std::sqrt(variance) * z);
+        buffer[i] = static_cast<float>(v + scale * std::sqrt(variance) * z);
       }
       else if (v > 0.0)
-        buffer[i] = static_cast<float>(std::max(0.0, v + m_NoiseLevel * std::sqrt(v * kCortexUptake) * z));
+        buffer[i] = static_cast<float>(std::max(0.0, v + scale * m_NoiseLevel * std::sqrt(v * kCortexUptake) * z));
+    }
+  };
+  const auto applyUnits = [this, n](float * buffer) {
+    if (m_UnitScale != 1.0)
+    {
+      for (std::size_t i = 0; i < n; ++i)
+        buffer[i] = static_cast<float>(buffer[i] * m_UnitScale);
+    }
+  };
+
+  // Dynamic frames from the noise-free static PET and the blurred brain mask (blood).
+  m_Frames.clear();
+  if (!m_FrameDurations.empty())
+  {
+    for (double d : m_FrameDurations)
+    {
+      if (!(d > 0.0) || !std::isfinite(d))
+      {
+        itkExceptionMacro("frame durations must be finite and positive");
+      }
+    }
+    auto brain = VolumeType::New();
+    brain->CopyInformation(m_MRI);
+    brain->SetRegions(region);
+    brain->Allocate();
+    for (itk::ImageRegionConstIteratorWithIndex<VolumeType> it(m_MRI, region); !it.IsAtEnd(); ++it)
+      brain->SetPixel(it.GetIndex(), it.Get() > 0.0f ? 1.0f : 0.0f);
+    // (the recursive Gaussian rings by ~1e-4 around the mask's edge: M is clamped to [0, 1])
+    const VolumeType::Pointer blood = onPETGrid(blurOf(brain));
+    const float * tissue = m_PET->GetBufferPointer();
+    const float * vessels = blood->GetBufferPointer();
+    for (std::size_t k = 0; k < m_FrameDurations.size(); ++k)
+    {
+      const double t = this->FrameMidTime(k);
+      const double u = TissueFraction(t), b = kBloodVolume * BloodActivity(t);
+      auto frame = VolumeType::New();
+      frame->CopyInformation(m_PET);
+      frame->SetRegions(m_PET->GetLargestPossibleRegion());
+      frame->Allocate();
+      float * buffer = frame->GetBufferPointer();
+      for (std::size_t i = 0; i < n; ++i)
+        buffer[i] = static_cast<float>(tissue[i] * u + std::clamp(static_cast<double>(vessels[i]), 0.0, 1.0) * b);
+      std::seed_seq seeds{ m_Seed, static_cast<unsigned int>(k + 1) };
+      std::mt19937 random(seeds);
+      addNoise(buffer, random, m_FrameDurations[k] / kStaticDurationS);
+      applyUnits(buffer);
+      m_Frames.push_back(frame);
     }
   }
-  if (m_UnitScale != 1.0)
-  {
-    for (std::size_t i = 0; i < n; ++i)
-      buffer[i] = static_cast<float>(buffer[i] * m_UnitScale);
-  }
+
+  std::mt19937 random(m_Seed);
+  addNoise(m_PET->GetBufferPointer(), random, 1.0);
+  applyUnits(m_PET->GetBufferPointer());
+}
+
+double
+SimulatedPET::TissueFraction(double t)
+{
+  return (1.0 - std::exp(-t / kTrappingTimeS)) / (1.0 - std::exp(-kStaticTimeS / kTrappingTimeS));
+}
+
+double
+SimulatedPET::BloodActivity(double t)
+{
+  return kBloodPeak * std::exp(-t / kBloodClearanceS) + kBloodTail;
+}
+
+double
+SimulatedPET::FrameStart(std::size_t k) const
+{
+  double start = 0.0;
+  for (std::size_t j = 0; j < k && j < m_FrameDurations.size(); ++j)
+    start += m_FrameDurations[j];
+  return start;
 }
 
 void
@@ -348,6 +425,7 @@ SimulatedPET::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "Seed: " << m_Seed << "\n";
   os << indent << "HypometabolismFactor: " << m_HypometabolismFactor << "\n";
   os << indent << "HypometabolismSide: " << m_HypometabolismSide << "\n";
+  os << indent << "Frames: " << m_FrameDurations.size() << "\n";
   os << indent << "HypometabolicSpheres: " << m_HypometabolicSpheres.size() << "\n";
 }
 
