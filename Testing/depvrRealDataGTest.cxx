@@ -3,9 +3,12 @@
 #include "depvrCommandLineTesting.h"
 #include "depvrCommands.h"
 #include "depvrVolumeIO.h"
+#include "itkImageFileReader.h"
+#include "itkImageRegionConstIteratorWithIndex.h"
 #include "nlohmann/json.hpp"
 #include "gtest/gtest.h"
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <dirent.h>
 #include <fstream>
@@ -377,4 +380,171 @@ TEST(RealData, DynamicFrameOptionsAreValidatedBeforeWriting)
     EXPECT_EQ(std::count(r.Err.begin(), r.Err.end(), '\n'), 1) << r.Err;
   }
   EXPECT_EQ(CountFiles(dir), 0);
+}
+
+// Issue 19: the full-head T1 (ch2.nii.gz, not brain-extracted) renders its head with the default
+// transfer functions. Independently of the renderer: the head is the volume's voxels above an Otsu
+// threshold (256-bin histogram), projected orthographically onto the picture grid with DESIGN.md's
+// camera (named view's axes; the voxel-centre box fitted with a 5% margin on each side, square
+// pixels, centred). Pixels of that silhouette eroded by 2 are coloured (>= 95%), pixels outside it
+// dilated by 2 keep the background colour exactly. Two views, 96x96. About 2 s.
+namespace
+{
+double
+OtsuThreshold(const VolumeType * v)
+{
+  const float * p = v->GetBufferPointer();
+  const std::size_t n = v->GetLargestPossibleRegion().GetNumberOfPixels();
+  const auto [lo, hi] = std::minmax_element(p, p + n);
+  const int bins = 256;
+  const double width = (*hi - *lo) / bins;
+  std::vector<double> h(bins, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    h[std::min(bins - 1, static_cast<int>((p[i] - *lo) / width))] += 1.0;
+  double total = 0.0;
+  for (int b = 0; b < bins; ++b)
+    total += b * h[b];
+  double w0 = 0.0, sum0 = 0.0, best = -1.0;
+  int cut = 0;
+  for (int b = 0; b < bins - 1; ++b)
+  {
+    w0 += h[b];
+    sum0 += b * h[b];
+    const double w1 = n - w0;
+    if (w0 == 0.0 || w1 == 0.0)
+      continue;
+    const double m0 = sum0 / w0, m1 = (total - sum0) / w1;
+    const double between = w0 * w1 * (m0 - m1) * (m0 - m1);
+    if (between > best)
+    {
+      best = between;
+      cut = b;
+    }
+  }
+  return *lo + (cut + 1) * width;
+}
+
+std::vector<unsigned char>
+Morph(const std::vector<unsigned char> & mask, int w, int h, int radius, bool dilate)
+{
+  std::vector<unsigned char> out(mask.size());
+  for (int r = 0; r < h; ++r)
+    for (int c = 0; c < w; ++c)
+    {
+      bool any = false, all = true;
+      for (int dr = -radius; dr <= radius; ++dr)
+        for (int dc = -radius; dc <= radius; ++dc)
+        {
+          const int rr = r + dr, cc = c + dc;
+          const bool m = rr >= 0 && rr < h && cc >= 0 && cc < w && mask[rr * w + cc];
+          any = any || m;
+          all = all && m;
+        }
+      out[r * w + c] = dilate ? any : all;
+    }
+  return out;
+}
+} // namespace
+
+TEST(RealData, FullHeadT1RendersItsHeadWithDefaultTransferFunctions)
+{
+  const std::string ch2 = kTemplates + "/ch2.nii.gz";
+  if (!Exists(ch2))
+    GTEST_SKIP() << "mricron-data is not installed";
+  const std::string dir = TempDir();
+  const auto volume = ReadVolume(ch2);
+  const double threshold = OtsuThreshold(volume);
+  const auto size = volume->GetLargestPossibleRegion().GetSize();
+  // The voxel-centre box and its centre.
+  itk::Point<double, 3> lo, hi;
+  lo.Fill(1e300);
+  hi.Fill(-1e300);
+  for (int corner = 0; corner < 8; ++corner)
+  {
+    VolumeType::IndexType index;
+    for (int a = 0; a < 3; ++a)
+      index[a] = (corner >> a) & 1 ? static_cast<long>(size[a]) - 1 : 0;
+    VolumeType::PointType x;
+    volume->TransformIndexToPhysicalPoint(index, x);
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::min(lo[a], x[a]);
+      hi[a] = std::max(hi[a], x[a]);
+    }
+  }
+  const int W = 96, H = 96;
+  struct View
+  {
+    std::string Name;
+    std::array<double, 3> Right, Up;
+  };
+  for (const View & view : { View{ "anterior", { 1, 0, 0 }, { 0, 0, 1 } }, View{ "right", { 0, -1, 0 }, { 0, 0, 1 } } })
+  {
+    const std::string png = dir + "/" + view.Name + ".png";
+    const Result r = RunDepvr({ "render", "--reference", ch2, "--mode", "reference", "--view", view.Name, "--size",
+                                std::to_string(W) + "x" + std::to_string(H), "--threads", "2", "-o", png });
+    ASSERT_EQ(r.Status, 0) << r.Err;
+    double extentRight = 0.0, extentUp = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      extentRight += std::abs(view.Right[a]) * (hi[a] - lo[a]);
+      extentUp += std::abs(view.Up[a]) * (hi[a] - lo[a]);
+    }
+    const double pixel = std::max(extentRight / W, extentUp / H) * 1.1; // 5% margin on each side
+    std::ifstream sidecar(dir + "/" + view.Name + ".json");
+    const auto camera = nlohmann::json::parse(sidecar)["camera"];
+    EXPECT_NEAR(camera["pixel_spacing_mm"].get<double>(), pixel, 1e-6) << camera.dump();
+
+    std::vector<unsigned char> silhouette(W * H, 0);
+    std::size_t head = 0;
+    for (itk::ImageRegionConstIteratorWithIndex<VolumeType> it(volume, volume->GetLargestPossibleRegion());
+         !it.IsAtEnd(); ++it)
+    {
+      if (!(it.Get() > threshold))
+        continue;
+      ++head;
+      VolumeType::PointType x;
+      volume->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+      double u = 0.0, v = 0.0;
+      for (int a = 0; a < 3; ++a)
+      {
+        const double d = x[a] - 0.5 * (lo[a] + hi[a]);
+        u += d * view.Right[a];
+        v += d * view.Up[a];
+      }
+      const int c = static_cast<int>(std::floor(W / 2.0 + u / pixel));
+      const int row = static_cast<int>(std::floor(H / 2.0 - v / pixel));
+      if (c >= 0 && c < W && row >= 0 && row < H)
+        silhouette[row * W + c] = 1;
+    }
+    ASSERT_GT(head, volume->GetLargestPossibleRegion().GetNumberOfPixels() / 10);
+    const auto inner = Morph(silhouette, W, H, 2, false);
+    const auto outer = Morph(silhouette, W, H, 2, true);
+
+    auto reader = itk::ImageFileReader<PictureType>::New();
+    reader->SetFileName(png);
+    reader->Update();
+    const auto * picture = reader->GetOutput()->GetBufferPointer();
+    std::size_t interior = 0, coloured = 0, outside = 0, off = 0;
+    for (int i = 0; i < W * H; ++i)
+    {
+      const bool background = picture[i][0] == 0 && picture[i][1] == 0 && picture[i][2] == 0;
+      if (inner[i])
+      {
+        ++interior;
+        coloured += !background;
+      }
+      if (!outer[i])
+      {
+        ++outside;
+        off += !background;
+      }
+    }
+    EXPECT_GT(interior, static_cast<std::size_t>(W * H / 4)) << view.Name;
+    EXPECT_GT(outside, static_cast<std::size_t>(W * H / 20)) << view.Name;
+    EXPECT_GE(coloured, 0.95 * interior) << view.Name << ": " << coloured << " of " << interior << " head pixels";
+    EXPECT_EQ(off, 0u) << view.Name << ": " << off << " of " << outside << " pixels off the head are not background";
+    std::cerr << view.Name << ": Otsu threshold " << threshold << ", " << coloured << "/" << interior
+              << " head pixels coloured, " << off << "/" << outside << " outside not background\n";
+  }
 }
