@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sys/stat.h>
+#include <vector>
 
 using namespace depvr;
 
@@ -243,4 +244,69 @@ TEST_F(SimulatedPETOnCh2, HypometabolicSphereScalesUptakeInsideItOnly)
   EXPECT_EQ(notLinear, 0u);
   ASSERT_GT(inside, 10000u);
   EXPECT_GT(lowered, inside / 3) << "of " << inside;
+}
+
+// Issue 19: asking for dynamic frames leaves the static PET as it was (bit for bit: same noise
+// stream); the frames are on its grid, each with its own noise; bad durations throw.
+TEST_F(SimulatedPETOnCh2, DynamicFramesLeaveTheStaticPETAndHaveTheirOwnNoise)
+{
+  auto dynamic = SimulatedPET::New();
+  dynamic->SetMRI(s_MRI);
+  dynamic->SetAtlas(s_Atlas);
+  dynamic->SetFrameDurations({ 600.0, 600.0 });
+  dynamic->Generate();
+  const auto * a = s_Simulation->GetPET();
+  const auto * b = dynamic->GetPET();
+  const std::size_t n = a->GetLargestPossibleRegion().GetNumberOfPixels();
+  ASSERT_EQ(b->GetLargestPossibleRegion().GetNumberOfPixels(), n);
+  EXPECT_TRUE(std::equal(a->GetBufferPointer(), a->GetBufferPointer() + n, b->GetBufferPointer()));
+  ASSERT_EQ(dynamic->GetFrames().size(), 2u);
+  EXPECT_DOUBLE_EQ(dynamic->FrameStart(1), 600.0);
+  EXPECT_DOUBLE_EQ(dynamic->FrameMidTime(1), 900.0);
+  for (const auto & f : dynamic->GetFrames())
+  {
+    EXPECT_EQ(f->GetLargestPossibleRegion(), b->GetLargestPossibleRegion());
+    EXPECT_LT(f->GetOrigin().EuclideanDistanceTo(b->GetOrigin()), 1e-9);
+  }
+  // The noise of each frame (noisy minus noise-free) is uncorrelated with the other frame's and
+  // with the static PET's.
+  auto clean = SimulatedPET::New();
+  clean->SetMRI(s_MRI);
+  clean->SetAtlas(s_Atlas);
+  clean->SetNoiseLevel(0.0);
+  clean->SetFrameDurations({ 600.0, 600.0 });
+  clean->Generate();
+  const auto residual = [n](const VolumeType * noisy, const VolumeType * free) {
+    std::vector<double> r(n);
+    for (std::size_t i = 0; i < n; ++i)
+      r[i] = noisy->GetBufferPointer()[i] - free->GetBufferPointer()[i];
+    return r;
+  };
+  const auto correlation = [](const std::vector<double> & x, const std::vector<double> & y) {
+    double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+    for (std::size_t i = 0; i < x.size(); ++i)
+    {
+      sx += x[i];
+      sy += y[i];
+      sxx += x[i] * x[i];
+      syy += y[i] * y[i];
+      sxy += x[i] * y[i];
+    }
+    const double m = static_cast<double>(x.size());
+    return (sxy - sx * sy / m) / std::sqrt((sxx - sx * sx / m) * (syy - sy * sy / m));
+  };
+  const auto r0 = residual(dynamic->GetFrames()[0], clean->GetFrames()[0]);
+  const auto r1 = residual(dynamic->GetFrames()[1], clean->GetFrames()[1]);
+  const auto rs = residual(b, clean->GetPET());
+  EXPECT_GT(correlation(r0, r0), 0.999); // the residuals are not zero
+  EXPECT_LT(std::abs(correlation(r0, r1)), 0.02);
+  EXPECT_LT(std::abs(correlation(r0, rs)), 0.02);
+  EXPECT_LT(std::abs(correlation(r1, rs)), 0.02);
+  auto bad = SimulatedPET::New();
+  bad->SetMRI(s_MRI);
+  bad->SetAtlas(s_Atlas);
+  bad->SetFrameDurations({ 60.0, 0.0 });
+  EXPECT_THROW(bad->Generate(), itk::ExceptionObject);
+  bad->SetFrameDurations({ std::nan("") });
+  EXPECT_THROW(bad->Generate(), itk::ExceptionObject);
 }
