@@ -431,40 +431,6 @@ TableJson(const std::vector<Row> & rows, const Truth & current,
            { "rows", j } };
 }
 
-/** A picture's error in grey levels (its [0, 1] values x 255, before rounding to 8 bits): RMSE
- * over the channels and the 99th percentile over pixels of the largest channel error. */
-struct GreyError
-{
-  double Rmse = 0.0;
-  double P99 = 0.0;
-  double Max = 0.0;
-};
-
-GreyError
-PictureGreyError(const RGBImageType * a, const RGBImageType * b)
-{
-  const std::size_t n = a->GetBufferedRegion().GetNumberOfPixels();
-  std::vector<double> worst(n, 0.0);
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = 0; k < 3; ++k)
-    {
-      const double d = kGreyLevels * std::abs(static_cast<double>(a->GetBufferPointer()[i][k]) -
-                                              static_cast<double>(b->GetBufferPointer()[i][k]));
-      sum += d * d;
-      worst[i] = std::max(worst[i], d);
-    }
-  GreyError e;
-  if (n == 0)
-    return e;
-  e.Rmse = std::sqrt(sum / (3.0 * static_cast<double>(n)));
-  e.Max = *std::max_element(worst.begin(), worst.end());
-  const std::size_t at = std::min(n - 1, static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n))) - 1);
-  std::nth_element(worst.begin(), worst.begin() + static_cast<long>(at), worst.end());
-  e.P99 = worst[at];
-  return e;
-}
-
 /** One row of the tolerance table: a fixed step, or the settings --tolerance E chose. */
 struct ToleranceRow
 {

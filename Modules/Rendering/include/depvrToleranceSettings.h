@@ -80,6 +80,23 @@ ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * rende
 double
 LongestRayMm(const VolumeType * reference);
 
+/** \brief A picture's error against another, in grey levels of the 8-bit output (the [0, 1]
+ * values x 255, before rounding). \ingroup depvrRendering */
+struct GreyError
+{
+  /** Root mean square difference over every channel of every pixel. */
+  double Rmse = 0.0;
+  /** 99th percentile over pixels of the largest channel difference. */
+  double P99 = 0.0;
+  /** Largest channel difference. */
+  double Max = 0.0;
+};
+
+/** The GreyError of picture a against picture b (same size); all 0 for empty pictures. Used by
+ * ChooseToleranceSettings and by `depvr bench --accuracy`. */
+GreyError
+PictureGreyError(const RGBImageType * a, const RGBImageType * b);
+
 } // namespace depvr
 
 #endif

@@ -325,17 +325,8 @@ DependentRenderingImageFilter::GenerateData()
     if (m_DependentRange.Source != dependent || m_DependentRange.Time != dependent->GetMTime())
     {
       // The finite values of the dependent (a scan, kept until the image changes).
-      const float * d = dependent->GetBufferPointer();
-      const std::size_t n = dependent->GetBufferedRegion().GetNumberOfPixels();
-      double lo = HUGE_VAL, hi = -HUGE_VAL;
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        if (std::isfinite(d[i]))
-        {
-          lo = std::min(lo, static_cast<double>(d[i]));
-          hi = std::max(hi, static_cast<double>(d[i]));
-        }
-      }
+      double lo, hi; // NaN without finite values: IsPositiveOver is then false
+      FiniteRange(dependent, lo, hi);
       m_DependentRange = { dependent, dependent->GetMTime(), lo, hi };
     }
     // Every sample of the dependent is visible without the floor: its ray is defined wherever it

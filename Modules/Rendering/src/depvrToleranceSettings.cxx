@@ -2,6 +2,7 @@
 #include "depvrToleranceSettings.h"
 
 #include "depvrClassificationTable.h"
+#include "depvrVolumeStatistics.h"
 #include <algorithm>
 #include <cmath>
 
@@ -27,48 +28,12 @@ FinestSpacing(const VolumeType * image)
   return h;
 }
 
-/** RMSE over channels and the 99th percentile over pixels of the largest channel difference,
- * grey levels. */
-void
-Difference(const RGBImageType * a, const RGBImageType * b, double & rmse, double & p99)
-{
-  const std::size_t n = a->GetBufferedRegion().GetNumberOfPixels();
-  std::vector<double> worst(n, 0.0);
-  double sum = 0.0;
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    for (int k = 0; k < 3; ++k)
-    {
-      const double d = kGreyLevels * std::abs(static_cast<double>(a->GetBufferPointer()[i][k]) -
-                                              static_cast<double>(b->GetBufferPointer()[i][k]));
-      sum += d * d;
-      worst[i] = std::max(worst[i], d);
-    }
-  }
-  rmse = n ? std::sqrt(sum / (3.0 * static_cast<double>(n))) : 0.0;
-  p99 = 0.0;
-  if (n)
-  {
-    const std::size_t at = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n))) - 1;
-    std::nth_element(worst.begin(), worst.begin() + static_cast<long>(at), worst.end());
-    p99 = worst[at];
-  }
-}
 /** Whether every finite value of the dependent has an opacity above the model's floor. */
 bool
 VisibleEverywhere(const VolumeType * dependent, const DependentRenderingImageFilter & renderer)
 {
-  const float * d = dependent->GetBufferPointer();
-  const std::size_t n = dependent->GetBufferedRegion().GetNumberOfPixels();
-  double lo = HUGE_VAL, hi = -HUGE_VAL;
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    if (std::isfinite(d[i]))
-    {
-      lo = std::min(lo, static_cast<double>(d[i]));
-      hi = std::max(hi, static_cast<double>(d[i]));
-    }
-  }
+  double lo, hi; // NaN without finite values: IsPositiveOver is then false
+  FiniteRange(dependent, lo, hi);
   ClassificationTable table;
   table.Build(*renderer.GetDependentTransferFunction(), renderer.GetPhong(), renderer.GetStep());
   return table.IsPositiveOver(lo, hi);
@@ -147,8 +112,8 @@ ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * rende
   while (s / 2.0 >= finest)
   {
     RGBImageType::Pointer fine = render(s / 2.0);
-    double rmse, p99;
-    Difference(coarse, fine, rmse, p99);
+    const GreyError difference = PictureGreyError(coarse, fine);
+    const double rmse = difference.Rmse, p99 = difference.P99;
     // The error at s is the difference to s / 2 over 1 - 2^-p, for the order p that the last two
     // differences show (at least 1, at most 2; 1 before there are two).
     double order = 1.0;
@@ -175,6 +140,35 @@ ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * rende
   renderer->SetReferenceOpacityFloor(referenceFloor);
   renderer->SetDependentOpacityFloor(dependentFloor);
   return t;
+}
+
+GreyError
+PictureGreyError(const RGBImageType * a, const RGBImageType * b)
+{
+  const std::size_t n = a->GetBufferedRegion().GetNumberOfPixels();
+  std::vector<double> worst(n, 0.0);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const double d = kGreyLevels * std::abs(static_cast<double>(a->GetBufferPointer()[i][k]) -
+                                              static_cast<double>(b->GetBufferPointer()[i][k]));
+      sum += d * d;
+      worst[i] = std::max(worst[i], d);
+    }
+  }
+  GreyError e;
+  if (n == 0)
+  {
+    return e;
+  }
+  e.Rmse = std::sqrt(sum / (3.0 * static_cast<double>(n)));
+  e.Max = *std::max_element(worst.begin(), worst.end());
+  const std::size_t at = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n))) - 1;
+  std::nth_element(worst.begin(), worst.begin() + static_cast<long>(at), worst.end());
+  e.P99 = worst[at];
+  return e;
 }
 
 } // namespace depvr
