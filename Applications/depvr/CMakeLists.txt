@@ -5,6 +5,7 @@ add_library(depvrApp STATIC
   depvrPhantomCommand.cxx
   depvrInfoCommand.cxx
   depvrBench.cxx
+  depvrBenchAccuracy.cxx
   depvrPlot.cxx
   depvrRegisterCommand.cxx
   depvrSimulatePETCommand.cxx
