@@ -14,6 +14,7 @@ depvr_add_gtest(depvrCoreGTest
     ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrCameraGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrVolumeStatisticsGTest.cxx
     ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrBackgroundEstimateGTest.cxx
+    ${PROJECT_SOURCE_DIR}/Modules/Core/test/depvrITKErrorTextGTest.cxx
   LIBRARIES depvrCore)
 
 depvr_add_gtest(depvrRenderingGTest

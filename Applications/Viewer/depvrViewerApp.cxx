@@ -3,6 +3,7 @@
 
 #include "depvrCommandLineParsing.h"
 #include "depvrError.h"
+#include "depvrITKErrorText.h"
 #include "depvrRenderOptionTable.h"
 #include "depvrSceneFile.h"
 #include "depvrViewerBenchmark.h"
@@ -77,7 +78,7 @@ RunViewer(int argc, char * argv[])
   }
   catch (const itk::ExceptionObject & e)
   {
-    return Fail(1, std::string("internal: ") + e.GetDescription());
+    return Fail(1, "internal: " + ITKErrorText(e));
   }
   catch (const std::exception & e)
   {

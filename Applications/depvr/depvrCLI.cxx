@@ -1,6 +1,7 @@
 #include "depvrCLI.h"
 
 #include "depvrCommands.h"
+#include "depvrITKErrorText.h"
 #include "depvrError.h"
 #include "itkMacro.h"
 #include <algorithm>
@@ -142,7 +143,7 @@ RunMain(const std::vector<std::string> & args)
   }
   catch (const itk::ExceptionObject & e)
   {
-    return Fail(kExitInternalError, std::string("internal: ") + e.GetDescription());
+    return Fail(kExitInternalError, "internal: " + ITKErrorText(e));
   }
   catch (const std::bad_alloc &)
   {

@@ -1,6 +1,7 @@
 // depvr register: rigid Mattes-MI registration of a moving volume (PET) to a fixed one (MRI).
 #include "depvrCLI.h"
 #include "depvrCommands.h"
+#include "depvrITKErrorText.h"
 #include "depvrResampleVolume.h"
 #include "depvrRigidRegistration.h"
 #include "depvrTargetRegistrationError.h"
@@ -231,8 +232,7 @@ RunRegister(const std::vector<std::string> & args)
   catch (const itk::ExceptionObject & e)
   {
     // The metric fails when the images do not overlap at all (no valid samples).
-    std::string d = e.GetDescription();
-    throw UserError("register", "registration failed, do the volumes overlap? (" + d.substr(0, d.find('\n')) + ")");
+    throw UserError("register", "registration failed, do the volumes overlap? (" + ITKErrorText(e) + ")");
   }
   // ITK reports a metric it could not evaluate (no valid sample pairs, a volume without
   // contrast) as the largest double and stops after one iteration: that is no registration.

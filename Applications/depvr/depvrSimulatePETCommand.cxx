@@ -1,6 +1,7 @@
 // depvr simulate-pet: a simulated FDG-PET from a T1 MRI and the AAL atlas (SimulatedPET).
 #include "depvrCLI.h"
 #include "depvrCommands.h"
+#include "depvrITKErrorText.h"
 #include "depvrSimulatedPET.h"
 #include "depvrVolumeIO.h"
 #include "itkAffineTransform.h"
@@ -186,7 +187,7 @@ RunSimulatePET(const std::vector<std::string> & args)
   }
   catch (const itk::ExceptionObject & e)
   {
-    throw UserError("--orientation", e.GetDescription());
+    throw UserError("--orientation", ITKErrorText(e));
   }
   simulation->SetObliqueDegrees(oblique);
   simulation->SetAxialFieldOfViewMm(axialFov);
@@ -205,8 +206,7 @@ RunSimulatePET(const std::vector<std::string> & args)
   }
   catch (const itk::ExceptionObject & e)
   {
-    std::string d = e.GetDescription();
-    throw UserError(atlasPath, d.substr(0, d.find('\n')));
+    throw UserError(atlasPath, ITKErrorText(e));
   }
   const auto * truth = simulation->GetTrueTransform();
   auto affine = itk::AffineTransform<double, 3>::New();

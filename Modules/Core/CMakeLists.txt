@@ -5,5 +5,6 @@ depvr_add_library(Core SOURCES
   src/depvrMaterialTransferFunction.cxx
   src/depvrVolumeStatistics.cxx
   src/depvrBackgroundEstimate.cxx
+  src/depvrITKErrorText.cxx
   )
 target_link_libraries(depvrCore PUBLIC ${ITK_LIBRARIES})

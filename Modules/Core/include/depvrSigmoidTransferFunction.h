@@ -9,7 +9,7 @@ namespace depvr
 /** \class SigmoidTransferFunction
  * \brief The thesis' S-shaped dependent opacity (section 5.2.3):
  * f(x) = amax * (1 + tanh(slope * (x - offset))) / 2, opacity per mm; colour linear between
- * control points (grey ramp by default, see SetColorPoints).
+ * control points (white when none are set, see SetColorPoints).
  *
  * Few samples of high dependent value are opaque, the large low-valued regions nearly
  * transparent, so cold regions do not occlude hot ones.

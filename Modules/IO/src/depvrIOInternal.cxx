@@ -1,5 +1,6 @@
 // Helpers shared by the files of the IO module (depvrIOInternal.h).
 #include "depvrIOInternal.h"
+#include "depvrITKErrorText.h"
 
 #include <algorithm>
 #include <cctype>
@@ -27,21 +28,11 @@ EndsWith(const std::string & s, const std::string & suffix)
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-/** The first line of an ITK exception, without file and line noise. */
+/** The first line of an ITK exception, without the prefix, addresses and file and line noise. */
 std::string
 Describe(const itk::ExceptionObject & e)
 {
-  std::string d = e.GetDescription();
-  const auto nl = d.find('\n');
-  if (nl != std::string::npos)
-  {
-    d = d.substr(0, nl);
-  }
-  while (!d.empty() && (d.back() == ' ' || d.back() == '.'))
-  {
-    d.pop_back();
-  }
-  return d.empty() ? "cannot be read" : d;
+  return ITKErrorText(e, "cannot be read");
 }
 
 void
