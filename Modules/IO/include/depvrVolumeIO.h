@@ -243,7 +243,9 @@ public:
   void
   WriteTransform(const itk::TransformBaseTemplate<double> * transform, const std::string & path);
 
-  /** Renames every temporary to its destination. */
+  /** Renames every temporary to its destination, all or nothing: when one rename fails, the
+   * destinations renamed before it get their previous contents back (or are removed if they did
+   * not exist) and a UserError names the one that failed. */
   void
   Commit();
 

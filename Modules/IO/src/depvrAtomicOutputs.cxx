@@ -215,13 +215,71 @@ AtomicOutputs::WriteText(const std::string & text, const std::string & path)
 void
 AtomicOutputs::Commit()
 {
-  for (const auto & p : m_Pending)
+  // All or nothing: a destination that exists is first kept under a hard link beside it, so that
+  // if a later rename fails (a directory put in the way, a full or read-only file system) every
+  // destination renamed before it can be put back as it was. Where the file system has no hard
+  // links the renames still happen, only without that undo.
+  struct Step
   {
-    if (std::rename(p.first.c_str(), p.second.c_str()) != 0)
+    std::string Backup; // empty: the destination did not exist, or could not be linked
+    bool Existed = false;
+    bool Renamed = false;
+  };
+  std::vector<Step> steps(m_Pending.size());
+  for (std::size_t k = 0; k < m_Pending.size(); ++k)
+  {
+    const std::string & destination = m_Pending[k].second;
+    if (::access(destination.c_str(), F_OK) == 0)
     {
-      throw UserError(p.second, std::string("cannot be written (") + std::strerror(errno) + ")");
+      steps[k].Existed = true;
+      const std::string backup = m_Pending[k].first + ".previous";
+      if (::link(destination.c_str(), backup.c_str()) == 0)
+      {
+        steps[k].Backup = backup;
+      }
     }
   }
+  auto removeBackups = [&]() {
+    for (const auto & step : steps)
+    {
+      if (!step.Backup.empty())
+      {
+        std::remove(step.Backup.c_str());
+      }
+    }
+  };
+  for (std::size_t k = 0; k < m_Pending.size(); ++k)
+  {
+    if (std::rename(m_Pending[k].first.c_str(), m_Pending[k].second.c_str()) == 0)
+    {
+      steps[k].Renamed = true;
+      continue;
+    }
+    const int why = errno;
+    for (std::size_t j = 0; j < k; ++j) // undo, newest first does not matter: distinct paths
+    {
+      const std::string & destination = m_Pending[j].second;
+      if (!steps[j].Backup.empty())
+      {
+        std::rename(steps[j].Backup.c_str(), destination.c_str());
+        steps[j].Backup.clear();
+      }
+      else if (!steps[j].Existed)
+      {
+        std::remove(destination.c_str());
+      }
+    }
+    removeBackups();
+    // The destructor removes the temporaries not renamed; those renamed are gone already.
+    std::vector<std::pair<std::string, std::string>> left;
+    for (std::size_t j = k; j < m_Pending.size(); ++j)
+    {
+      left.push_back(m_Pending[j]);
+    }
+    m_Pending.swap(left);
+    throw UserError(m_Pending.front().second, std::string("cannot be written (") + std::strerror(why) + ")");
+  }
+  removeBackups();
   m_Pending.clear();
 }
 

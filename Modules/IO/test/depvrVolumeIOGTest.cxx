@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <dirent.h>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -172,6 +173,58 @@ TEST(VolumeIO, UncommittedOutputsLeaveNoFile)
     EXPECT_EQ(CountFiles(dir), 2); // temporaries
   }
   EXPECT_EQ(CountFiles(dir), 0);
+}
+
+namespace
+{
+std::string
+Contents(const std::string & path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+} // namespace
+
+TEST(VolumeIO, AFailedRenameInCommitPutsEveryEarlierDestinationBack)
+{
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/old.json", std::ios::binary) << "previous contents";
+  {
+    AtomicOutputs out;
+    out.WriteText("new contents", dir + "/old.json"); // exists: must get its old bytes back
+    out.WriteText("{}", dir + "/fresh.json");         // did not exist: must not be left behind
+    out.WriteText("{}", dir + "/blocked.json");
+    // A non-empty directory in the last destination's place: rename() cannot replace it.
+    ASSERT_EQ(::mkdir((dir + "/blocked.json").c_str(), 0755), 0);
+    std::ofstream(dir + "/blocked.json/keep") << "x";
+    try
+    {
+      out.Commit();
+      FAIL() << "Commit over a non-empty directory succeeded";
+    }
+    catch (const UserError & e)
+    {
+      EXPECT_NE(std::string(e.what()).find("blocked.json"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(Contents(dir + "/old.json"), "previous contents");
+  EXPECT_NE(::access((dir + "/fresh.json").c_str(), F_OK), 0);
+  EXPECT_EQ(CountFiles(dir), 2); // old.json and the directory: no temporary, no backup left
+}
+
+TEST(VolumeIO, CommitReplacesExistingDestinationsAndLeavesNoBackup)
+{
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/a.json", std::ios::binary) << "previous";
+  {
+    AtomicOutputs out;
+    out.WriteText("one", dir + "/a.json");
+    out.WriteText("two", dir + "/b.json");
+    out.Commit();
+  }
+  EXPECT_EQ(Contents(dir + "/a.json"), "one");
+  EXPECT_EQ(Contents(dir + "/b.json"), "two");
+  EXPECT_EQ(CountFiles(dir), 2);
 }
 
 TEST(VolumeIO, OutputPathChecksExtensionDirectoryAndWritability)
