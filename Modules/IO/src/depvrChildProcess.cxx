@@ -1,11 +1,15 @@
 // A function run in a forked child, its messages read through a pipe (depvrChildProcess.h).
 #include "depvrChildProcess.h"
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <poll.h>
+#include <sstream>
 #include <stdexcept>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -35,13 +39,42 @@ WriteAll(int fd, const void * data, uint64_t length)
   return true;
 }
 
-/** All of length bytes from fd; false at the end of the stream or on an error. */
+/** Waits until fd can be read; false when nothing came for idleSeconds (0: wait for ever). */
 bool
-ReadAll(int fd, void * data, uint64_t length)
+WaitReadable(int fd, double idleSeconds)
+{
+  if (idleSeconds <= 0.0)
+    return true;
+  struct pollfd p;
+  p.fd = fd;
+  p.events = POLLIN;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(idleSeconds);
+  for (;;)
+  {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const int r = ::poll(&p, 1, static_cast<int>(std::max<long long>(0, left.count())));
+    if (r > 0)
+      return true; // data, or the end of the stream (POLLHUP): read() tells which
+    if (r == 0)
+      return false;
+    if (errno != EINTR)
+      return true; // let read() report the error
+  }
+}
+
+/** All of length bytes from fd; false at the end of the stream, on an error, or when nothing came
+ * for idleSeconds (then timedOut is set). */
+bool
+ReadAll(int fd, void * data, uint64_t length, double idleSeconds, bool & timedOut)
 {
   char * p = static_cast<char *>(data);
   while (length > 0)
   {
+    if (!WaitReadable(fd, idleSeconds))
+    {
+      timedOut = true;
+      return false;
+    }
     const ssize_t n = ::read(fd, p, length > (uint64_t{ 1 } << 30) ? (std::size_t{ 1 } << 30) : length);
     if (n < 0 && errno == EINTR)
       continue;
@@ -104,7 +137,9 @@ LimitAddressSpace(uint64_t allowance)
 }
 } // namespace
 
-ChildProcess::ChildProcess(const std::function<void(Writer &)> & work, uint64_t memoryAllowanceBytes)
+ChildProcess::ChildProcess(const std::function<void(Writer &)> & work, uint64_t memoryAllowanceBytes,
+                           double idleSeconds)
+  : m_IdleSeconds(idleSeconds)
 {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0)
@@ -178,8 +213,9 @@ bool
 ChildProcess::ReadHeader(char & kind, uint64_t & length)
 {
   char header[1 + sizeof(uint64_t)];
-  if (m_Fd < 0 || !ReadAll(m_Fd, header, sizeof(header)))
+  if (m_Fd < 0 || !ReadAll(m_Fd, header, sizeof(header), m_IdleSeconds, m_TimedOut))
   {
+    this->StopIfTimedOut();
     return false;
   }
   kind = header[0];
@@ -190,7 +226,21 @@ ChildProcess::ReadHeader(char & kind, uint64_t & length)
 bool
 ChildProcess::ReadPayload(void * data, uint64_t length)
 {
-  return m_Fd >= 0 && ReadAll(m_Fd, data, length);
+  if (m_Fd >= 0 && ReadAll(m_Fd, data, length, m_IdleSeconds, m_TimedOut))
+  {
+    return true;
+  }
+  this->StopIfTimedOut();
+  return false;
+}
+
+void
+ChildProcess::StopIfTimedOut()
+{
+  if (m_TimedOut && m_Pid > 0)
+  {
+    ::kill(m_Pid, SIGKILL); // hung: Wait() reaps it and says so
+  }
 }
 
 bool
@@ -225,6 +275,12 @@ ChildProcess::Wait()
   if (got < 0)
   {
     return std::string("cannot be waited for: ") + std::strerror(errno);
+  }
+  if (m_TimedOut)
+  {
+    std::ostringstream how;
+    how << "sent nothing for " << m_IdleSeconds << " s and was stopped";
+    return how.str();
   }
   if (WIFSIGNALED(status))
   {

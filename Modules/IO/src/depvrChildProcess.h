@@ -50,9 +50,17 @@ public:
 
   /** Forks and runs work(writer) in the child. memoryAllowanceBytes > 0 caps the child's address
    * space at what it inherited plus that many bytes (RLIMIT_AS), so that a corrupt length field
-   * makes an allocation fail at once (std::bad_alloc) instead of filling gigabytes. Throws
+   * makes an allocation fail at once (std::bad_alloc) instead of filling gigabytes.
+   * idleSeconds > 0 bounds how long a read waits for the child's next bytes: a child that sends
+   * nothing for that long (a library looping on a crafted file) is killed, the read returns
+   * false and Wait() says "sent nothing for N s and was stopped"; 0 waits for ever. Throws
    * std::runtime_error when the system cannot create the process or the pipe. */
-  explicit ChildProcess(const std::function<void(Writer &)> & work, uint64_t memoryAllowanceBytes = 0);
+  explicit ChildProcess(const std::function<void(Writer &)> & work, uint64_t memoryAllowanceBytes = 0,
+                        double idleSeconds = kDefaultIdleSeconds);
+
+  /** GDCM parses or decodes one file, and sends one message per file, in well under a second on
+   * the largest files seen; a minute without a message is a hang, not a slow disk. */
+  static constexpr double kDefaultIdleSeconds = 60.0;
   ~ChildProcess();
   ChildProcess(const ChildProcess &) = delete;
   ChildProcess &
@@ -73,8 +81,13 @@ public:
   Wait();
 
 private:
+  void
+  StopIfTimedOut();
+
   pid_t m_Pid{ -1 };
   int m_Fd{ -1 };
+  double m_IdleSeconds{ kDefaultIdleSeconds };
+  bool m_TimedOut{ false };
 };
 
 } // namespace io_detail

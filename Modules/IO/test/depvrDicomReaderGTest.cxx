@@ -526,6 +526,28 @@ TEST(DicomReader, ChildThatAbortsIsDescribedAndTheCallerGoesOn)
   EXPECT_NE(child.Wait().find("killed by signal " + std::to_string(SIGABRT)), std::string::npos);
 }
 
+TEST(DicomReader, ChildThatHangsIsStoppedAfterTheIdleTimeAndDescribed)
+{
+  pid_t pid = 0;
+  {
+    io_detail::ChildProcess child(
+      [](io_detail::ChildProcess::Writer & out) {
+        out.Send('P', std::to_string(::getpid()));
+        for (;;)
+          ::pause(); // a library looping on a crafted file, without a message
+      },
+      0, 0.5);
+    char kind = 0;
+    uint64_t length = 0;
+    std::string text;
+    ASSERT_TRUE(child.ReadHeader(kind, length) && child.ReadPayload(text, length));
+    pid = std::stoi(text);
+    EXPECT_FALSE(child.ReadHeader(kind, length));
+    EXPECT_EQ(child.Wait(), "sent nothing for 0.5 s and was stopped");
+  }
+  EXPECT_NE(::kill(pid, 0), 0); // reaped: no such process
+}
+
 TEST(DicomReader, ChildThatThrowsSendsTheExceptionAndAChildStillWritingIsEndedByItsOwner)
 {
   {
