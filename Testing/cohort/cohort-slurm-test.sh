@@ -16,12 +16,20 @@ for tool in munged slurmctld slurmd sbatch scontrol snakemake; do
   command -v "$tool" >/dev/null || { echo "skipped: $tool not installed"; exit 77; }
 done
 [[ -s $local/A/derivatives/depvr/report.html ]] || { echo "FAIL: no local run in $local/A (cohort-local-test.sh)"; exit 1; }
+# A run killed by ctest's timeout (SIGKILL: no trap runs) may have left its daemons: stop them by
+# the PIDs it recorded before its folder is removed.
+if [[ -s $work/cluster-dir ]]; then bash "$here/slurm-cluster.sh" stop "$(cat "$work/cluster-dir")" || true; fi
 rm -rf "$work"; mkdir -p "$work"
 cluster=$work/cluster
 # Socket paths are limited to 108 bytes: a long build path gets a short temporary folder.
 scratch=
 if [[ ${#cluster} -gt 70 ]]; then cluster=$(mktemp -d /tmp/depvr-slurm.XXXXXX); scratch=$cluster; fi
-trap 'bash "$here/slurm-cluster.sh" stop "$cluster"; [[ -z $scratch ]] || rm -rf "$scratch"' EXIT
+echo "$cluster" >"$work/cluster-dir"
+# And a watchdog outside this shell: if the test is killed, it stops the cluster shortly before
+# ctest's 600 s limit would have left it running; a normal exit kills the watchdog first.
+( sleep 560; bash "$here/slurm-cluster.sh" stop "$cluster" ) >/dev/null 2>&1 &
+watchdog=$!
+trap 'kill "$watchdog" 2>/dev/null || true; bash "$here/slurm-cluster.sh" stop "$cluster"; [[ -z $scratch ]] || rm -rf "$scratch"' EXIT
 # Eight CPUs declared on the 2-core machine: the test's jobs are tiny and mostly wait.
 SLURM_TEST_CPUS=8 bash "$here/slurm-cluster.sh" start "$cluster"
 source "$cluster/env"
