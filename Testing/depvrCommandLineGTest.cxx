@@ -256,6 +256,10 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
     Render({ "-o", o, "--output-depth", m_Out + "/d.mhd" }), // its .zraw stayed behind
     Render({ "-o", o, "--cursor", "1e30,0,0" }),
     Render({ "-o", o, "--clip-plane", "x>0x10" }), // hexadecimal
+    Render({ "-o", o, "--threads", "100000" }), // ITK lowered it silently, the sidecar said 100000
+    { "register", "--fixed", s_Data + "/reference.nii.gz", "--moving", s_Data + "/dependent.nii.gz", "-o",
+      m_Out + "/t.tfm", "--threads", "100000" },
+    { "phantom", "pots", "--output-dir", m_Out, "--threads", "100000" },
     Render({ "-o", o, "--ref-materials", "0.5:0.2:0.1:1:1:1", "--ref-color", "0:0:0:0,1:1:1:1" }),
     { "bench", "--reference", s_Data + "/reference.nii.gz", "--dependent", s_Data + "/dependent.nii.gz",
       "--truth-min-step", "0" },
@@ -307,6 +311,7 @@ TEST_F(CommandLine, UserErrorsExitTwoWithOneErrorLineAndNoFile)
     EXPECT_EQ(r.Status, 2) << joined << "\n" << r.Err;
     EXPECT_EQ(r.Err.rfind("depvr: error: ", 0), 0u) << joined << "\n" << r.Err;
     EXPECT_EQ(std::count(r.Err.begin(), r.Err.end(), '\n'), 1) << joined << "\n" << r.Err;
+    EXPECT_EQ(r.Err.find("(0x"), std::string::npos) << joined << "\n" << r.Err; // no ITK object address
     EXPECT_EQ(CountFiles(m_Out), before) << joined;
     EXPECT_FALSE(Exists(o));
   }

@@ -61,6 +61,7 @@ RunPhantom(const std::vector<std::string> & args)
   CheckDistinctOutputs({ { "--output-dir", reference }, { "--output-dir", dependent },
                          { "--output-dir", directory + "/phantom.json" } },
                        {});
+  CheckThreadCount(threads);
   if (threads > 0)
   {
     itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(threads);

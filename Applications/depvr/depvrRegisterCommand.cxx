@@ -163,6 +163,7 @@ RunRegister(const std::vector<std::string> & args)
     CheckDistinctOutputs(files, { fixedPath, movingPath, truePath, fixedMaskPath, movingMaskPath });
   }
 
+  CheckThreadCount(threads);
   itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(
     threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()));
 

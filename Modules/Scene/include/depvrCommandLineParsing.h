@@ -27,6 +27,12 @@ ParseNumberList(const std::string & text, std::size_t count, const std::string &
 CLI::Option *
 AddFrameOption(CLI::App & app, const std::string & name, uint64_t & frame, const std::string & description);
 
+/** Refuses a thread count above ITK's maximum (itk::MultiThreaderBase, 128 in Debian's ITK 5.2),
+ * which ITK would silently lower while the sidecar recorded the number asked for; 0 (all cores)
+ * and anything up to the maximum pass. Throws UserError naming "--threads". */
+void
+CheckThreadCount(unsigned int threads);
+
 /** True when progress should be printed: stderr is a terminal, or forced. */
 bool
 ProgressWanted(bool forced);

@@ -3,6 +3,7 @@
 #include "depvrCommandLineParsing.h"
 
 #include "depvrError.h"
+#include "itkMultiThreaderBase.h"
 #include <cctype>
 #include <cmath>
 #include <iostream>
@@ -91,6 +92,17 @@ ParseNumberList(const std::string & text, std::size_t count, const std::string &
     throw UserError(option, "'" + text + "' is not a list of " + std::to_string(count) + " numbers");
   }
   return values;
+}
+
+void
+CheckThreadCount(unsigned int threads)
+{
+  const unsigned int most = itk::MultiThreaderBase::GetGlobalMaximumNumberOfThreads();
+  if (threads > most)
+  {
+    throw UserError("--threads", std::to_string(threads) + " is more than ITK's maximum of " + std::to_string(most) +
+                                   " worker threads");
+  }
 }
 
 bool

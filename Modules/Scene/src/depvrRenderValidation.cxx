@@ -135,6 +135,7 @@ CheckRendering(const RenderDescription & o, RenderCommand command, RenderPlan & 
   {
     throw UserError("--fusion", "unknown fusion '" + o.Fusion + "' (expected hsv, weighted or perceptual)");
   }
+  CheckThreadCount(o.Threads);
   if (o.Shading != "on" && o.Shading != "off")
   {
     throw UserError("--shading", "'" + o.Shading + "' (expected on or off)");
