@@ -24,7 +24,8 @@ constexpr double kBackgroundNoiseMultiple = 5.0;
  * background has noise (above a thousandth of P1..P99: less is the rounding of a blurred image's
  * tails), takes many values (fewer than half the voxels within one Noise of Level equal it: not a
  * piecewise-constant volume) and is one: at least kMinimumBackgroundFraction of the voxels
- * lie within 3 Noise of Level, and Level lies in the bottom quarter of the values' P1..P99. A brain-extracted MRI, our phantoms and a PET that is exactly 0
+ * lie within 3 Noise of Level, and Level lies in the bottom quarter of the values' P1..P99 (of
+ * P1..P99.99 when 90% of the voxels lie within 3 Noise of Level: an object in under 1% of the voxels). A brain-extracted MRI, our phantoms and a PET that is exactly 0
  * outside the head are not noisy; a reconstructed PET or a whole-head MRI is.
  * \ingroup depvrCore
  * \sa EstimateBackground, ForegroundPercentiles, NonZeroPercentiles

@@ -14,6 +14,7 @@ constexpr int kRefinements = 4;         // of the level by the median within one
 constexpr double kMadToSigma = 1.4826;  // median absolute deviation -> standard deviation (Gaussian)
 constexpr double kBackgroundTopFraction = 0.25; // a background's level lies in the bottom quarter of P1..P99
 constexpr double kSignificantNoiseFraction = 1e-3; // of P1..P99: smaller spreads are rounding
+constexpr double kSmallObjectBackgroundFraction = 0.9; // within 3 noise of the level: a small object
 
 /** The finite voxels of a deterministic subsample, sorted. */
 std::vector<float>
@@ -108,9 +109,12 @@ EstimateBackground(const VolumeType * image)
   const auto near1 = std::upper_bound(v.begin(), v.end(), static_cast<float>(b.Level + 3.0 * b.Noise));
   b.Fraction = static_cast<double>(near1 - near0) / static_cast<double>(v.size());
   // A background lies at the low end of the values (the bottom quarter of P1..P99): a tissue
-  // that happens to be the lower half's mode is not one.
+  // that happens to be the lower half's mode is not one. An object in under 1% of the voxels (a
+  // small animal, a phantom in a wide field of view) leaves P1..P99 all background, its level in
+  // the middle: when the peak holds nearly all voxels (no tissue does), P99.99 is the top instead.
   const double p1 = SortedPercentile(v, 1.0), p99 = SortedPercentile(v, 99.0);
-  const bool atLowEnd = b.Level <= p1 + kBackgroundTopFraction * (p99 - p1);
+  const double top = b.Fraction >= kSmallObjectBackgroundFraction ? std::max(p99, SortedPercentile(v, 99.99)) : p99;
+  const bool atLowEnd = b.Level <= p1 + kBackgroundTopFraction * (top - p1);
   // Noise below a thousandth of the value range is rounding (a blurred image's tails), not noise.
   const bool significant = b.Noise > kSignificantNoiseFraction * (p99 - p1);
   // Noise takes many values: where most voxels near the level hold exactly the level, the volume

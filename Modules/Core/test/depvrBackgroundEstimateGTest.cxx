@@ -48,6 +48,35 @@ TEST(BackgroundEstimate, GaussianBackgroundIsFoundWithItsLevelAndNoise)
   EXPECT_NEAR(ForegroundPercentiles(v, b, { 50.0 })[0], 10.0, 0.1);
 }
 
+// An object in 0.02% of the voxels leaves P1..P99 all background: the level sits in its middle,
+// and the "bottom quarter of P1..P99" rule alone called the volume not noisy (defaults then showed
+// the whole field of view's noise). Pure noise, with no object, stays not noisy.
+TEST(BackgroundEstimate, SmallObjectInAWideNoisyFieldOfViewIsFound)
+{
+  auto make = [](bool withObject) {
+    auto v = VolumeType::New();
+    VolumeType::RegionType region;
+    region.SetSize({ { 64, 64, 64 } });
+    v->SetRegions(region);
+    v->Allocate();
+    std::mt19937 rng(11);
+    std::normal_distribution<double> n(100.0, 10.0);
+    for (itk::ImageRegionIteratorWithIndex<VolumeType> it(v, region); !it.IsAtEnd(); ++it)
+    {
+      const auto i = it.GetIndex();
+      const bool inside = withObject && i[0] >= 30 && i[0] < 34 && i[1] >= 30 && i[1] < 34 && i[2] >= 30 && i[2] < 34;
+      it.Set(static_cast<float>(inside ? 1000.0 + n(rng) : n(rng)));
+    }
+    return v;
+  };
+  const BackgroundEstimate b = EstimateBackground(make(true));
+  EXPECT_TRUE(b.Noisy);
+  EXPECT_NEAR(b.Level, 100.0, 2.0);
+  EXPECT_NEAR(b.Noise, 10.0, 1.0);
+  EXPECT_GT(b.Fraction, 0.99);
+  EXPECT_FALSE(EstimateBackground(make(false)).Noisy);
+}
+
 TEST(BackgroundEstimate, NegativeBackgroundOfAirIsFound)
 {
   // CT-like: air at -1000 HU with noise 10 around tissue at 40.
