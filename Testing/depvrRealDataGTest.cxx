@@ -193,6 +193,12 @@ TEST(RealData, RegisterRefusesBadOptionsBeforeWriting)
   EXPECT_EQ(r.Status, 2) << r.Err;
   r = RunDepvr({ "register", "--fixed", mri, "--moving", dir + "/missing.nii", "-o", dir + "/T.tfm" });
   EXPECT_EQ(r.Status, 2) << r.Err;
+  for (const char * fwhm : { "-1", "nan", "100" })
+  {
+    r = RunDepvr({ "register", "--fixed", mri, "--moving", mri, "-o", dir + "/T.tfm", "--fixed-fwhm", fwhm });
+    EXPECT_EQ(r.Status, 2) << fwhm << ": " << r.Err;
+    EXPECT_NE(r.Err.find("--fixed-fwhm"), std::string::npos) << r.Err;
+  }
   EXPECT_EQ(CountFiles(dir), 0);
 }
 

@@ -83,6 +83,7 @@ RunRegister(const std::vector<std::string> & args)
   unsigned int threads = 0;
   int seed = RigidRegistration::kRandomSeedDefault;
   double learningRate = RigidRegistration::kLearningRateDefault;
+  double fixedFWHM = RigidRegistration::kFixedFWHMDefault;
 
   CLI::App app("Rigid registration of a moving volume (PET) to a fixed volume (MRI) by Mattes mutual information.\n"
                "Writes the fixed point -> moving point transform, i.e. what 'depvr render --transform' reads with\n"
@@ -111,6 +112,10 @@ RunRegister(const std::vector<std::string> & args)
   app.add_option("--shrink", shrinkText, "shrink factors per level, coarse to fine")->capture_default_str();
   app.add_option("--sigmas", sigmaText, "Gaussian smoothing sigma per level, mm")->capture_default_str();
   app.add_option("--learning-rate", learningRate, "initial step at the coarsest level (about mm), halved per level")
+    ->capture_default_str();
+  app.add_option("--fixed-fwhm", fixedFWHM,
+                 "blur the fixed volume by a Gaussian of this FWHM (mm) before the metric compares it, to a PET's "
+                 "resolution (0: none)")
     ->capture_default_str();
   app.add_option("--threads", threads, "worker threads (0: all cores; 1: the same bits on every run)")
     ->capture_default_str();
@@ -145,6 +150,8 @@ RunRegister(const std::vector<std::string> & args)
     throw UserError("--sigmas", "needs one sigma per shrink factor (" + std::to_string(shrink.size()) + ")");
   if (bins < 5 || bins > 512)
     throw UserError("--bins", "must be from 5 to 512");
+  if (!(fixedFWHM >= 0.0) || !std::isfinite(fixedFWHM) || fixedFWHM > 50.0)
+    throw UserError("--fixed-fwhm", "must be from 0 to 50 (mm)");
   if (samples < 1000)
     throw UserError("--samples", "must be at least 1000");
   if (iterations < 1)
@@ -220,6 +227,7 @@ RunRegister(const std::vector<std::string> & args)
   registration->SetShrinkFactors(shrink);
   registration->SetSmoothingSigmasMm(sigmas);
   registration->SetLearningRate(learningRate);
+  registration->SetFixedFWHMMm(fixedFWHM);
   registration->SetFixedMaskImage(fixedMask);
   registration->SetMovingMaskImage(movingMask);
   registration->SetRotationSearch(!noRotationSearch);
@@ -295,7 +303,7 @@ RunRegister(const std::vector<std::string> & args)
                        { "metric", l.Metric }, { "stop", l.StopCondition }, { "seconds", l.Seconds } });
   j["levels"] = levels;
   j["parameters"] = { { "bins", bins }, { "samples_per_level", samples }, { "seed", seed }, { "iterations", iterations },
-                      { "shrink", shrink }, { "sigmas_mm", sigmas }, { "learning_rate", learningRate },
+                      { "shrink", shrink }, { "sigmas_mm", sigmas }, { "learning_rate", learningRate }, { "fixed_fwhm_mm", fixedFWHM },
                       { "minimum_step", registration->GetMinimumStepLength() } };
   j["iterations_total"] = [&] {
     unsigned int n = 0;

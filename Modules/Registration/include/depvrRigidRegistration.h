@@ -76,6 +76,11 @@ public:
   static constexpr double kLearningRateDefault = 2.0;
   /** Default minimum step length in scaled parameter units (1e-3): a level has converged when the step falls below it. */
   static constexpr double kMinimumStepLengthDefault = 1e-3;
+  /** Default FWHM, in mm, of the Gaussian that blurs the fixed image (an MRI) to a PET's resolution
+   * before the metric compares them (6 mm, a clinical PET's): Mattes mutual information between a
+   * sharp MRI and a blurred PET has its optimum off the true alignment by 0.1 to 0.2 mm
+   * (docs/registration.md); at equal resolution the offset is about half. 0 turns it off. */
+  static constexpr double kFixedFWHMDefault = 6.0;
   /** Fixed-image samples per level at most (the rest of the voxels are not visited). */
   static constexpr unsigned int kSamplesPerLevelDefault = 60000;
   /** The coarse rotation search: 26 rotations of -1, 0 or 1 steps about each axis, on this many
@@ -134,6 +139,11 @@ public:
   itkGetConstMacro(MinimumStepLength, double);
   /** Fixed-image samples per level at most (default kSamplesPerLevelDefault, 60000). */
   itkSetMacro(SamplesPerLevel, unsigned int);
+  /** FWHM in mm of the Gaussian blur of the fixed image before registration (kFixedFWHMDefault; 0: none). The
+   * masks, the moments and the final transform do not depend on it, only the metric's images do. */
+  itkSetMacro(FixedFWHMMm, double);
+  /** See SetFixedFWHMMm. */
+  itkGetConstMacro(FixedFWHMMm, double);
   /** Fixed-image samples per level at most. */
   itkGetConstMacro(SamplesPerLevel, unsigned int);
 
@@ -273,6 +283,7 @@ private:
   double m_LearningRate{ kLearningRateDefault };
   double m_MinimumStepLength{ kMinimumStepLengthDefault };
   unsigned int m_SamplesPerLevel{ kSamplesPerLevelDefault };
+  double m_FixedFWHMMm{ kFixedFWHMDefault };
   std::vector<unsigned int> m_ShrinkFactors{ 4, 2, 1 };
   std::vector<double> m_SmoothingSigmasMm{ 2.0, 1.0, 0.0 };
   std::function<void(const std::string &)> m_Logger;

@@ -8,6 +8,7 @@
 #include "itkPointSet.h"
 #include "itkRegistrationParameterScalesFromPhysicalShift.h"
 #include "itkRegularStepGradientDescentOptimizerv4.h"
+#include "itkSmoothingRecursiveGaussianImageFilter.h"
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -149,7 +150,7 @@ RigidRegistration::Update()
   }
   m_LevelReports.clear();
   // VNL aborts the process on a non-finite moment, and the metric's histogram has no bin for NaN.
-  const VolumeType::ConstPointer fixedImage = FiniteImage(m_FixedImage, m_FixedNonFiniteVoxels);
+  const VolumeType::ConstPointer fixedSharp = FiniteImage(m_FixedImage, m_FixedNonFiniteVoxels);
   const VolumeType::ConstPointer movingImage = FiniteImage(m_MovingImage, m_MovingNonFiniteVoxels);
   for (const auto & c : { std::make_pair("fixed", m_FixedNonFiniteVoxels), std::make_pair("moving", m_MovingNonFiniteVoxels) })
   {
@@ -162,9 +163,9 @@ RigidRegistration::Update()
 
   // Masks: the foreground of each image (automatic) or the user's. The fixed mask is where the
   // metric samples; a moving mask drops the samples that map outside it.
-  const ForegroundMask fixedForeground = ComputeForegroundMask(fixedImage);
+  const ForegroundMask fixedForeground = ComputeForegroundMask(fixedSharp);
   const ForegroundMask movingForeground = ComputeForegroundMask(movingImage);
-  m_FixedMask = m_FixedMaskImage ? MaskFromVolume(m_FixedMaskImage, fixedImage) : fixedForeground;
+  m_FixedMask = m_FixedMaskImage ? MaskFromVolume(m_FixedMaskImage, fixedSharp) : fixedForeground;
   m_MovingMask = m_MovingMaskImage ? MaskFromVolume(m_MovingMaskImage, movingImage) : movingForeground;
   for (const auto & c : { std::make_tuple("fixed", &m_FixedMask, m_FixedMaskImage.IsNotNull()),
                           std::make_tuple("moving", &m_MovingMask, m_MovingMaskImage.IsNotNull()) })
@@ -194,6 +195,24 @@ RigidRegistration::Update()
   m_Initialization = "foreground moments";
   this->Log("register: foreground moments initialisation, translation " +
             Vector3(m_InitialTransform->GetTranslation()) + " mm");
+  // The metric compares the fixed image blurred to the moving one's resolution: between a sharp
+  // MRI and a blurred PET, the mutual information's optimum lies 0.1 to 0.2 mm off the true
+  // alignment wherever the PET's uptake departs from the MRI's tissue classes (a hypometabolic
+  // lobe); at matched resolution that offset is about halved (docs/registration.md).
+  VolumeType::ConstPointer fixedImage = fixedSharp;
+  if (m_FixedFWHMMm > 0.0)
+  {
+    auto blur = itk::SmoothingRecursiveGaussianImageFilter<VolumeType, VolumeType>::New();
+    blur->SetInput(fixedSharp);
+    blur->SetSigma(m_FixedFWHMMm / (2.0 * std::sqrt(2.0 * std::log(2.0)))); // physical units
+    blur->Update();
+    VolumeType::Pointer blurred = blur->GetOutput();
+    blurred->DisconnectPipeline();
+    fixedImage = blurred;
+    std::ostringstream s;
+    s << "register: fixed image blurred to " << m_FixedFWHMMm << " mm FWHM for the metric";
+    this->Log(s.str());
+  }
   if (m_RotationSearch)
   {
     this->SearchRotations(fixedImage, movingImage);
@@ -378,6 +397,7 @@ RigidRegistration::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "LearningRate: " << m_LearningRate << "\n";
   os << indent << "MinimumStepLength: " << m_MinimumStepLength << "\n";
   os << indent << "SamplesPerLevel: " << m_SamplesPerLevel << "\n";
+  os << indent << "FixedFWHMMm: " << m_FixedFWHMMm << "\n";
   os << indent << "Initialization: " << m_Initialization << "\n";
   os << indent << "FinalMetricValue: " << m_FinalMetricValue << "\n";
 }

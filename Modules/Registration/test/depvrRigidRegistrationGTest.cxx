@@ -213,6 +213,36 @@ TEST(RigidRegistration, SameInputsGiveTheSameTransform)
     EXPECT_NEAR(parameters[0][k], parameters[1][k], 1e-9) << k;
 }
 
+// Issue 19: the fixed image is blurred to the PET's resolution for the metric only: the masks
+// and the moments initialisation are those of the sharp fixed image, whatever the FWHM, and the
+// metric, which compares the blurred fixed image, differs.
+TEST(RigidRegistration, TheFixedBlurChangesTheMetricButNotTheMasksOrTheStart)
+{
+  const Pair p = MultiModalPair();
+  RigidRegistration::Pointer r[2];
+  const double fwhm[2] = { 0.0, 6.0 };
+  for (int k = 0; k < 2; ++k)
+  {
+    r[k] = RigidRegistration::New();
+    r[k]->SetFixedImage(p.Fixed);
+    r[k]->SetMovingImage(p.Moving);
+    r[k]->SetFixedFWHMMm(fwhm[k]);
+    r[k]->SetRotationSearch(false);
+    r[k]->SetShrinkFactors({ 4 });
+    r[k]->SetSmoothingSigmasMm({ 0.0 });
+    r[k]->SetNumberOfIterations(3);
+    r[k]->Update();
+  }
+  EXPECT_EQ(RigidRegistration::kFixedFWHMDefault, 6.0);
+  EXPECT_EQ(r[0]->GetFixedMask().ForegroundVoxels, r[1]->GetFixedMask().ForegroundVoxels);
+  EXPECT_EQ(r[0]->GetFixedMask().Threshold, r[1]->GetFixedMask().Threshold);
+  const auto & a = r[0]->GetInitialTransform()->GetParameters();
+  const auto & b = r[1]->GetInitialTransform()->GetParameters();
+  for (unsigned int i = 0; i < a.size(); ++i)
+    EXPECT_EQ(a[i], b[i]) << i;
+  EXPECT_GT(std::abs(r[0]->GetFinalMetricValue() - r[1]->GetFinalMetricValue()), 1e-3);
+}
+
 // Issue 19: background noise over the whole field of view (a reconstructed PET) neither pulls
 // the centre of mass the initialisation starts from nor enters the metric.
 TEST(ForegroundMask, CentreOfMassIsTheObjectsDespiteANoisyBackgroundThatPullsTheWholeImages)
