@@ -79,7 +79,7 @@ public:
   /** Default FWHM, in mm, of the Gaussian that blurs the fixed image (an MRI) to a PET's resolution
    * before the metric compares them (6 mm, a clinical PET's): Mattes mutual information between a
    * sharp MRI and a blurred PET has its optimum off the true alignment by 0.1 to 0.2 mm
-   * (docs/registration.md); at equal resolution the offset is about half. 0 turns it off. */
+   * (docs/registration.md); at equal resolution the offset is about two thirds as large. 0 turns it off. */
   static constexpr double kFixedFWHMDefault = 6.0;
   /** Fixed-image samples per level at most (the rest of the voxels are not visited). */
   static constexpr unsigned int kSamplesPerLevelDefault = 60000;

@@ -198,7 +198,7 @@ RigidRegistration::Update()
   // The metric compares the fixed image blurred to the moving one's resolution: between a sharp
   // MRI and a blurred PET, the mutual information's optimum lies 0.1 to 0.2 mm off the true
   // alignment wherever the PET's uptake departs from the MRI's tissue classes (a hypometabolic
-  // lobe); at matched resolution that offset is about halved (docs/registration.md).
+  // lobe); at matched resolution that offset is about two thirds as large (docs/registration.md).
   VolumeType::ConstPointer fixedImage = fixedSharp;
   if (m_FixedFWHMMm > 0.0)
   {
