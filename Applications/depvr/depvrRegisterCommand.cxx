@@ -85,6 +85,9 @@ RunRegister(const std::vector<std::string> & args)
   int seed = RigidRegistration::kRandomSeedDefault;
   double learningRate = RigidRegistration::kLearningRateDefault;
   double fixedFWHM = RigidRegistration::kFixedFWHMDefault;
+  double outlierFraction = RigidRegistration::kOutlierFractionDefault;
+  double outlierSigma = RigidRegistration::kOutlierSigmaDefault;
+  unsigned int outlierBins = RigidRegistration::kOutlierBinsDefault;
 
   CLI::App app("Rigid registration of a moving volume (PET) to a fixed volume (MRI) by Mattes mutual information.\n"
                "Writes the fixed point -> moving point transform, i.e. what 'depvr render --transform' reads with\n"
@@ -117,6 +120,15 @@ RunRegister(const std::vector<std::string> & args)
   app.add_option("--fixed-fwhm", fixedFWHM,
                  "blur the fixed volume by a Gaussian of this FWHM (mm) before the metric compares it, to a PET's "
                  "resolution (0: none)")
+    ->capture_default_str();
+  app.add_option("--outlier-fraction", outlierFraction,
+                 "then run the finest level again without this fraction of the fixed mask: the regions whose "
+                 "intensity pairs are least likely in the joint histogram (smoothed pointwise mutual information; 0: off)")
+    ->capture_default_str();
+  app.add_option("--outlier-sigma", outlierSigma,
+                 "Gaussian sigma (mm) of the smoothing of the pointwise mutual information for --outlier-fraction")
+    ->capture_default_str();
+  app.add_option("--outlier-bins", outlierBins, "histogram bins of the finest level's run without the outliers")
     ->capture_default_str();
   app.add_option("--threads", threads, "worker threads (0: all cores; 1: the same bits on every run)")
     ->capture_default_str();
@@ -153,6 +165,12 @@ RunRegister(const std::vector<std::string> & args)
     throw UserError("--bins", "must be from 5 to 512");
   if (!(fixedFWHM >= 0.0) || !std::isfinite(fixedFWHM) || fixedFWHM > 50.0)
     throw UserError("--fixed-fwhm", "must be from 0 to 50 (mm)");
+  if (!(outlierFraction >= 0.0) || !(outlierFraction <= 0.5))
+    throw UserError("--outlier-fraction", "must be from 0 to 0.5");
+  if (!(outlierSigma > 0.0) || !(outlierSigma <= 50.0))
+    throw UserError("--outlier-sigma", "must be above 0 and at most 50 (mm)");
+  if (outlierBins < 5 || outlierBins > 512)
+    throw UserError("--outlier-bins", "must be from 5 to 512");
   if (samples < 1000)
     throw UserError("--samples", "must be at least 1000");
   if (iterations < 1)
@@ -230,6 +248,9 @@ RunRegister(const std::vector<std::string> & args)
   registration->SetSmoothingSigmasMm(sigmas);
   registration->SetLearningRate(learningRate);
   registration->SetFixedFWHMMm(fixedFWHM);
+  registration->SetOutlierFraction(outlierFraction);
+  registration->SetOutlierSigmaMm(outlierSigma);
+  registration->SetOutlierBins(outlierBins);
   registration->SetFixedMaskImage(fixedMask);
   registration->SetMovingMaskImage(movingMask);
   registration->SetRotationSearch(!noRotationSearch);
@@ -303,8 +324,13 @@ RunRegister(const std::vector<std::string> & args)
     levels.push_back({ { "shrink", l.ShrinkFactor }, { "sigma_mm", l.SmoothingSigmaMm }, { "iterations", l.Iterations },
                        { "metric", l.Metric }, { "stop", l.StopCondition }, { "seconds", l.Seconds } });
   j["levels"] = levels;
+  j["outlier_rejection"] = { { "voxels", registration->GetOutlierVoxels() },
+                             { "excluded", registration->GetOutlierExcluded() },
+                             { "final_level_rerun", registration->GetOutlierExcluded() > 0 } };
   j["parameters"] = { { "bins", bins }, { "samples_per_level", samples }, { "seed", seed }, { "iterations", iterations },
                       { "shrink", shrink }, { "sigmas_mm", sigmas }, { "learning_rate", learningRate }, { "fixed_fwhm_mm", fixedFWHM },
+                      { "outlier_fraction", outlierFraction }, { "outlier_sigma_mm", outlierSigma },
+                      { "outlier_bins", outlierBins },
                       { "minimum_step", registration->GetMinimumStepLength() } };
   j["iterations_total"] = [&] {
     unsigned int n = 0;

@@ -3,5 +3,6 @@ depvr_add_library(Registration SOURCES
   src/depvrResampleVolume.cxx
   src/depvrTargetRegistrationError.cxx
   src/depvrForegroundMask.cxx
+  src/depvrOutlierMask.cxx
   )
 target_link_libraries(depvrRegistration PUBLIC depvrCore)

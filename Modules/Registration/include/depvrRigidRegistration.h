@@ -81,6 +81,14 @@ public:
    * sharp MRI and a blurred PET has its optimum off the true alignment by 0.1 to 0.2 mm
    * (docs/registration.md); at equal resolution the offset is about two thirds as large. 0 turns it off. */
   static constexpr double kFixedFWHMDefault = 6.0;
+  /** Default fraction of the fixed mask excluded as outliers before the finest level runs again
+   * (SetOutlierFraction; 0 turns the outlier rejection off). */
+  static constexpr double kOutlierFractionDefault = 0.1;
+  /** Default Gaussian sigma, in mm, of the smoothing of the pointwise mutual information that
+   * decides the outliers (SetOutlierSigmaMm). */
+  static constexpr double kOutlierSigmaDefault = 4.0;
+  /** Default histogram bins of the finest level's run without the outliers (128). */
+  static constexpr unsigned int kOutlierBinsDefault = 128;
   /** Fixed-image samples per level at most (the rest of the voxels are not visited). */
   static constexpr unsigned int kSamplesPerLevelDefault = 60000;
   /** The coarse rotation search: 26 rotations of -1, 0 or 1 steps about each axis, on this many
@@ -146,6 +154,24 @@ public:
   itkGetConstMacro(FixedFWHMMm, double);
   /** Fixed-image samples per level at most. */
   itkGetConstMacro(SamplesPerLevel, unsigned int);
+  /** Outlier rejection (ComputeOutlierMask): after the last level, the fixed-mask voxels whose
+   * smoothed pointwise mutual information at the result is in this lowest fraction are left out
+   * and the finest level runs again (default kOutlierFractionDefault; 0: off). */
+  itkSetMacro(OutlierFraction, double);
+  /** See SetOutlierFraction. */
+  itkGetConstMacro(OutlierFraction, double);
+  /** Gaussian sigma in mm of the smoothing of the pointwise mutual information (kOutlierSigmaDefault). */
+  itkSetMacro(OutlierSigmaMm, double);
+  /** See SetOutlierSigmaMm. */
+  itkGetConstMacro(OutlierSigmaMm, double);
+  /** Histogram bins of the finest level's run without the outliers (kOutlierBinsDefault). */
+  itkSetMacro(OutlierBins, unsigned int);
+  /** See SetOutlierBins. */
+  itkGetConstMacro(OutlierBins, unsigned int);
+  /** Fixed-mask voxels the outlier rejection evaluated in the last Update (0 when it was off). */
+  itkGetConstMacro(OutlierVoxels, std::size_t);
+  /** Of them, those excluded from the final level. */
+  itkGetConstMacro(OutlierExcluded, std::size_t);
 
   /** Masks (voxels above 0, on any grid): the fixed one is where the metric samples, the moving
    * one drops the samples mapped outside it; when both are given, their centres of mass
@@ -265,6 +291,12 @@ private:
 
   void
   SearchRotations(const VolumeType * fixedImage, const VolumeType * movingImage);
+  /** Runs the pyramid of shrinkFactors/sigmasMm from transform (updated in place) on mask's samples;
+   * appends one LevelReport per level. */
+  void
+  Optimise(const VolumeType * fixedImage, const VolumeType * movingImage, TransformType * transform,
+           const ForegroundMask & mask, const std::vector<unsigned int> & shrinkFactors,
+           const std::vector<double> & sigmasMm, double learningRate, unsigned int bins);
 
   VolumeType::ConstPointer m_FixedImage;
   VolumeType::ConstPointer m_FixedMaskImage;
@@ -284,6 +316,11 @@ private:
   double m_MinimumStepLength{ kMinimumStepLengthDefault };
   unsigned int m_SamplesPerLevel{ kSamplesPerLevelDefault };
   double m_FixedFWHMMm{ kFixedFWHMDefault };
+  double m_OutlierFraction{ kOutlierFractionDefault };
+  double m_OutlierSigmaMm{ kOutlierSigmaDefault };
+  unsigned int m_OutlierBins{ kOutlierBinsDefault };
+  std::size_t m_OutlierVoxels{ 0 };
+  std::size_t m_OutlierExcluded{ 0 };
   std::vector<unsigned int> m_ShrinkFactors{ 4, 2, 1 };
   std::vector<double> m_SmoothingSigmasMm{ 2.0, 1.0, 0.0 };
   std::function<void(const std::string &)> m_Logger;

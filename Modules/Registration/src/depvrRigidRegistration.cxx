@@ -1,5 +1,6 @@
 #include "depvrRigidRegistration.h"
 
+#include "depvrOutlierMask.h"
 #include "itkCommand.h"
 #include "itkImageRegionConstIteratorWithIndex.h"
 #include "itkImageRegistrationMethodv4.h"
@@ -220,13 +221,52 @@ RigidRegistration::Update()
   auto transform = TransformType::New();
   transform->SetFixedParameters(m_InitialTransform->GetFixedParameters());
   transform->SetParameters(m_InitialTransform->GetParameters());
+  this->Optimise(fixedImage, movingImage, transform, m_FixedMask, m_ShrinkFactors, m_SmoothingSigmasMm, m_LearningRate, m_NumberOfHistogramBins);
 
+  // Outlier rejection: a region whose uptake does not follow the fixed image's tissue classes (a
+  // hypometabolic lobe, a tumour) pulls mutual information's optimum towards aligning it. At the
+  // converged transform such a region's intensity pairs are improbable in the joint histogram
+  // (low pointwise mutual information, and spatially coherent, unlike noise); the finest level
+  // runs again without it, with finer bins (the start is converged, the histogram can be sharper:
+  // 128 bins from the start fail the wide rotations of the unit tests' small volume).
+  m_OutlierVoxels = m_OutlierExcluded = 0;
+  if (m_OutlierFraction > 0.0)
+  {
+    const OutlierMask outliers = ComputeOutlierMask(fixedImage, movingImage, m_FixedMask, transform,
+                                                    m_NumberOfHistogramBins, m_OutlierFraction, m_OutlierSigmaMm);
+    m_OutlierVoxels = outliers.Voxels;
+    m_OutlierExcluded = outliers.Excluded;
+    std::ostringstream s;
+    s << "register: outlier rejection: " << outliers.Excluded << " of " << outliers.Voxels
+      << " fixed-mask voxels excluded (smoothed pointwise mutual information in the lowest " << 100.0 * m_OutlierFraction
+      << "%; mean " << std::setprecision(3) << outliers.MeanPMI << ", excluded " << outliers.MeanExcludedPMI << ")";
+    this->Log(s.str());
+    if (outliers.Excluded > 0 && outliers.Mask.InsideFraction > 0.0)
+    {
+      const unsigned int last = static_cast<unsigned int>(m_ShrinkFactors.size()) - 1;
+      this->Optimise(fixedImage, movingImage, transform, outliers.Mask, { m_ShrinkFactors[last] },
+                     { m_SmoothingSigmasMm[last] }, m_LearningRate / static_cast<double>(1u << last),
+                     m_OutlierBins);
+    }
+  }
+
+  m_Transform = TransformType::New();
+  m_Transform->SetFixedParameters(transform->GetFixedParameters());
+  m_Transform->SetParameters(transform->GetParameters());
+  m_FinalMetricValue = m_LevelReports.empty() ? 0.0 : m_LevelReports.back().Metric;
+}
+
+void
+RigidRegistration::Optimise(const VolumeType * fixedImage, const VolumeType * movingImage, TransformType * transform,
+                            const ForegroundMask & mask, const std::vector<unsigned int> & shrinkFactors,
+                            const std::vector<double> & sigmasMm, double learningRate, unsigned int bins)
+{
   auto metric = MetricType::New();
-  metric->SetNumberOfHistogramBins(m_NumberOfHistogramBins);
+  metric->SetNumberOfHistogramBins(bins);
   metric->SetUseMovingImageGradientFilter(false);
   metric->SetUseFixedImageGradientFilter(false);
   metric->SetMovingInterpolator(itk::LinearInterpolateImageFunction<VolumeType, double>::New());
-  metric->SetFixedImageMask(m_FixedMask.Object);
+  metric->SetFixedImageMask(mask.Object);
   if (m_MovingMaskImage)
     metric->SetMovingImageMask(m_MovingMask.Object);
 
@@ -234,7 +274,7 @@ RigidRegistration::Update()
   scales->SetMetric(metric);
 
   auto optimizer = OptimizerType::New();
-  optimizer->SetLearningRate(m_LearningRate);
+  optimizer->SetLearningRate(learningRate);
   optimizer->SetMinimumStepLength(m_MinimumStepLength);
   optimizer->SetRelaxationFactor(0.5);
   optimizer->SetNumberOfIterations(m_NumberOfIterations);
@@ -252,7 +292,7 @@ RigidRegistration::Update()
   registration->SetInitialTransform(transform);
   registration->InPlaceOn();
 
-  const unsigned int levels = static_cast<unsigned int>(m_ShrinkFactors.size());
+  const unsigned int levels = static_cast<unsigned int>(shrinkFactors.size());
   RegistrationType::ShrinkFactorsArrayType shrink(levels);
   RegistrationType::SmoothingSigmasArrayType sigmas(levels);
   RegistrationType::MetricSamplingPercentageArrayType percentages(levels);
@@ -260,13 +300,13 @@ RigidRegistration::Update()
   const double voxels = static_cast<double>(m_FixedImage->GetLargestPossibleRegion().GetNumberOfPixels());
   for (unsigned int l = 0; l < levels; ++l)
   {
-    shrink[l] = std::max(1u, m_ShrinkFactors[l]);
-    sigmas[l] = m_SmoothingSigmasMm[l];
+    shrink[l] = std::max(1u, shrinkFactors[l]);
+    sigmas[l] = sigmasMm[l];
     const double f = static_cast<double>(shrink[l]);
     // The random points are drawn over the whole (shrunk) fixed domain and those outside the
     // fixed mask dropped: draw enough for SamplesPerLevel inside.
     percentages[l] = std::min(
-      1.0, static_cast<double>(m_SamplesPerLevel) / std::max(1.0, m_FixedMask.InsideFraction * voxels / (f * f * f)));
+      1.0, static_cast<double>(m_SamplesPerLevel) / std::max(1.0, mask.InsideFraction * voxels / (f * f * f)));
     percentList.push_back(percentages[l]);
   }
   registration->SetNumberOfLevels(levels);
@@ -279,9 +319,9 @@ RigidRegistration::Update()
 
   auto observer = LevelObserver::New();
   observer->Optimizer = optimizer;
-  observer->LearningRate = m_LearningRate;
-  observer->Shrink = m_ShrinkFactors;
-  observer->Sigmas = m_SmoothingSigmasMm;
+  observer->LearningRate = learningRate;
+  observer->Shrink = shrinkFactors;
+  observer->Sigmas = sigmasMm;
   observer->Percentages = percentList;
   observer->Reports = &m_LevelReports;
   observer->Logger = [this](const std::string & line) { this->Log(line); };
@@ -290,10 +330,7 @@ RigidRegistration::Update()
   registration->Update();
   observer->CloseLevel();
 
-  m_Transform = TransformType::New();
-  m_Transform->SetFixedParameters(registration->GetTransform()->GetFixedParameters());
-  m_Transform->SetParameters(registration->GetTransform()->GetParameters());
-  m_FinalMetricValue = m_LevelReports.empty() ? optimizer->GetValue() : m_LevelReports.back().Metric;
+  transform->SetParameters(registration->GetTransform()->GetParameters());
 }
 
 void
@@ -398,6 +435,8 @@ RigidRegistration::PrintSelf(std::ostream & os, itk::Indent indent) const
   os << indent << "MinimumStepLength: " << m_MinimumStepLength << "\n";
   os << indent << "SamplesPerLevel: " << m_SamplesPerLevel << "\n";
   os << indent << "FixedFWHMMm: " << m_FixedFWHMMm << "\n";
+  os << indent << "OutlierFraction: " << m_OutlierFraction << ", OutlierSigmaMm: " << m_OutlierSigmaMm
+     << ", OutlierBins: " << m_OutlierBins << "\n";
   os << indent << "Initialization: " << m_Initialization << "\n";
   os << indent << "FinalMetricValue: " << m_FinalMetricValue << "\n";
 }

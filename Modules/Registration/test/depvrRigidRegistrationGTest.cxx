@@ -1,6 +1,7 @@
 // Rigid registration, resampling, target registration error, and rendering a dependent on its own
 // grid (through a transform) against rendering it resampled onto the reference grid.
 #include "depvrDependentRenderingImageFilter.h"
+#include "depvrOutlierMask.h"
 #include "depvrPiecewiseLinearTransferFunction.h"
 #include "depvrResampleVolume.h"
 #include "depvrRigidRegistration.h"
@@ -134,6 +135,65 @@ MultiModalPair()
 }
 } // namespace
 
+// A region whose moving intensity does not follow the fixed image's classes (a constant there,
+// as a hypometabolic lobe's uptake is lower whatever the tissue) has pairs that are unlikely in
+// the joint histogram; with its share of the mask as the fraction, the outlier mask excludes that
+// region and not the noise elsewhere.
+TEST(OutlierMask, ExcludesTheRegionWhoseIntensitiesDoNotFollowTheFixedClassesAndNotTheNoise)
+{
+  auto fixed = Grid({ { 60, 70, 56 } }, 2.0, 0.0, { { -59, -69, -55 } });
+  Fill(fixed, Anatomy);
+  itk::Point<double, 3> centre;
+  centre[0] = -20, centre[1] = 15, centre[2] = 0;
+  const double radius = 20.0;
+  std::mt19937 random(7);
+  std::normal_distribution<double> noise(0.0, 0.03);
+  auto moving = Grid({ { 60, 70, 56 } }, 2.0, 0.0, { { -59, -69, -55 } });
+  Fill(moving, [&](const itk::Point<double, 3> & x) {
+    const double head = Smoothstep(Ellipsoid(x, 0, 0, 0, 50, 60, 45), 3.0);
+    const double outlier = x.EuclideanDistanceTo(centre) < radius ? 0.5 * head : OtherModality(x);
+    return outlier + noise(random);
+  });
+  const ForegroundMask mask = ComputeForegroundMask(fixed);
+  auto identity = EulerType::New();
+  // The sphere's share of the voxels evaluated (all of the mask's: the grids are the same).
+  std::size_t inMask = 0, inSphere = 0;
+  itk::ImageRegionIteratorWithIndex<VolumeType> it(fixed, fixed->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it)
+  {
+    VolumeType::PointType x;
+    fixed->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+    if (!mask.Object->IsInsideInWorldSpace(x))
+      continue;
+    ++inMask;
+    inSphere += x.EuclideanDistanceTo(centre) < radius ? 1 : 0;
+  }
+  const double fraction = static_cast<double>(inSphere) / static_cast<double>(inMask);
+  ASSERT_GT(fraction, 0.02);
+  const OutlierMask outliers = ComputeOutlierMask(fixed, moving, mask, identity, 50, fraction, 4.0);
+  EXPECT_EQ(outliers.Voxels, inMask);
+  EXPECT_NEAR(static_cast<double>(outliers.Excluded), static_cast<double>(inSphere), 0.01 * inSphere + 2);
+  EXPECT_LT(outliers.MeanExcludedPMI, outliers.MeanPMI);
+  // Excluded voxels near the sphere (within 4 mm of it); the sphere's core (4 mm inside) excluded.
+  std::size_t excluded = 0, excludedNear = 0, core = 0, coreExcluded = 0;
+  for (it.GoToBegin(); !it.IsAtEnd(); ++it)
+  {
+    VolumeType::PointType x;
+    fixed->TransformIndexToPhysicalPoint(it.GetIndex(), x);
+    if (!mask.Object->IsInsideInWorldSpace(x))
+      continue;
+    const bool kept = outliers.Mask.Object->IsInsideInWorldSpace(x);
+    const double d = x.EuclideanDistanceTo(centre);
+    excluded += kept ? 0 : 1;
+    excludedNear += !kept && d < radius + 4.0 ? 1 : 0;
+    core += d < radius - 4.0 ? 1 : 0;
+    coreExcluded += !kept && d < radius - 4.0 ? 1 : 0;
+  }
+  EXPECT_EQ(excluded, outliers.Excluded);
+  EXPECT_GT(static_cast<double>(excludedNear), 0.9 * static_cast<double>(excluded));
+  EXPECT_GT(static_cast<double>(coreExcluded), 0.9 * static_cast<double>(core));
+}
+
 TEST(RigidRegistration, RecoversAKnownTransformOfAMultiModalPairWithinHalfAMillimetre)
 {
   const Pair p = MultiModalPair();
@@ -146,7 +206,10 @@ TEST(RigidRegistration, RecoversAKnownTransformOfAMultiModalPairWithinHalfAMilli
   ASSERT_GT(tre.Points, 5000u);
   EXPECT_GT(before.Mean, 3.0); // the problem is not solved by the initialisation alone
   EXPECT_LE(tre.Mean, 0.5) << "max " << tre.Maximum << ", before " << before.Mean;
-  ASSERT_EQ(registration->GetLevelReports().size(), 3u);
+  // The three levels of the pyramid and the finest level's run without the outliers.
+  ASSERT_EQ(registration->GetLevelReports().size(), 4u);
+  EXPECT_EQ(registration->GetLevelReports().back().ShrinkFactor, 1u);
+  EXPECT_GT(registration->GetOutlierExcluded(), 0u);
   EXPECT_LT(registration->GetFinalMetricValue(), 0.0); // negated mutual information
 }
 
