@@ -205,12 +205,13 @@ if(DEPVR_BUILD_INSTALL_TESTS AND DEPVR_SHARED_LIBS AND TARGET depvrVTKBridge)
 endif()
 # Issue 19: the registration benchmark's first cases (the zero case and two random scanner-like
 # PETs of ch2bet), depvr only, its TRE computed by the script from the known transform (about a
-# minute); the whole table against elastix is scripts/benchmark-registration.py. 0.18 mm: met with
-# the fixed image blurred to the PET's resolution (0.13 to 0.16 mm), not without (0.19 to 0.23 mm).
-add_test(NAME depvr.register.RegistrationBenchmarkCasesWithinEighteenHundredthsOfAMillimetre
+# minute); the whole table against elastix is scripts/benchmark-registration.py. 0.145 mm: met with
+# the fixed image blurred to the PET's resolution and the outlier rejection (0.11 to 0.13 mm), not
+# without the rejection (0.13 to 0.16 mm) nor without the blur (0.19 to 0.23 mm).
+add_test(NAME depvr.register.RegistrationBenchmarkCasesWithinFourteenAndAHalfHundredthsOfAMillimetre
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/benchmark-registration.py --depvr $<TARGET_FILE:depvr>
-          --cases 2 --skip-elastix --max-tre 0.18 --threads 2 --work ${CMAKE_CURRENT_BINARY_DIR}/registration-benchmark)
-set_tests_properties(depvr.register.RegistrationBenchmarkCasesWithinEighteenHundredthsOfAMillimetre PROPERTIES TIMEOUT 900)
+          --cases 2 --skip-elastix --max-tre 0.145 --threads 2 --work ${CMAKE_CURRENT_BINARY_DIR}/registration-benchmark)
+set_tests_properties(depvr.register.RegistrationBenchmarkCasesWithinFourteenAndAHalfHundredthsOfAMillimetre PROPERTIES TIMEOUT 900)
 # depvr view (issue 24)
 if(DEPVR_BUILD_VIEWER)
   # Under Xvfb (xvfb-run -a, the xcb platform): the window, scripted input, the command line.

@@ -199,6 +199,14 @@ TEST(RealData, RegisterRefusesBadOptionsBeforeWriting)
     EXPECT_EQ(r.Status, 2) << fwhm << ": " << r.Err;
     EXPECT_NE(r.Err.find("--fixed-fwhm"), std::string::npos) << r.Err;
   }
+  for (const auto & bad : std::vector<std::pair<std::string, std::string>>{
+         { "--outlier-fraction", "-0.1" }, { "--outlier-fraction", "0.9" }, { "--outlier-fraction", "nan" },
+         { "--outlier-sigma", "0" }, { "--outlier-sigma", "nan" }, { "--outlier-bins", "2" } })
+  {
+    r = RunDepvr({ "register", "--fixed", mri, "--moving", mri, "-o", dir + "/T.tfm", bad.first, bad.second });
+    EXPECT_EQ(r.Status, 2) << bad.first << " " << bad.second << ": " << r.Err;
+    EXPECT_NE(r.Err.find(bad.first), std::string::npos) << r.Err;
+  }
   EXPECT_EQ(CountFiles(dir), 0);
 }
 
