@@ -29,7 +29,10 @@ namespace depvr
  * (default shrink factors 4, 2, 1 with Gaussian smoothing sigmas 2, 1, 0 mm), with parameter
  * scales from physical shifts (a unit step moves voxels by about a millimetre); each level stops
  * when it has converged (the step, halved at every reversal of the gradient, falls below
- * MinimumStepLength) or at NumberOfIterations. The metric samples a fixed random subset of the
+ * MinimumStepLength) or at NumberOfIterations. Then the outlier rejection (ComputeOutlierMask,
+ * OutlierFraction) leaves out the fixed-mask regions of lowest smoothed pointwise mutual
+ * information at the result (a hypometabolic lobe, whose uptake does not follow the fixed image's
+ * classes, pulls the optimum) and runs the finest level again with OutlierBins bins. The metric samples a fixed random subset of the
  * fixed mask with a fixed seed: the same inputs give the same transform, bit for bit, on every
  * run with one thread; with more, its last digits (about 1e-13 mm) vary from run to run (ITK's
  * Mattes metric sums its per-thread derivative buffers in the order the threads finish).
@@ -39,7 +42,7 @@ namespace depvr
  * point -> moving point) and the reports below. Parameters (defaults in the k...Default constants):
  * NumberOfHistogramBins 50, RandomSeed 20240917, NumberOfIterations 200 per level, LearningRate 2,
  * MinimumStepLength 1e-3, SamplesPerLevel 60000, shrink factors 4, 2, 1, smoothing sigmas 2, 1,
- * 0 mm, RotationSearch on.
+ * 0 mm, RotationSearch on, OutlierFraction 0.1, OutlierSigmaMm 4, OutlierBins 128.
  * \code
  * auto registration = depvr::RigidRegistration::New();
  * registration->SetFixedImage(mri);
