@@ -7,6 +7,7 @@ add_library(depvrViewerLib STATIC
   depvrVolumeView.cxx
   depvrSliceView.cxx
   depvrViewerWindow.cxx
+  depvrRampEditor.cxx
   depvrViewerBenchmark.cxx
   depvrViewerApp.cxx
   )

@@ -5,6 +5,8 @@
 #include "depvrPictures.h"
 #include <QMouseEvent>
 #include <QPainter>
+#include <QPainterPath>
+#include <algorithm>
 #include <cmath>
 
 namespace depvr
@@ -59,6 +61,24 @@ SliceView::PixelAt(const QPointF & point, long & column, long & row) const
   return column >= 0 && row >= 0 && column < m_Image.width() && row < m_Image.height();
 }
 
+std::array<double, 3>
+SliceView::PixelCentreAt(const QPointF & point) const
+{
+  const double s = Scale();
+  const QPointF o = Origin();
+  const long w = std::max(1, m_Image.width()), h = std::max(1, m_Image.height());
+  const long column = std::min(w - 1, std::max(0L, static_cast<long>(std::floor((point.x() - o.x()) / s))));
+  const long row = std::min(h - 1, std::max(0L, static_cast<long>(std::floor((point.y() - o.y()) / s))));
+  return m_Geometry.Point(column, row);
+}
+
+void
+SliceView::SetClipRegion(const std::array<double, 6> & box)
+{
+  m_ClipRegion = box;
+  update();
+}
+
 void
 SliceView::paintEvent(QPaintEvent *)
 {
@@ -70,6 +90,39 @@ SliceView::paintEvent(QPaintEvent *)
   const QPointF o = Origin();
   const QRectF target(o, QSizeF(s * m_Image.width(), s * m_Image.height()));
   p.drawImage(target, m_Image); // nearest neighbour: slice pixels stay square
+  // The clip region: what lies outside it is dimmed, its edges drawn (pixel edges: a bound at a
+  // pixel centre keeps that pixel).
+  const bool clipped = std::any_of(m_ClipRegion.begin(), m_ClipRegion.end(), [](double b) { return std::isfinite(b); });
+  if (clipped)
+  {
+    auto widgetX = [&](double mm) {
+      const double column = m_Geometry.CursorColumn + (mm - m_Geometry.Cursor[m_Geometry.HorizontalAxis]) /
+                                                        (m_Geometry.HorizontalSign * m_Geometry.Spacing);
+      return o.x() + s * (column + 0.5);
+    };
+    auto widgetY = [&](double mm) {
+      const double row = m_Geometry.CursorRow + (mm - m_Geometry.Cursor[m_Geometry.VerticalAxis]) /
+                                                  (m_Geometry.VerticalSign * m_Geometry.Spacing);
+      return o.y() + s * (row + 0.5);
+    };
+    auto clampX = [&](double x) { return std::min(target.right(), std::max(target.left(), x)); };
+    auto clampY = [&](double y) { return std::min(target.bottom(), std::max(target.top(), y)); };
+    const int h = m_Geometry.HorizontalAxis, v = m_Geometry.VerticalAxis, n = m_Geometry.NormalAxis;
+    const double x0 = clampX(widgetX(m_ClipRegion[2 * h])), x1 = clampX(widgetX(m_ClipRegion[2 * h + 1]));
+    const double y0 = clampY(widgetY(m_ClipRegion[2 * v])), y1 = clampY(widgetY(m_ClipRegion[2 * v + 1]));
+    const double c = m_Geometry.Cursor[n];
+    QPainterPath outside;
+    outside.addRect(target);
+    if (c >= m_ClipRegion[2 * n] && c <= m_ClipRegion[2 * n + 1])
+    {
+      QPainterPath inside;
+      inside.addRect(QRectF(QPointF(std::min(x0, x1), std::min(y0, y1)), QPointF(std::max(x0, x1), std::max(y0, y1))));
+      outside = outside.subtracted(inside);
+      p.setPen(QPen(QColor(0, 200, 255), 1));
+      p.drawPath(inside);
+    }
+    p.fillPath(outside, QColor(0, 0, 0, 140));
+  }
   // The lines of the other two slices through the cursor pixel's centre, broken around it.
   const double cx = o.x() + s * (m_Geometry.CursorColumn + 0.5), cy = o.y() + s * (m_Geometry.CursorRow + 0.5);
   const double gap = s * kCursorGap;
@@ -102,6 +155,16 @@ SliceView::mousePressEvent(QMouseEvent * e)
   m_Button = e->button();
   m_Last = e->pos();
   m_DependentWindow = e->modifiers() & Qt::ControlModifier;
+  m_LeftDrag = LeftDrag::Cursor;
+  if (m_Button == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier))
+    m_LeftDrag = LeftDrag::ClipBox;
+  else if (m_Button == Qt::LeftButton && (e->modifiers() & Qt::ControlModifier))
+    m_LeftDrag = LeftDrag::ClipPlane;
+  if (m_LeftDrag != LeftDrag::Cursor)
+  {
+    m_PressPoint = PixelCentreAt(e->localPos());
+    return;
+  }
   long c, r;
   if (m_Button == Qt::LeftButton && PixelAt(e->localPos(), c, r))
     emit Clicked(c, r);
@@ -111,7 +174,9 @@ void
 SliceView::mouseMoveEvent(QMouseEvent * e)
 {
   long c, r;
-  if (m_Button == Qt::LeftButton && PixelAt(e->localPos(), c, r))
+  if (m_Button == Qt::LeftButton && m_LeftDrag != LeftDrag::Cursor)
+    emit ClipDragged(m_LeftDrag, m_PressPoint, PixelCentreAt(e->localPos()), false);
+  else if (m_Button == Qt::LeftButton && PixelAt(e->localPos(), c, r))
     emit Clicked(c, r);
   else if (m_Button == Qt::RightButton)
   {
@@ -123,9 +188,12 @@ SliceView::mouseMoveEvent(QMouseEvent * e)
 }
 
 void
-SliceView::mouseReleaseEvent(QMouseEvent *)
+SliceView::mouseReleaseEvent(QMouseEvent * e)
 {
+  if (m_Button == Qt::LeftButton && m_LeftDrag != LeftDrag::Cursor)
+    emit ClipDragged(m_LeftDrag, m_PressPoint, PixelCentreAt(e->localPos()), true);
   m_Button = Qt::NoButton;
+  m_LeftDrag = LeftDrag::Cursor;
 }
 
 ColorBar::ColorBar(QWidget * parent)

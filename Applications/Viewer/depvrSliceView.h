@@ -4,6 +4,8 @@
 #include "depvrOrthoSlice.h"
 #include <QImage>
 #include <QWidget>
+#include <array>
+#include <cmath>
 
 namespace depvr
 {
@@ -12,7 +14,9 @@ namespace depvr
  * with square pixels and centred, with the lines of the other two slices, the L/R/A/P/S/I labels
  * of its edges and its name. A left click or drag puts the cursor on the slice pixel under the
  * mouse; a right drag changes the slice window of the reference (with Ctrl: of the dependent):
- * horizontal the width, vertical the level. \sa ViewerSession::Slice, ViewerWindow */
+ * horizontal the width, vertical the level. Shift + left drag draws the clip box's rectangle, Ctrl +
+ * left drag pushes a clip plane (ClipDragged: the slice pixel centres, LPS mm, of the press and of
+ * the mouse now); the clip region is shown, the rest dimmed. \sa ViewerSession::Slice, ViewerWindow */
 class SliceView : public QWidget
 {
   Q_OBJECT
@@ -33,6 +37,20 @@ public:
   /** The slice pixel under a widget point; false outside the slice. */
   bool
   PixelAt(const QPointF & point, long & column, long & row) const;
+  /** The centre (LPS mm) of the slice pixel under a widget point, the nearest edge pixel outside. */
+  std::array<double, 3>
+  PixelCentreAt(const QPointF & point) const;
+  /** The clip region shown (the description's clip box narrowed by its planes, LPS mm, infinite
+   * bounds for none). */
+  void
+  SetClipRegion(const std::array<double, 6> & box);
+  /** What a left drag does. */
+  enum class LeftDrag
+  {
+    Cursor,
+    ClipBox,
+    ClipPlane
+  };
   /** Widget pixels per slice pixel, and the slice's top left corner in the widget. */
   double
   Scale() const;
@@ -49,6 +67,8 @@ signals:
   Clicked(long column, long row);
   void
   WindowDragged(QPoint delta, bool dependent);
+  void
+  ClipDragged(depvr::SliceView::LeftDrag what, std::array<double, 3> from, std::array<double, 3> to, bool finished);
 
 protected:
   void
@@ -67,6 +87,9 @@ private:
   Qt::MouseButton m_Button{ Qt::NoButton };
   bool m_DependentWindow{ false };
   QPoint m_Last;
+  LeftDrag m_LeftDrag{ LeftDrag::Cursor };
+  std::array<double, 3> m_PressPoint{ { 0, 0, 0 } };
+  std::array<double, 6> m_ClipRegion{ { -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL, HUGE_VAL } };
 };
 
 /** \class ColorBar

@@ -8,6 +8,7 @@
 #include "depvrWindowLevelImageFilter.h"
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <set>
 #include <sstream>
 
@@ -49,7 +50,8 @@ DefaultSliceWindow(const VolumeType * image)
 bool
 IsCameraKey(const std::string & key)
 {
-  return key == "azimuth" || key == "elevation" || key == "zoom" || key == "size" || key == "step" || key == "view";
+  return key == "azimuth" || key == "elevation" || key == "zoom" || key == "pan" || key == "size" || key == "step" ||
+         key == "view";
 }
 
 void
@@ -109,6 +111,19 @@ ViewerSession::Open(const RenderDescription & d)
   next.Prepare(kept, next.m_Plan, nullptr);
   next.m_Description = kept;
   next.SetSliceWindows(DefaultSliceWindow(reference), DefaultSliceWindow(dependent));
+  {
+    const float * v = reference->GetBufferPointer();
+    const std::size_t n = reference->GetBufferedRegion().GetNumberOfPixels();
+    double low = HUGE_VAL, high = -HUGE_VAL;
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::isfinite(v[i]))
+      {
+        low = std::min(low, static_cast<double>(v[i]));
+        high = std::max(high, static_cast<double>(v[i]));
+      }
+    next.m_ReferenceRange = low < high ? std::array<double, 2>{ { low, high } }
+                                       : std::array<double, 2>{ { std::isfinite(low) ? low : 0.0, (std::isfinite(low) ? low : 0.0) + 1.0 } };
+  }
 
   std::lock_guard<std::mutex> lock(m_Mutex);
   m_Reference = next.m_Reference;
@@ -120,6 +135,7 @@ ViewerSession::Open(const RenderDescription & d)
   m_SliceDependent = next.m_SliceDependent;
   m_ReferenceWindow = next.m_ReferenceWindow;
   m_DependentWindow = next.m_DependentWindow;
+  m_ReferenceRange = next.m_ReferenceRange;
 }
 
 void
@@ -154,6 +170,7 @@ ViewerSession::Apply(const RenderDescription & d)
     std::lock_guard<std::mutex> lock(m_Mutex);
     m_Plan.Cursor = checked.Cursor;
     m_Plan.View = checked.View;
+    m_Plan.Pan = checked.Pan;
     m_Description = d;
     return;
   }
@@ -190,12 +207,20 @@ SetFrame(RenderPlan & plan, RenderDescription & d, const ViewerFrameRequest & r)
   d.Azimuth = r.Azimuth;
   d.Elevation = r.Elevation;
   d.Zoom = r.Zoom;
+  if (r.Pan != Vector3d{ { 0, 0, 0 } } || !d.Pan.empty())
+  {
+    std::ostringstream pan;
+    pan << std::setprecision(17) << r.Pan[0] << ',' << r.Pan[1] << ',' << r.Pan[2];
+    d.Pan = pan.str();
+  }
   d.Step = r.Step;
   d.Size = std::to_string(r.Width) + "x" + std::to_string(r.Height);
   plan.RenderCamera->SetView(plan.View);
   plan.RenderCamera->SetAzimuth(r.Azimuth);
   plan.RenderCamera->SetElevation(r.Elevation);
   plan.RenderCamera->SetZoom(r.Zoom);
+  plan.RenderCamera->SetPan(r.Pan);
+  plan.Pan = r.Pan;
   plan.PictureSize[0] = r.Width;
   plan.PictureSize[1] = r.Height;
   plan.Renderer->SetSize(plan.PictureSize);
@@ -228,6 +253,19 @@ ViewerSession::Pick(const ViewerFrameRequest & request, unsigned int u, unsigned
   RenderDescription d = m_Description;
   SetFrame(m_Plan, d, request);
   return m_Plan.Renderer->Pick(u, v);
+}
+
+CameraFrame
+ViewerSession::FrameOf(const ViewerFrameRequest & r) const
+{
+  std::lock_guard<std::mutex> lock(m_Mutex);
+  auto camera = Camera::New();
+  camera->SetView(m_Plan.View);
+  camera->SetAzimuth(r.Azimuth);
+  camera->SetElevation(r.Elevation);
+  camera->SetZoom(r.Zoom);
+  camera->SetPan(r.Pan);
+  return camera->ComputeFrame(DependentRenderingImageFilter::DomainCorners(m_Reference), r.Width, r.Height);
 }
 
 void

@@ -22,6 +22,7 @@ namespace depvr
 struct ViewerFrameRequest
 {
   double Azimuth{ 0.0 }, Elevation{ 0.0 }, Zoom{ 1.0 };
+  Vector3d Pan{ { 0, 0, 0 } };          // LPS mm, as --pan
   unsigned int Width{ 1 }, Height{ 1 }; // the picture rendered
   double Step{ 0.5 };                   // mm
   bool Full{ true };
@@ -86,6 +87,18 @@ public:
   DependentRenderingImageFilter::PickResult
   Pick(const ViewerFrameRequest & request, unsigned int u, unsigned int v);
 
+  /** The camera frame a request's picture has, without rendering it (Camera::ComputeFrame on the
+   * reference domain, as the renderer frames it). */
+  CameraFrame
+  FrameOf(const ViewerFrameRequest & request) const;
+
+  /** The reference's smallest and largest value (the transfer-function editor's range). */
+  std::array<double, 2>
+  ReferenceRange() const
+  {
+    return m_ReferenceRange;
+  }
+
   /** The slice through the cursor as `depvr slices` colours it (the volumes as read, windowed by
    * the slice windows), without annotations; `geometry` receives its pixel grid. */
   PictureType::Pointer
@@ -136,6 +149,7 @@ private:
   // The slices' volumes, windowed onto [0,1].
   VolumeType::Pointer m_SliceReference, m_SliceDependent;
   std::array<double, 2> m_ReferenceWindow{ { 0, 1 } }, m_DependentWindow{ { 0, 1 } };
+  std::array<double, 2> m_ReferenceRange{ { 0, 1 } };
 };
 
 /** The keys of a scene that only the camera and the picture's size and step set: a change of

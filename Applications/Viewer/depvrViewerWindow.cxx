@@ -21,6 +21,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QPushButton>
 #include <QStatusBar>
 #include <QUrl>
 #include <cmath>
@@ -44,6 +45,38 @@ std::string
 CursorText(const std::array<double, 3> & c)
 {
   return Exact(c[0]) + "," + Exact(c[1]) + "," + Exact(c[2]);
+}
+
+std::string
+BoxText(const std::array<double, 6> & b)
+{
+  std::string s;
+  for (int i = 0; i < 6; ++i)
+    s += (i ? "," : "") + Exact(b[i]);
+  return s;
+}
+
+/** The first and last point of an opacity text "v:a,v:a,..." (the editor's ramp). */
+bool
+RampPoints(const std::string & text, RampEditor::Point & lower, RampEditor::Point & upper)
+{
+  std::vector<RampEditor::Point> points;
+  std::istringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ','))
+  {
+    RampEditor::Point p;
+    char colon = 0;
+    std::istringstream one(item);
+    if (!(one >> p.Value >> colon >> p.Opacity) || colon != ':')
+      return false;
+    points.push_back(p);
+  }
+  if (points.size() < 2)
+    return false;
+  lower = points.front();
+  upper = points.back();
+  return true;
 }
 
 const char * const kModes[] = { "fused", "reference", "dependent", "independent", "intermix", "mip", "average" };
@@ -73,6 +106,9 @@ ViewerWindow::ViewerWindow(std::unique_ptr<ViewerSession> session, QWidget * par
       ValidateRenderDescription(m_D, RenderCommand::View, checked);
       m_Cursor = { { checked.Cursor[0], checked.Cursor[1], checked.Cursor[2] } };
     }
+    RenderPlan checked;
+    ValidateRenderDescription(m_D, RenderCommand::View, checked);
+    AdoptCamera(checked);
     m_D.Cursor = CursorText(m_Cursor);
     m_Session->Apply(m_D);
     SyncControls();
@@ -115,8 +151,19 @@ ViewerWindow::BuildInterface()
   statusBar()->addPermanentWidget(m_FrameStatus);
 
   connect(m_View3D, &VolumeView::Dragged, this, [this](QPoint delta, bool pan) {
-    if (pan || !m_Session->IsOpen())
-      return; // the description has no pan (docs/viewer.md)
+    if (!m_Session->IsOpen())
+      return;
+    if (pan)
+    {
+      // The picture follows the mouse: the focal point moves against the drag, in the view plane,
+      // by the full frame's pixel spacing per widget pixel (as VTK's and Slicer's pan).
+      const CameraFrame f = m_Session->FrameOf(MakeRequest(true));
+      for (int a = 0; a < 3; ++a)
+        m_Pan[a] += f.PixelSpacing * (-delta.x() * f.Right[a] + delta.y() * f.Up[a]);
+      m_D.Pan = CursorText(m_Pan);
+      RequestFrame(false);
+      return;
+    }
     m_D.Azimuth -= kDegreesPerPixel * delta.x();
     m_D.Elevation = std::max(-90.0, std::min(90.0, m_D.Elevation + kDegreesPerPixel * delta.y()));
     RequestFrame(false);
@@ -138,6 +185,10 @@ ViewerWindow::BuildInterface()
   {
     connect(s, &SliceView::Clicked, this, [this, s](long c, long r) { OnSliceClicked(s->Orientation(), c, r); });
     connect(s, &SliceView::WindowDragged, this, &ViewerWindow::OnWindowDragged);
+    connect(s, &SliceView::ClipDragged, this,
+            [this, s](SliceView::LeftDrag what, std::array<double, 3> from, std::array<double, 3> to, bool finished) {
+              OnClipDragged(s->Orientation(), what, from, to, finished);
+            });
   }
   BuildControls();
 
@@ -216,6 +267,16 @@ ViewerWindow::BuildControls()
   form->addRow(tr("sigmoid offset"), m_SigmoidOffset);
   form->addRow(tr("sigmoid slope"), m_SigmoidSlope);
   form->addRow(tr("slices"), m_Display);
+  m_Ramp = new RampEditor(panel);
+  form->addRow(tr("reference opacity"), m_Ramp);
+  connect(m_Ramp, &RampEditor::RampChanged, this,
+          [this](RampEditor::Point lower, RampEditor::Point upper, bool finished) {
+            OnRampChanged(lower, upper, finished);
+          });
+  auto * clear = new QPushButton(tr("clear clipping (C)"), panel);
+  clear->setObjectName("clear-clipping");
+  form->addRow(clear);
+  connect(clear, &QPushButton::clicked, this, &ViewerWindow::ClearClipping);
   dock->setWidget(panel);
   addDockWidget(Qt::RightDockWidgetArea, dock);
   connect(m_Mode, &QComboBox::currentTextChanged, this, [this](const QString & t) {
@@ -283,11 +344,23 @@ ViewerWindow::SyncControls()
     m_SigmoidOffset->setValue(tf["dependent_sigmoid"]["offset"].get<double>());
     m_SigmoidSlope->setValue(tf["dependent_sigmoid"]["slope"].get<double>());
   }
+  // The reference ramp: the user's --ref-opacity to the last bit, or the default from the data.
+  RampEditor::Point lower, upper;
+  const bool ramp = m_Session->IsOpen() && m_D.RefMaterials.empty() &&
+                    (m_D.RefOpacity.empty() ? tf.contains("reference_opacity") &&
+                                                RampPoints(tf["reference_opacity"].get<std::string>(), lower, upper)
+                                            : RampPoints(m_D.RefOpacity, lower, upper));
+  m_Ramp->setEnabled(ramp);
+  if (ramp)
+  {
+    const auto range = m_Session->ReferenceRange();
+    m_Ramp->Set(std::min(range[0], lower.Value), std::max(range[1], upper.Value), lower, upper);
+  }
   m_Syncing = false;
 }
 
 bool
-ViewerWindow::ChangeOptions(const std::function<void(RenderDescription &)> & change)
+ViewerWindow::ChangeOptions(const std::function<void(RenderDescription &)> & change, bool full)
 {
   if (m_Syncing || !m_Session->IsOpen())
     return false;
@@ -305,10 +378,16 @@ ViewerWindow::ChangeOptions(const std::function<void(RenderDescription &)> & cha
   }
   m_D = d;
   ++m_OptionsGeneration;
-  RequestFrame(true);
+  RequestFrame(full);
   RefreshSlices();
   RefreshStatus();
   return true;
+}
+
+void
+ViewerWindow::AdoptCamera(const RenderPlan & checked)
+{
+  m_Pan = checked.Pan;
 }
 
 bool
@@ -325,6 +404,7 @@ ViewerWindow::OpenPair(const RenderDescription & description)
                                       : std::array<double, 3>{ { checked.Cursor[0], checked.Cursor[1], checked.Cursor[2] } };
     d.Cursor = CursorText(m_Cursor);
     m_Session->Apply(d);
+    AdoptCamera(checked);
   }
   catch (const std::exception & e)
   {
@@ -356,6 +436,7 @@ ViewerWindow::MakeRequest(bool full) const
   r.Azimuth = m_D.Azimuth;
   r.Elevation = m_D.Elevation;
   r.Zoom = m_D.Zoom;
+  r.Pan = m_Pan;
   const unsigned int w = static_cast<unsigned int>(std::max(1, m_View3D->width()));
   const unsigned int h = static_cast<unsigned int>(std::max(1, m_View3D->height()));
   r.Full = full;
@@ -365,7 +446,7 @@ ViewerWindow::MakeRequest(bool full) const
   // A longer step in proportion: opacity is per mm (DESIGN.md 2), so the picture keeps its look.
   r.Step = m_D.Step * f;
   std::ostringstream key;
-  key << Exact(r.Azimuth) << ' ' << Exact(r.Elevation) << ' ' << Exact(r.Zoom) << ' ' << m_D.View << ' ' << w << 'x'
+  key << Exact(r.Azimuth) << ' ' << Exact(r.Elevation) << ' ' << Exact(r.Zoom) << ' ' << CursorText(r.Pan) << ' ' << m_D.View << ' ' << w << 'x'
       << h << ' ' << m_OptionsGeneration << ' ' << m_D.Cursor;
   r.ViewKey = key.str();
   return r;
@@ -479,10 +560,82 @@ ViewerWindow::OnWindowDragged(QPoint delta, bool dependent)
 }
 
 void
+ViewerWindow::OnClipDragged(SliceOrientation o, SliceView::LeftDrag what, const std::array<double, 3> & from,
+                            const std::array<double, 3> & to, bool finished)
+{
+  if (!m_Session->IsOpen())
+    return;
+  const SliceGeometry & g = Slice(o)->Geometry();
+  const int h = g.HorizontalAxis, v = g.VerticalAxis;
+  if (what == SliceView::LeftDrag::ClipBox)
+  {
+    // The rectangle of the press and the mouse (slice pixel centres, which the box keeps) sets the
+    // box's bounds on the slice's two axes; the normal axis keeps the box's bounds, or the
+    // reference domain's.
+    if (from[h] == to[h] || from[v] == to[v])
+      return; // no area yet
+    std::array<double, 6> box = DomainBox(m_Session->Reference());
+    if (!m_D.ClipBox.empty())
+    {
+      try
+      {
+        box = BoxOption(m_D.ClipBox, "--clip-box");
+      }
+      catch (const std::exception &)
+      {
+      }
+    }
+    for (int a : { h, v })
+    {
+      box[2 * a] = std::min(from[a], to[a]);
+      box[2 * a + 1] = std::max(from[a], to[a]);
+    }
+    ChangeOptions([&](RenderDescription & d) { d.ClipBox = BoxText(box); }, finished);
+    return;
+  }
+  // A clip plane across the axis the drag mostly follows, through the mouse, keeping the side the
+  // drag came from: what the plane passes over is cut away.
+  const int axis = std::abs(to[h] - from[h]) >= std::abs(to[v] - from[v]) ? h : v;
+  if (to[axis] == from[axis])
+    return;
+  const std::string plane = std::string(1, "xyz"[axis]) + (to[axis] > from[axis] ? "<" : ">") + Exact(to[axis]);
+  ChangeOptions([&](RenderDescription & d) { d.ClipPlanes = { plane }; }, finished);
+}
+
+void
+ViewerWindow::ClearClipping()
+{
+  ChangeOptions([](RenderDescription & d) {
+    d.ClipBox.clear();
+    d.ClipPlanes.clear();
+  });
+}
+
+void
+ViewerWindow::OnRampChanged(const RampEditor::Point & lower, const RampEditor::Point & upper, bool finished)
+{
+  ChangeOptions(
+    [&](RenderDescription & d) {
+      d.RefOpacity = Exact(lower.Value) + ":" + Exact(lower.Opacity) + "," + Exact(upper.Value) + ":" + Exact(upper.Opacity);
+    },
+    finished);
+}
+
+void
 ViewerWindow::RefreshSlices()
 {
   if (!m_Session->IsOpen())
     return;
+  RenderPlan checked;
+  try
+  {
+    ValidateRenderDescription(m_D, RenderCommand::View, checked);
+  }
+  catch (const std::exception &)
+  {
+  }
+  for (SliceView * s : m_Slices)
+    s->SetClipRegion(checked.ClipBox);
   for (SliceView * s : m_Slices)
   {
     SliceGeometry g;
@@ -584,6 +737,7 @@ ViewerWindow::keyPressEvent(QKeyEvent * e)
     case Qt::Key_R: view = "right"; break;
     case Qt::Key_S: view = "superior"; break;
     case Qt::Key_I: view = "inferior"; break;
+    case Qt::Key_C: ClearClipping(); return;
     case Qt::Key_M:
     {
       QWidget * under = QApplication::widgetAt(QCursor::pos());
@@ -597,11 +751,16 @@ ViewerWindow::keyPressEvent(QKeyEvent * e)
     }
     default: QMainWindow::keyPressEvent(e); return;
   }
-  ChangeOptions([&](RenderDescription & d) {
-    d.View = view;
-    d.Azimuth = 0.0;
-    d.Elevation = 0.0;
-  });
+  // A named view starts afresh: no turn and no pan (the zoom stays).
+  const Vector3d pan = m_Pan;
+  m_Pan = { { 0, 0, 0 } };
+  if (!ChangeOptions([&](RenderDescription & d) {
+        d.View = view;
+        d.Azimuth = 0.0;
+        d.Elevation = 0.0;
+        d.Pan.clear();
+      }))
+    m_Pan = pan;
 }
 
 void

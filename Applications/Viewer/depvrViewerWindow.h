@@ -1,6 +1,7 @@
 #ifndef depvrViewerWindow_h
 #define depvrViewerWindow_h
 
+#include "depvrRampEditor.h"
 #include "depvrRenderWorker.h"
 #include "depvrSliceView.h"
 #include "depvrViewerSession.h"
@@ -132,6 +133,20 @@ public:
 
   /** Degrees of azimuth or elevation per pixel of drag. */
   static constexpr double kDegreesPerPixel = 0.5;
+  /** The pan, LPS mm (--pan; 0 before any). */
+  const Vector3d &
+  Pan() const
+  {
+    return m_Pan;
+  }
+  RampEditor *
+  ReferenceRamp() const
+  {
+    return m_Ramp;
+  }
+  /** Removes the clip box and the clip planes. */
+  void
+  ClearClipping();
 
 signals:
   void
@@ -159,10 +174,18 @@ private:
   void
   OnWindowDragged(QPoint delta, bool dependent);
   void
+  OnClipDragged(SliceOrientation o, SliceView::LeftDrag what, const std::array<double, 3> & from,
+                const std::array<double, 3> & to, bool finished);
+  void
+  OnRampChanged(const RampEditor::Point & lower, const RampEditor::Point & upper, bool finished);
+  /** The camera parts of a checked description the window keeps apart (the pan). */
+  void
+  AdoptCamera(const RenderPlan & checked);
+  void
   On3DClicked(QPoint pixel);
   /** Applies a change of the description; shows the error and keeps the old one if it fails. */
   bool
-  ChangeOptions(const std::function<void(RenderDescription &)> & change);
+  ChangeOptions(const std::function<void(RenderDescription &)> & change, bool full = true);
   void
   SyncControls();
   void
@@ -176,6 +199,8 @@ private:
   std::unique_ptr<RenderWorker> m_Worker;
   RenderDescription m_D;
   std::array<double, 3> m_Cursor{ { 0, 0, 0 } };
+  Vector3d m_Pan{ { 0, 0, 0 } };
+  RampEditor * m_Ramp{ nullptr };
   VolumeView * m_View3D{ nullptr };
   std::array<SliceView *, 3> m_Slices{ { nullptr, nullptr, nullptr } };
   ColorBar * m_ColorBar{ nullptr };

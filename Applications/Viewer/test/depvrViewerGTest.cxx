@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <thread>
@@ -138,12 +139,22 @@ WidgetPoint(const SliceView * s, long column, long row)
                 static_cast<int>(std::floor(o.y() + scale * (row + 0.5))));
 }
 
-/** A mouse move with the left button held (QTest::mouseMove carries no buttons in Qt 5). */
+/** A mouse move with a button held (QTest::mouseMove carries no buttons in Qt 5). */
 void
-DragTo(QWidget * w, QPoint p)
+DragTo(QWidget * w, QPoint p, Qt::MouseButton button = Qt::LeftButton, Qt::KeyboardModifiers modifiers = Qt::NoModifier)
 {
-  QMouseEvent e(QEvent::MouseMove, p, w->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+  QMouseEvent e(QEvent::MouseMove, p, w->mapToGlobal(p), Qt::NoButton, button, modifiers);
   QApplication::sendEvent(w, &e);
+}
+
+/** A drag from a to b in steps, with a button and modifiers held. */
+void
+Drag(QWidget * w, QPoint a, QPoint b, Qt::MouseButton button, Qt::KeyboardModifiers modifiers, int steps = 5)
+{
+  QTest::mousePress(w, button, modifiers, a);
+  for (int i = 1; i <= steps; ++i)
+    DragTo(w, a + (b - a) * i / steps, button, modifiers);
+  QTest::mouseRelease(w, button, modifiers, b);
 }
 
 int
@@ -254,6 +265,120 @@ TEST(Viewer, DragRotatesTheCameraHalfADegreePerPixel)
   EXPECT_EQ(w->RefinedPicture()->GetBufferedRegion().GetSize(1), 200u);
 }
 
+TEST(Viewer, PanDragMovesThePictureWithTheMouse)
+{
+  auto w = OpenWindow();
+  VolumeView * view = w->View3D();
+  const CameraFrame before = w->ShownCameraFrame();
+  // Shift + left drag (or the middle button) by (+30, +20) pixels: the focal point moves by 30
+  // pixels to the picture's left and 20 up, in the view plane, so the picture follows the mouse.
+  Drag(view, QPoint(60, 50), QPoint(90, 70), Qt::LeftButton, Qt::ShiftModifier);
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+  const CameraFrame & after = w->ShownCameraFrame();
+  const double s = before.PixelSpacing;
+  for (int k = 0; k < 3; ++k)
+  {
+    EXPECT_NEAR(after.Center[k] - before.Center[k], s * (-30.0 * before.Right[k] + 20.0 * before.Up[k]), 1e-9) << k;
+    EXPECT_DOUBLE_EQ(after.Direction[k], before.Direction[k]) << k;
+  }
+  EXPECT_EQ(after.PixelSpacing, before.PixelSpacing);
+  EXPECT_EQ(w->Description().Azimuth, 0.0); // a pan does not rotate
+  // The ball's centre, at the view's centre pixel before, is now 30 right and 20 down of it: a
+  // click there picks the ball's front (x = z = 0 within a pixel, y at the surface, -12 mm).
+  QTest::mouseClick(view, Qt::LeftButton, Qt::NoModifier, QPoint(150, 120));
+  const auto c = w->Cursor();
+  EXPECT_NEAR(c[0], 0.0, s);
+  EXPECT_NEAR(c[2], 0.0, s);
+  EXPECT_GT(c[1], -13.5);
+  EXPECT_LE(c[1], -12.0 + 0.5);
+  // The middle button pans the same way; a named view starts afresh (no pan).
+  Drag(view, QPoint(60, 50), QPoint(50, 50), Qt::MiddleButton, Qt::NoModifier);
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(w->ShownCameraFrame().Center[k] - before.Center[k], s * (-20.0 * before.Right[k] + 20.0 * before.Up[k]), 1e-9) << k;
+  QTest::keyClick(w.get(), Qt::Key_A);
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+  EXPECT_EQ(w->Description().Pan, "");
+  for (int k = 0; k < 3; ++k)
+    EXPECT_DOUBLE_EQ(w->ShownCameraFrame().Center[k], before.Center[k]) << k;
+}
+
+TEST(Viewer, ClipDragsInTheSlicesSetTheClipBoxToTheMillimetresUnderTheMouse)
+{
+  auto w = OpenWindow();
+  // The axial slice (radiological: +x to the right, +y down, 1 mm pixels) through the centre:
+  // Shift + drag from 5 pixels left and 4 up of the cursor to 8 right and 6 down.
+  SliceView * axial = w->Slice(SliceOrientation::Axial);
+  const SliceGeometry g = axial->Geometry();
+  Drag(axial, WidgetPoint(axial, g.CursorColumn - 5, g.CursorRow - 4), WidgetPoint(axial, g.CursorColumn + 8, g.CursorRow + 6),
+       Qt::LeftButton, Qt::ShiftModifier);
+  // x and y from the drag; z the reference domain's (-24 to 24 mm); the cursor stays.
+  EXPECT_EQ(w->Description().ClipBox, "-5,8,-4,6,-24,24");
+  EXPECT_EQ(w->Cursor(), (std::array<double, 3>{ { 0, 0, 0 } }));
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+  // Seen from the front, the ball now starts at the box's face y = -4 (inside the ball, opaque):
+  // the centre pixel's ray terminates within a step behind it.
+  QTest::mouseClick(w->View3D(), Qt::LeftButton, Qt::NoModifier, QPoint(120, 100));
+  EXPECT_GT(w->Cursor()[1], -4.0 - 1e-5) << std::setprecision(17) << w->Cursor()[1]; // a float termination map
+  EXPECT_LE(w->Cursor()[1], -4.0 + 0.5);
+  // Ctrl + drag in the coronal slice (+x to the right), 6 pixels to the left of the cursor: the
+  // plane x > (cursor x - 6) keeps the side the drag came from.
+  w->SetCursor({ { 0, 0, 0 } });
+  SliceView * coronal = w->Slice(SliceOrientation::Coronal);
+  const SliceGeometry gc = coronal->Geometry();
+  Drag(coronal, WidgetPoint(coronal, gc.CursorColumn, gc.CursorRow), WidgetPoint(coronal, gc.CursorColumn - 6, gc.CursorRow + 1),
+       Qt::LeftButton, Qt::ControlModifier);
+  EXPECT_EQ(w->Description().ClipPlanes, (std::vector<std::string>{ "x>-6" }));
+  EXPECT_EQ(w->Description().ClipBox, "-5,8,-4,6,-24,24");
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+  // C clears both.
+  QTest::keyClick(w.get(), Qt::Key_C);
+  EXPECT_EQ(w->Description().ClipBox, "");
+  EXPECT_TRUE(w->Description().ClipPlanes.empty());
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+}
+
+TEST(Viewer, RampEditorDragSetsTheReferenceOpacityAndTheScene)
+{
+  RenderDescription d = TestDescription();
+  d.RefOpacity.clear(); // the default ramp from the data
+  auto w = OpenWindow(d);
+  RampEditor * ramp = w->ReferenceRamp();
+  ASSERT_TRUE(ramp->isEnabled());
+  // The default ramp of the 0/100 ball (docs/conventions.md: 0 to the non-zero voxels' value,
+  // opacity 0.6 per mm at the top).
+  EXPECT_DOUBLE_EQ(ramp->Lower().Value, 0.0);
+  EXPECT_DOUBLE_EQ(ramp->Upper().Value, 100.0);
+  EXPECT_DOUBLE_EQ(ramp->Upper().Opacity, kRefOpacityDefault);
+  const QImage before = w->View3D()->Image();
+  // Drag the upper point to 60% across (value 60 of 0..100) and a quarter up (opacity 0.25).
+  const QRectF r = ramp->PlotRect();
+  const QPointF target(r.left() + 0.6 * r.width(), r.bottom() - 0.25 * r.height());
+  const QPoint start = ramp->ToWidget(ramp->Upper()).toPoint();
+  Drag(ramp, start, target.toPoint(), Qt::LeftButton, Qt::NoModifier);
+  const RampEditor::Point upper = ramp->Upper();
+  EXPECT_NEAR(upper.Value, 60.0, 100.0 / r.width()); // within the pixel the mouse is on
+  EXPECT_NEAR(upper.Opacity, 0.25, 1.0 / r.height());
+  EXPECT_DOUBLE_EQ(ramp->Lower().Value, 0.0);
+  char text[100];
+  std::snprintf(text, sizeof(text), "0:0,%.17g:%.17g", upper.Value, upper.Opacity);
+  EXPECT_EQ(w->Description().RefOpacity, text);
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+  EXPECT_NE(w->View3D()->Image(), before);
+  // The renderer uses it (the sidecar's description) and the scene keeps it.
+  const std::string tf = w->Session().TransferFunctionJson()["reference_opacity"];
+  EXPECT_EQ(tf.rfind("0:0,", 0), 0u) << tf;
+  const std::string scene = Dir() + "/ramp-scene.json";
+  w->SaveScene(scene);
+  std::ifstream in(scene);
+  EXPECT_EQ(nlohmann::json::parse(in)["ref-opacity"], text);
+  // Dragging the lower point past the upper one stops it just below.
+  Drag(ramp, ramp->ToWidget(ramp->Lower()).toPoint(), QPoint(static_cast<int>(r.right()), static_cast<int>(r.bottom())),
+       Qt::LeftButton, Qt::NoModifier);
+  EXPECT_LT(ramp->Lower().Value, ramp->Upper().Value);
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+}
+
 TEST(Viewer, ACoarseFrameNeverReplacesTheFullFrameOfItsView)
 {
   auto w = OpenWindow();
@@ -288,6 +413,16 @@ TEST(Viewer, SavedSceneRendersTheRefinedPictureBitForBit)
   for (int i = 1; i <= 5; ++i)
     DragTo(view, QPoint(100 - 7 * i, 100 - 3 * i));
   QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, QPoint(65, 85));
+  Drag(view, QPoint(100, 100), QPoint(113, 91), Qt::MiddleButton, Qt::NoModifier); // pan
+  // A clip box drawn in the axial slice and a clip plane pushed in the sagittal one.
+  SliceView * axial = w->Slice(SliceOrientation::Axial);
+  const SliceGeometry ga = axial->Geometry();
+  Drag(axial, WidgetPoint(axial, ga.CursorColumn - 9, ga.CursorRow - 7), WidgetPoint(axial, ga.CursorColumn + 8, ga.CursorRow + 10),
+       Qt::LeftButton, Qt::ShiftModifier);
+  SliceView * sagittal = w->Slice(SliceOrientation::Sagittal);
+  const SliceGeometry gs = sagittal->Geometry();
+  Drag(sagittal, WidgetPoint(sagittal, gs.CursorColumn, gs.CursorRow - 9), WidgetPoint(sagittal, gs.CursorColumn, gs.CursorRow - 5),
+       Qt::LeftButton, Qt::ControlModifier);
   QTest::mouseClick(w->Slice(SliceOrientation::Coronal), Qt::LeftButton, Qt::NoModifier,
                     WidgetPoint(w->Slice(SliceOrientation::Coronal), w->Slice(SliceOrientation::Coronal)->Geometry().CursorColumn + 3,
                                 w->Slice(SliceOrientation::Coronal)->Geometry().CursorRow + 2));
@@ -311,6 +446,10 @@ TEST(Viewer, SavedSceneRendersTheRefinedPictureBitForBit)
   EXPECT_DOUBLE_EQ(json["elevation"].get<double>(), -7.5);
   EXPECT_DOUBLE_EQ(json["threshold"].get<double>(), 0.9);
   EXPECT_EQ(json["cursor"], "3,0,-2"); // coronal: 3 pixels right (+x), 2 down (-z), 1 mm each
+  EXPECT_TRUE(json.contains("pan"));
+  EXPECT_EQ(json["clip-box"], "-9,8,-7,10,-24,24"); // axial: x and y from the drag, z the domain's
+  // Sagittal: rows run against z (superior at the top); the drag went down from z = 9 to 5 mm, keeping z > 5.
+  EXPECT_EQ(json["clip-plane"], nlohmann::json::array({ "z>5" }));
   // A screenshot at another size is the full picture of that size (as render --size).
   const std::string shot = Dir() + "/shot.png";
   w->SaveScreenshot(shot, 123, 77);

@@ -139,6 +139,24 @@ public:
   itkSetMacro(Zoom, double);
   /** Magnification of the fitted framing. */
   itkGetConstMacro(Zoom, double);
+  /** Moves the fitted frame's centre (the focal point, as vtkCamera's pan moves it) by this
+   * vector, LPS mm; only its part across the view direction counts, so the sample grid along the
+   * rays stays where it was (default 0; a fixed framing ignores it). */
+  void
+  SetPan(const Vector3d & pan)
+  {
+    if (pan != m_Pan)
+    {
+      m_Pan = pan;
+      this->Modified();
+    }
+  }
+  /** The pan, LPS mm. */
+  const Vector3d &
+  GetPan() const
+  {
+    return m_Pan;
+  }
 
   /** Fixes the frame's centre (LPS mm) and pixel spacing (mm, before zoom) instead of fitting
    * them to the points: a turntable keeps the framing of its first view. */
@@ -183,6 +201,7 @@ private:
   double m_Elevation{ 0.0 };
   double m_Roll{ 0.0 };
   double m_Zoom{ 1.0 };
+  Vector3d m_Pan{ { 0, 0, 0 } };
   Vector3d m_FixedCenter{ { 0, 0, 0 } };
   double m_FixedPixelSpacing{ 0.0 };
 };

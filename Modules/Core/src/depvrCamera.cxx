@@ -186,9 +186,15 @@ Camera::ComputeFrame(const std::vector<Vector3d> & points, unsigned int width, u
   }
   const double uc = 0.5 * (umin + umax);
   const double vc = 0.5 * (vmin + vmax);
+  // The pan's part across the view: along the rays it would only shift where they start.
+  const double pu = Dot(m_Pan, frame.Right), pv = Dot(m_Pan, frame.Up);
   for (int i = 0; i < 3; ++i)
   {
     frame.Center[i] = centroid[i] + uc * frame.Right[i] + vc * frame.Up[i];
+    if (pu != 0.0 || pv != 0.0)
+    {
+      frame.Center[i] += pu * frame.Right[i] + pv * frame.Up[i];
+    }
   }
   const double fit = std::max((umax - umin) / width, (vmax - vmin) / height);
   // A single point or a line seen end-on has no extent: fall back to 1 mm per picture.
@@ -205,7 +211,8 @@ Camera::PrintSelf(std::ostream & os, itk::Indent indent) const
      << indent << "Azimuth: " << m_Azimuth << '\n'
      << indent << "Roll: " << m_Roll << '\n'
      << indent << "Elevation: " << m_Elevation << '\n'
-     << indent << "Zoom: " << m_Zoom << '\n';
+     << indent << "Zoom: " << m_Zoom << '\n'
+     << indent << "Pan: " << m_Pan[0] << ' ' << m_Pan[1] << ' ' << m_Pan[2] << '\n';
 }
 
 } // namespace depvr

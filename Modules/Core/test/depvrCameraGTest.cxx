@@ -114,6 +114,25 @@ TEST(Camera, PixelCentresAreSymmetricAboutTheFrameCentre)
   EXPECT_GT(topLeft[2], bottomRight[2]); // row 0 at the top (superior)
 }
 
+TEST(Camera, PanMovesTheCentreAcrossTheViewOnly)
+{
+  auto c = Camera::New(); // anterior: looks along +y
+  const auto box = Box(-10, 10, -10, 10, -10, 10);
+  const CameraFrame before = c->ComputeFrame(box, 8, 8);
+  c->SetPan({ { 3.0, 7.0, -2.0 } }); // the y part lies along the view direction: ignored
+  const CameraFrame after = c->ComputeFrame(box, 8, 8);
+  EXPECT_NEAR(after.Center[0] - before.Center[0], 3.0, 1e-12);
+  EXPECT_NEAR(after.Center[1] - before.Center[1], 0.0, 1e-12);
+  EXPECT_NEAR(after.Center[2] - before.Center[2], -2.0, 1e-12);
+  EXPECT_EQ(after.PixelSpacing, before.PixelSpacing);
+  // Turned 90 deg of azimuth the camera looks along x: the x part is ignored, y counts.
+  c->SetAzimuth(90.0);
+  const CameraFrame turned = c->ComputeFrame(box, 8, 8);
+  EXPECT_NEAR(turned.Center[0], 0.0, 1e-12);
+  EXPECT_NEAR(turned.Center[1], 7.0, 1e-12);
+  EXPECT_NEAR(turned.Center[2], -2.0, 1e-12);
+}
+
 TEST(Camera, RefusesZeroSizeAndBadZoom)
 {
   auto c = Camera::New();

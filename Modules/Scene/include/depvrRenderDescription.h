@@ -121,6 +121,9 @@ struct RenderDescription
    * --zoom: magnification of the fitted frame, 1e-6 to 1e6 (default 1). */
   /** --saturation: [0,1], HSV saturation where the dependent is defined (default 1). */
   double Saturation = 1.0, Azimuth = 0.0, Elevation = 0.0, Zoom = 1.0;
+  /** --pan: X,Y,Z (LPS mm), moves the fitted frame's centre by this vector, its part across the
+   * view direction (empty: none; as the viewer's pan, Camera::SetPan). */
+  std::string Pan;
   /** --step: sample distance along rays, mm (> 0; default 0.5). */
   double Step = DependentRenderingImageFilter::kStepDefaultMm;
   /** --threshold: accumulated opacity at which a reference ray is opaque, (0,1] (default 0.97). */

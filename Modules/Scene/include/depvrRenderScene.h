@@ -70,6 +70,8 @@ struct RenderPlan
   DependentRenderingEnums::DependentCompositing Compositing{
     DependentRenderingEnums::DependentCompositing::Over
   };
+  /** The parsed --pan, LPS mm (default none). */
+  Vector3d Pan{ { 0, 0, 0 } };
   /** The parsed --cursor, LPS mm; empty: none. */
   std::vector<double> Cursor; // LPS mm; empty: none
   /** The clip box, LPS mm, narrowed by the clip planes (default all of space). */

@@ -63,6 +63,7 @@ MakeTable()
     Opt("azimuth", &D::Azimuth, "deg", "degrees about the superior axis, after the view", kAll, kShow),
     Opt("elevation", &D::Elevation, "deg", "degrees about the screen's horizontal axis, after the azimuth", kAll, kShow),
     Opt("zoom", &D::Zoom, "", "magnification of the fitted frame (1e-6 to 1e6)", kAll, kShow),
+    Opt("pan", &D::Pan, "mm", "X,Y,Z (LPS mm): move the frame's centre by this vector (its part across the view)"),
     Opt("size", &D::Size, "pixels", "picture size WxH in pixels", kAll, kShow),
     Opt("step", &D::Step, "mm", "sample distance along rays, mm (> 0)", kAll, kShow),
     Opt("threshold", &D::Threshold, "", "accumulated opacity at which a reference ray is opaque, (0,1]", kAll, kShow),

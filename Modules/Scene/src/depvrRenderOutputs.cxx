@@ -93,6 +93,8 @@ SidecarJson(const RenderDescription & o, const RenderPlan & plan, const CursorSt
   cam["azimuth_deg"] = o.Azimuth;
   cam["elevation_deg"] = o.Elevation;
   cam["zoom"] = o.Zoom;
+  if (!o.Pan.empty())
+    cam["pan_lps_mm"] = plan.Pan;
   cam["direction"] = frame.Direction;
   cam["up"] = frame.Up;
   cam["right"] = frame.Right;

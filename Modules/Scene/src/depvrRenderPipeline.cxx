@@ -262,6 +262,7 @@ ConfigureRenderer(const RenderDescription & o, RenderPlan & plan)
   camera->SetAzimuth(o.Azimuth);
   camera->SetElevation(o.Elevation);
   camera->SetZoom(o.Zoom);
+  camera->SetPan(plan.Pan);
   plan.RenderCamera = camera;
 
   auto renderer = DependentRenderingImageFilter::New();

@@ -52,6 +52,16 @@ void
 CheckExploration(const RenderDescription & o, RenderCommand command, const RenderCommandChecks & checks,
                  RenderPlan & plan)
 {
+  if (!o.Pan.empty())
+  {
+    const std::vector<double> pan = ParseNumberList(o.Pan, 3, "--pan");
+    for (int a = 0; a < 3; ++a)
+    {
+      if (!(std::abs(pan[a]) <= 1e6))
+        throw UserError("--pan", "coordinates must be within 1e6 mm");
+      plan.Pan[a] = pan[a];
+    }
+  }
   if (!o.Cursor.empty())
   {
     plan.Cursor = ParseNumberList(o.Cursor, 3, "--cursor");

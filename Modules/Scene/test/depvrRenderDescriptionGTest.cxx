@@ -92,6 +92,8 @@ TEST_F(RenderDescriptionTest, ValidationErrorsAreTheCommandLinesWordForWord)
       { "--mode", "mip", "--dep-composite", "average" } },
     { [](RenderDescription & d) { d.ClipBox = "1,0,0,1,0,1"; }, { "--clip-box", "1,0,0,1,0,1" } },
     { [](RenderDescription & d) { d.Cursor = "1,2"; }, { "--cursor", "1,2" } },
+    { [](RenderDescription & d) { d.Pan = "1,2"; }, { "--pan", "1,2" } },
+    { [](RenderDescription & d) { d.Pan = "0,2e6,0"; }, { "--pan", "0,2e6,0" } },
     { [](RenderDescription & d) { d.View = "top"; }, { "--view", "top" } },
     { [](RenderDescription & d) { d.ClipPlanes = { "w>3" }; }, { "--clip-plane", "w>3" } },
     { [](RenderDescription & d) { d.DepSigmoid = "1"; }, { "--dep-sigmoid", "1" } },
