@@ -41,12 +41,17 @@ ParseViewerArguments(const std::vector<std::string> & args, RenderDescription & 
   app.add_option("--benchmark-size", options.BenchmarkSize, "WxH of the 3D view in the benchmark")->capture_default_str();
   app.add_option("--benchmark-cycles", options.BenchmarkCycles, "drags in the benchmark")->capture_default_str();
   app.add_option("--benchmark-moves", options.BenchmarkMoves, "mouse moves per drag")->capture_default_str();
+  app.add_option("--benchmark-rest", options.BenchmarkRest,
+                 "ms the mouse rests before each release (a rest of 100 ms or more starts the refine)")
+    ->capture_default_str();
   app.add_option("--benchmark-json", options.BenchmarkJson, "also write the benchmark's JSON to this file");
   app.add_option("--grab", options.Grab, "save a picture of the whole window (.png) once the 3D view is refined, then quit");
   if (!ParseArguments(app, ExpandScene(app, args)))
     return false;
   if (options.BenchmarkCycles < 1 || options.BenchmarkMoves < 2)
     throw UserError("--benchmark-cycles", "at least one drag of at least two moves");
+  if (options.BenchmarkRest < 0 || options.BenchmarkRest > 60000)
+    throw UserError("--benchmark-rest", "must be 0 to 60000 ms");
   ParseSize(options.BenchmarkSize);
   if (!options.Grab.empty())
     CheckOutputPath(options.Grab, "--grab", true, false);
@@ -93,7 +98,7 @@ RunViewer(int argc, char * argv[])
     const auto size = ParseSize(options.BenchmarkSize);
     const nlohmann::json result = RunViewerBenchmark(window, static_cast<unsigned int>(size[0]),
                                                      static_cast<unsigned int>(size[1]), options.BenchmarkCycles,
-                                                     options.BenchmarkMoves);
+                                                     options.BenchmarkMoves, options.BenchmarkRest);
     std::cout << result.dump(2) << std::endl;
     if (!options.BenchmarkJson.empty())
       std::ofstream(options.BenchmarkJson) << result.dump(2) << "\n";

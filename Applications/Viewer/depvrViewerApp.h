@@ -13,6 +13,7 @@ struct ViewerOptions
   bool Benchmark{ false };
   std::string BenchmarkSize = "1024x768";
   int BenchmarkCycles{ 5 }, BenchmarkMoves{ 60 };
+  int BenchmarkRest{ 0 }; // ms the mouse rests before each release
   std::string BenchmarkJson;
   std::string Grab; // save the window's picture once it is refined, then quit
 };

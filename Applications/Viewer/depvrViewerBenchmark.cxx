@@ -54,7 +54,8 @@ Send(QWidget * w, QEvent::Type type, QPoint p, Qt::MouseButton button, Qt::Mouse
 } // namespace
 
 nlohmann::json
-RunViewerBenchmark(ViewerWindow & window, unsigned int width, unsigned int height, int cycles, int moves)
+RunViewerBenchmark(ViewerWindow & window, unsigned int width, unsigned int height, int cycles, int moves,
+                   int restMs)
 {
   window.SetMaximised(0);
   VolumeView * view = window.View3D();
@@ -63,7 +64,7 @@ RunViewerBenchmark(ViewerWindow & window, unsigned int width, unsigned int heigh
   window.adjustSize();
   QApplication::processEvents();
   WaitFor(window, [&] { return window.IsRefined(); });
-  std::vector<double> release, drag, coarse, releaseCpu;
+  std::vector<double> release, drag, coarse, releaseCpu, lastMove;
   std::vector<int> factors;
   const QPoint centre(static_cast<int>(width / 2), static_cast<int>(height / 2));
   for (int c = 0; c < cycles; ++c)
@@ -85,12 +86,21 @@ RunViewerBenchmark(ViewerWindow & window, unsigned int width, unsigned int heigh
     }
     drag.push_back(frames > 1 ? (frames - 1) * 1000.0 / std::max<qint64>(1, t.elapsed()) : 0.0);
     factors.push_back(window.CoarseFactor());
+    QElapsedTimer rest;
+    rest.start();
+    if (restMs > 0)
+    {
+      QEventLoop loop; // the window's timers run meanwhile (the rest starts the refine)
+      QTimer::singleShot(restMs, &loop, &QEventLoop::quit);
+      loop.exec();
+    }
     QElapsedTimer r;
     r.start();
     const double cpu = ProcessCpuMs();
     Send(view, QEvent::MouseButtonRelease, p, Qt::LeftButton, Qt::NoButton);
     WaitFor(window, [&] { return window.IsRefined(); });
     release.push_back(static_cast<double>(r.nsecsElapsed()) / 1e6);
+    lastMove.push_back(static_cast<double>(rest.nsecsElapsed()) / 1e6);
     releaseCpu.push_back(ProcessCpuMs() - cpu);
     coarse.push_back(window.RefinedMilliseconds());
   }
@@ -98,6 +108,8 @@ RunViewerBenchmark(ViewerWindow & window, unsigned int width, unsigned int heigh
   out["window_3d"] = { width, height };
   out["cycles"] = cycles;
   out["moves_per_drag"] = moves;
+  out["rest_before_release_ms"] = restMs;
+  out["last_move_to_refined_ms"] = lastMove; // the rest plus release_to_refined_ms
   out["drag_fps"] = drag;
   out["coarse_factor_at_end"] = factors;
   out["release_to_refined_ms"] = release;

@@ -92,6 +92,15 @@ ViewerWindow::ViewerWindow(std::unique_ptr<ViewerSession> session, QWidget * par
   m_RefineTimer.setSingleShot(true);
   m_RefineTimer.setInterval(150); // after the last wheel step
   connect(&m_RefineTimer, &QTimer::timeout, this, [this] { RequestFrame(true); });
+  // A drag whose mouse rests starts refining then: by the release the full frame is under way or
+  // shown. Should the mouse move again, that frame is stale (dropped, not interrupted: the next
+  // coarse frame waits for it, a hitch of one full frame at most).
+  m_PauseTimer.setSingleShot(true);
+  m_PauseTimer.setInterval(kPauseRefineMs);
+  connect(&m_PauseTimer, &QTimer::timeout, this, [this] {
+    if (m_Dragging)
+      RequestFrame(true);
+  });
   m_ResizeTimer.setSingleShot(true);
   m_ResizeTimer.setInterval(100);
   connect(&m_ResizeTimer, &QTimer::timeout, this, [this] { RequestFrame(true); });
@@ -153,6 +162,8 @@ ViewerWindow::BuildInterface()
   connect(m_View3D, &VolumeView::Dragged, this, [this](QPoint delta, bool pan) {
     if (!m_Session->IsOpen())
       return;
+    m_Dragging = true;
+    m_PauseTimer.stop();
     if (pan)
     {
       // The picture follows the mouse: the focal point moves against the drag, in the view plane,
@@ -168,7 +179,11 @@ ViewerWindow::BuildInterface()
     m_D.Elevation = std::max(-90.0, std::min(90.0, m_D.Elevation + kDegreesPerPixel * delta.y()));
     RequestFrame(false);
   });
-  connect(m_View3D, &VolumeView::DragFinished, this, [this] { RequestFrame(true); });
+  connect(m_View3D, &VolumeView::DragFinished, this, [this] {
+    m_Dragging = false;
+    m_PauseTimer.stop();
+    RequestFrame(true);
+  });
   connect(m_View3D, &VolumeView::Clicked, this, &ViewerWindow::On3DClicked);
   connect(m_View3D, &VolumeView::Wheeled, this, [this](int angle) {
     if (!m_Session->IsOpen())
@@ -458,6 +473,12 @@ ViewerWindow::RequestFrame(bool full)
   if (!m_Session->IsOpen())
     return;
   ViewerFrameRequest r = MakeRequest(full);
+  // The full frame of this view is asked for already (a rest in the drag, then the release): a
+  // second request would make the first stale and render it twice.
+  if (full && r.ViewKey == m_FullRequestKey && m_ShownGeneration <= m_Generation &&
+      (m_ShownGeneration < m_Generation || (m_ShownFull && m_ShownKey == r.ViewKey)))
+    return;
+  m_FullRequestKey = full ? r.ViewKey : std::string();
   r.Generation = ++m_Generation;
   m_Worker->Request(r);
 }
@@ -498,6 +519,8 @@ ViewerWindow::OnFrame(std::shared_ptr<ViewerFrame> frame)
   }
   m_View3D->ShowFrame(*frame);
   RefreshStatus();
+  if (!r.Full && m_Dragging)
+    m_PauseTimer.start();
   emit FrameShown(r.Full);
 }
 

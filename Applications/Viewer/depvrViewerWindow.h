@@ -131,6 +131,8 @@ public:
     return m_ShownCamera;
   }
 
+  /** A drag whose mouse rests this long (ms) starts the full frame before the release. */
+  static constexpr int kPauseRefineMs = 100;
   /** Degrees of azimuth or elevation per pixel of drag. */
   static constexpr double kDegreesPerPixel = 0.5;
   /** The pan, LPS mm (--pan; 0 before any). */
@@ -210,7 +212,9 @@ private:
   QDoubleSpinBox *m_ReferenceWeight{ nullptr }, *m_SearchDepth{ nullptr }, *m_SigmoidOffset{ nullptr },
     *m_SigmoidSlope{ nullptr };
   QCheckBox * m_Shading{ nullptr };
-  QTimer m_RefineTimer, m_ResizeTimer;
+  QTimer m_RefineTimer, m_ResizeTimer, m_PauseTimer;
+  bool m_Dragging{ false };
+  std::string m_FullRequestKey; // the view of the newest full frame asked for ("" once a coarse one is)
   uint64_t m_Generation{ 0 }, m_ShownGeneration{ 0 }, m_OptionsGeneration{ 0 };
   bool m_ShownFull{ false };
   std::string m_ShownKey;

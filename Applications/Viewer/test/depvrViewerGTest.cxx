@@ -379,6 +379,23 @@ TEST(Viewer, RampEditorDragSetsTheReferenceOpacityAndTheScene)
   ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
 }
 
+TEST(Viewer, ADragThatRestsRefinesBeforeTheRelease)
+{
+  auto w = OpenWindow();
+  VolumeView * view = w->View3D();
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, QPoint(60, 50));
+  for (int i = 1; i <= 4; ++i)
+    DragTo(view, QPoint(60 + 5 * i, 50));
+  // The mouse rests, the button held: the full frame of the view comes without a release.
+  ASSERT_TRUE(WaitFor([&] { return w->IsRefined(); }));
+  EXPECT_DOUBLE_EQ(w->Description().Azimuth, -10.0);
+  // The release asks for nothing more: that frame is the view's full frame.
+  const uint64_t requested = w->RequestedGeneration();
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, QPoint(80, 50));
+  EXPECT_EQ(w->RequestedGeneration(), requested);
+  EXPECT_TRUE(w->IsRefined());
+}
+
 TEST(Viewer, ACoarseFrameNeverReplacesTheFullFrameOfItsView)
 {
   auto w = OpenWindow();
