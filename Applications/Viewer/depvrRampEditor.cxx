@@ -78,9 +78,14 @@ RampEditor::paintEvent(QPaintEvent *)
   font.setPixelSize(10);
   p.setFont(font);
   const QRectF labels(r.left(), r.bottom() + 1, r.width(), 12);
-  p.drawText(labels, Qt::AlignLeft | Qt::AlignVCenter, QString::number(m_Points[0].Value, 'g', 4));
-  p.drawText(labels, Qt::AlignRight | Qt::AlignVCenter, QString::number(m_Points[1].Value, 'g', 4));
-  p.drawText(labels, Qt::AlignHCenter | Qt::AlignVCenter, QString("max %1/mm").arg(m_Points[1].Opacity, 0, 'g', 3));
+  // The range at the edges; the ramp's points between.
+  p.drawText(labels, Qt::AlignLeft | Qt::AlignVCenter, QString::number(m_Low, 'g', 4));
+  p.drawText(labels, Qt::AlignRight | Qt::AlignVCenter, QString::number(m_High, 'g', 4));
+  p.drawText(labels, Qt::AlignHCenter | Qt::AlignVCenter,
+             QString("%1 to %2, %3/mm")
+               .arg(m_Points[0].Value, 0, 'g', 4)
+               .arg(m_Points[1].Value, 0, 'g', 4)
+               .arg(m_Points[1].Opacity, 0, 'g', 3));
 }
 
 void
