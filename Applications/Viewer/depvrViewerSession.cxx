@@ -63,14 +63,36 @@ ViewerSession::Prepare(const RenderDescription & d, RenderPlan & plan, const Ren
   m.DependentImage = m_Dependent;
   m.TransformObject = m_Transform;
   ReadRenderInputs(m, plan);
-  bool sameFunctions = false;
+  bool sameFunctions = false, onlyReferenceOpacity = false;
+  const PiecewiseLinearTransferFunction * previousRamp = nullptr;
   if (previous)
   {
-    std::set<std::string> keys = kTransferFunctionKeys;
-    sameFunctions = Without(ToSceneJson(d, RenderCommand::View), keys, true) ==
-                    Without(ToSceneJson(m_Description, RenderCommand::View), keys, true);
+    const nlohmann::json now = Without(ToSceneJson(d, RenderCommand::View), kTransferFunctionKeys, true);
+    const nlohmann::json before = Without(ToSceneJson(m_Description, RenderCommand::View), kTransferFunctionKeys, true);
+    sameFunctions = now == before;
+    previousRamp = dynamic_cast<const PiecewiseLinearTransferFunction *>(previous->RefFunction.GetPointer());
+    onlyReferenceOpacity = !sameFunctions && !d.RefOpacity.empty() && previousRamp && !plan.Materials &&
+                           Without(now, { "ref-opacity" }, false) == Without(before, { "ref-opacity" }, false);
   }
-  if (sameFunctions)
+  if (onlyReferenceOpacity)
+  {
+    // The ramp editor's drag: a new explicit --ref-opacity, all else as before. BuildTransferFunctions
+    // would give the same functions (the colour points, from the same data or --ref-color, and
+    // the dependent's are unchanged) after the percentiles of both volumes, which it recomputes
+    // every time: hundreds of milliseconds per mouse move on a whole brain.
+    auto f = PiecewiseLinearTransferFunction::New();
+    f->SetOpacityPoints(plan.RefOpacity);
+    f->SetColorPoints(previousRamp->GetColorPoints());
+    plan.RefFunction = f;
+    plan.DepFunction = previous->DepFunction;
+    plan.TransferFunctionJson = previous->TransferFunctionJson;
+    std::ostringstream s; // as the sidecar describes it (6 digits)
+    s << std::setprecision(6);
+    for (std::size_t i = 0; i < f->GetOpacityPoints().size(); ++i)
+      s << (i ? "," : "") << f->GetOpacityPoints()[i].Value << ':' << f->GetOpacityPoints()[i].Opacity;
+    plan.TransferFunctionJson["reference_opacity"] = s.str();
+  }
+  else if (sameFunctions)
   {
     // Data-derived defaults take percentiles of the whole volumes: hundreds of milliseconds that
     // a change of mode or threshold does not need.

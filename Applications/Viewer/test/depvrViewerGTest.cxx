@@ -440,6 +440,13 @@ TEST(Viewer, SavedSceneRendersTheRefinedPictureBitForBit)
   const SliceGeometry gs = sagittal->Geometry();
   Drag(sagittal, WidgetPoint(sagittal, gs.CursorColumn, gs.CursorRow - 9), WidgetPoint(sagittal, gs.CursorColumn, gs.CursorRow - 5),
        Qt::LeftButton, Qt::ControlModifier);
+  // The ramp editor's upper point dragged (the viewer's shortcut past BuildTransferFunctions).
+  RampEditor * ramp = w->ReferenceRamp();
+  const QRectF plot = ramp->PlotRect();
+  Drag(ramp, ramp->ToWidget(ramp->Upper()).toPoint(),
+       QPointF(plot.left() + 0.7 * plot.width(), plot.bottom() - 0.8 * plot.height()).toPoint(), Qt::LeftButton,
+       Qt::NoModifier);
+  ASSERT_EQ(w->Description().RefOpacity.rfind("0:0,", 0), 0u) << w->Description().RefOpacity;
   QTest::mouseClick(w->Slice(SliceOrientation::Coronal), Qt::LeftButton, Qt::NoModifier,
                     WidgetPoint(w->Slice(SliceOrientation::Coronal), w->Slice(SliceOrientation::Coronal)->Geometry().CursorColumn + 3,
                                 w->Slice(SliceOrientation::Coronal)->Geometry().CursorRow + 2));
@@ -467,6 +474,7 @@ TEST(Viewer, SavedSceneRendersTheRefinedPictureBitForBit)
   EXPECT_EQ(json["clip-box"], "-9,8,-7,10,-24,24"); // axial: x and y from the drag, z the domain's
   // Sagittal: rows run against z (superior at the top); the drag went down from z = 9 to 5 mm, keeping z > 5.
   EXPECT_EQ(json["clip-plane"], nlohmann::json::array({ "z>5" }));
+  EXPECT_EQ(json["ref-opacity"], w->Description().RefOpacity);
   // A screenshot at another size is the full picture of that size (as render --size).
   const std::string shot = Dir() + "/shot.png";
   w->SaveScreenshot(shot, 123, 77);
