@@ -181,18 +181,22 @@ ViewerSession::Apply(const RenderDescription & d)
   for (const auto & item : before.items())
     if (IsCameraKey(item.key()))
       camera.insert(item.key());
-  camera.insert("cursor");
-  const bool cursorInPlanes = std::any_of(d.ClipPlanes.begin(), d.ClipPlanes.end(),
-                                          [](const std::string & p) { return p.find("cursor") != std::string::npos; });
-  if (Without(now, camera, false) == Without(before, camera, false) && !cursorInPlanes)
+  // The renderer reads its clip box every frame (the sample runs of each ray), so clipping, like
+  // the cursor, needs no new renderer; "x<cursor" planes follow the cursor through the checked box.
+  for (const char * key : { "cursor", "clip-box", "clip-plane" })
+    camera.insert(key);
+  if (Without(now, camera, false) == Without(before, camera, false))
   {
-    // The camera and the cursor only: the prepared renderer stays (its block grids and tables).
+    // The camera, the cursor and clipping only: the prepared renderer stays (its block grids and
+    // tables: 76 ms to build again on the real pair).
     RenderPlan checked;
     ValidateRenderDescription(d, RenderCommand::View, checked);
     std::lock_guard<std::mutex> lock(m_Mutex);
     m_Plan.Cursor = checked.Cursor;
     m_Plan.View = checked.View;
     m_Plan.Pan = checked.Pan;
+    m_Plan.ClipBox = checked.ClipBox;
+    m_Plan.Renderer->SetClipBox(checked.ClipBox);
     m_Description = d;
     return;
   }
