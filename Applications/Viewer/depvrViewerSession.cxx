@@ -37,6 +37,26 @@ Without(nlohmann::json scene, const std::set<std::string> & keys, bool keep)
   return out;
 }
 
+/** The reference function with new opacity points and the previous one's colour points: what
+ * BuildTransferFunctions gives for an explicit --ref-opacity when nothing else changed (the colour
+ * points come from the same data or --ref-color), without its percentiles of both volumes
+ * (hundreds of milliseconds per ramp-editor move on a whole brain). Updates the sidecar's
+ * description of it (6 digits, as BuildTransferFunctions writes it). */
+TransferFunction::Pointer
+WithReferenceOpacity(const PiecewiseLinearTransferFunction & previous,
+                     const std::vector<PiecewiseLinearTransferFunction::OpacityPoint> & points, nlohmann::json & json)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints(points);
+  f->SetColorPoints(previous.GetColorPoints());
+  std::ostringstream s;
+  s << std::setprecision(6);
+  for (std::size_t i = 0; i < f->GetOpacityPoints().size(); ++i)
+    s << (i ? "," : "") << f->GetOpacityPoints()[i].Value << ':' << f->GetOpacityPoints()[i].Opacity;
+  json["reference_opacity"] = s.str();
+  return f;
+}
+
 std::array<double, 2>
 DefaultSliceWindow(const VolumeType * image)
 {
@@ -76,21 +96,11 @@ ViewerSession::Prepare(const RenderDescription & d, RenderPlan & plan, const Ren
   }
   if (onlyReferenceOpacity)
   {
-    // The ramp editor's drag: a new explicit --ref-opacity, all else as before. BuildTransferFunctions
-    // would give the same functions (the colour points, from the same data or --ref-color, and
-    // the dependent's are unchanged) after the percentiles of both volumes, which it recomputes
-    // every time: hundreds of milliseconds per mouse move on a whole brain.
-    auto f = PiecewiseLinearTransferFunction::New();
-    f->SetOpacityPoints(plan.RefOpacity);
-    f->SetColorPoints(previousRamp->GetColorPoints());
-    plan.RefFunction = f;
-    plan.DepFunction = previous->DepFunction;
+    // A new explicit --ref-opacity and no other transfer-function option: the dependent's function
+    // stays, the reference's takes the new points (WithReferenceOpacity).
     plan.TransferFunctionJson = previous->TransferFunctionJson;
-    std::ostringstream s; // as the sidecar describes it (6 digits)
-    s << std::setprecision(6);
-    for (std::size_t i = 0; i < f->GetOpacityPoints().size(); ++i)
-      s << (i ? "," : "") << f->GetOpacityPoints()[i].Value << ':' << f->GetOpacityPoints()[i].Opacity;
-    plan.TransferFunctionJson["reference_opacity"] = s.str();
+    plan.RefFunction = WithReferenceOpacity(*previousRamp, plan.RefOpacity, plan.TransferFunctionJson);
+    plan.DepFunction = previous->DepFunction;
   }
   else if (sameFunctions)
   {
@@ -197,6 +207,31 @@ ViewerSession::Apply(const RenderDescription & d)
     m_Plan.Pan = checked.Pan;
     m_Plan.ClipBox = checked.ClipBox;
     m_Plan.Renderer->SetClipBox(checked.ClipBox);
+    m_Description = d;
+    return;
+  }
+  // The ramp editor's drag: only --ref-opacity changed (to explicit points). The renderer stays
+  // too, with the new function (its table is rebuilt for it, its block grids kept); not with
+  // --tolerance, whose opacity floors ConfigureRenderer derives from the functions.
+  camera.insert("ref-opacity");
+  const auto * ramp = dynamic_cast<const PiecewiseLinearTransferFunction *>(m_Plan.RefFunction.GetPointer());
+  if (!d.RefOpacity.empty() && d.RefMaterials.empty() && ramp && !m_Plan.ToleranceApplied &&
+      d.Tolerance == 0.0 && !d.Given.count("tolerance") && Without(now, camera, false) == Without(before, camera, false))
+  {
+    RenderPlan checked;
+    ValidateRenderDescription(d, RenderCommand::View, checked);
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    nlohmann::json json = m_Plan.TransferFunctionJson;
+    TransferFunction::Pointer f = WithReferenceOpacity(*ramp, checked.RefOpacity, json);
+    m_Plan.Cursor = checked.Cursor;
+    m_Plan.View = checked.View;
+    m_Plan.Pan = checked.Pan;
+    m_Plan.ClipBox = checked.ClipBox;
+    m_Plan.RefOpacity = checked.RefOpacity;
+    m_Plan.RefFunction = f;
+    m_Plan.TransferFunctionJson = json;
+    m_Plan.Renderer->SetClipBox(checked.ClipBox);
+    m_Plan.Renderer->SetReferenceTransferFunction(f);
     m_Description = d;
     return;
   }
