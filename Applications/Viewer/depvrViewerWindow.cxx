@@ -368,7 +368,10 @@ ViewerWindow::SyncControls()
   m_Ramp->setEnabled(ramp);
   if (ramp)
   {
-    const auto range = m_Session->ReferenceRange();
+    // The ramp applies to the reference as rendered: a --ref-window or gradient weighting maps it
+    // onto [0, 1] first.
+    const auto range = (!m_D.RefWindow.empty() || m_D.GradientWeight > 0.0) ? std::array<double, 2>{ { 0.0, 1.0 } }
+                                                                             : m_Session->ReferenceRange();
     m_Ramp->Set(std::min(range[0], lower.Value), std::max(range[1], upper.Value), lower, upper);
   }
   m_Syncing = false;
