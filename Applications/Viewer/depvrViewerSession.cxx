@@ -8,6 +8,7 @@
 #include "depvrWindowLevelImageFilter.h"
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <set>
 #include <sstream>
 
@@ -36,6 +37,26 @@ Without(nlohmann::json scene, const std::set<std::string> & keys, bool keep)
   return out;
 }
 
+/** The reference function with new opacity points and the previous one's colour points: what
+ * BuildTransferFunctions gives for an explicit --ref-opacity when nothing else changed (the colour
+ * points come from the same data or --ref-color), without its percentiles of both volumes
+ * (hundreds of milliseconds per ramp-editor move on a whole brain). Updates the sidecar's
+ * description of it (6 digits, as BuildTransferFunctions writes it). */
+TransferFunction::Pointer
+WithReferenceOpacity(const PiecewiseLinearTransferFunction & previous,
+                     const std::vector<PiecewiseLinearTransferFunction::OpacityPoint> & points, nlohmann::json & json)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints(points);
+  f->SetColorPoints(previous.GetColorPoints());
+  std::ostringstream s;
+  s << std::setprecision(6);
+  for (std::size_t i = 0; i < f->GetOpacityPoints().size(); ++i)
+    s << (i ? "," : "") << f->GetOpacityPoints()[i].Value << ':' << f->GetOpacityPoints()[i].Opacity;
+  json["reference_opacity"] = s.str();
+  return f;
+}
+
 std::array<double, 2>
 DefaultSliceWindow(const VolumeType * image)
 {
@@ -49,7 +70,8 @@ DefaultSliceWindow(const VolumeType * image)
 bool
 IsCameraKey(const std::string & key)
 {
-  return key == "azimuth" || key == "elevation" || key == "zoom" || key == "size" || key == "step" || key == "view";
+  return key == "azimuth" || key == "elevation" || key == "zoom" || key == "pan" || key == "size" || key == "step" ||
+         key == "view";
 }
 
 void
@@ -61,14 +83,26 @@ ViewerSession::Prepare(const RenderDescription & d, RenderPlan & plan, const Ren
   m.DependentImage = m_Dependent;
   m.TransformObject = m_Transform;
   ReadRenderInputs(m, plan);
-  bool sameFunctions = false;
+  bool sameFunctions = false, onlyReferenceOpacity = false;
+  const PiecewiseLinearTransferFunction * previousRamp = nullptr;
   if (previous)
   {
-    std::set<std::string> keys = kTransferFunctionKeys;
-    sameFunctions = Without(ToSceneJson(d, RenderCommand::View), keys, true) ==
-                    Without(ToSceneJson(m_Description, RenderCommand::View), keys, true);
+    const nlohmann::json now = Without(ToSceneJson(d, RenderCommand::View), kTransferFunctionKeys, true);
+    const nlohmann::json before = Without(ToSceneJson(m_Description, RenderCommand::View), kTransferFunctionKeys, true);
+    sameFunctions = now == before;
+    previousRamp = dynamic_cast<const PiecewiseLinearTransferFunction *>(previous->RefFunction.GetPointer());
+    onlyReferenceOpacity = !sameFunctions && !d.RefOpacity.empty() && previousRamp && !plan.Materials &&
+                           Without(now, { "ref-opacity" }, false) == Without(before, { "ref-opacity" }, false);
   }
-  if (sameFunctions)
+  if (onlyReferenceOpacity)
+  {
+    // A new explicit --ref-opacity and no other transfer-function option: the dependent's function
+    // stays, the reference's takes the new points (WithReferenceOpacity).
+    plan.TransferFunctionJson = previous->TransferFunctionJson;
+    plan.RefFunction = WithReferenceOpacity(*previousRamp, plan.RefOpacity, plan.TransferFunctionJson);
+    plan.DepFunction = previous->DepFunction;
+  }
+  else if (sameFunctions)
   {
     // Data-derived defaults take percentiles of the whole volumes: hundreds of milliseconds that
     // a change of mode or threshold does not need.
@@ -109,6 +143,19 @@ ViewerSession::Open(const RenderDescription & d)
   next.Prepare(kept, next.m_Plan, nullptr);
   next.m_Description = kept;
   next.SetSliceWindows(DefaultSliceWindow(reference), DefaultSliceWindow(dependent));
+  {
+    const float * v = reference->GetBufferPointer();
+    const std::size_t n = reference->GetBufferedRegion().GetNumberOfPixels();
+    double low = HUGE_VAL, high = -HUGE_VAL;
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::isfinite(v[i]))
+      {
+        low = std::min(low, static_cast<double>(v[i]));
+        high = std::max(high, static_cast<double>(v[i]));
+      }
+    next.m_ReferenceRange = low < high ? std::array<double, 2>{ { low, high } }
+                                       : std::array<double, 2>{ { std::isfinite(low) ? low : 0.0, (std::isfinite(low) ? low : 0.0) + 1.0 } };
+  }
 
   std::lock_guard<std::mutex> lock(m_Mutex);
   m_Reference = next.m_Reference;
@@ -120,6 +167,7 @@ ViewerSession::Open(const RenderDescription & d)
   m_SliceDependent = next.m_SliceDependent;
   m_ReferenceWindow = next.m_ReferenceWindow;
   m_DependentWindow = next.m_DependentWindow;
+  m_ReferenceRange = next.m_ReferenceRange;
 }
 
 void
@@ -143,17 +191,47 @@ ViewerSession::Apply(const RenderDescription & d)
   for (const auto & item : before.items())
     if (IsCameraKey(item.key()))
       camera.insert(item.key());
-  camera.insert("cursor");
-  const bool cursorInPlanes = std::any_of(d.ClipPlanes.begin(), d.ClipPlanes.end(),
-                                          [](const std::string & p) { return p.find("cursor") != std::string::npos; });
-  if (Without(now, camera, false) == Without(before, camera, false) && !cursorInPlanes)
+  // The renderer reads its clip box every frame (the sample runs of each ray), so clipping, like
+  // the cursor, needs no new renderer; "x<cursor" planes follow the cursor through the checked box.
+  for (const char * key : { "cursor", "clip-box", "clip-plane" })
+    camera.insert(key);
+  if (Without(now, camera, false) == Without(before, camera, false))
   {
-    // The camera and the cursor only: the prepared renderer stays (its block grids and tables).
+    // The camera, the cursor and clipping only: the prepared renderer stays (its block grids and
+    // tables: 76 ms to build again on the real pair).
     RenderPlan checked;
     ValidateRenderDescription(d, RenderCommand::View, checked);
     std::lock_guard<std::mutex> lock(m_Mutex);
     m_Plan.Cursor = checked.Cursor;
     m_Plan.View = checked.View;
+    m_Plan.Pan = checked.Pan;
+    m_Plan.ClipBox = checked.ClipBox;
+    m_Plan.Renderer->SetClipBox(checked.ClipBox);
+    m_Description = d;
+    return;
+  }
+  // The ramp editor's drag: only --ref-opacity changed (to explicit points). The renderer stays
+  // too, with the new function (its table is rebuilt for it, its block grids kept); not with
+  // --tolerance, whose opacity floors ConfigureRenderer derives from the functions.
+  camera.insert("ref-opacity");
+  const auto * ramp = dynamic_cast<const PiecewiseLinearTransferFunction *>(m_Plan.RefFunction.GetPointer());
+  if (!d.RefOpacity.empty() && d.RefMaterials.empty() && ramp && !m_Plan.ToleranceApplied &&
+      d.Tolerance == 0.0 && !d.Given.count("tolerance") && Without(now, camera, false) == Without(before, camera, false))
+  {
+    RenderPlan checked;
+    ValidateRenderDescription(d, RenderCommand::View, checked);
+    std::lock_guard<std::mutex> lock(m_Mutex);
+    nlohmann::json json = m_Plan.TransferFunctionJson;
+    TransferFunction::Pointer f = WithReferenceOpacity(*ramp, checked.RefOpacity, json);
+    m_Plan.Cursor = checked.Cursor;
+    m_Plan.View = checked.View;
+    m_Plan.Pan = checked.Pan;
+    m_Plan.ClipBox = checked.ClipBox;
+    m_Plan.RefOpacity = checked.RefOpacity;
+    m_Plan.RefFunction = f;
+    m_Plan.TransferFunctionJson = json;
+    m_Plan.Renderer->SetClipBox(checked.ClipBox);
+    m_Plan.Renderer->SetReferenceTransferFunction(f);
     m_Description = d;
     return;
   }
@@ -190,12 +268,20 @@ SetFrame(RenderPlan & plan, RenderDescription & d, const ViewerFrameRequest & r)
   d.Azimuth = r.Azimuth;
   d.Elevation = r.Elevation;
   d.Zoom = r.Zoom;
+  if (r.Pan != Vector3d{ { 0, 0, 0 } } || !d.Pan.empty())
+  {
+    std::ostringstream pan;
+    pan << std::setprecision(17) << r.Pan[0] << ',' << r.Pan[1] << ',' << r.Pan[2];
+    d.Pan = pan.str();
+  }
   d.Step = r.Step;
   d.Size = std::to_string(r.Width) + "x" + std::to_string(r.Height);
   plan.RenderCamera->SetView(plan.View);
   plan.RenderCamera->SetAzimuth(r.Azimuth);
   plan.RenderCamera->SetElevation(r.Elevation);
   plan.RenderCamera->SetZoom(r.Zoom);
+  plan.RenderCamera->SetPan(r.Pan);
+  plan.Pan = r.Pan;
   plan.PictureSize[0] = r.Width;
   plan.PictureSize[1] = r.Height;
   plan.Renderer->SetSize(plan.PictureSize);
@@ -228,6 +314,19 @@ ViewerSession::Pick(const ViewerFrameRequest & request, unsigned int u, unsigned
   RenderDescription d = m_Description;
   SetFrame(m_Plan, d, request);
   return m_Plan.Renderer->Pick(u, v);
+}
+
+CameraFrame
+ViewerSession::FrameOf(const ViewerFrameRequest & r) const
+{
+  std::lock_guard<std::mutex> lock(m_Mutex);
+  auto camera = Camera::New();
+  camera->SetView(m_Plan.View);
+  camera->SetAzimuth(r.Azimuth);
+  camera->SetElevation(r.Elevation);
+  camera->SetZoom(r.Zoom);
+  camera->SetPan(r.Pan);
+  return camera->ComputeFrame(DependentRenderingImageFilter::DomainCorners(m_Reference), r.Width, r.Height);
 }
 
 void
