@@ -6,6 +6,7 @@ depvr_add_library(Rendering SOURCES
   src/depvrBatchedTraversal.cxx
   src/depvrComparisonCompositing.cxx
   src/depvrEmptySpaceGrid.cxx
+  src/depvrEmptySpaceGridMapping.cxx
   src/depvrEmptySpaceFootprint.cxx
   src/depvrRayKernel.cxx
   src/depvrGroundTruthRenderer.cxx

@@ -533,7 +533,8 @@ private:
   RangeCache m_DependentRange;
   GridCache m_ReferenceGrid;
   GridCache m_DependentGrid;
-  detail::EmptySpaceGrid m_PairGrid; // empty where both are, when they share one voxel grid
+  detail::EmptySpaceGrid m_PairGrid; // empty where both are, in the reference's layout
+  detail::EmptySpaceGrid m_DependentMappedGrid; // the dependent on its own grid, in the reference's layout
   detail::EmptySpaceFootprint m_ReferenceFootprint;
   detail::EmptySpaceFootprint m_DependentFootprint;
 };

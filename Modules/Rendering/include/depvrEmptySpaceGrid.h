@@ -54,6 +54,19 @@ public:
   void
   Combine(const EmptySpaceGrid & a, const EmptySpaceGrid & b);
 
+  /** The grid of a dependent on its own grid (`dependent`, classified in `own`) in the block and
+   * cell layout of another volume (`layout`, the reference), where map takes the layout's
+   * continuous indices to the dependent's: q = map[.][0..2] p + map[.][3]. A cell of the layout
+   * is visible where a sample in it may have a dependent opacity above 0 (bounded by the
+   * dependent's trilinear interpolation over the box its cell maps onto), a block where one of its
+   * cells is; so the single pass skips the dependent as finely as on the reference's voxel grid,
+   * and Combine and one footprint serve both volumes. Conservative: every sample of opacity
+   * above 0 lies in a visible cell. Recomputed only when `own` was classified anew, or the map,
+   * volume or layout changed. */
+  void
+  MapFrom(const EmptySpaceGrid & own, const VolumeView & dependent, const VolumeView & layout, const double map[3][4],
+          const ClassificationTable & table);
+
   /** Whether Build has run (on a non-empty volume). */
   bool
   IsBuilt() const
@@ -219,6 +232,13 @@ private:
   double m_ClassifiedUpper{ 0.0 };
 
   double m_EmptyFraction{ 0.0 };
+
+  // What the last MapFrom saw.
+  const EmptySpaceGrid * m_MappedFrom{ nullptr };
+  unsigned long m_MappedVersion{ 0 };
+  const float * m_MappedData{ nullptr };
+  long m_MappedLayout[3]{ 0, 0, 0 };
+  double m_MappedMap[3][4]{};
 
   /** The cell flags of the visible blocks; opaque[i] says whether table entry i is. */
   void

@@ -138,8 +138,11 @@ TraceReferenceBatched(const RenderContext & c, const PixelRay & r, Accumulator &
   return term;
 }
 
-/** The loop of TraceBothSameGridBatched, on its caller's locals. */
-template <bool Color, bool Shade>
+/** The loop of TraceBothSameGridBatched (OwnGrid false) and TraceBothBatched (true), on its
+ * caller's locals. With OwnGrid the dependent's cells are located in its own index space, for
+ * the lanes in its domain that its cells in the reference's layout (DependentMappedGrid) and its
+ * own cells both say may be visible; everything else is the loop on one voxel grid. */
+template <bool Color, bool Shade, bool OwnGrid>
 __attribute__((target("avx2"))) DEPVR_INLINE long
 TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumulator & dep,
                              uint64_t & refSamples, uint64_t & depSamples)
@@ -152,16 +155,20 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
   const uint8_t * refEmpty = refGrid->GetEmptyFlags();
   const uint8_t * pairEmpty = pairGrid->GetEmptyFlags();
   const uint64_t * refCells = refGrid->GetCellFlags();
-  const uint64_t * depCells = c.DependentGrid->GetCellFlags();
+  // The dependent's cells in the reference's layout: its own grid's on one voxel grid.
+  const uint64_t * depCells = (OwnGrid ? c.DependentMappedGrid : c.DependentGrid)->GetCellFlags();
   const BatchGrid batchGrid(c.Reference, blocks);
+  const BatchGrid depBatch(c.Dependent, blocks); // OwnGrid only (its lanes' blocks unused)
+  CellBatch d{}; // OwnGrid: the dependent's cells and values (slot 0), where located
   // Where the tables compute positions in float, four wide lanes get them at once.
   const ClassificationTable & refTable = *c.ReferenceTable;
   const ClassificationTable & depTable = *c.DependentTable;
   const bool refPositions = refTable.HasFloatPositions();
   const bool depPositions = depTable.HasFloatPositions();
   // On one voxel grid the dependent's domain is the reference's (SetUpRay; the caller checks):
-  // it is active at every sample until it is opaque.
-  bool dependentDone = false;
+  // it is active at every sample until it is opaque. On its own grid, from the end of its domain
+  // on it is done as well (the leaps then follow the reference alone).
+  bool dependentDone = OwnGrid && r.DependentFirst > r.DependentLast;
   Cell cell = CellOf(c.Reference);
   CellGradients gradients(c.Reference);
   CellBatch b;
@@ -197,13 +204,29 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
           refTable.PositionsOf(b.Value[0], b.TableIndex[0], b.TableFraction[0], b.Finite[0]);
         }
       }
+      if (OwnGrid && depLanes)
+      {
+        // The lanes inside the dependent's domain (TraceBoth's dependentActive). (Testing the
+        // dependent's own cell bits as well skipped 1% more of its samples on the real pair and
+        // cost 2 to 3% more time.)
+        const long first = std::max(0L, r.DependentFirst - k), last = std::min(3L, r.DependentLast - k);
+        depLanes &= last < first ? 0u : ((2u << last) - 1u) & ~((1u << first) - 1u);
+        if (depLanes)
+        {
+          LocateBatch(depBatch, r.DependentSamples.Origin, r.DependentSamples.Delta, k, d);
+        }
+      }
+      // Where the dependent's values and positions are: in the reference's batch on one grid.
+      CellBatch & db = OwnGrid ? d : b;
+      const int ds = OwnGrid ? 0 : 1;
       const bool depTabled = depLanes != 0 && depPositions;
       if (depLanes)
       {
-        TrilinearBatch(c.Dependent.Data, c.Reference.Next, b, 1); // one grid: the reference's offsets
+        // One grid: the reference's offsets.
+        TrilinearBatch(c.Dependent.Data, OwnGrid ? c.Dependent.Next : c.Reference.Next, db, ds);
         if (depTabled)
         {
-          depTable.PositionsOf(b.Value[1], b.TableIndex[1], b.TableFraction[1], b.Finite[1]);
+          depTable.PositionsOf(db.Value[ds], db.TableIndex[ds], db.TableFraction[ds], db.Finite[ds]);
         }
       }
       // The reference's lanes first, then the dependent's before the lane where the reference
@@ -232,14 +255,14 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
         if (depTabled)
         {
           // A value that is not finite is empty (DependentSampleOf).
-          dependentDone = ((b.Finite[1] >> lane) & 1u)
-                            ? DependentSampleAt(c, r, kl, static_cast<unsigned int>(b.TableIndex[1][lane]),
-                                                b.TableFraction[1][lane], dep)
+          dependentDone = ((db.Finite[ds] >> lane) & 1u)
+                            ? DependentSampleAt(c, r, kl, static_cast<unsigned int>(db.TableIndex[ds][lane]),
+                                                db.TableFraction[ds][lane], dep)
                             : dep.A >= c.Threshold;
         }
         else
         {
-          dependentDone = DependentSampleOf(c, r, kl, b.Value[1][lane], dep);
+          dependentDone = DependentSampleOf(c, r, kl, db.Value[ds][lane], dep);
         }
         if (dependentDone)
         {
@@ -260,6 +283,10 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
         next = NextSampleAfterBlock(dependentDone ? *refGrid : *pairGrid, r.Reference, cell, s.T0, s.InvStep, kl);
       }
       k = next;
+      if (OwnGrid && k > r.DependentLast)
+      {
+        dependentDone = true; // past the dependent's domain
+      }
     }
   }
   return -1;
@@ -283,7 +310,7 @@ TraceBothSameGridBatched(const RenderContext & c, const PixelRay & r, Accumulato
   }
   Accumulator ref = refOut, dep = depOut;
   uint64_t refSamples = 0, depSamples = 0;
-  const long term = TraceBothSameGridBatchedLoop<Color, Shade>(c, r, ref, dep, refSamples, depSamples);
+  const long term = TraceBothSameGridBatchedLoop<Color, Shade, false>(c, r, ref, dep, refSamples, depSamples);
   refOut = ref;
   depOut = dep;
   refSamplesOut += refSamples;
@@ -291,167 +318,14 @@ TraceBothSameGridBatched(const RenderContext & c, const PixelRay & r, Accumulato
   return term;
 }
 
-/** The loop of TraceBothBatched, on its caller's locals. */
-template <bool Color, bool Shade>
-__attribute__((target("avx2"))) DEPVR_INLINE long
-TraceBothBatchedLoop(const RenderContext & c, const PixelRay & r, Accumulator & ref, Accumulator & dep,
-                     uint64_t & refSamples, uint64_t & depSamples)
-{
-  const SampleRange & s = r.Samples;
-  const EmptySpaceGrid * refGrid = c.ReferenceGrid;
-  const EmptySpaceGrid * depGrid = c.DependentGrid; // nullptr: every dependent sample is taken
-  const uint8_t * refEmpty = refGrid->GetEmptyFlags();
-  const uint64_t * refCells = refGrid->GetCellFlags();
-  const uint8_t * depEmpty = depGrid ? depGrid->GetEmptyFlags() : nullptr;
-  const uint64_t * depCells = depGrid ? depGrid->GetCellFlags() : nullptr;
-  static const unsigned long kNoBlocks[2] = { 1, 1 }; // blocks unused without a grid
-  const BatchGrid refBatch(c.Reference, refGrid->GetBlocksPerAxis());
-  const BatchGrid depBatch(c.Dependent, depGrid ? depGrid->GetBlocksPerAxis() : kNoBlocks);
-  const ClassificationTable & refTable = *c.ReferenceTable;
-  const ClassificationTable & depTable = *c.DependentTable;
-  const bool refPositions = refTable.HasFloatPositions();
-  const bool depPositions = depTable.HasFloatPositions();
-  bool dependentDone = false;
-  Cell refCell = CellOf(c.Reference), depCell = CellOf(c.Dependent);
-  CellGradients gradients(c.Reference);
-  CellBatch b, d{}; // the reference's cells and values, the dependent's (slot 0; set: read only where located)
-  const long entry = std::min(r.ReferenceEntry, r.DependentEntry);
-  const long exit = std::max(r.ReferenceExit, r.DependentExit);
-  for (int g = 0; g < r.Segments; ++g)
-  {
-    const long end = std::min(r.SegmentLast[g], exit);
-    for (long k = std::max(r.SegmentFirst[g], entry); k <= end;)
-    {
-      const long n = std::min(4L, end - k + 1);
-      LocateBatch(refBatch, r.ReferenceSamples.Origin, r.ReferenceSamples.Delta, k, b);
-      // The lanes inside the dependent's domain while it is not opaque (TraceBoth's
-      // dependentActive); its cells are located only when there is one (lanes outside its
-      // domain are clamped into it, so their reads stay inside, and are dropped).
-      unsigned int depActive = 0;
-      if (!dependentDone)
-      {
-        for (long l = 0; l < n; ++l)
-        {
-          const long kl = k + l;
-          depActive |= (kl >= r.DependentFirst && kl <= r.DependentLast ? 1u : 0u) << l;
-        }
-        if (depActive)
-        {
-          LocateBatch(depBatch, r.DependentSamples.Origin, r.DependentSamples.Delta, k, d);
-        }
-      }
-      // Which lanes sample which volume, up to the first lane where both are empty (TraceBoth
-      // leaps there). A cell's bit is clear in an empty block.
-      unsigned int refLanes = 0, depLanes = 0;
-      long lanes = n;
-      bool laneDepEmpty = true;
-      for (long l = 0; l < n; ++l)
-      {
-        const bool refIsEmpty = refEmpty[static_cast<std::size_t>(b.Block[l])] != 0;
-        const bool active = (depActive >> l) & 1u;
-        const bool depIsEmpty = !active || (depEmpty && depEmpty[static_cast<std::size_t>(d.Block[l])] != 0);
-        if (refIsEmpty && depIsEmpty)
-        {
-          lanes = l;
-          laneDepEmpty = active;
-          break;
-        }
-        refLanes |= (EmptySpaceGrid::IsCellBitSet(refCells, static_cast<unsigned long>(b.Base[l])) ? 1u : 0u) << l;
-        depLanes |= (!depIsEmpty && (!depCells || EmptySpaceGrid::IsCellBitSet(
-                                                   depCells, static_cast<unsigned long>(d.Base[l])))
-                       ? 1u
-                       : 0u)
-                    << l;
-      }
-      const bool refWide = (refLanes & (refLanes - 1)) != 0;
-      const bool refTabled = refWide && refPositions;
-      if (refWide)
-      {
-        TrilinearBatch(c.Reference.Data, c.Reference.Next, b, 0);
-        if (refTabled)
-        {
-          refTable.PositionsOf(b.Value[0], b.TableIndex[0], b.TableFraction[0], b.Finite[0]);
-        }
-      }
-      const bool depTabled = depLanes != 0 && depPositions;
-      if (depLanes)
-      {
-        TrilinearBatch(c.Dependent.Data, c.Dependent.Next, d, 0);
-        if (depTabled)
-        {
-          depTable.PositionsOf(d.Value[0], d.TableIndex[0], d.TableFraction[0], d.Finite[0]);
-        }
-      }
-      // As TraceBothSameGridBatched: the reference's lanes, then the dependent's before the
-      // lane where the reference turns opaque (the two accumulators are independent).
-      long term = -1;
-      unsigned int depTodo = depLanes;
-      for (unsigned int todo = refLanes; todo != 0; todo &= todo - 1)
-      {
-        const int lane = __builtin_ctz(todo);
-        ++refSamples;
-        const long kl = k + lane;
-        if (BatchedReferenceSample<Color, Shade>(c, r, kl, b, lane, refWide, refTabled, refCell, ref, gradients))
-        {
-          term = kl;
-          depTodo &= (1u << lane) - 1u;
-          break;
-        }
-      }
-      for (unsigned int todo = depTodo; todo != 0; todo &= todo - 1)
-      {
-        const int lane = __builtin_ctz(todo);
-        const long kl = k + lane;
-        ++depSamples;
-        if (depTabled)
-        {
-          dependentDone = ((d.Finite[0] >> lane) & 1u)
-                            ? DependentSampleAt(c, r, kl, static_cast<unsigned int>(d.TableIndex[0][lane]),
-                                                d.TableFraction[0][lane], dep)
-                            : dep.A >= c.Threshold;
-        }
-        else
-        {
-          dependentDone = DependentSampleOf(c, r, kl, d.Value[0][lane], dep);
-        }
-        if (dependentDone)
-        {
-          break;
-        }
-      }
-      if (term >= 0)
-      {
-        return term;
-      }
-      long next = k + lanes;
-      if (lanes < n)
-      {
-        // Both volumes are empty at lane `lanes`: TraceBoth's leap from there.
-        const long kl = k + lanes;
-        b.CellAt(static_cast<int>(lanes), refCell);
-        next = NextSampleAfterBlock(*refGrid, r.Reference, refCell, s.T0, s.InvStep, kl);
-        if (laneDepEmpty && !dependentDone)
-        {
-          d.CellAt(static_cast<int>(lanes), depCell);
-          next = std::min(next, NextSampleAfterBlock(*depGrid, r.Dependent, depCell, s.T0, s.InvStep, kl));
-        }
-        else if (!dependentDone && kl < r.DependentFirst)
-        {
-          next = std::min(next, r.DependentFirst);
-        }
-        next = std::max(next, kl + 1);
-      }
-      k = next;
-    }
-  }
-  return -1;
-}
-
 /** TraceBoth four samples at a time (AVX2), each volume on its own grid (a dependent through a
  * rigid or affine transform): both volumes' cells are located four lanes wide in their own index
- * spaces (the transform maps the ray to a straight line there, set up once per ray), and the same
- * samples as TraceBoth's are composited in the same order with the same operations, so the
- * picture is the same bit for bit. RenderContext::BatchedOwnGrid says when it applies. */
+ * spaces (the transform maps the ray to a straight line there, set up once per ray). The ray
+ * leaps over the pair's grid in the reference's layout (the dependent's through MapFrom), as on
+ * one voxel grid, and the samples of TraceBoth are composited in the same order with the same
+ * operations but those of the dependent that its cells in the reference's layout show to have
+ * opacity 0, so the picture is the same bit for bit with fewer dependent samples.
+ * RenderContext::BatchedOwnGrid says when it applies (PairGrid and DependentMappedGrid set). */
 template <bool Color, bool Shade>
 __attribute__((target("avx2"))) long
 TraceBothBatched(const RenderContext & c, const PixelRay & r, Accumulator & refOut, Accumulator & depOut,
@@ -459,7 +333,7 @@ TraceBothBatched(const RenderContext & c, const PixelRay & r, Accumulator & refO
 {
   Accumulator ref = refOut, dep = depOut;
   uint64_t refSamples = 0, depSamples = 0;
-  const long term = TraceBothBatchedLoop<Color, Shade>(c, r, ref, dep, refSamples, depSamples);
+  const long term = TraceBothSameGridBatchedLoop<Color, Shade, true>(c, r, ref, dep, refSamples, depSamples);
   refOut = ref;
   depOut = dep;
   refSamplesOut += refSamples;

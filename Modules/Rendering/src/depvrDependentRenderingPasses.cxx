@@ -128,6 +128,45 @@ FillContext(RenderContext & c, const DependentRenderingImageFilter & f, const Vo
   c.DependentDirection = ToIndexRay(c.Dependent, zero, c.Direction);
 }
 
+/** The map from the reference's continuous indices to the dependent's, q = A p + b: both views
+ * map world points (idx = M p + O), so A = M_d M_r^-1 and b = O_d - A O_r. */
+void
+ReferenceToDependent(const VolumeView & reference, const VolumeView & dependent, double map[3][4])
+{
+  const auto & m = reference.M;
+  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                     m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  double inverse[3][3];
+  inverse[0][0] = (m[1][1] * m[2][2] - m[1][2] * m[2][1]) / det;
+  inverse[0][1] = (m[0][2] * m[2][1] - m[0][1] * m[2][2]) / det;
+  inverse[0][2] = (m[0][1] * m[1][2] - m[0][2] * m[1][1]) / det;
+  inverse[1][0] = (m[1][2] * m[2][0] - m[1][0] * m[2][2]) / det;
+  inverse[1][1] = (m[0][0] * m[2][2] - m[0][2] * m[2][0]) / det;
+  inverse[1][2] = (m[0][2] * m[1][0] - m[0][0] * m[1][2]) / det;
+  inverse[2][0] = (m[1][0] * m[2][1] - m[1][1] * m[2][0]) / det;
+  inverse[2][1] = (m[0][1] * m[2][0] - m[0][0] * m[2][1]) / det;
+  inverse[2][2] = (m[0][0] * m[1][1] - m[0][1] * m[1][0]) / det;
+  for (int i = 0; i < 3; ++i)
+  {
+    double offset = dependent.O[i];
+    for (int j = 0; j < 3; ++j)
+    {
+      double a = 0.0;
+      for (int k = 0; k < 3; ++k)
+      {
+        a += dependent.M[i][k] * inverse[k][j];
+      }
+      map[i][j] = a;
+    }
+    for (int j = 0; j < 3; ++j)
+    {
+      offset -= map[i][j] * reference.O[j];
+    }
+    map[i][3] = offset;
+  }
+}
+
 double
 Milliseconds(std::chrono::steady_clock::time_point since)
 {
@@ -218,6 +257,7 @@ DependentRenderingImageFilter::GenerateData()
     // A grid without an empty block or a transparent cell only costs lookups.
     c.ReferenceGrid = m_ReferenceEmptyFraction > 0.0 || grid.HasTransparentCells() ? &grid : nullptr;
   }
+  const detail::EmptySpaceGrid * ownGrid = nullptr; // the dependent's classified grid, if any
   if (dependent)
   {
     if (m_EmptySpaceSkipping && c.HasDependent && over)
@@ -226,6 +266,7 @@ DependentRenderingImageFilter::GenerateData()
       grid.Classify(dependentTable, c.Dependent);
       m_DependentEmptyFraction = grid.EmptyFraction();
       c.DependentGrid = m_DependentEmptyFraction > 0.0 || grid.HasTransparentCells() ? &grid : nullptr;
+      ownGrid = &grid;
     }
     if (c.SameGrid && c.ReferenceGrid && c.DependentGrid)
     {
@@ -244,10 +285,22 @@ DependentRenderingImageFilter::GenerateData()
     limited && c.HasDependent && m_DepthLimit == DepthLimitEnum::SinglePass && over && !searchDepth;
   m_UsedSinglePass = singlePass;
   const bool vectorized = m_Vectorized && HasAVX2() && BatchLocatable(c.Reference);
-  c.Batched = vectorized && singlePass && c.PairGrid;
+  c.Batched = vectorized && singlePass && c.SameGrid && c.PairGrid;
   // The dependent on its own grid (through a transform, or one of the grids absent): both
   // volumes located four lanes wide, each in its own index space.
-  c.BatchedOwnGrid = vectorized && singlePass && !c.PairGrid && c.ReferenceGrid && BatchLocatable(c.Dependent);
+  c.BatchedOwnGrid =
+    vectorized && singlePass && !c.SameGrid && c.ReferenceGrid && ownGrid && BatchLocatable(c.Dependent);
+  if (c.BatchedOwnGrid)
+  {
+    // The dependent's grid in the reference's layout: cells as fine as the reference's, and
+    // leaps and one footprint over the pair's grid, as on one voxel grid.
+    double map[3][4];
+    ReferenceToDependent(c.Reference, c.Dependent, map);
+    m_DependentMappedGrid.MapFrom(*ownGrid, c.Dependent, c.Reference, map, dependentTable);
+    c.DependentMappedGrid = &m_DependentMappedGrid;
+    m_PairGrid.Combine(*c.ReferenceGrid, m_DependentMappedGrid);
+    c.PairGrid = &m_PairGrid;
+  }
   c.BatchedReference = vectorized && !singlePass && c.ReferenceGrid;
   m_UsedVectorized = c.Batched || c.BatchedOwnGrid || c.BatchedReference;
 
@@ -256,8 +309,9 @@ DependentRenderingImageFilter::GenerateData()
   if (singlePass && c.PairGrid)
   {
     // The single pass on one voxel grid starts at the nearer of the two: the pair's footprint.
-    m_ReferenceFootprint.Compute(*c.PairGrid, c.Reference, c.Frame, c.ReferenceGrid, c.DependentGrid,
-                                 parallel, m_Vectorized);
+    m_ReferenceFootprint.Compute(*c.PairGrid, c.Reference, c.Frame, c.ReferenceGrid,
+                                 c.DependentMappedGrid ? c.DependentMappedGrid : c.DependentGrid, parallel,
+                                 m_Vectorized);
     c.ReferenceFootprint = &m_ReferenceFootprint;
     c.DependentFootprint = &m_ReferenceFootprint;
   }
@@ -401,10 +455,10 @@ DependentRenderingImageFilter::GenerateData()
         {
           if (singlePass)
           {
-            term = c.Batched    ? TraceBothSameGridRayBatched(c, r, color, shade, ref, dep, samples, depSamples)
-                   : c.PairGrid ? TraceBothSameGridRay(c, r, color, shade, ref, dep, samples, depSamples)
+            term = c.Batched          ? TraceBothSameGridRayBatched(c, r, color, shade, ref, dep, samples, depSamples)
                    : c.BatchedOwnGrid ? TraceBothRayBatched(c, r, color, shade, ref, dep, samples, depSamples)
-                                : TraceBothRay(c, r, color, shade, ref, dep, samples, depSamples);
+                   : c.PairGrid       ? TraceBothSameGridRay(c, r, color, shade, ref, dep, samples, depSamples)
+                                      : TraceBothRay(c, r, color, shade, ref, dep, samples, depSamples);
           }
           else
           {

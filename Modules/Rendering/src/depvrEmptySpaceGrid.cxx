@@ -1,4 +1,5 @@
 #include "depvrEmptySpaceGrid.h"
+#include "depvrZeroRuns.h"
 
 #include "itkMultiThreaderBase.h"
 #include <algorithm>
@@ -10,108 +11,6 @@ namespace depvr
 {
 namespace detail
 {
-namespace
-{
-// A sample interpolated from voxels in [low, high] lies in [low - m, high + m]: m covers float
-// rounding and the extrapolation by up to kFaceTolerance on the domain's faces, both far below
-// 1e-5 of the largest magnitude among the voxels (not of each end: near 0 the spread counts).
-void
-Widen(float low, float high, float & wideLow, float & wideHigh)
-{
-  const float m = 1e-5f * std::max({ std::abs(low), std::abs(high), 1e-30f });
-  wideLow = low - m;
-  wideHigh = high + m;
-}
-
-// The table entries such a sample reads run from LowKey(wideLow) to HighKey(wideHigh); both keys
-// are non-decreasing in the value.
-long
-LowKey(const ClassificationTable & table, float value)
-{
-  return static_cast<long>(std::floor(table.Position(value)));
-}
-
-long
-HighKey(const ClassificationTable & table, float value)
-{
-  return static_cast<long>(std::ceil(table.Position(value)));
-}
-
-// Floats in the order of their values as unsigned integers (for bisection over floats).
-uint32_t
-OrderedKey(float x)
-{
-  uint32_t u;
-  std::memcpy(&u, &x, sizeof u);
-  return (u & 0x80000000u) ? ~u : (u | 0x80000000u);
-}
-
-float
-FromOrderedKey(uint32_t k)
-{
-  const uint32_t u = (k & 0x80000000u) ? (k & 0x7fffffffu) : ~k;
-  float x;
-  std::memcpy(&x, &u, sizeof x);
-  return x;
-}
-
-/** The value interval [Low, High] of one run of zero-opacity entries [r0, r1]: a sample
- * interpolated from finite voxels in [lo, hi], widened to [wlo, whi], reads entries of that run
- * alone exactly when wlo >= Low and whi <= High. Found by bisection on the very keys the block
- * test uses, so cells and blocks agree. */
-struct ZeroRun
-{
-  float Low;
-  float High;
-};
-
-bool
-MakeZeroRun(const ClassificationTable & table, long r0, long r1, ZeroRun & run)
-{
-  const uint32_t first = OrderedKey(-std::numeric_limits<float>::max());
-  const uint32_t last = OrderedKey(std::numeric_limits<float>::max());
-  // Smallest value whose low key is >= r0.
-  if (LowKey(table, FromOrderedKey(last)) < r0)
-  {
-    return false;
-  }
-  uint32_t a = first, b = last;
-  while (a < b)
-  {
-    const uint32_t m = a + (b - a) / 2;
-    if (LowKey(table, FromOrderedKey(m)) >= r0)
-    {
-      b = m;
-    }
-    else
-    {
-      a = m + 1;
-    }
-  }
-  run.Low = FromOrderedKey(a);
-  // Largest value whose high key is <= r1.
-  if (HighKey(table, FromOrderedKey(first)) > r1)
-  {
-    return false;
-  }
-  a = first;
-  b = last;
-  while (a < b)
-  {
-    const uint32_t m = a + (b - a + 1) / 2;
-    if (HighKey(table, FromOrderedKey(m)) <= r1)
-    {
-      a = m;
-    }
-    else
-    {
-      b = m - 1;
-    }
-  }
-  run.High = FromOrderedKey(a);
-  return run.Low <= run.High;
-}
-} // namespace
 
 void
 EmptySpaceGrid::Build(const VolumeView & v)
@@ -260,42 +159,8 @@ void
 EmptySpaceGrid::ClassifyCells(const ClassificationTable & table, const VolumeView & volume,
                               const std::vector<uint8_t> & opaque)
 {
-  // The runs of zero-opacity entries, as value intervals; beyond kMaxRuns of them the cells of
-  // the others stay visible (only a cost, never a changed picture).
-  constexpr std::size_t kMaxRuns = 16;
-  ZeroRun runs[kMaxRuns];
-  std::size_t count = 0;
-  const long n = static_cast<long>(opaque.size());
-  for (long i = 0; i < n && count < kMaxRuns;)
-  {
-    if (opaque[i])
-    {
-      ++i;
-      continue;
-    }
-    long j = i;
-    while (j + 1 < n && !opaque[j + 1])
-    {
-      ++j;
-    }
-    if (MakeZeroRun(table, i, j, runs[count]))
-    {
-      ++count;
-    }
-    i = j + 1;
-  }
-  auto transparent = [&](float lo, float hi) {
-    float low, high;
-    Widen(lo, hi, low, high);
-    for (std::size_t r = 0; r < count; ++r)
-    {
-      if (low >= runs[r].Low && high <= runs[r].High)
-      {
-        return true;
-      }
-    }
-    return false;
-  };
+  const ZeroRuns runs(table, opaque);
+  auto transparent = [&](float lo, float hi) { return runs.Contain(lo, hi); };
 
   const VolumeView & v = volume;
   const std::size_t voxels = static_cast<std::size_t>(v.Size[0] * v.Size[1] * v.Size[2]);

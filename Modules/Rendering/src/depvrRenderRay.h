@@ -26,7 +26,9 @@ struct RenderContext
   const ClassificationTable * DependentTable{ nullptr };
   const EmptySpaceGrid * ReferenceGrid{ nullptr }; // nullptr: no skipping
   const EmptySpaceGrid * DependentGrid{ nullptr };
-  const EmptySpaceGrid * PairGrid{ nullptr }; // SameGrid only: empty where both volumes are
+  const EmptySpaceGrid * PairGrid{ nullptr }; // SameGrid or BatchedOwnGrid: empty where both volumes are
+  // BatchedOwnGrid: the dependent's cells in the reference's layout (EmptySpaceGrid::MapFrom).
+  const EmptySpaceGrid * DependentMappedGrid{ nullptr };
   // Per pixel, where its ray may first meet a visible block of each volume (nullptr: at t0).
   const EmptySpaceFootprint * ReferenceFootprint{ nullptr };
   const EmptySpaceFootprint * DependentFootprint{ nullptr };

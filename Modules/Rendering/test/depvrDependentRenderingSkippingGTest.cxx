@@ -337,8 +337,10 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
 
 // The dependent on its own grid (coarser, turned, shifted, through a rigid transform): both
 // volumes located four lanes wide in their own index spaces composite the samples of the scalar
-// loop, so the same bits and sample counts, in fused and dependent mode, with and without
-// shading, cutting, non-finite voxels and a dependent whose grid skips nothing.
+// loop, but the dependent's only where its cells in the reference's layout say it may be visible
+// (not where its own cells do: so its sample count differs, fewer on a smooth PET, a few more on
+// these random boxes), so the same bits and reference samples, in fused and dependent mode, with
+// and without shading, cutting, non-finite voxels and a dependent whose grid skips nothing.
 TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnTheDependentsOwnGridChangeNoBit)
 {
   std::mt19937 rng(47);
@@ -397,7 +399,7 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnTheDependentsOwnGridChan
           EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << variant << " " << step << " " << azimuth;
           EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
           EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
-          EXPECT_EQ(out[0]->GetDependentSampleCount(), out[1]->GetDependentSampleCount());
+
           const FloatImageType * depth = out[1]->GetTerminationDepthOutput();
           for (std::size_t p = 0; p < depth->GetBufferedRegion().GetNumberOfPixels(); ++p)
           {

@@ -690,3 +690,104 @@ TEST(EmptySpaceFootprint, NoisyVolumesKeepTheBlocksDepths)
     }
   }
 }
+
+// A dependent on its own grid, in the reference's layout (MapFrom): every sample of the dependent
+// with an opacity above 0 lies in a visible cell and block of the layout, for a dependent coarser
+// than the layout (turned, scaled, shifted, partly outside) and one finer than it, with several
+// zero runs and non-finite voxels; the coarse one's layout cells are finer than its own cells.
+TEST(EmptySpaceGrid, MappedCellsHoldEverySampleOfTheDependentWithOpacityAboveZero)
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { -1.0, 0.0 }, { 0.2, 0.0 }, { 0.35, 0.4 }, { 0.5, 0.0 }, { 0.9, 0.0 }, { 1.0, 0.6 },
+                        { 1.3, 0.0 }, { 2.0, 0.0 } });
+  f->SetColorPoints({ { -1.0, { { 1, 1, 1 } } }, { 2.0, { { 1, 1, 1 } } } });
+  ClassificationTable table;
+  table.Build(*f, PhongParameters(), 0.5);
+
+  const long nx = 19, ny = 17, nz = 15;
+  std::vector<float> voxels(static_cast<std::size_t>(nx * ny * nz));
+  for (long z = 0; z < nz; ++z)
+    for (long y = 0; y < ny; ++y)
+      for (long x = 0; x < nx; ++x)
+      {
+        const double v = 0.5 + 1.5 * std::sin(0.41 * x + 0.3) * std::cos(0.33 * y + 1.1) * std::sin(0.29 * z + 2.0);
+        voxels[static_cast<std::size_t>(x + nx * (y + ny * z))] = static_cast<float>(v);
+      }
+  voxels[400] = std::numeric_limits<float>::quiet_NaN();
+  voxels[2000] = std::numeric_limits<float>::infinity();
+  const VolumeView dependent = ContiguousView(voxels, nx, ny, nz);
+  EmptySpaceGrid own;
+  own.Build(dependent);
+  own.Classify(table, dependent);
+
+  const std::vector<float> none(static_cast<std::size_t>(43 * 37 * 31), 0.0f);
+  const VolumeView layout = ContiguousView(none, 43, 37, 31);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (double scale : { 0.47, 2.3 })
+  {
+    // q = scale R p + offset: turned about two axes.
+    const double a = 0.4, b = -0.25;
+    const double r[3][3] = { { std::cos(a), -std::sin(a) * std::cos(b), std::sin(a) * std::sin(b) },
+                             { std::sin(a), std::cos(a) * std::cos(b), -std::cos(a) * std::sin(b) },
+                             { 0.0, std::sin(b), std::cos(b) } };
+    double map[3][4];
+    const double offset[3] = { 2.0, -3.0, 4.5 };
+    for (int i = 0; i < 3; ++i)
+    {
+      for (int j = 0; j < 3; ++j)
+        map[i][j] = scale * r[i][j];
+      map[i][3] = scale < 1.0 ? offset[i] : offset[i] - 20.0;
+    }
+    EmptySpaceGrid mapped;
+    mapped.MapFrom(own, dependent, layout, map, table);
+    long visibleSamples = 0, clearCells = 0, finerThanOwn = 0;
+    for (long z = 0; z <= layout.Hi[2]; ++z)
+      for (long y = 0; y <= layout.Hi[1]; ++y)
+        for (long x = 0; x <= layout.Hi[0]; ++x)
+        {
+          const double corner[3] = { static_cast<double>(x), static_cast<double>(y), static_cast<double>(z) };
+          Cell layoutCell;
+          LocateCell(layout, corner, layoutCell);
+          const bool visible = mapped.IsCellVisible(layoutCell);
+          clearCells += visible ? 0 : 1;
+          for (int i = 0; i < 14; ++i)
+          {
+            double p[3];
+            for (int axis = 0; axis < 3; ++axis)
+            {
+              p[axis] = corner[axis] + (i < 8 ? ((i >> axis) & 1) : u(rng));
+            }
+            double q[3];
+            bool inside = true;
+            for (int k = 0; k < 3; ++k)
+            {
+              q[k] = map[k][0] * p[0] + map[k][1] * p[1] + map[k][2] * p[2] + map[k][3];
+              inside = inside && q[k] >= 0.0 && q[k] <= static_cast<double>(dependent.Size[k] - 1);
+            }
+            if (!inside)
+            {
+              continue;
+            }
+            Cell s;
+            LocateCell(dependent, q, s);
+            const float value = Trilinear(dependent.Data, s);
+            unsigned int index;
+            float fraction;
+            if (SampleAlpha(table, value, true, 0.5, index, fraction) > 0.0f)
+            {
+              ++visibleSamples;
+              ASSERT_TRUE(visible) << "layout cell " << x << "," << y << "," << z << ", scale " << scale;
+              ASSERT_FALSE(mapped.IsEmpty(layoutCell));
+            }
+            finerThanOwn += !visible && own.IsCellVisible(s) ? 1 : 0;
+          }
+        }
+    EXPECT_GT(visibleSamples, 1000) << scale;
+    EXPECT_GT(clearCells, 1000) << scale;
+    if (scale < 1.0)
+    {
+      EXPECT_GT(finerThanOwn, 100); // samples in visible cells of its own, but transparent parts of them
+    }
+  }
+}
