@@ -24,7 +24,6 @@ constexpr double kPad = 1e-6;
 struct Source
 {
   const VolumeView & V;
-  const uint64_t * Cells; // the own grid's cell bits
 
   /** Cell index along axis a of continuous index x (LocateCellIndex's, for x in the domain). */
   long
@@ -32,6 +31,35 @@ struct Source
   {
     const long i = static_cast<long>(std::floor(x));
     return i < 0 ? 0 : (i > V.Hi[a] ? V.Hi[a] : i);
+  }
+
+  /** Min and max of the voxels that samples in the box [lo, hi] (inside the domain) read;
+   * false when one of them is not finite. */
+  bool
+  VoxelRange(const double lo[3], const double hi[3], float & low, float & high) const
+  {
+    long i0[3], i1[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      i0[a] = CellIndex(a, lo[a]);
+      i1[a] = std::min(CellIndex(a, hi[a]) + 1, V.Size[a] - 1);
+    }
+    low = std::numeric_limits<float>::infinity();
+    high = -low;
+    bool finite = true;
+    for (long z = i0[2]; z <= i1[2]; ++z)
+      for (long y = i0[1]; y <= i1[1]; ++y)
+      {
+        const float * row = V.Data + y * V.Stride[1] + z * V.Stride[2];
+        for (long x = i0[0]; x <= i1[0]; ++x)
+        {
+          const float v = row[x * V.Stride[0]];
+          finite = finite && std::isfinite(v);
+          low = std::min(low, v);
+          high = std::max(high, v);
+        }
+      }
+    return finite;
   }
 
   /** Trilinear interpolation in double at q (inside the domain); false when a voxel read is not
@@ -66,41 +94,30 @@ struct Source
 };
 
 /** Whether a sample inside the dependent box [lo, hi] (inside its domain) may have an opacity
- * above 0. Cheapest tests first: the own grid's bits of the cells the box overlaps (all clear:
- * every sample there is transparent), the value at the box's centre (visible: the cell is), then
- * the bound of the trilinear interpolation over the box: it is multilinear inside each cell, so
- * over the box cut at the cells' faces its extremes are at the pieces' corners. */
+ * above 0. Cheapest tests first: the range of the voxels that samples in the box read (in one
+ * zero run: every sample is transparent; meeting none: every sample is visible), the value at the
+ * box's centre (visible: the cell is), then the bound of the trilinear interpolation over the box:
+ * it is multilinear inside each cell, so over the box cut at the cells' faces its extremes are at
+ * the pieces' corners. */
 bool
 MayBeVisible(const Source & s, const ZeroRuns & runs, const double lo[3], const double hi[3])
 {
-  long i0[3], i1[3];
-  for (int a = 0; a < 3; ++a)
+  float low, high;
+  if (!s.VoxelRange(lo, hi, low, high))
   {
-    i0[a] = s.CellIndex(a, lo[a]);
-    i1[a] = s.CellIndex(a, hi[a]);
+    return true; // a voxel that is not finite: kept visible, as the own grid keeps its cells
   }
-  bool any = false;
-  for (long z = i0[2]; z <= i1[2] && !any; ++z)
-    for (long y = i0[1]; y <= i1[1] && !any; ++y)
-      for (long x = i0[0]; x <= i1[0] && !any; ++x)
-      {
-        any = EmptySpaceGrid::IsCellBitSet(
-          s.Cells, static_cast<unsigned long>(x * s.V.Stride[0] + y * s.V.Stride[1] + z * s.V.Stride[2]));
-      }
-  if (!any)
+  if (runs.Contain(low, high))
   {
     return false;
   }
-  if (runs.Empty())
+  if (!runs.Meet(low, high))
   {
     return true;
   }
   const double centre[3] = { 0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]) };
-  double v;
-  if (!s.Value(centre, v))
-  {
-    return true; // a voxel that is not finite: kept visible, as the own grid keeps its cells
-  }
+  double v = 0.0;
+  s.Value(centre, v); // finite: so are the voxels
   if (!runs.Contain(static_cast<float>(v), static_cast<float>(v)))
   {
     return true;
@@ -129,27 +146,16 @@ MayBeVisible(const Source & s, const ZeroRuns & runs, const double lo[3], const 
       for (int x = 0; x < count[0]; ++x)
       {
         const double q[3] = { at[0][x], at[1][y], at[2][z] };
-        if (!s.Value(q, v))
-        {
-          return true;
-        }
+        s.Value(q, v);
         mn = std::min(mn, v);
         mx = std::max(mx, v);
       }
   // The renderer interpolates in float from float weights: within 1e-6 of the largest magnitude
   // among the voxels it reads; 1e-5 of it (Widen's margin) covers that.
-  double magnitude = 1e-30;
-  for (long z = i0[2]; z <= i1[2] + 1 && z <= s.V.Size[2] - 1; ++z)
-    for (long y = i0[1]; y <= i1[1] + 1 && y <= s.V.Size[1] - 1; ++y)
-      for (long x = i0[0]; x <= i1[0] + 1 && x <= s.V.Size[0] - 1; ++x)
-      {
-        magnitude = std::max(
-          magnitude, std::abs(static_cast<double>(s.V.Data[x * s.V.Stride[0] + y * s.V.Stride[1] + z * s.V.Stride[2]])));
-      }
-  const double m = 1e-5 * magnitude;
-  const float low = std::nextafter(static_cast<float>(mn - m), -std::numeric_limits<float>::infinity());
-  const float high = std::nextafter(static_cast<float>(mx + m), std::numeric_limits<float>::infinity());
-  return !runs.ContainWidened(low, high);
+  const double m = 1e-5 * std::max({ std::abs(static_cast<double>(low)), std::abs(static_cast<double>(high)), 1e-30 });
+  const float wideLow = std::nextafter(static_cast<float>(mn - m), -std::numeric_limits<float>::infinity());
+  const float wideHigh = std::nextafter(static_cast<float>(mx + m), std::numeric_limits<float>::infinity());
+  return !runs.ContainWidened(wideLow, wideHigh);
 }
 } // namespace
 
@@ -199,7 +205,7 @@ EmptySpaceGrid::MapFrom(const EmptySpaceGrid & own, const VolumeView & dependent
   m_AnyTransparentCell = true;
 
   const ZeroRuns runs(table, own.m_ClassifiedOpaque);
-  const Source source{ dependent, own.m_CellVisible.data() };
+  const Source source{ dependent };
   // Half the extent of the box a layout box of half-widths w maps onto, per dependent axis.
   auto halfExtent = [&](int i, const double w[3]) {
     return std::abs(map[i][0]) * w[0] + std::abs(map[i][1]) * w[1] + std::abs(map[i][2]) * w[2] + kPad;
@@ -260,6 +266,35 @@ EmptySpaceGrid::MapFrom(const EmptySpaceGrid & own, const VolumeView & dependent
         {
           continue;
         }
+        const std::size_t block = static_cast<std::size_t>(bx + m_Blocks[0] * (by + m_Blocks[1] * bz));
+        // Blocks neighbouring layers may share a word of cell bits: OR them in atomically.
+        auto setRow = [&](long y, long z, uint64_t row) {
+          const std::size_t at =
+            static_cast<std::size_t>(c0[0] + (c0[1] + y) * layout.Stride[1] + (c0[2] + z) * layout.Stride[2]);
+          const unsigned int shift = static_cast<unsigned int>(at & 63);
+          __atomic_fetch_or(&m_CellVisible[at >> 6], row << shift, __ATOMIC_RELAXED);
+          if (shift + static_cast<unsigned int>(cells[0]) > 64)
+          {
+            __atomic_fetch_or(&m_CellVisible[(at >> 6) + 1], row >> (64 - shift), __ATOMIC_RELAXED);
+          }
+        };
+        // The whole block at once where the voxels under it lie in one zero run (it stays
+        // empty) or meet none (every cell would be found visible): most blocks inside the
+        // dependent's object, and the cells' tests only along its surface.
+        float low, high;
+        const bool finite = source.VoxelRange(lo, hi, low, high);
+        if (finite && runs.Contain(low, high))
+        {
+          continue;
+        }
+        if (runs.Empty() || (finite && !runs.Meet(low, high)))
+        {
+          for (long z = 0; z < cells[2]; ++z)
+            for (long y = 0; y < cells[1]; ++y)
+              setRow(y, z, (uint64_t{ 1 } << cells[0]) - 1);
+          m_Empty[block] = 0;
+          continue;
+        }
         bool anyCell = false;
         for (long z = 0; z < cells[2]; ++z)
           for (long y = 0; y < cells[1]; ++y)
@@ -278,20 +313,12 @@ EmptySpaceGrid::MapFrom(const EmptySpaceGrid & own, const VolumeView & dependent
             if (row)
             {
               anyCell = true;
-              // Blocks of neighbouring layers may share a word: OR it in atomically.
-              const std::size_t at = static_cast<std::size_t>(c0[0] + (c0[1] + y) * layout.Stride[1] +
-                                                               (c0[2] + z) * layout.Stride[2]);
-              const unsigned int shift = static_cast<unsigned int>(at & 63);
-              __atomic_fetch_or(&m_CellVisible[at >> 6], row << shift, __ATOMIC_RELAXED);
-              if (shift + static_cast<unsigned int>(cells[0]) > 64)
-              {
-                __atomic_fetch_or(&m_CellVisible[(at >> 6) + 1], row >> (64 - shift), __ATOMIC_RELAXED);
-              }
+              setRow(y, z, row);
             }
           }
         if (anyCell)
         {
-          m_Empty[static_cast<std::size_t>(bx + m_Blocks[0] * (by + m_Blocks[1] * bz))] = 0;
+          m_Empty[block] = 0;
         }
       }
   };

@@ -170,6 +170,20 @@ public:
     return false;
   }
 
+  /** Whether [lo, hi] meets a run: where it does not, every value in it is visible. */
+  bool
+  Meet(float lo, float hi) const
+  {
+    for (std::size_t r = 0; r < m_Count; ++r)
+    {
+      if (lo <= m_Runs[r].High && hi >= m_Runs[r].Low)
+      {
+        return true;
+      }
+    }
+    return false;
+  }
+
   /** Whether there is a run at all. */
   bool
   Empty() const
