@@ -426,6 +426,10 @@ TEST_F(CommandLine, BenchReportsTheTurntableAsJson)
   EXPECT_LE(j["min_ms"].get<double>(), j["median_ms"].get<double>());
   EXPECT_LE(j["median_ms"].get<double>(), j["max_ms"].get<double>());
   EXPECT_GT(j["samples"].get<double>(), 0.0);
+  // The peak above the resident memory at start (the libraries' pages): what grows with the inputs.
+  EXPECT_GT(j["peak_rss_baseline_mb"].get<double>(), 0.0);
+  EXPECT_NEAR(j["peak_rss_added_mb"].get<double>(),
+              j["peak_rss_mb"].get<double>() - j["peak_rss_baseline_mb"].get<double>(), 1e-9);
 }
 
 // The accuracy table: every configuration against the ground truth; skipping on and off give

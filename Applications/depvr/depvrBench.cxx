@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <iomanip>
@@ -32,6 +33,23 @@ PeakRssMegabytes()
   struct rusage usage;
   ::getrusage(RUSAGE_SELF, &usage);
   return static_cast<double>(usage.ru_maxrss) / 1024.0; // kB on Linux
+}
+
+
+/** The resident memory now (VmRSS), MB; 0 where /proc/self/status cannot be read. */
+double
+CurrentRssMegabytes()
+{
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+  {
+    if (line.compare(0, 6, "VmRSS:") == 0)
+    {
+      return std::atof(line.c_str() + 6) / 1024.0; // kB
+    }
+  }
+  return 0.0;
 }
 
 
@@ -236,6 +254,9 @@ int
 RunBench(const std::vector<std::string> & args)
 {
   BenchOptions options;
+  // Before anything is read: the shared libraries' pages and the CLI, which the peak RSS
+  // counts too but which do not grow with the inputs.
+  options.StartRssMb = CurrentRssMegabytes();
   return RunRenderOrBench(args, &options);
 }
 
@@ -274,9 +295,16 @@ RunBenchLoop(BenchContext & c, const BenchOptions & options)
   }
   j["peak_rss_mb"] = PeakRssMegabytes();
   j["peak_rss_over_inputs"] = j["peak_rss_mb"].get<double>() / std::max(1e-9, j["input_float_mb"].get<double>());
+  // What the run added to the process as it started (the libraries' resident pages, about 45 MB
+  // with DEPVR_SHARED_LIBS): the memory that grows with the inputs.
+  const double added = std::max(0.0, j["peak_rss_mb"].get<double>() - options.StartRssMb);
+  j["peak_rss_baseline_mb"] = options.StartRssMb;
+  j["peak_rss_added_mb"] = added;
+  j["peak_rss_added_over_inputs"] = added / std::max(1e-9, j["input_float_mb"].get<double>());
   std::cout << "  peak RSS " << std::fixed << std::setprecision(1) << j["peak_rss_mb"].get<double>() << " MB ("
-            << std::setprecision(2) << j["peak_rss_over_inputs"].get<double>() << " x the float voxels of the inputs)"
-            << std::endl;
+            << std::setprecision(2) << j["peak_rss_over_inputs"].get<double>() << " x the float voxels of the inputs); "
+            << std::setprecision(1) << added << " MB above the " << options.StartRssMb << " MB resident at start ("
+            << std::setprecision(2) << j["peak_rss_added_over_inputs"].get<double>() << " x)" << std::endl;
   if (!options.Json.empty())
   {
     AtomicOutputs files;

@@ -24,6 +24,7 @@ struct BenchOptions
   std::string VtkPicture;
   double TruthMinimumStep = 1.0 / 128.0;
   bool ToleranceOnly = false; // --accuracy-tolerance-only: the tolerance rows without the big table
+  double StartRssMb = 0.0;    // resident memory before the inputs are read (libraries, CLI), 0: unknown
 };
 
 void

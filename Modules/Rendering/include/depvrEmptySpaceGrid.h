@@ -61,8 +61,9 @@ public:
    * dependent's trilinear interpolation over the box its cell maps onto), a block where one of its
    * cells is; so the single pass skips the dependent as finely as on the reference's voxel grid,
    * and Combine and one footprint serve both volumes. Conservative: every sample of opacity
-   * above 0 lies in a visible cell. Recomputed only when `own` was classified anew, or the map,
-   * volume or layout changed. */
+   * above 0 lies in a visible cell. The layout's voxels run x fastest (Stride[0] == 1), as for
+   * the four-sample batches that use this grid. Recomputed only when `own` was classified anew,
+   * or the map, volume or layout changed. */
   void
   MapFrom(const EmptySpaceGrid & own, const VolumeView & dependent, const VolumeView & layout, const double map[3][4],
           const ClassificationTable & table);

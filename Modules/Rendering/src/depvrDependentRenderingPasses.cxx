@@ -286,10 +286,11 @@ DependentRenderingImageFilter::GenerateData()
   m_UsedSinglePass = singlePass;
   const bool vectorized = m_Vectorized && HasAVX2() && BatchLocatable(c.Reference);
   c.Batched = vectorized && singlePass && c.SameGrid && c.PairGrid;
-  // The dependent on its own grid (through a transform, or one of the grids absent): both
-  // volumes located four lanes wide, each in its own index space.
+  // The dependent on its own grid (through a transform; or on the reference's, where the pair's
+  // grid has no empty block or the dependent's nothing to skip): both volumes located four lanes
+  // wide, each in its own index space.
   c.BatchedOwnGrid =
-    vectorized && singlePass && !c.SameGrid && c.ReferenceGrid && ownGrid && BatchLocatable(c.Dependent);
+    vectorized && singlePass && !c.Batched && c.ReferenceGrid && ownGrid && BatchLocatable(c.Dependent);
   if (c.BatchedOwnGrid)
   {
     // The dependent's grid in the reference's layout: cells as fine as the reference's, and
