@@ -410,6 +410,40 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnTheDependentsOwnGridChan
   EXPECT_GT(terminated, 500);
 }
 
+// A pair on one voxel grid whose dependent is visible everywhere has no pair grid (no block empty
+// in both): the single pass then takes the four-sample loop of two grids, with the dependent's
+// grid mapped onto the reference's layout by the identity; the same bits as the scalar loop.
+TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnOneGridWithoutAPairGridChangeNoBit)
+{
+  std::mt19937 rng(53);
+  auto ref = MakeVolume({ 41, 36, 39 }, { 0.9, 1.3, 0.7 }, SparseBoxes(rng, { -4, 3, 2 }, { 9, 7, 8 }, { 4, 5, 4 }));
+  auto dep = MakeVolume({ 41, 36, 39 }, { 0.9, 1.3, 0.7 }, SparseBoxes(rng, { 5, -2, -3 }, { 9, 7, 8 }, { 4, 5, 4 }));
+  auto rtf = Ramp(0.3, 0.0, 1.0, 0.6, 0.2, 1.0);
+  auto fog = Ramp(-1.0, 0.002, 1.0, 0.9, 0.0, 1.0); // visible everywhere
+  int batched = 0;
+  for (double azimuth : { 0.0, 67.0 })
+    for (bool shading : { false, true })
+    {
+      Filter::Pointer out[2];
+      for (int i = 0; i < 2; ++i)
+      {
+        out[i] = MakeFilter(ref, dep, rtf, fog, CameraEnums::View::Anterior, 35, 31, 0.4);
+        out[i]->GetCamera()->SetAzimuth(azimuth);
+        out[i]->GetCamera()->SetElevation(-23);
+        out[i]->SetShading(shading);
+        out[i]->SetVectorized(i == 1);
+        out[i]->Update();
+      }
+      batched += out[1]->GetUsedVectorized() ? 1 : 0;
+      EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << azimuth;
+      EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << azimuth;
+      EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+      EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
+      EXPECT_GT(out[1]->GetDependentSampleCount(), 0u);
+    }
+  EXPECT_EQ(batched, HasAVX2() ? 4 : 0);
+}
+
 // Values of 1e31 and beyond, where the tables compute positions in double (HasFloatPositions is
 // false) and the shading's gradients take the double path: the batches then take each lane's
 // table entry one by one, with the same bits as the scalar loops, in the single pass and the
