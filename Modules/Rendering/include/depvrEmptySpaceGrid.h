@@ -62,11 +62,21 @@ public:
    * cells is; so the single pass skips the dependent as finely as on the reference's voxel grid,
    * and Combine and one footprint serve both volumes. Conservative: every sample of opacity
    * above 0 lies in a visible cell. The layout's voxels run x fastest (Stride[0] == 1), as for
-   * the four-sample batches that use this grid. Recomputed only when `own` was classified anew,
-   * or the map, volume or layout changed. */
+   * the four-sample batches that use this grid. The first call for a classification (of `own`)
+   * and map classifies the blocks only, every cell of a visible block kept visible (1 to 2% of the
+   * cells' tests' time, which a single picture would not win back); the second call the cells
+   * too (HasFineCells), as the footprint finds its surface cells; later calls return at once. */
   void
   MapFrom(const EmptySpaceGrid & own, const VolumeView & dependent, const VolumeView & layout, const double map[3][4],
           const ClassificationTable & table);
+
+  /** After MapFrom: whether its cells were classified one by one (else a visible block's cells
+   * are all visible). */
+  bool
+  HasFineCells() const
+  {
+    return m_MappedFine;
+  }
 
   /** Whether Build has run (on a non-empty volume). */
   bool
@@ -240,6 +250,7 @@ private:
   const float * m_MappedData{ nullptr };
   long m_MappedLayout[3]{ 0, 0, 0 };
   double m_MappedMap[3][4]{};
+  bool m_MappedFine{ false };
 
   /** The cell flags of the visible blocks; opaque[i] says whether table entry i is. */
   void

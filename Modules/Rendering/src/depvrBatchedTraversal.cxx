@@ -159,6 +159,7 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
   const uint64_t * depCells = (OwnGrid ? c.DependentMappedGrid : c.DependentGrid)->GetCellFlags();
   const BatchGrid batchGrid(c.Reference, blocks);
   const BatchGrid depBatch(c.Dependent, blocks); // OwnGrid only (its lanes' blocks unused)
+  const uint64_t * ownCells = OwnGrid && c.DependentOwnCells ? c.DependentOwnCells->GetCellFlags() : nullptr;
   CellBatch d{}; // OwnGrid: the dependent's cells and values (slot 0), where located
   // Where the tables compute positions in float, four wide lanes get them at once.
   const ClassificationTable & refTable = *c.ReferenceTable;
@@ -206,14 +207,25 @@ TraceBothSameGridBatchedLoop(const RenderContext & c, const PixelRay & r, Accumu
       }
       if (OwnGrid && depLanes)
       {
-        // The lanes inside the dependent's domain (TraceBoth's dependentActive). (Testing the
-        // dependent's own cell bits as well skipped 1% more of its samples on the real pair and
-        // cost 2 to 3% more time.)
+        // The lanes inside the dependent's domain (TraceBoth's dependentActive), and there, while
+        // the grid in the reference's layout has only its blocks (a classification's first
+        // frame), those whose own cell is visible. (With the fine cells, testing the own cells as
+        // well skipped 1% more of the real pair's samples and cost 2 to 3% more time.)
         const long first = std::max(0L, r.DependentFirst - k), last = std::min(3L, r.DependentLast - k);
         depLanes &= last < first ? 0u : ((2u << last) - 1u) & ~((1u << first) - 1u);
         if (depLanes)
         {
           LocateBatch(depBatch, r.DependentSamples.Origin, r.DependentSamples.Delta, k, d);
+          if (ownCells)
+          {
+            for (unsigned int todo = depLanes; todo != 0; todo &= todo - 1)
+            {
+              const int lane = __builtin_ctz(todo);
+              depLanes &= EmptySpaceGrid::IsCellBitSet(ownCells, static_cast<unsigned long>(d.Base[lane]))
+                            ? ~0u
+                            : ~(1u << lane);
+            }
+          }
         }
       }
       // Where the dependent's values and positions are: in the reference's batch on one grid.

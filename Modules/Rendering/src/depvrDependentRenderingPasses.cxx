@@ -299,6 +299,7 @@ DependentRenderingImageFilter::GenerateData()
     ReferenceToDependent(c.Reference, c.Dependent, map);
     m_DependentMappedGrid.MapFrom(*ownGrid, c.Dependent, c.Reference, map, dependentTable);
     c.DependentMappedGrid = &m_DependentMappedGrid;
+    c.DependentOwnCells = m_DependentMappedGrid.HasFineCells() ? nullptr : ownGrid;
     m_PairGrid.Combine(*c.ReferenceGrid, m_DependentMappedGrid);
     c.PairGrid = &m_PairGrid;
   }

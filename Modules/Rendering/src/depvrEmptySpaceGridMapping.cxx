@@ -173,10 +173,12 @@ EmptySpaceGrid::MapFrom(const EmptySpaceGrid & own, const VolumeView & dependent
       same = same && m_MappedMap[i][j] == map[i][j];
     }
   }
-  if (same)
+  if (same && m_MappedFine)
   {
     return;
   }
+  const bool fine = same; // the second call for this classification and map
+  m_MappedFine = fine;
   m_MappedFrom = &own;
   m_MappedVersion = own.m_Version;
   m_MappedData = dependent.Data;
@@ -287,7 +289,7 @@ EmptySpaceGrid::MapFrom(const EmptySpaceGrid & own, const VolumeView & dependent
         {
           continue;
         }
-        if (runs.Empty() || (finite && !runs.Meet(low, high)))
+        if (!fine || runs.Empty() || (finite && !runs.Meet(low, high)))
         {
           for (long z = 0; z < cells[2]; ++z)
             for (long y = 0; y < cells[1]; ++y)

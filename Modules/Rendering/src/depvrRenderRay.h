@@ -29,6 +29,9 @@ struct RenderContext
   const EmptySpaceGrid * PairGrid{ nullptr }; // SameGrid or BatchedOwnGrid: empty where both volumes are
   // BatchedOwnGrid: the dependent's cells in the reference's layout (EmptySpaceGrid::MapFrom).
   const EmptySpaceGrid * DependentMappedGrid{ nullptr };
+  // BatchedOwnGrid while DependentMappedGrid has no fine cells: the dependent's own grid, whose
+  // cell bits the loop tests per lane instead.
+  const EmptySpaceGrid * DependentOwnCells{ nullptr };
   // Per pixel, where its ray may first meet a visible block of each volume (nullptr: at t0).
   const EmptySpaceFootprint * ReferenceFootprint{ nullptr };
   const EmptySpaceFootprint * DependentFootprint{ nullptr };

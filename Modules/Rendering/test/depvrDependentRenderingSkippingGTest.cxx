@@ -337,10 +337,11 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
 
 // The dependent on its own grid (coarser, turned, shifted, through a rigid transform): both
 // volumes located four lanes wide in their own index spaces composite the samples of the scalar
-// loop, but the dependent's only where its cells in the reference's layout say it may be visible
-// (not where its own cells do: so its sample count differs, fewer on a smooth PET, a few more on
-// these random boxes), so the same bits and reference samples, in fused and dependent mode, with
-// and without shading, cutting, non-finite voxels and a dependent whose grid skips nothing.
+// loop, but the dependent's only where its grid in the reference's layout says it may be visible
+// (on a classification's first frame its blocks, and its own cells; from the second frame its cells
+// in that layout instead of its own, so its sample count differs, fewer on a smooth PET, a few more
+// on these random boxes), so the same bits and reference samples, in fused and dependent mode,
+// with and without shading, cutting, non-finite voxels and a dependent whose grid skips nothing.
 TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnTheDependentsOwnGridChangeNoBit)
 {
   std::mt19937 rng(47);
@@ -371,8 +372,10 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnTheDependentsOwnGridChan
       for (double azimuth : { 0.0, 41.0, 133.0 })
         for (bool shading : { false, true })
         {
-          Filter::Pointer out[2];
-          for (int i = 0; i < 2; ++i)
+          // Scalar; batched on a classification's first frame (the dependent's grid in the
+          // reference's layout has its blocks only); batched on its second frame (its cells too).
+          Filter::Pointer out[3];
+          for (int i = 0; i < 3; ++i)
           {
             out[i] = MakeFilter(ref, dep, rtf, variant == 2 ? fog.GetPointer() : dtf.GetPointer(),
                                 CameraEnums::View::Anterior, 37, 33, step);
@@ -381,7 +384,7 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnTheDependentsOwnGridChan
             out[i]->GetCamera()->SetElevation(-23);
             out[i]->SetShading(shading);
             out[i]->SetMode(variant == 1 ? Mode::Dependent : Mode::Fused);
-            out[i]->SetVectorized(i == 1);
+            out[i]->SetVectorized(i >= 1);
             if (azimuth == 41.0)
             {
               out[i]->SetClipBox({ { -12.0, 9.0, -30.0, 30.0, -5.0, 11.0 } });
@@ -391,14 +394,26 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnTheDependentsOwnGridChan
               out[i]->SetCutBox({ { -3.0, 4.0, -4.0, 2.0, -30.0, 30.0 } });
             }
             out[i]->Update();
+            if (i == 2)
+            {
+              out[i]->Modified();
+              out[i]->Update();
+            }
           }
           ASSERT_FALSE(out[0]->GetUsedVectorized());
           ASSERT_TRUE(out[1]->GetUsedSinglePass());
-          batched += out[1]->GetUsedVectorized() ? 1 : 0;
-          EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << variant << " " << step << " " << azimuth;
-          EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << variant << " " << step << " " << azimuth;
-          EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
-          EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
+          for (int i = 1; i < 3; ++i)
+          {
+            batched += out[i]->GetUsedVectorized() ? 1 : 0;
+            EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[i]->GetReferenceOutput()))
+              << i << " " << variant << " " << step << " " << azimuth;
+            EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[i]->GetDependentOutput()))
+              << i << " " << variant << " " << step << " " << azimuth;
+            EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[i]->GetTerminationDepthOutput()));
+            EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[i]->GetReferenceSampleCount());
+          }
+          // The first frame tests the dependent's own cells as the scalar loop does: the same samples.
+          EXPECT_LE(out[1]->GetDependentSampleCount(), out[0]->GetDependentSampleCount());
 
           const FloatImageType * depth = out[1]->GetTerminationDepthOutput();
           for (std::size_t p = 0; p < depth->GetBufferedRegion().GetNumberOfPixels(); ++p)
@@ -406,7 +421,7 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnTheDependentsOwnGridChan
             terminated += std::isfinite(depth->GetBufferPointer()[p]) ? 1 : 0;
           }
         }
-  EXPECT_EQ(batched, HasAVX2() ? 54 : 0);
+  EXPECT_EQ(batched, HasAVX2() ? 108 : 0);
   EXPECT_GT(terminated, 500);
 }
 

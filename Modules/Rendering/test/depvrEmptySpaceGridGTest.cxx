@@ -691,8 +691,9 @@ TEST(EmptySpaceFootprint, NoisyVolumesKeepTheBlocksDepths)
   }
 }
 
-// A dependent on its own grid, in the reference's layout (MapFrom): every sample of the dependent
-// with an opacity above 0 lies in a visible cell and block of the layout, for a dependent coarser
+// A dependent on its own grid, in the reference's layout (MapFrom, its blocks on the first call, its
+// cells too on the second): every sample of the dependent with an opacity above 0 lies in a
+// visible cell and block of the layout, for a dependent coarser
 // than the layout (turned, scaled, shifted, partly outside) and one finer than it, with several
 // zero runs and non-finite voxels; the coarse one's layout cells are finer than its own cells.
 TEST(EmptySpaceGrid, MappedCellsHoldEverySampleOfTheDependentWithOpacityAboveZero)
@@ -740,54 +741,58 @@ TEST(EmptySpaceGrid, MappedCellsHoldEverySampleOfTheDependentWithOpacityAboveZer
       map[i][3] = scale < 1.0 ? offset[i] : offset[i] - 20.0;
     }
     EmptySpaceGrid mapped;
-    mapped.MapFrom(own, dependent, layout, map, table);
-    long visibleSamples = 0, clearCells = 0, finerThanOwn = 0;
-    for (long z = 0; z <= layout.Hi[2]; ++z)
-      for (long y = 0; y <= layout.Hi[1]; ++y)
-        for (long x = 0; x <= layout.Hi[0]; ++x)
-        {
-          const double corner[3] = { static_cast<double>(x), static_cast<double>(y), static_cast<double>(z) };
-          Cell layoutCell;
-          LocateCell(layout, corner, layoutCell);
-          const bool visible = mapped.IsCellVisible(layoutCell);
-          clearCells += visible ? 0 : 1;
-          for (int i = 0; i < 14; ++i)
-          {
-            double p[3];
-            for (int axis = 0; axis < 3; ++axis)
-            {
-              p[axis] = corner[axis] + (i < 8 ? ((i >> axis) & 1) : u(rng));
-            }
-            double q[3];
-            bool inside = true;
-            for (int k = 0; k < 3; ++k)
-            {
-              q[k] = map[k][0] * p[0] + map[k][1] * p[1] + map[k][2] * p[2] + map[k][3];
-              inside = inside && q[k] >= 0.0 && q[k] <= static_cast<double>(dependent.Size[k] - 1);
-            }
-            if (!inside)
-            {
-              continue;
-            }
-            Cell s;
-            LocateCell(dependent, q, s);
-            const float value = Trilinear(dependent.Data, s);
-            unsigned int index;
-            float fraction;
-            if (SampleAlpha(table, value, true, 0.5, index, fraction) > 0.0f)
-            {
-              ++visibleSamples;
-              ASSERT_TRUE(visible) << "layout cell " << x << "," << y << "," << z << ", scale " << scale;
-              ASSERT_FALSE(mapped.IsEmpty(layoutCell));
-            }
-            finerThanOwn += !visible && own.IsCellVisible(s) ? 1 : 0;
-          }
-        }
-    EXPECT_GT(visibleSamples, 1000) << scale;
-    EXPECT_GT(clearCells, 1000) << scale;
-    if (scale < 1.0)
+    for (int call = 0; call < 2; ++call) // the blocks only, then the cells too
     {
-      EXPECT_GT(finerThanOwn, 100); // samples in visible cells of its own, but transparent parts of them
+      mapped.MapFrom(own, dependent, layout, map, table);
+      ASSERT_EQ(mapped.HasFineCells(), call == 1);
+      long visibleSamples = 0, clearCells = 0, finerThanOwn = 0;
+      for (long z = 0; z <= layout.Hi[2]; ++z)
+        for (long y = 0; y <= layout.Hi[1]; ++y)
+          for (long x = 0; x <= layout.Hi[0]; ++x)
+          {
+            const double corner[3] = { static_cast<double>(x), static_cast<double>(y), static_cast<double>(z) };
+            Cell layoutCell;
+            LocateCell(layout, corner, layoutCell);
+            const bool visible = mapped.IsCellVisible(layoutCell);
+            clearCells += visible ? 0 : 1;
+            for (int i = 0; i < 14; ++i)
+            {
+              double p[3];
+              for (int axis = 0; axis < 3; ++axis)
+              {
+                p[axis] = corner[axis] + (i < 8 ? ((i >> axis) & 1) : u(rng));
+              }
+              double q[3];
+              bool inside = true;
+              for (int k = 0; k < 3; ++k)
+              {
+                q[k] = map[k][0] * p[0] + map[k][1] * p[1] + map[k][2] * p[2] + map[k][3];
+                inside = inside && q[k] >= 0.0 && q[k] <= static_cast<double>(dependent.Size[k] - 1);
+              }
+              if (!inside)
+              {
+                continue;
+              }
+              Cell s;
+              LocateCell(dependent, q, s);
+              const float value = Trilinear(dependent.Data, s);
+              unsigned int index;
+              float fraction;
+              if (SampleAlpha(table, value, true, 0.5, index, fraction) > 0.0f)
+              {
+                ++visibleSamples;
+                ASSERT_TRUE(visible) << "layout cell " << x << "," << y << "," << z << ", scale " << scale;
+                ASSERT_FALSE(mapped.IsEmpty(layoutCell));
+              }
+              finerThanOwn += !visible && own.IsCellVisible(s) ? 1 : 0;
+            }
+          }
+      EXPECT_GT(visibleSamples, 1000) << scale;
+      EXPECT_GT(clearCells, 1000) << scale;
+      if (scale < 1.0 && call == 1)
+      {
+        EXPECT_GT(finerThanOwn, 100); // samples in visible cells of its own, but transparent parts of them
+      }
     }
   }
 }
