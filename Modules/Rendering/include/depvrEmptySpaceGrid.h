@@ -54,6 +54,30 @@ public:
   void
   Combine(const EmptySpaceGrid & a, const EmptySpaceGrid & b);
 
+  /** The grid of a dependent on its own grid (`dependent`, classified in `own`) in the block and
+   * cell layout of another volume (`layout`, the reference), where map takes the layout's
+   * continuous indices to the dependent's: q = map[.][0..2] p + map[.][3]. A cell of the layout
+   * is visible where a sample in it may have a dependent opacity above 0 (bounded by the
+   * dependent's trilinear interpolation over the box its cell maps onto), a block where one of its
+   * cells is; so the single pass skips the dependent as finely as on the reference's voxel grid,
+   * and Combine and one footprint serve both volumes. Conservative: every sample of opacity
+   * above 0 lies in a visible cell. The layout's voxels run x fastest (Stride[0] == 1), as for
+   * the four-sample batches that use this grid. The first call for a classification (of `own`)
+   * and map classifies the blocks only, every cell of a visible block kept visible (1 to 2% of the
+   * cells' tests' time, which a single picture would not win back); the second call the cells
+   * too (HasFineCells), as the footprint finds its surface cells; later calls return at once. */
+  void
+  MapFrom(const EmptySpaceGrid & own, const VolumeView & dependent, const VolumeView & layout, const double map[3][4],
+          const ClassificationTable & table);
+
+  /** After MapFrom: whether its cells were classified one by one (else a visible block's cells
+   * are all visible). */
+  bool
+  HasFineCells() const
+  {
+    return m_MappedFine;
+  }
+
   /** Whether Build has run (on a non-empty volume). */
   bool
   IsBuilt() const
@@ -219,6 +243,14 @@ private:
   double m_ClassifiedUpper{ 0.0 };
 
   double m_EmptyFraction{ 0.0 };
+
+  // What the last MapFrom saw.
+  const EmptySpaceGrid * m_MappedFrom{ nullptr };
+  unsigned long m_MappedVersion{ 0 };
+  const float * m_MappedData{ nullptr };
+  long m_MappedLayout[3]{ 0, 0, 0 };
+  double m_MappedMap[3][4]{};
+  bool m_MappedFine{ false };
 
   /** The cell flags of the visible blocks; opaque[i] says whether table entry i is. */
   void
