@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 using namespace depvr;
 using namespace depvr::testing;
@@ -124,10 +125,30 @@ ExpectBoundsHold(const Scene & s, const std::vector<double> & tolerances, double
   // The truth is converged well below the smallest budget: its own error is about its change on
   // halving (first order), at most a fifth of that budget.
   EXPECT_LT(Compare(coarse, truth).Rmse, 0.2 * tolerances.front());
+  // The fixed steps (halvings from 2 mm, the model's floors) and their measured errors: the
+  // fastest that meets a bound is the one --tolerance must not be slower than.
+  struct Fixed
+  {
+    double Step;
+    GreyError Error;
+    uint64_t Samples;
+  };
+  std::vector<Fixed> fixed;
+  for (double step = 2.0; step >= truthStep * 2.0 * (1.0 - 1e-9); step /= 2.0)
+  {
+    renderer->SetStep(step);
+    renderer->Update();
+    fixed.push_back({ step, Compare(Fuse(renderer->GetReferenceOutput(), renderer->GetDependentOutput()), truth),
+                      renderer->GetReferenceSampleCount() + renderer->GetDependentSampleCount() });
+  }
   std::vector<uint64_t> samples;
   for (double e : tolerances)
   {
     const ToleranceSettings t = ChooseToleranceSettings(e, renderer, Fuse, LongestRayMm(s.Reference));
+    const Fixed * fastest = nullptr; // the coarsest fixed step that meets the same bound
+    for (const auto & f : fixed)
+      if (!fastest && f.Error.Rmse <= e && f.Error.P99 <= 2.0 * e)
+        fastest = &f;
     renderer->SetStep(t.Step);
     renderer->SetReferenceOpacityFloor(t.ReferenceFloor);
     renderer->SetDependentOpacityFloor(t.DependentFloor);
@@ -136,6 +157,10 @@ ExpectBoundsHold(const Scene & s, const std::vector<double> & tolerances, double
     EXPECT_LE(error.Rmse, e) << "E " << e << " step " << t.Step;
     EXPECT_LE(error.P99, 2.0 * e) << "E " << e << " step " << t.Step;
     samples.push_back(renderer->GetReferenceSampleCount() + renderer->GetDependentSampleCount());
+    // At least as fast (in samples, the renderer's work) as the fastest fixed step that meets
+    // the same bound, where one of those tried (down to twice the truth's step) does.
+    if (fastest)
+      EXPECT_LE(samples.back(), fastest->Samples) << "E " << e << " step " << t.Step << ", fixed " << fastest->Step;
   }
   return samples;
 }
@@ -209,4 +234,47 @@ TEST(Tolerance, FloorsSpendAFiftiethOfTheBudgetOverTheLongestRay)
     EXPECT_NEAR(2.0 * t.ReferenceFloor * longest * 255.0, 0.02 * e, 1e-9);
     EXPECT_NEAR(8.0 * t.DependentFloor * longest * 255.0, 0.02 * e, 1e-9);
   }
+}
+
+// A faint tail everywhere (a reference ramp that starts at 2e-5 per mm of white haze, a sigmoid
+// over the dependent): where E allows, the floors rise to the block rule (a block whose largest
+// opacity along its longest chord moves a channel by less than the budget) and skipping leaps
+// over the haze, while the bound holds and the step is no finer than the fastest fixed step that
+// meets it.
+TEST(Tolerance, FaintTailsAreSkippedWhereTheBudgetAllows)
+{
+  auto ref = MakeVolume({ 40, 40, 40 }, { 1.5, 1.5, 1.5 }, [](const VolumeType::PointType & p) {
+    const double r = std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    return static_cast<float>(1.0 / (1.0 + std::exp((r - 18.0) / 1.5)));
+  });
+  auto dep = MakeVolume({ 40, 40, 40 }, { 1.5, 1.5, 1.5 }, [](const VolumeType::PointType & p) {
+    const double d2 = (p[0] - 5.0) * (p[0] - 5.0) + p[1] * p[1] + (p[2] + 4.0) * (p[2] + 4.0);
+    return static_cast<float>(2.5 + 7.5 * std::exp(-d2 / 80.0));
+  });
+  auto rtf = Ramp(0.0, 2e-5, 1.0, 0.5, 1.0, 1.0);
+  auto dtf = SigmoidTransferFunction::New();
+  dtf->SetOffset(6.0);
+  dtf->SetSlope(1.5);
+  dtf->SetMaximumOpacity(0.4);
+  const Scene s{ ref, dep, rtf, dtf };
+  ExpectBoundsHold(s, { 1.0, 4.0 }, 1.0 / 32.0);
+
+  auto renderer = MakeRenderer(s);
+  const double longest = LongestRayMm(ref);
+  const ToleranceSettings t = ChooseToleranceSettings(4.0, renderer, Fuse, longest);
+  const ToleranceSettings rigorous = ToleranceFloors(4.0, longest);
+  // The haze (2e-5 per mm) lies under the floor chosen, far above the rigorous one.
+  EXPECT_GT(t.ReferenceFloor, 2e-5);
+  EXPECT_LT(rigorous.ReferenceFloor, 2e-5);
+  auto samplesWith = [&](double referenceFloor, double dependentFloor) {
+    renderer->SetStep(t.Step);
+    renderer->SetReferenceOpacityFloor(referenceFloor);
+    renderer->SetDependentOpacityFloor(dependentFloor);
+    renderer->Update();
+    return static_cast<double>(renderer->GetReferenceSampleCount() + renderer->GetDependentSampleCount());
+  };
+  const double chosen = samplesWith(t.ReferenceFloor, t.DependentFloor);
+  const double fine = samplesWith(rigorous.ReferenceFloor, rigorous.DependentFloor);
+  // The ball fills about a sixth of the box: most samples of the haze are skipped.
+  EXPECT_LT(chosen, 0.6 * fine) << chosen << " against " << fine;
 }

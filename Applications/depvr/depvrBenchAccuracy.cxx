@@ -484,7 +484,7 @@ RunToleranceTable(BenchContext & c, const BenchOptions & options, const CameraFr
 {
   DependentRenderingImageFilter * renderer = c.Renderer;
   const double threshold = renderer->GetThreshold();
-  const std::vector<double> steps{ 2.0, 1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125 };
+  const std::vector<double> steps{ 2.0, 1.0, 0.5, 0.25, 0.125, 0.0625, 0.03125, 0.015625 };
   const std::vector<double> tolerances{ 0.25, 0.5, 1.0, 2.0, 4.0 };
   // Converged to a tenth of the smallest budget.
   const Truth truth = ModelTruth(c, options, frame, threshold, 0.1 * tolerances.front());
@@ -510,6 +510,15 @@ RunToleranceTable(BenchContext & c, const BenchOptions & options, const CameraFr
     row.ChoiceMilliseconds = Since(start);
     MeasureToleranceRow(c, options, truth, row);
     rows.push_back(row);
+    // How the step was found: the estimates beside the fixed steps' measured errors above.
+    std::ostringstream search;
+    search << "depvr bench: --tolerance " << e << ": floors " << row.Settings.ReferenceFloor << ", "
+           << row.Settings.DependentFloor << " (measured " << row.Settings.FloorRmse << " rmse, "
+           << row.Settings.FloorP99 << " p99); steps tried (estimated rmse, p99):";
+    for (std::size_t i = 0; i < row.Settings.StepsTried.size(); ++i)
+      search << ' ' << row.Settings.StepsTried[i] << " (" << row.Settings.EstimatedRmse[i] << ", "
+             << row.Settings.EstimatedP99[i] << ")";
+    std::cerr << search.str() << std::endl;
   }
   renderer->SetReferenceOpacityFloor(originalReferenceFloor);
   renderer->SetDependentOpacityFloor(originalDependentFloor);

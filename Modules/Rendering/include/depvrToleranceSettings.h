@@ -4,6 +4,7 @@
 #include "depvrDependentRenderingImageFilter.h"
 #include "depvrImageTypes.h"
 #include <functional>
+#include <vector>
 
 namespace depvr
 {
@@ -25,12 +26,37 @@ struct ToleranceSettings
    * The estimated 99th percentile of the error of each step tried, grey levels. */
   /** The steps tried, coarse to fine, mm. */
   std::vector<double> StepsTried, EstimatedRmse, EstimatedP99;
+  /** \brief One pair of floors tried: the floors, the measured error of the preview at the
+   * coarsest step against the model's floors (grey levels), and its samples as a share of the
+   * model's. */
+  struct FloorTrial
+  {
+    /** Reference floor, per mm. */
+    double Reference = 0.0;
+    /** Dependent floor, per mm. */
+    double Dependent = 0.0;
+    /** Measured RMS error, grey levels. */
+    double Rmse = 0.0;
+    /** Measured 99th percentile, grey levels. */
+    double P99 = 0.0;
+    /** Samples against the model's floors (1: nothing skipped). */
+    double SampleShare = 1.0;
+  };
+  /** The floors tried, highest first. */
+  std::vector<FloorTrial> FloorsTried;
+  /** The measured error of the floors chosen, RMSE and 99th percentile, grey levels: the step
+   * has the rest of the budget. */
+  double FloorRmse = 0.0;
+  /** \copydoc FloorRmse */
+  double FloorP99 = 0.0;
 };
 
 /** Grey levels of the 8-bit picture per unit of a [0, 1] colour channel. */
 constexpr double kGreyLevels = 255.0;
-/** The share of the error budget E left to the opacity floors (the step takes the rest). */
+/** The share of the error budget E of the rigorous opacity floors (ToleranceFloors). */
 constexpr double kFloorShareOfTolerance = 0.02;
+/** The largest share of E that the measured floors may take (the step takes the rest). */
+constexpr double kMeasuredFloorShareOfTolerance = 0.25;
 /** Largest --tolerance, grey levels. */
 constexpr double kMaximumTolerance = 255.0;
 /** The coarsest step tried, in voxels of the finer volume (rounded down to a power of two mm),
@@ -61,16 +87,19 @@ ToleranceFloors(double greyLevels, double longestRayMm);
  * early termination at the same threshold, a converged step): RMSE <= E and 99th-percentile
  * pixel error <= 2 E (pixel error: its largest channel difference x 255, before rounding).
  *
- * The floors are ToleranceFloors', the dependent's only where every one of its values is
- * visible (else the model's: a ray meeting only values under the floor would turn from defined to
- * undefined in the fusion, a jump of saturation no budget covers). The step is found on the renderer's own pictures, the view's
- * preview (at most kTolerancePreviewPixels a side) with the floors: steps halve from
- * kCoarsestStepInVoxels voxels of the finer volume, rounded down to a power of two mm, and the
- * first step s whose estimated error is at most (1 - share) E (RMSE) and 2 (1 - share) E (99th
- * percentile) is chosen. The estimate is the difference to the picture at s / 2 over 1 - 2^-p,
- * for the order p that the last two differences show, within [1, 2]: the error falls at least as
- * fast as the step (first order: the wall's position is quantised to a step; trilinear
- * reconstruction is second order). The renderer is left as it was.
+ * Everything is measured on the view's preview (at most kTolerancePreviewPixels a side):
+ * - The floors: from the block rule (a block whose largest opacity f along its longest chord d
+ *   moves a channel by less than E: 2 f d <= E / 255, 8 f d for the dependent's hue) down by
+ *   factors of 4 to ToleranceFloors' rigorous floors, each measured at the coarsest step against
+ *   the model's floors; of those within kMeasuredFloorShareOfTolerance of E, the one with the
+ *   fewest samples per unit of budget left to the step. The dependent's floor rises only where
+ *   every one of its values is visible (else a ray meeting only values under the floor would
+ *   turn from defined to undefined in the fusion).
+ * - The step: halvings from kCoarsestStepInVoxels voxels of the finer volume (rounded down to a
+ *   power of two mm) to kFinestStepInVoxels; the error of s is its difference to the picture at
+ *   s / 4 times a gain that the coarser levels measure (the error model's constant, see the
+ *   source); the first s within the budget left by the floors' measured error is refined by
+ *   quarter octaves towards 2 s. The renderer is left as it was.
  * \sa ToleranceFloors, LongestRayMm */
 ToleranceSettings
 ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * renderer, const PictureFunction & picture,

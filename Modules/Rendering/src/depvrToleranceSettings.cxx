@@ -2,6 +2,7 @@
 #include "depvrToleranceSettings.h"
 
 #include "depvrClassificationTable.h"
+#include "depvrEmptySpaceGrid.h"
 #include "depvrVolumeStatistics.h"
 #include <algorithm>
 #include <cmath>
@@ -63,6 +64,61 @@ ToleranceFloors(double greyLevels, double longestRayMm)
   return t;
 }
 
+namespace
+{
+/** The longest chord of a skipping block of `image` (kBlock cells a side), mm: 0 without an image. */
+double
+BlockChordMm(const VolumeType * image)
+{
+  if (!image)
+  {
+    return 0.0;
+  }
+  double d2 = 0.0;
+  for (unsigned int a = 0; a < 3; ++a)
+  {
+    const double side = static_cast<double>(detail::EmptySpaceGrid::kBlock) * image->GetSpacing()[a];
+    d2 += side * side;
+  }
+  return std::sqrt(d2);
+}
+
+/** The order of convergence that two successive differences show, within [kLowestOrder,
+ * kHighestOrder] (the highest where the finer difference vanishes). */
+double
+ObservedOrder(double coarser, double finer)
+{
+  if (!(finer > 0.0))
+  {
+    return kHighestOrder;
+  }
+  if (!(coarser > 0.0))
+  {
+    return kLowestOrder;
+  }
+  return std::min(kHighestOrder, std::max(kLowestOrder, std::log2(coarser / finer)));
+}
+/** The error of a picture over its difference to the picture 4 times finer (the gain g_2), from
+ * the same ratio measured one level coarser: `wide` the difference to the picture 8 times finer,
+ * `narrow` to 4 times finer, so wide / narrow = g_2 / g_3. The tail beyond the reference shrinks
+ * by r = 2^-p per halving, so g_3 - 1 = r (g_2 - 1) and g_2 = m (1 - r) / (1 - m r). Within
+ * [1 / sqrt(1 - r^4), 1 / (1 - r^2)]: the tail uncorrelated with the difference (it adds in
+ * quadrature) and aligned with it (the triangle inequality). Where the errors of the steps are
+ * self-similar (the order-p model), this is the constant of that model measured on the view. */
+double
+CalibratedGain(double wide, double narrow, double r)
+{
+  const double lowest = 1.0 / std::sqrt(1.0 - r * r * r * r), highest = 1.0 / (1.0 - r * r);
+  if (!(narrow > 0.0))
+  {
+    return highest;
+  }
+  const double m = wide / narrow;
+  const double g = m * r < 1.0 ? m * (1.0 - r) / (1.0 - m * r) : highest;
+  return std::min(highest, std::max(lowest, g));
+}
+} // namespace
+
 ToleranceSettings
 ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * renderer, const PictureFunction & picture,
                         double longestRayMm)
@@ -70,11 +126,13 @@ ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * rende
   ToleranceSettings t = ToleranceFloors(greyLevels, longestRayMm);
   const VolumeType * dependent =
     renderer->GetMode() == DependentRenderingEnums::Mode::Reference ? nullptr : renderer->GetDependentImage();
-  if (dependent && renderer->GetDependentTransferFunction() && !VisibleEverywhere(dependent, *renderer))
+  // Where a dependent value is transparent, a ray that meets only values under the floor would
+  // turn from defined (saturated hue) to undefined (grey) in the fusion: a jump no budget
+  // covers. The floor then stays the model's.
+  const bool dependentFloorAllowed =
+    dependent && renderer->GetDependentTransferFunction() && VisibleEverywhere(dependent, *renderer);
+  if (!dependentFloorAllowed)
   {
-    // Where a dependent value is transparent, a ray that meets only values under the floor would
-    // turn from defined (saturated hue) to undefined (grey) in the fusion: a jump no budget
-    // covers. The floor then stays the model's.
     t.DependentFloor = ClassificationTable::kOpacityFloorPerMm;
   }
   double h = std::min(FinestSpacing(renderer->GetReferenceImage()), FinestSpacing(dependent));
@@ -84,7 +142,6 @@ ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * rende
   }
   const double coarsest = std::exp2(std::floor(std::log2(kCoarsestStepInVoxels * h)));
   const double finest = kFinestStepInVoxels * h;
-  const double stepShare = (1.0 - kFloorShareOfTolerance) * greyLevels;
 
   // The renderer's state, put back at the end.
   const auto size = renderer->GetSize();
@@ -97,43 +154,169 @@ ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * rende
     preview[a] = std::min<itk::SizeValueType>(size[a], kTolerancePreviewPixels);
   }
   renderer->SetSize(preview);
-  renderer->SetReferenceOpacityFloor(t.ReferenceFloor);
-  renderer->SetDependentOpacityFloor(t.DependentFloor);
-  auto render = [&](double s) {
+  uint64_t samples = 0;
+  auto render = [&](double s, double fr, double fd) {
     renderer->SetStep(s);
+    renderer->SetReferenceOpacityFloor(fr);
+    renderer->SetDependentOpacityFloor(fd);
     renderer->Update();
+    samples = renderer->GetReferenceSampleCount() + renderer->GetDependentSampleCount();
     RGBImageType::Pointer p = picture(renderer->GetReferenceOutput(), renderer->GetDependentOutput());
     return p;
   };
-  double s = coarsest;
-  RGBImageType::Pointer coarse = render(s);
-  t.Step = s;
-  double previousRmse = 0.0;
-  while (s / 2.0 >= finest)
+
+  // 1. The floors, measured at the coarsest step against the model's floors. The candidates
+  // start at the block rule (a block whose largest opacity along its longest chord d moves a
+  // channel by less than the budget: 2 f d <= E / 255, 8 f d for the dependent's hue) and fall by
+  // 4 down to the rigorous floors of ToleranceFloors (whose bound needs no measurement). Each is
+  // measured; of those whose error is within kMeasuredFloorShareOfTolerance of E, the one that
+  // leaves the fewest samples per unit of the step's remaining budget (the step's error is at
+  // least first order: the samples grow as 1 / budget) is taken.
+  const RGBImageType::Pointer unfloored =
+    render(coarsest, ClassificationTable::kOpacityFloorPerMm, ClassificationTable::kOpacityFloorPerMm);
+  const double unflooredSamples = static_cast<double>(samples);
+  const double budget = greyLevels / kGreyLevels;
+  const double referenceChord = std::max(BlockChordMm(renderer->GetReferenceImage()), 1e-9);
+  const double dependentChord = std::max(BlockChordMm(dependent), 1e-9);
+  double bestCost = HUGE_VAL, chosenReference = t.ReferenceFloor, chosenDependent = t.DependentFloor;
+  GreyError floorError; // of the floors chosen
+  for (double fraction = 1.0;; fraction /= 4.0)
   {
-    RGBImageType::Pointer fine = render(s / 2.0);
-    const GreyError difference = PictureGreyError(coarse, fine);
-    const double rmse = difference.Rmse, p99 = difference.P99;
-    // The error at s is the difference to s / 2 over 1 - 2^-p, for the order p that the last two
-    // differences show (at least 1, at most 2; 1 before there are two).
-    double order = 1.0;
-    if (previousRmse > 0.0 && rmse > 0.0)
+    double fr = std::max(t.ReferenceFloor, fraction * budget / (2.0 * referenceChord));
+    double fd = dependentFloorAllowed ? std::max(t.DependentFloor, fraction * budget / (8.0 * dependentChord))
+                                      : ClassificationTable::kOpacityFloorPerMm;
+    const bool rigorous = fr <= t.ReferenceFloor && (!dependentFloorAllowed || fd <= t.DependentFloor);
+    const RGBImageType::Pointer p = render(coarsest, fr, fd);
+    const GreyError e = PictureGreyError(p, unfloored);
+    const double left = std::min(1.0 - e.Rmse / greyLevels, 1.0 - e.P99 / (2.0 * greyLevels));
+    t.FloorsTried.push_back({ fr, fd, e.Rmse, e.P99, static_cast<double>(samples) / std::max(unflooredSamples, 1.0) });
+    if (e.Rmse <= kMeasuredFloorShareOfTolerance * greyLevels &&
+        e.P99 <= 2.0 * kMeasuredFloorShareOfTolerance * greyLevels && left > 0.0)
     {
-      order = std::min(kHighestOrder, std::max(kLowestOrder, std::log2(previousRmse / rmse)));
+      // Within a thousandth, the lower floors (tried later) win: the same speed for less risk.
+      const double cost = static_cast<double>(samples) / left;
+      if (cost <= bestCost * (1.0 + 1e-3))
+      {
+        bestCost = std::min(bestCost, cost);
+        chosenReference = fr;
+        chosenDependent = fd;
+        floorError = e;
+      }
     }
-    const double factor = 1.0 / (1.0 - std::exp2(-order));
-    t.StepsTried.push_back(s);
-    t.EstimatedRmse.push_back(factor * rmse);
-    t.EstimatedP99.push_back(factor * p99);
-    t.Step = s;
-    if (factor * rmse <= stepShare && factor * p99 <= 2.0 * stepShare)
+    if (rigorous)
     {
       break;
     }
-    s /= 2.0;
-    t.Step = s; // the finest reached, if none meets the budget
-    coarse = fine;
-    previousRmse = rmse;
+  }
+  if (std::isfinite(bestCost))
+  {
+    t.ReferenceFloor = chosenReference;
+    t.DependentFloor = chosenDependent;
+  }
+  else
+  {
+    // Not even the rigorous floors measured within the share (they are within it by their
+    // bound): kept, charged their bound.
+    floorError.Rmse = floorError.P99 = kFloorShareOfTolerance * greyLevels;
+  }
+  t.FloorRmse = floorError.Rmse;
+  t.FloorP99 = floorError.P99;
+  const double rmseBudget = greyLevels - floorError.Rmse;
+  const double p99Budget = 2.0 * greyLevels - floorError.P99;
+
+  // 2. The step, with those floors, on the view's preview: the pictures P_i at s_i = coarsest /
+  // 2^i. The error of s_i is estimated from its difference to P_{i+2}, four times finer, times a
+  // gain: the error is e(s_i) = (P_i - P_{i+2}) + e(s_i / 4), and e(s_i / 4) is r^2 of e(s_i)
+  // for an error of order p (r = 2^-p, p the order that P_i - P_{i+1} and P_{i+1} - P_{i+2}
+  // show, within [1, 2]). How that tail adds to the difference (in quadrature where the errors
+  // of the steps are uncorrelated, as the termination sample's quantisation nearly is; in full
+  // where they are proportional) is measured one and two levels coarser, where the picture 8
+  // times finer is at hand (CalibratedGain); the larger gain is taken. Comparing with P_{i+1}
+  // only, at a gain 1 / (1 - r), overstated the error up to twice (the first version: E = 1
+  // took half the step it needed). The first s_i whose estimate is within the budget is
+  // refined between 2 s_i (which was not) and s_i by quarter octaves, against the same P_{i+2}.
+  // The candidates down to the finest, and two halvings below it as references only.
+  std::vector<double> steps;
+  std::size_t candidates = 0;
+  for (double s = coarsest; s >= finest * (1.0 - 1e-9); s /= 2.0)
+  {
+    steps.push_back(s);
+    ++candidates;
+  }
+  steps.push_back(steps.back() / 2.0);
+  steps.push_back(steps.back() / 2.0);
+  std::vector<RGBImageType::Pointer> pictures;
+  auto pictureAt = [&](std::size_t i) {
+    while (pictures.size() <= i)
+    {
+      pictures.push_back(render(steps[pictures.size()], t.ReferenceFloor, t.DependentFloor));
+    }
+    return pictures[i];
+  };
+  auto within = [&](const GreyError & e) { return e.Rmse <= rmseBudget && e.P99 <= p99Budget; };
+  t.Step = steps[candidates - 1]; // the finest, if none meets the budget
+  GreyError gain;                  // estimated error over |P_i - P_{i+2}|, per measure
+  for (std::size_t i = 0; i < candidates; ++i)
+  {
+    const std::size_t reference = i + 2; // the picture the estimate compares with
+    const GreyError a0 = PictureGreyError(pictureAt(i), pictureAt(i + 1));
+    const GreyError a1 = PictureGreyError(pictureAt(i + 1), pictureAt(reference));
+    const double order = ObservedOrder(a0.Rmse, a1.Rmse);
+    const double r = std::exp2(-order);
+    const GreyError d = PictureGreyError(pictureAt(i), pictureAt(reference));
+    if (i > 0)
+    {
+      // The constant measured one level coarser, where the picture 8 times finer is at hand,
+      // and two levels coarser where there is one: the larger of the two, since the errors are
+      // self-similar across steps only roughly.
+      gain.Rmse = gain.P99 = 0.0;
+      for (std::size_t j = i - std::min<std::size_t>(i, 2); j < i; ++j)
+      {
+        const GreyError wide = PictureGreyError(pictureAt(j), pictureAt(j + 3));
+        const GreyError narrow = PictureGreyError(pictureAt(j), pictureAt(j + 2));
+        gain.Rmse = std::max(gain.Rmse, CalibratedGain(wide.Rmse, narrow.Rmse, r));
+        gain.P99 = std::max(gain.P99, CalibratedGain(wide.P99, narrow.P99, r));
+      }
+    }
+    else
+    {
+      gain.Rmse = gain.P99 = 1.0 / (1.0 - r * r); // the triangle inequality's bound
+    }
+    GreyError e;
+    e.Rmse = gain.Rmse * d.Rmse;
+    e.P99 = gain.P99 * d.P99;
+    t.StepsTried.push_back(steps[i]);
+    t.EstimatedRmse.push_back(e.Rmse);
+    t.EstimatedP99.push_back(e.P99);
+    if (!within(e))
+    {
+      continue;
+    }
+    t.Step = steps[i];
+    if (i > 0)
+    {
+      for (double q : { 0.75, 0.5, 0.25 })
+      {
+        // Against the same P_{i+2}, k = s / s_{i+2} between 4 and 8 times finer: the tail beyond
+        // it is (s_{i+2} / s)^p of the error, so the gain's excess over 1 scales by that over r^2.
+        const double s = steps[i] * std::exp2(q);
+        const double rho = std::pow(steps[reference] / s, order);
+        const double r2 = std::exp2(-2.0 * order);
+        const GreyError dc = PictureGreyError(render(s, t.ReferenceFloor, t.DependentFloor), pictureAt(reference));
+        GreyError c;
+        c.Rmse = (1.0 + (gain.Rmse - 1.0) * rho / r2) * dc.Rmse;
+        c.P99 = (1.0 + (gain.P99 - 1.0) * rho / r2) * dc.P99;
+        t.StepsTried.push_back(s);
+        t.EstimatedRmse.push_back(c.Rmse);
+        t.EstimatedP99.push_back(c.P99);
+        if (within(c))
+        {
+          t.Step = s;
+          break;
+        }
+      }
+    }
+    break;
   }
   renderer->SetSize(size);
   renderer->SetStep(step);

@@ -326,7 +326,9 @@ ConfigureRenderer(const RenderDescription & o, RenderPlan & plan)
       plan.ToleranceApplied = true;
       plan.ToleranceJson = { { "steps_tried_mm", t.StepsTried },
                              { "estimated_rmse_grey", t.EstimatedRmse },
-                             { "estimated_p99_grey", t.EstimatedP99 } };
+                             { "estimated_p99_grey", t.EstimatedP99 },
+                             { "floor_error_rmse_grey", t.FloorRmse },
+                             { "floor_error_p99_grey", t.FloorP99 } };
     }
   }
 }
