@@ -533,3 +533,39 @@ TEST_F(CommandLine, ColorMapMetricsReportsBothMapsAndTheBounds)
   EXPECT_EQ(bad.Status, 2);
   EXPECT_EQ(bad.Err.rfind("depvr: error: --saturation", 0), 0u) << bad.Err;
 }
+
+// Precedence (docs/accuracy.md): an explicit --step, on the command line or in a scene, wins over
+// --tolerance, which is then not applied at all: the picture is the same bytes as without it, the
+// model's floors kept; an explicit --threshold is kept either way. Without --step, --tolerance
+// chooses (another step than the explicit one here, so the equality is not trivial).
+TEST_F(CommandLine, ExplicitStepWinsOverToleranceBitForBit)
+{
+  const Result plain = RunCommand(Render({ "-o", m_Out + "/a.png", "--step", "0.7", "--threshold", "0.99" }));
+  ASSERT_EQ(plain.Status, 0) << plain.Err;
+  const Result given =
+    RunCommand(Render({ "-o", m_Out + "/b.png", "--step", "0.7", "--threshold", "0.99", "--tolerance", "1" }));
+  ASSERT_EQ(given.Status, 0) << given.Err;
+  EXPECT_NE(given.Err.find("is not applied"), std::string::npos) << given.Err;
+  EXPECT_EQ(ReadAll(m_Out + "/a.png"), ReadAll(m_Out + "/b.png"));
+  std::ofstream(m_Out + "/scene.json") << R"({"step": 0.7, "threshold": 0.99, "tolerance": 1})";
+  const Result scene = RunCommand(Render({ "-o", m_Out + "/c.png", "--scene", m_Out + "/scene.json" }));
+  ASSERT_EQ(scene.Status, 0) << scene.Err;
+  EXPECT_EQ(ReadAll(m_Out + "/a.png"), ReadAll(m_Out + "/c.png"));
+  for (const char * name : { "/b.json", "/c.json" })
+  {
+    std::ifstream in(m_Out + name);
+    const auto j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["parameters"]["step_mm"], 0.7) << name;
+    EXPECT_EQ(j["parameters"]["threshold"], 0.99) << name;
+    EXPECT_EQ(j["parameters"]["tolerance"]["applied"], false) << name;
+    EXPECT_EQ(j["parameters"]["tolerance"]["reference_opacity_floor_per_mm"], 1e-7) << name;
+  }
+  const Result chosen = RunCommand(Render({ "-o", m_Out + "/d.png", "--threshold", "0.99", "--tolerance", "1" }));
+  ASSERT_EQ(chosen.Status, 0) << chosen.Err;
+  std::ifstream in(m_Out + "/d.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_NE(j["parameters"]["step_mm"], 0.7);
+  EXPECT_EQ(j["parameters"]["threshold"], 0.99);
+  EXPECT_TRUE(j["parameters"]["tolerance"].contains("search"));
+  EXPECT_NE(ReadAll(m_Out + "/a.png"), ReadAll(m_Out + "/d.png"));
+}

@@ -59,10 +59,10 @@ constexpr double kFloorShareOfTolerance = 0.02;
 constexpr double kMeasuredFloorShareOfTolerance = 0.25;
 /** Largest --tolerance, grey levels. */
 constexpr double kMaximumTolerance = 255.0;
-/** The coarsest step tried, in voxels of the finer volume (rounded down to a power of two mm),
- * and the finest, where the search stops. */
+/** The coarsest step tried, in voxels of the finer volume (rounded down to a power of two mm). */
 constexpr double kCoarsestStepInVoxels = 2.0;
-/** The finest step tried, in voxels of the finer volume (1/128), where the search stops. */
+/** The finest step chosen, in voxels of the finer volume (1/128); the search renders two halvings
+ * below it as references for the estimate. */
 constexpr double kFinestStepInVoxels = 1.0 / 128.0;
 /** The orders of convergence the error estimate assumes at least and at most. */
 constexpr double kLowestOrder = 1.0;
@@ -92,9 +92,10 @@ ToleranceFloors(double greyLevels, double longestRayMm);
  *   moves a channel by less than E: 2 f d <= E / 255, 8 f d for the dependent's hue) down by
  *   factors of 4 to ToleranceFloors' rigorous floors, each measured at the coarsest step against
  *   the model's floors; of those within kMeasuredFloorShareOfTolerance of E, the one with the
- *   fewest samples per unit of budget left to the step. The dependent's floor rises only where
- *   every one of its values is visible (else a ray meeting only values under the floor would
- *   turn from defined to undefined in the fusion).
+ *   fewest samples per unit of budget left to the step. The rigorous dependent floor is the
+ *   model's unless every one of its values is visible (else a ray meeting only values under the
+ *   floor would turn from defined to undefined in the fusion, which no bound covers; the
+ *   measured candidates see it).
  * - The step: halvings from kCoarsestStepInVoxels voxels of the finer volume (rounded down to a
  *   power of two mm) to kFinestStepInVoxels; the error of s is its difference to the picture at
  *   s / 4 times a gain that the coarser levels measure (the error model's constant, see the

@@ -127,8 +127,9 @@ ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * rende
   const VolumeType * dependent =
     renderer->GetMode() == DependentRenderingEnums::Mode::Reference ? nullptr : renderer->GetDependentImage();
   // Where a dependent value is transparent, a ray that meets only values under the floor would
-  // turn from defined (saturated hue) to undefined (grey) in the fusion: a jump no budget
-  // covers. The floor then stays the model's.
+  // turn from defined (saturated hue) to undefined (grey) in the fusion: a jump no bound on the
+  // lost opacity covers. The rigorous floor then stays the model's; the measured floors below
+  // may still rise, since their measurement sees such jumps.
   const bool dependentFloorAllowed =
     dependent && renderer->GetDependentTransferFunction() && VisibleEverywhere(dependent, *renderer);
   if (!dependentFloorAllowed)
@@ -183,9 +184,9 @@ ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * rende
   for (double fraction = 1.0;; fraction /= 4.0)
   {
     double fr = std::max(t.ReferenceFloor, fraction * budget / (2.0 * referenceChord));
-    double fd = dependentFloorAllowed ? std::max(t.DependentFloor, fraction * budget / (8.0 * dependentChord))
-                                      : ClassificationTable::kOpacityFloorPerMm;
-    const bool rigorous = fr <= t.ReferenceFloor && (!dependentFloorAllowed || fd <= t.DependentFloor);
+    double fd = dependent ? std::max(t.DependentFloor, fraction * budget / (8.0 * dependentChord))
+                          : ClassificationTable::kOpacityFloorPerMm;
+    const bool rigorous = fr <= t.ReferenceFloor && (!dependent || fd <= t.DependentFloor);
     const RGBImageType::Pointer p = render(coarsest, fr, fd);
     const GreyError e = PictureGreyError(p, unfloored);
     const double left = std::min(1.0 - e.Rmse / greyLevels, 1.0 - e.P99 / (2.0 * greyLevels));
