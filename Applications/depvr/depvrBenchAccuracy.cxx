@@ -549,7 +549,12 @@ RunToleranceTable(BenchContext & c, const BenchOptions & options, const CameraFr
                   { "p99_grey", r.Error.P99 },
                   { "max_grey", r.Error.Max },
                   { "bound_met", fixed ? Json(nullptr) : Json(met) },
-                  { "choice_ms", r.ChoiceMilliseconds } });
+                  { "choice_ms", r.ChoiceMilliseconds },
+                  { "floor_error_rmse_grey", r.Settings.FloorRmse },
+                  { "floor_error_p99_grey", r.Settings.FloorP99 },
+                  { "steps_tried_mm", r.Settings.StepsTried },
+                  { "estimated_rmse_grey", r.Settings.EstimatedRmse },
+                  { "estimated_p99_grey", r.Settings.EstimatedP99 } });
   }
   return { { "threshold", threshold }, { "truth_step_mm", truth.Step }, { "truth_change_grey", truth.Change },
            { "rows", j } };

@@ -179,37 +179,47 @@ ChooseToleranceSettings(double greyLevels, DependentRenderingImageFilter * rende
   const double budget = greyLevels / kGreyLevels;
   const double referenceChord = std::max(BlockChordMm(renderer->GetReferenceImage()), 1e-9);
   const double dependentChord = std::max(BlockChordMm(dependent), 1e-9);
+  // The reference's floor first (the dependent's rigorous), then the dependent's with it: a
+  // dependent floor that breaks the fusion must not cost the reference its skipping.
   double bestCost = HUGE_VAL, chosenReference = t.ReferenceFloor, chosenDependent = t.DependentFloor;
   GreyError floorError; // of the floors chosen
-  for (double fraction = 1.0;; fraction /= 4.0)
+  bool measured = false;
+  for (int stage = 0; stage < (dependent ? 2 : 1); ++stage)
   {
-    double fr = std::max(t.ReferenceFloor, fraction * budget / (2.0 * referenceChord));
-    double fd = dependent ? std::max(t.DependentFloor, fraction * budget / (8.0 * dependentChord))
-                          : ClassificationTable::kOpacityFloorPerMm;
-    const bool rigorous = fr <= t.ReferenceFloor && (!dependent || fd <= t.DependentFloor);
-    const RGBImageType::Pointer p = render(coarsest, fr, fd);
-    const GreyError e = PictureGreyError(p, unfloored);
-    const double left = std::min(1.0 - e.Rmse / greyLevels, 1.0 - e.P99 / (2.0 * greyLevels));
-    t.FloorsTried.push_back({ fr, fd, e.Rmse, e.P99, static_cast<double>(samples) / std::max(unflooredSamples, 1.0) });
-    if (e.Rmse <= kMeasuredFloorShareOfTolerance * greyLevels &&
-        e.P99 <= 2.0 * kMeasuredFloorShareOfTolerance * greyLevels && left > 0.0)
+    const double baseReference = chosenReference;
+    for (double fraction = 1.0;; fraction /= 4.0)
     {
-      // Within a thousandth, the lower floors (tried later) win: the same speed for less risk.
-      const double cost = static_cast<double>(samples) / left;
-      if (cost <= bestCost * (1.0 + 1e-3))
+      const double fr =
+        stage == 0 ? std::max(t.ReferenceFloor, fraction * budget / (2.0 * referenceChord)) : baseReference;
+      const double fd =
+        stage == 1 ? std::max(t.DependentFloor, fraction * budget / (8.0 * dependentChord)) : t.DependentFloor;
+      const bool rigorous = stage == 0 ? fr <= t.ReferenceFloor : fd <= t.DependentFloor;
+      const RGBImageType::Pointer p = render(coarsest, fr, fd);
+      const GreyError e = PictureGreyError(p, unfloored);
+      const double left = std::min(1.0 - e.Rmse / greyLevels, 1.0 - e.P99 / (2.0 * greyLevels));
+      t.FloorsTried.push_back(
+        { fr, fd, e.Rmse, e.P99, static_cast<double>(samples) / std::max(unflooredSamples, 1.0) });
+      if (e.Rmse <= kMeasuredFloorShareOfTolerance * greyLevels &&
+          e.P99 <= 2.0 * kMeasuredFloorShareOfTolerance * greyLevels && left > 0.0)
       {
-        bestCost = std::min(bestCost, cost);
-        chosenReference = fr;
-        chosenDependent = fd;
-        floorError = e;
+        // Within a thousandth, the lower floors (tried later) win: the same speed for less risk.
+        const double cost = static_cast<double>(samples) / left;
+        if (cost <= bestCost * (1.0 + 1e-3))
+        {
+          bestCost = std::min(bestCost, cost);
+          chosenReference = fr;
+          chosenDependent = fd;
+          floorError = e;
+          measured = true;
+        }
+      }
+      if (rigorous)
+      {
+        break;
       }
     }
-    if (rigorous)
-    {
-      break;
-    }
   }
-  if (std::isfinite(bestCost))
+  if (measured)
   {
     t.ReferenceFloor = chosenReference;
     t.DependentFloor = chosenDependent;
