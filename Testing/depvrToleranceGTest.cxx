@@ -1,8 +1,9 @@
 // --tolerance E (ChooseToleranceSettings): the fused picture within E grey levels of the ground
-// truth (RMSE <= E, 99th-percentile pixel error <= 2 E) on volumes the step rule was not
-// calibrated on (it was calibrated on the real pair: ch2bet and the simulated PET): the pots
-// phantom with a sigmoid everywhere above 0, and a noisy synthetic pair on two grids through a
-// rigid transform. The expectation is GroundTruthRenderer's picture (double precision, no table,
+// truth (RMSE <= E, 99th-percentile pixel error <= 2 E), and no more samples than the fastest
+// fixed halving step that meets the same bound, on volumes the rule was not designed on (it was
+// designed on the real pair: ch2bet and the simulated PET): the pots phantom with a sigmoid
+// everywhere above 0, a noisy synthetic pair on two grids through a rigid transform, and a ball
+// in a faint haze. The expectation is GroundTruthRenderer's picture (double precision, no table,
 // no skipping, no floor) at a step fine enough that halving it changes the picture by less than
 // a tenth of the smallest budget.
 #include "depvrDependentRenderingImageFilter.h"

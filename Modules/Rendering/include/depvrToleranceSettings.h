@@ -90,7 +90,8 @@ ToleranceFloors(double greyLevels, double longestRayMm);
  * Everything is measured on the view's preview (at most kTolerancePreviewPixels a side):
  * - The floors: from the block rule (a block whose largest opacity f along its longest chord d
  *   moves a channel by less than E: 2 f d <= E / 255, 8 f d for the dependent's hue) down by
- *   factors of 4 to ToleranceFloors' rigorous floors, each measured at the coarsest step against
+ *   factors of 4 to ToleranceFloors' rigorous floors (the reference's ladder, then the
+ *   dependent's with the reference's choice), each measured at the coarsest step against
  *   the model's floors; of those within kMeasuredFloorShareOfTolerance of E, the one with the
  *   fewest samples per unit of budget left to the step. The rigorous dependent floor is the
  *   model's unless every one of its values is visible (else a ray meeting only values under the
