@@ -1,6 +1,7 @@
 #ifndef depvrViewerWindow_h
 #define depvrViewerWindow_h
 
+#include "depvrRampEditor.h"
 #include "depvrRenderWorker.h"
 #include "depvrSliceView.h"
 #include "depvrViewerSession.h"
@@ -130,8 +131,24 @@ public:
     return m_ShownCamera;
   }
 
+  /** A drag whose mouse rests this long (ms) starts the full frame before the release. */
+  static constexpr int kPauseRefineMs = 100;
   /** Degrees of azimuth or elevation per pixel of drag. */
   static constexpr double kDegreesPerPixel = 0.5;
+  /** The pan, LPS mm (--pan; 0 before any). */
+  const Vector3d &
+  Pan() const
+  {
+    return m_Pan;
+  }
+  RampEditor *
+  ReferenceRamp() const
+  {
+    return m_Ramp;
+  }
+  /** Removes the clip box and the clip planes. */
+  void
+  ClearClipping();
 
 signals:
   void
@@ -159,10 +176,18 @@ private:
   void
   OnWindowDragged(QPoint delta, bool dependent);
   void
+  OnClipDragged(SliceOrientation o, SliceView::LeftDrag what, const std::array<double, 3> & from,
+                const std::array<double, 3> & to, bool finished);
+  void
+  OnRampChanged(const RampEditor::Point & lower, const RampEditor::Point & upper, bool finished);
+  /** The camera parts of a checked description the window keeps apart (the pan). */
+  void
+  AdoptCamera(const RenderPlan & checked);
+  void
   On3DClicked(QPoint pixel);
   /** Applies a change of the description; shows the error and keeps the old one if it fails. */
   bool
-  ChangeOptions(const std::function<void(RenderDescription &)> & change);
+  ChangeOptions(const std::function<void(RenderDescription &)> & change, bool full = true);
   void
   SyncControls();
   void
@@ -176,6 +201,8 @@ private:
   std::unique_ptr<RenderWorker> m_Worker;
   RenderDescription m_D;
   std::array<double, 3> m_Cursor{ { 0, 0, 0 } };
+  Vector3d m_Pan{ { 0, 0, 0 } };
+  RampEditor * m_Ramp{ nullptr };
   VolumeView * m_View3D{ nullptr };
   std::array<SliceView *, 3> m_Slices{ { nullptr, nullptr, nullptr } };
   ColorBar * m_ColorBar{ nullptr };
@@ -185,7 +212,9 @@ private:
   QDoubleSpinBox *m_ReferenceWeight{ nullptr }, *m_SearchDepth{ nullptr }, *m_SigmoidOffset{ nullptr },
     *m_SigmoidSlope{ nullptr };
   QCheckBox * m_Shading{ nullptr };
-  QTimer m_RefineTimer, m_ResizeTimer;
+  QTimer m_RefineTimer, m_ResizeTimer, m_PauseTimer;
+  bool m_Dragging{ false };
+  std::string m_FullRequestKey; // the view of the newest full frame asked for ("" once a coarse one is)
   uint64_t m_Generation{ 0 }, m_ShownGeneration{ 0 }, m_OptionsGeneration{ 0 };
   bool m_ShownFull{ false };
   std::string m_ShownKey;

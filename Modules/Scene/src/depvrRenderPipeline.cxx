@@ -262,6 +262,7 @@ ConfigureRenderer(const RenderDescription & o, RenderPlan & plan)
   camera->SetAzimuth(o.Azimuth);
   camera->SetElevation(o.Elevation);
   camera->SetZoom(o.Zoom);
+  camera->SetPan(plan.Pan);
   plan.RenderCamera = camera;
 
   auto renderer = DependentRenderingImageFilter::New();
@@ -326,7 +327,9 @@ ConfigureRenderer(const RenderDescription & o, RenderPlan & plan)
       plan.ToleranceApplied = true;
       plan.ToleranceJson = { { "steps_tried_mm", t.StepsTried },
                              { "estimated_rmse_grey", t.EstimatedRmse },
-                             { "estimated_p99_grey", t.EstimatedP99 } };
+                             { "estimated_p99_grey", t.EstimatedP99 },
+                             { "floor_error_rmse_grey", t.FloorRmse },
+                             { "floor_error_p99_grey", t.FloorP99 } };
     }
   }
 }
