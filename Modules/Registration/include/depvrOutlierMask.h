@@ -11,7 +11,8 @@ namespace depvr {
  * \ingroup depvrRegistration */
 struct OutlierMask
 {
-  /** The kept part of the fixed mask, on a grid of about 2 mm (every few fixed voxels; the fixed grid when its voxels are 1 mm or coarser). */
+  /** The kept part of the fixed mask, on a grid of about 2 mm (every few fixed voxels along each
+   * axis; the fixed grid along axes of 1 mm or coarser voxels). */
   ForegroundMask Mask;
   /** Fixed-mask voxels evaluated (those that map inside the moving volume). */
   std::size_t Voxels = 0;
@@ -30,7 +31,9 @@ struct OutlierMask
  * its edge is not pulled down), and the voxels whose smoothed PMI lies in the lowest fraction
  * are excluded: a region whose uptake does not follow the fixed image's tissue classes (a
  * hypometabolic lobe, a tumour) pulls mutual information's optimum towards aligning it; the
- * smoothing keeps noise speckle, which is not spatially coherent, from being cut.
+ * smoothing keeps noise speckle, which is not spatially coherent, from being cut. A fixed volume
+ * whose analysis grid has fewer than 4 voxels along an axis is too thin to smooth: nothing is
+ * evaluated (Voxels 0) and nothing excluded.
  * \ingroup depvrRegistration */
 OutlierMask ComputeOutlierMask(const VolumeType * fixed, const VolumeType * moving, const ForegroundMask & mask,
                                const itk::Transform<double, 3, 3> * transform, unsigned int bins, double fraction,

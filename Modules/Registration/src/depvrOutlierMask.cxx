@@ -4,6 +4,7 @@
 #include "itkLinearInterpolateImageFunction.h"
 #include "itkSmoothingRecursiveGaussianImageFilter.h"
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -31,26 +32,34 @@ VolumeType::Pointer Smooth(const VolumeType * image, double sigmaMm)
 }
 } // namespace
 
+namespace
+{
+constexpr itk::SizeValueType kLeastAnalysisVoxels = 4; // along each axis: the recursive Gaussian's least
+} // namespace
+
 OutlierMask ComputeOutlierMask(const VolumeType * fixed, const VolumeType * moving, const ForegroundMask & mask,
                                const itk::Transform<double, 3, 3> * transform, unsigned int bins, double fraction,
                                double sigmaMm)
 {
   OutlierMask result;
   // The analysis grid: the fixed grid, every stride-th voxel along each axis so that its voxels
-  // are about 2 mm (the smoothing's sigma is several mm; a finer grid only costs time).
+  // are about 2 mm (the smoothing's sigma is several mm; a finer grid only costs time). The stride
+  // is per axis: with one stride from the finest spacing, 0.5 x 0.5 x 3 mm voxels in 12 slices
+  // left 3 analysis slices (ITK's recursive Gaussian needs 4) and 24 mm between them.
   const auto fixedRegion = fixed->GetLargestPossibleRegion();
-  double finest = fixed->GetSpacing()[0];
-  for (unsigned int a = 1; a < 3; ++a)
-    finest = std::min(finest, fixed->GetSpacing()[a]);
-  const long stride = std::max(1L, static_cast<long>(std::floor(2.0 / finest)));
+  std::array<long, 3> stride;
+  for (unsigned int a = 0; a < 3; ++a)
+    stride[a] = std::max(1L, static_cast<long>(std::floor(2.0 / fixed->GetSpacing()[a])));
   auto grid = VolumeType::New();
   {
     VolumeType::RegionType region;
     VolumeType::SpacingType spacing;
     for (unsigned int a = 0; a < 3; ++a)
     {
-      region.SetSize(a, (fixedRegion.GetSize(a) + stride - 1) / stride);
-      spacing[a] = fixed->GetSpacing()[a] * static_cast<double>(stride);
+      region.SetSize(a, (fixedRegion.GetSize(a) + stride[a] - 1) / stride[a]);
+      spacing[a] = fixed->GetSpacing()[a] * static_cast<double>(stride[a]);
+      if (region.GetSize(a) < kLeastAnalysisVoxels)
+        return result; // too thin to smooth: nothing evaluated, nothing excluded
     }
     VolumeType::PointType origin;
     fixed->TransformIndexToPhysicalPoint(fixedRegion.GetIndex(), origin);
@@ -70,7 +79,7 @@ OutlierMask ComputeOutlierMask(const VolumeType * fixed, const VolumeType * movi
   for (std::size_t k = 0; !it.IsAtEnd(); ++it, ++k) {
     VolumeType::IndexType i;
     for (unsigned int a = 0; a < 3; ++a)
-      i[a] = fixedRegion.GetIndex(a) + stride * it.GetIndex()[a];
+      i[a] = fixedRegion.GetIndex(a) + stride[a] * it.GetIndex()[a];
     VolumeType::PointType x;
     fixed->TransformIndexToPhysicalPoint(i, x);
     if (!mask.Object->IsInsideInWorldSpace(x))

@@ -237,7 +237,10 @@ RigidRegistration::Update()
     m_OutlierVoxels = outliers.Voxels;
     m_OutlierExcluded = outliers.Excluded;
     std::ostringstream s;
-    s << "register: outlier rejection: " << outliers.Excluded << " of " << outliers.Voxels
+    if (outliers.Voxels == 0)
+      s << "register: outlier rejection skipped (the fixed volume is too thin or its mask maps outside the moving one)";
+    else
+      s << "register: outlier rejection: " << outliers.Excluded << " of " << outliers.Voxels
       << " fixed-mask voxels excluded (smoothed pointwise mutual information in the lowest " << 100.0 * m_OutlierFraction
       << "%; mean " << std::setprecision(3) << outliers.MeanPMI << ", excluded " << outliers.MeanExcludedPMI << ")";
     this->Log(s.str());

@@ -194,6 +194,53 @@ TEST(OutlierMask, ExcludesTheRegionWhoseIntensitiesDoNotFollowTheFixedClassesAnd
   EXPECT_GT(static_cast<double>(coreExcluded), 0.9 * static_cast<double>(core));
 }
 
+// Anisotropic voxels get a stride per axis: 0.5 x 0.5 x 3 mm in 12 slices keeps all 12 analysis
+// slices (one stride from the finest spacing left 3, and ITK's recursive Gaussian threw for fewer
+// than 4, so `register` failed where it had worked before the rejection); a volume too thin to
+// smooth is skipped, nothing evaluated or excluded, instead of throwing.
+TEST(OutlierMask, AnisotropicAndThinFixedVolumesAreAnalysedPerAxisOrSkipped)
+{
+  auto make = [](std::array<unsigned long, 3> size, std::array<double, 3> spacing) {
+    auto v = Grid(size, 1.0, 0.0, { { 0, 0, 0 } });
+    VolumeType::SpacingType s;
+    for (unsigned int a = 0; a < 3; ++a)
+      s[a] = spacing[a];
+    v->SetSpacing(s);
+    VolumeType::PointType o;
+    for (unsigned int a = 0; a < 3; ++a)
+      o[a] = -0.5 * spacing[a] * static_cast<double>(size[a] - 1);
+    v->SetOrigin(o);
+    Fill(v, [](const itk::Point<double, 3> & x) { return Anatomy(x) + 0.01 * std::sin(x[0] + x[1] + x[2]); });
+    return v;
+  };
+  auto identity = EulerType::New();
+  const auto fixed = make({ { 200, 240, 12 } }, { { 0.5, 0.5, 3.0 } });
+  const ForegroundMask mask = ComputeForegroundMask(fixed);
+  OutlierMask outliers;
+  ASSERT_NO_THROW(outliers = ComputeOutlierMask(fixed, fixed, mask, identity, 50, 0.1, 4.0));
+  // Every 4th voxel across, every slice: the mask's voxels on that grid, all of them evaluated.
+  std::size_t expected = 0;
+  itk::ImageRegionIteratorWithIndex<VolumeType> it(fixed, fixed->GetLargestPossibleRegion());
+  for (; !it.IsAtEnd(); ++it)
+  {
+    const auto i = it.GetIndex();
+    if (i[0] % 4 != 0 || i[1] % 4 != 0)
+      continue;
+    VolumeType::PointType x;
+    fixed->TransformIndexToPhysicalPoint(i, x);
+    expected += mask.Object->IsInsideInWorldSpace(x) ? 1 : 0;
+  }
+  ASSERT_GT(expected, 0u);
+  EXPECT_EQ(outliers.Voxels, expected);
+  EXPECT_GT(outliers.Excluded, 0u);
+
+  const auto thin = make({ { 40, 40, 3 } }, { { 2.0, 2.0, 2.0 } });
+  OutlierMask none;
+  ASSERT_NO_THROW(none = ComputeOutlierMask(thin, thin, ComputeForegroundMask(thin), identity, 50, 0.1, 4.0));
+  EXPECT_EQ(none.Voxels, 0u);
+  EXPECT_EQ(none.Excluded, 0u);
+}
+
 TEST(RigidRegistration, RecoversAKnownTransformOfAMultiModalPairWithinHalfAMillimetre)
 {
   const Pair p = MultiModalPair();
