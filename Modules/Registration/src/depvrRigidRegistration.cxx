@@ -149,6 +149,19 @@ RigidRegistration::Update()
   {
     itkExceptionMacro("RigidRegistration needs as many smoothing sigmas as shrink factors");
   }
+  // The command line refuses these with its own messages; a library caller gets them here, before
+  // ITK fails deep inside (0 bins) or a shift by the level count overflows (more than 31 levels).
+  if (m_ShrinkFactors.size() > 31 ||
+      std::any_of(m_ShrinkFactors.begin(), m_ShrinkFactors.end(), [](unsigned int s) { return s == 0; }))
+  {
+    itkExceptionMacro("RigidRegistration needs 1 to 31 levels with shrink factors of at least 1");
+  }
+  if (!(m_OutlierFraction >= 0.0 && m_OutlierFraction <= 0.5) || !(m_OutlierSigmaMm > 0.0) ||
+      m_OutlierBins < 5 || m_NumberOfHistogramBins < 5)
+  {
+    itkExceptionMacro("RigidRegistration needs an outlier fraction from 0 to 0.5, an outlier sigma above 0 and at "
+                      "least 5 histogram bins (outlier bins too)");
+  }
   m_LevelReports.clear();
   // VNL aborts the process on a non-finite moment, and the metric's histogram has no bin for NaN.
   const VolumeType::ConstPointer fixedSharp = FiniteImage(m_FixedImage, m_FixedNonFiniteVoxels);

@@ -13,6 +13,7 @@
 #include "itkImageRegionIteratorWithIndex.h"
 #include "gtest/gtest.h"
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <random>
 
@@ -239,6 +240,38 @@ TEST(OutlierMask, AnisotropicAndThinFixedVolumesAreAnalysedPerAxisOrSkipped)
   ASSERT_NO_THROW(none = ComputeOutlierMask(thin, thin, ComputeForegroundMask(thin), identity, 50, 0.1, 4.0));
   EXPECT_EQ(none.Voxels, 0u);
   EXPECT_EQ(none.Excluded, 0u);
+}
+
+// A library caller is not behind the command line's checks: settings that ITK would fail on deep
+// inside (0 bins), that would exclude nearly every voxel, or that overflow a shift by the level
+// count are refused by Update with an ITK exception before any work.
+TEST(RigidRegistration, UpdateRefusesSettingsTheCommandLineWouldRefuse)
+{
+  auto fixed = Grid({ { 16, 16, 16 } }, 2.0, 0.0, { { -15, -15, -15 } });
+  Fill(fixed, Anatomy);
+  const std::vector<std::function<void(RigidRegistration *)>> bad = {
+    [](RigidRegistration * r) { r->SetNumberOfHistogramBins(0); },
+    [](RigidRegistration * r) { r->SetOutlierBins(0); },
+    [](RigidRegistration * r) { r->SetOutlierFraction(1.0); },
+    [](RigidRegistration * r) { r->SetOutlierFraction(std::numeric_limits<double>::quiet_NaN()); },
+    [](RigidRegistration * r) { r->SetOutlierSigmaMm(0.0); },
+    [](RigidRegistration * r) {
+      r->SetShrinkFactors(std::vector<unsigned int>(40, 1));
+      r->SetSmoothingSigmasMm(std::vector<double>(40, 0.0));
+    },
+    [](RigidRegistration * r) {
+      r->SetShrinkFactors({ 2, 0 });
+      r->SetSmoothingSigmasMm({ 1.0, 0.0 });
+    },
+  };
+  for (std::size_t k = 0; k < bad.size(); ++k)
+  {
+    auto r = RigidRegistration::New();
+    r->SetFixedImage(fixed);
+    r->SetMovingImage(fixed);
+    bad[k](r);
+    EXPECT_THROW(r->Update(), itk::ExceptionObject) << "case " << k;
+  }
 }
 
 TEST(RigidRegistration, RecoversAKnownTransformOfAMultiModalPairWithinHalfAMillimetre)
