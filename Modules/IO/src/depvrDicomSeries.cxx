@@ -302,12 +302,19 @@ ReadDicomVolume(const std::string & path, const ReadOptions & options)
   // GDCM holds a whole file and its decoded pixels (a JPEG 2000 decoder, 4 bytes a pixel more),
   // depvr a copy of them.
   uint64_t largest = 0;
+  uint64_t largestFile = 0;
   for (const auto & f : files)
   {
     struct stat st;
     const uint64_t bytes = ::stat(f.Path.c_str(), &st) == 0 ? static_cast<uint64_t>(st.st_size) : 0;
     largest = std::max(largest, 4 * bytes + 16 * uint64_t{ f.Rows } * f.Columns * f.Frames);
+    largestFile = std::max(largestFile, bytes + 4 * uint64_t{ f.Rows } * f.Columns * f.Frames);
   }
+  // One message per file: the idle limit grows with the largest file (a minute, and a minute more
+  // per 100 MB of its bytes and decoded values: a JPEG 2000 multi-frame file of a gigabyte on a
+  // busy host may take minutes, a hang on a crafted small file is still stopped after one).
+  const double idleSeconds =
+    ChildProcess::kDefaultIdleSeconds * (1.0 + static_cast<double>(largestFile) / (100.0 * (1 << 20)));
   float * const buffer = shared->GetBufferPointer();
   ChildProcess child(
     [&files, buffer](ChildProcess::Writer & out) {
@@ -327,7 +334,7 @@ ReadDicomVolume(const std::string & path, const ReadOptions & options)
         out.Send('D', "");
       }
     },
-    (uint64_t{ 1 } << 30) + largest);
+    (uint64_t{ 1 } << 30) + largest, idleSeconds);
   const bool series = IsDirectory(path) && files.size() > 1;
   auto refuse = [&](const DicomFileInfo & f, const std::string & why) {
     return series ? UserError(path, "DICOM series " + h.SeriesUID + ": " + BaseName(f.Path) + ": " + why)
