@@ -203,9 +203,10 @@ MeasureRows(BenchContext & c, const BenchOptions & options, const std::vector<do
   return m;
 }
 
-/** The ground truth of the table's view at one step and threshold, with its fused picture. */
+/** The ground truth of the table's view at one step and threshold, with its fused picture;
+ * earlyTermination: the model's truth (rays stop at the threshold, as DESIGN.md's do). */
 Truth
-ComputeTruth(BenchContext & c, const CameraFrame & frame, double step, double threshold)
+ComputeTruth(BenchContext & c, const CameraFrame & frame, double step, double threshold, bool earlyTermination = false)
 {
   DependentRenderingImageFilter * renderer = c.Renderer;
   const bool limited = renderer->GetMode() == DependentRenderingEnums::Mode::Fused ||
@@ -215,7 +216,7 @@ ComputeTruth(BenchContext & c, const CameraFrame & frame, double step, double th
   s.Threshold = threshold;
   s.Shading = renderer->GetShading();
   s.DepthLimit = limited;
-  s.EarlyTermination = false;
+  s.EarlyTermination = earlyTermination;
   s.Phong = renderer->GetPhong();
   const bool withDependent = renderer->GetMode() != DependentRenderingEnums::Mode::Reference;
   GroundTruthRenderer truth(c.Reference, withDependent ? c.Dependent.GetPointer() : nullptr,
@@ -228,7 +229,8 @@ ComputeTruth(BenchContext & c, const CameraFrame & frame, double step, double th
   RGBAImageType::Pointer ref, dep;
   ToImages(t.Pixels, renderer->GetReferenceOutput(), ref, dep);
   t.Picture = c.Picture(ref, dep);
-  std::cerr << "depvr bench: ground truth (threshold " << threshold << ") at step " << step << " mm in "
+  std::cerr << "depvr bench: " << (earlyTermination ? "model " : "") << "ground truth (threshold " << threshold
+            << (earlyTermination ? ", early termination" : "") << ") at step " << step << " mm in "
             << static_cast<int>(Since(start)) << " ms" << std::endl;
   return t;
 }
@@ -415,32 +417,7 @@ Truth
 ModelTruth(BenchContext & c, const BenchOptions & options, const CameraFrame & frame, double threshold,
            double change)
 {
-  DependentRenderingImageFilter * renderer = c.Renderer;
-  const bool limited = renderer->GetMode() == DependentRenderingEnums::Mode::Fused ||
-                       renderer->GetMode() == DependentRenderingEnums::Mode::Dependent;
-  const bool withDependent = renderer->GetMode() != DependentRenderingEnums::Mode::Reference;
-  auto at = [&](double step) {
-    GroundTruthRenderer::Settings s;
-    s.Step = step;
-    s.Threshold = threshold;
-    s.Shading = renderer->GetShading();
-    s.DepthLimit = limited;
-    s.EarlyTermination = true;
-    s.Phong = renderer->GetPhong();
-    GroundTruthRenderer truth(c.Reference, withDependent ? c.Dependent.GetPointer() : nullptr,
-                              c.ReferenceFunction, withDependent ? c.DependentFunction.GetPointer() : nullptr,
-                              frame, s, c.Transform);
-    Truth t;
-    t.Step = step;
-    const auto start = Clock::now();
-    t.Pixels = truth.RenderAll();
-    RGBAImageType::Pointer ref, dep;
-    ToImages(t.Pixels, renderer->GetReferenceOutput(), ref, dep);
-    t.Picture = c.Picture(ref, dep);
-    std::cerr << "depvr bench: model ground truth (threshold " << threshold << ", early termination) at step "
-              << step << " mm in " << static_cast<int>(Since(start)) << " ms" << std::endl;
-    return t;
-  };
+  auto at = [&](double step) { return ComputeTruth(c, frame, step, threshold, true); };
   Truth previous = at(1.0 / 16.0);
   Truth current = at(1.0 / 32.0);
   for (;;)
