@@ -64,14 +64,19 @@ RenderWorker::Loop()
     }
     catch (const std::exception & e)
     {
-      // The options were validated when applied; a failure here is internal.
+      // The options were validated when applied; a failure here is internal. It is delivered
+      // too: the window must learn that this view's full frame will not come, or it would never
+      // ask for it again (it asks once per view).
       std::cerr << "depvr: error: internal: " << e.what() << std::endl;
+      frame->Request = request;
+      frame->Error = e.what();
+      frame->Picture = nullptr;
     }
     bool deliver;
     {
       std::lock_guard<std::mutex> lock(m_Mutex);
       m_Rendering = false;
-      deliver = frame->Picture && !m_Stop && !(request.Full && m_Pending.has_value());
+      deliver = (frame->Picture || !frame->Error.empty()) && !m_Stop && !(request.Full && m_Pending.has_value());
     }
     if (deliver)
       QMetaObject::invokeMethod(

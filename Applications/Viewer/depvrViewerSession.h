@@ -34,8 +34,9 @@ struct ViewerFrameRequest
 struct ViewerFrame
 {
   ViewerFrameRequest Request;
-  PictureType::Pointer Picture;
+  PictureType::Pointer Picture; // null when the render failed: Error says why
   CameraFrame Frame;
+  std::string Error;
   double Milliseconds{ 0.0 };
 };
 

@@ -497,6 +497,15 @@ void
 ViewerWindow::OnFrame(std::shared_ptr<ViewerFrame> frame)
 {
   const ViewerFrameRequest & r = frame->Request;
+  if (!frame->Picture)
+  {
+    // Failed: the picture shown stays, and the next request for this view is not taken for a
+    // duplicate of one in flight.
+    if (r.ViewKey == m_FullRequestKey)
+      m_FullRequestKey.clear();
+    statusBar()->showMessage(tr("the 3D frame failed: %1").arg(QString::fromStdString(frame->Error)), 5000);
+    return;
+  }
   if (r.Generation < m_ShownGeneration)
     return; // older than what is shown
   if (!r.Full && m_ShownFull && r.ViewKey == m_ShownKey)

@@ -2,6 +2,7 @@
 // scripted mouse and key events (QTest) on the window, checked against the geometry of a
 // synthetic pair, the camera's formulas, `depvr render --scene` and the command line's contract.
 #include "depvrCommands.h"
+#include "depvrRenderWorker.h"
 #include "depvrViewerWindow.h"
 #include "depvrVolumeIO.h"
 #include "itkImageFileReader.h"
@@ -10,6 +11,7 @@
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QMessageBox>
+#include <QStatusBar>
 #include <QTest>
 #include <gtest/gtest.h>
 #include <cmath>
@@ -417,6 +419,42 @@ TEST(Viewer, ACoarseFrameNeverReplacesTheFullFrameOfItsView)
   other->Picture = coarse->Picture;
   w->OnFrame(other);
   EXPECT_NE(w->View3D()->Image(), full);
+}
+
+// A full frame that fails (an internal error in the worker) is reported, not dropped: the
+// worker delivers it with its error, the window keeps its picture, says so in the status bar, and
+// asks for that view's full frame again the next time (before, the failed request counted as one
+// still in flight, and the view never refined until it changed).
+TEST(Viewer, AFailedFullFrameIsReportedAndAskedForAgain)
+{
+  auto w = OpenWindow();
+  {
+    RenderWorker worker(w->Session());
+    std::shared_ptr<ViewerFrame> got;
+    QObject::connect(&worker, &RenderWorker::FrameReady, [&got](std::shared_ptr<ViewerFrame> f) { got = f; });
+    ViewerFrameRequest bad = w->MakeRequest(true);
+    bad.Step = -1.0; // the renderer refuses a negative step
+    worker.Request(bad);
+    EXPECT_TRUE(QTest::qWaitFor([&got] { return got != nullptr; }, 20000));
+    ASSERT_TRUE(got);
+    EXPECT_FALSE(got->Picture);
+    EXPECT_FALSE(got->Error.empty());
+  }
+  const QImage shown = w->View3D()->Image();
+  QTest::keyClick(w.get(), Qt::Key_S); // another view: its full frame is asked for
+  w->RequestFrame(true);
+  const uint64_t inFlight = w->RequestedGeneration();
+  w->RequestFrame(true);
+  ASSERT_EQ(w->RequestedGeneration(), inFlight); // a duplicate of the request in flight
+  auto failed = std::make_shared<ViewerFrame>();
+  failed->Request = w->MakeRequest(true);
+  failed->Request.Generation = inFlight;
+  failed->Error = "test failure";
+  w->OnFrame(failed);
+  EXPECT_EQ(w->View3D()->Image(), shown);
+  EXPECT_TRUE(w->statusBar()->currentMessage().contains("test failure"));
+  w->RequestFrame(true);
+  EXPECT_EQ(w->RequestedGeneration(), inFlight + 1);
 }
 
 TEST(Viewer, SavedSceneRendersTheRefinedPictureBitForBit)
