@@ -26,6 +26,16 @@ using namespace depvr::testing;
 // across frames: each changes which samples are computed, never a bit of the picture.
 namespace
 {
+/** The three outputs of two renders of one scene bit for bit: the scalar loop against a path
+ * that must change no bit (skipping, batches). */
+void
+ExpectSameOutputs(Filter * a, Filter * b, const ::testing::Message & where)
+{
+  EXPECT_TRUE(SameBits(a->GetReferenceOutput(), b->GetReferenceOutput())) << where;
+  EXPECT_TRUE(SameBits(a->GetDependentOutput(), b->GetDependentOutput())) << where;
+  EXPECT_TRUE(SameBits(a->GetTerminationDepthOutput(), b->GetTerminationDepthOutput())) << where;
+}
+
 /** One shaded scene, seen obliquely from the anterior side, rendered without (first) and with
  * (second) empty-space skipping. */
 std::array<Filter::Pointer, 2>
@@ -69,9 +79,7 @@ TEST(DependentRenderingImageFilter, EmptySpaceSkippingChangesNoBitAndTakesFewerS
     for (Mode mode : { Mode::Fused, Mode::Dependent, Mode::Independent })
     {
       const auto out = RenderWithoutAndWithSkipping(ref, dep, rtf, dtf, 45, 41, 0.37, 31, -12, mode, limit);
-      EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << mode << limit;
-      EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << mode << limit;
-      EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+      ExpectSameOutputs(out[0], out[1], ::testing::Message() << mode << limit);
       EXPECT_LT(out[1]->GetReferenceSampleCount(), out[0]->GetReferenceSampleCount() / 2);
       EXPECT_LT(out[1]->GetDependentSampleCount(), out[0]->GetDependentSampleCount());
       EXPECT_GT(out[1]->GetReferenceEmptyFraction(), 0.5);
@@ -148,9 +156,7 @@ TEST(DependentRenderingImageFilter, SkippingOnOneVoxelGridChangesNoBitAndTakesFe
       }
       for (int i = 1; i < 3; ++i)
       {
-        EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[i]->GetReferenceOutput())) << azimuth << " " << i;
-        EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[i]->GetDependentOutput())) << azimuth << " " << i;
-        EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[i]->GetTerminationDepthOutput()));
+        ExpectSameOutputs(out[0], out[i], ::testing::Message() << azimuth << " " << i);
       }
       EXPECT_LT(out[1]->GetReferenceSampleCount(), out[0]->GetReferenceSampleCount() / 2);
       EXPECT_LT(out[1]->GetDependentSampleCount(), out[0]->GetDependentSampleCount() / 2);
@@ -317,9 +323,7 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBit)
             }
             ASSERT_FALSE(out[0]->GetUsedVectorized());
             batched += out[1]->GetUsedVectorized() ? 1 : 0;
-            EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << traversal << " " << step << " " << azimuth;
-            EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << traversal << " " << step << " " << azimuth;
-            EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+            ExpectSameOutputs(out[0], out[1], ::testing::Message() << traversal << " " << step << " " << azimuth);
             EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
             EXPECT_EQ(out[0]->GetDependentSampleCount(), out[1]->GetDependentSampleCount());
             const FloatImageType * depth = out[1]->GetTerminationDepthOutput();
@@ -405,11 +409,7 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnTheDependentsOwnGridChan
           for (int i = 1; i < 3; ++i)
           {
             batched += out[i]->GetUsedVectorized() ? 1 : 0;
-            EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[i]->GetReferenceOutput()))
-              << i << " " << variant << " " << step << " " << azimuth;
-            EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[i]->GetDependentOutput()))
-              << i << " " << variant << " " << step << " " << azimuth;
-            EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[i]->GetTerminationDepthOutput()));
+            ExpectSameOutputs(out[0], out[i], ::testing::Message() << i << " " << variant << " " << step << " " << azimuth);
             EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[i]->GetReferenceSampleCount());
           }
           // The first frame tests the dependent's own cells as the scalar loop does: the same samples.
@@ -450,9 +450,7 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeOnOneGridWithoutAPairGridC
         out[i]->Update();
       }
       batched += out[1]->GetUsedVectorized() ? 1 : 0;
-      EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << azimuth;
-      EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << azimuth;
-      EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+      ExpectSameOutputs(out[0], out[1], ::testing::Message() << azimuth);
       EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
       EXPECT_GT(out[1]->GetDependentSampleCount(), 0u);
     }
@@ -499,9 +497,7 @@ TEST(DependentRenderingImageFilter, FourSamplesAtATimeChangeNoBitWhereTablePosit
           out[i]->Update();
         }
         batched += out[1]->GetUsedVectorized() ? 1 : 0;
-        EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << azimuth;
-        EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << azimuth;
-        EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+        ExpectSameOutputs(out[0], out[1], ::testing::Message() << azimuth);
         EXPECT_EQ(out[0]->GetReferenceSampleCount(), out[1]->GetReferenceSampleCount());
         EXPECT_EQ(out[0]->GetDependentSampleCount(), out[1]->GetDependentSampleCount());
         const FloatImageType * depth = out[1]->GetTerminationDepthOutput();
@@ -543,9 +539,7 @@ TEST(DependentRenderingImageFilter, TransparentCellsInBlocksWithoutEmptyOnesAreS
       const auto out = RenderWithoutAndWithSkipping(ref, dep, rtf, dtf, 41, 39, 0.29, 23, -9, Mode::Fused, limit);
       EXPECT_EQ(out[1]->GetReferenceEmptyFraction(), 0.0); // no block to leap over
       EXPECT_EQ(out[1]->GetDependentEmptyFraction(), 0.0);
-      EXPECT_TRUE(SameBits(out[0]->GetReferenceOutput(), out[1]->GetReferenceOutput())) << limit;
-      EXPECT_TRUE(SameBits(out[0]->GetDependentOutput(), out[1]->GetDependentOutput())) << limit;
-      EXPECT_TRUE(SameBits(out[0]->GetTerminationDepthOutput(), out[1]->GetTerminationDepthOutput()));
+      ExpectSameOutputs(out[0], out[1], ::testing::Message() << limit);
       EXPECT_LT(out[1]->GetReferenceSampleCount(), out[0]->GetReferenceSampleCount() / 2);
       EXPECT_LT(out[1]->GetDependentSampleCount(), out[0]->GetDependentSampleCount() / 2);
     }
