@@ -51,6 +51,17 @@ struct SparseVolume
   }
 };
 
+/** Opaque over 0.2..0.5 and 0.9..1.3 of -1..2: zero runs below, between and above. */
+PiecewiseLinearTransferFunction::Pointer
+TwoOpaqueRanges()
+{
+  auto f = PiecewiseLinearTransferFunction::New();
+  f->SetOpacityPoints({ { -1.0, 0.0 }, { 0.2, 0.0 }, { 0.35, 0.4 }, { 0.5, 0.0 }, { 0.9, 0.0 }, { 1.0, 0.6 },
+                        { 1.3, 0.0 }, { 2.0, 0.0 } });
+  f->SetColorPoints({ { -1.0, { { 1, 1, 1 } } }, { 2.0, { { 1, 1, 1 } } } });
+  return f;
+}
+
 ClassificationTable
 OpaqueAboveHalf()
 {
@@ -203,10 +214,7 @@ TEST(EmptySpaceGrid, LeapsSkipOnlySamplesInEmptyBlocks)
 // visible. Volumes with NaN and infinite voxels and with an axis of one voxel.
 TEST(EmptySpaceGrid, CellsFlaggedTransparentHaveOnlyTransparentSamples)
 {
-  auto f = PiecewiseLinearTransferFunction::New();
-  f->SetOpacityPoints({ { -1.0, 0.0 }, { 0.2, 0.0 }, { 0.35, 0.4 }, { 0.5, 0.0 }, { 0.9, 0.0 }, { 1.0, 0.6 },
-                        { 1.3, 0.0 }, { 2.0, 0.0 } });
-  f->SetColorPoints({ { -1.0, { { 1, 1, 1 } } }, { 2.0, { { 1, 1, 1 } } } });
+  auto f = TwoOpaqueRanges();
   ClassificationTable table;
   table.Build(*f, PhongParameters(), 0.5);
   // Value intervals that are transparent with room to spare (the runs shrunk by 0.02).
@@ -698,10 +706,7 @@ TEST(EmptySpaceFootprint, NoisyVolumesKeepTheBlocksDepths)
 // zero runs and non-finite voxels; the coarse one's layout cells are finer than its own cells.
 TEST(EmptySpaceGrid, MappedCellsHoldEverySampleOfTheDependentWithOpacityAboveZero)
 {
-  auto f = PiecewiseLinearTransferFunction::New();
-  f->SetOpacityPoints({ { -1.0, 0.0 }, { 0.2, 0.0 }, { 0.35, 0.4 }, { 0.5, 0.0 }, { 0.9, 0.0 }, { 1.0, 0.6 },
-                        { 1.3, 0.0 }, { 2.0, 0.0 } });
-  f->SetColorPoints({ { -1.0, { { 1, 1, 1 } } }, { 2.0, { { 1, 1, 1 } } } });
+  auto f = TwoOpaqueRanges();
   ClassificationTable table;
   table.Build(*f, PhongParameters(), 0.5);
 
